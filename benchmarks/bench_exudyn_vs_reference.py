@@ -1,7 +1,7 @@
 """Benchmark: the Exudyn modal co-simulation against the full-FE reference back end.
 
 1. Passage. 5 × 10-DOF coaches (Table 4.2 / Lou et al. 2005) at 50 m/s over
-   * the thesis's 3-bay viaduct mesh (fe_frame.library ``table_4_2_viaduct_3_bay``:
+   * the thesis's 3-bay viaduct mesh (fe_frame.structure.library ``table_4_2_viaduct_3_bay``:
      30 m members, 5 m elements, 117 DOFs), and
    * a 20-bay frame of 25 m members with 1 m elements (Table 4.2 section, 3015 DOFs).
    The full-FE reference runs once per case; Exudyn runs with a ladder of mode counts on
@@ -31,16 +31,16 @@ import time
 import numpy as np
 
 from exudyn_models.backend import ExudynSweep
-from fe_frame.damping import Rayleigh
-from fe_frame.library import VIADUCT_SECTION, structure_by_name
-from fe_frame.model import StructureModel
-from fe_frame.points import OutputPoint
-from fe_frame.reference import run_reference
+from fe_frame.fem.damping import Rayleigh
+from fe_frame.fem.model import StructureModel
+from fe_frame.fem.points import OutputPoint
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
-from fe_frame.structures import PlaneFrame
-from fe_frame.train import Train
-from fe_frame.vehicle_library import vehicle_by_name
+from fe_frame.solver.reference import run_reference
+from fe_frame.structure.frames import PlaneFrame
+from fe_frame.structure.library import VIADUCT_SECTION, structure_by_name
+from fe_frame.vehicles.library import vehicle_by_name
+from fe_frame.vehicles.train import Train
 
 SPEED = 50.0  # m/s
 DAMPING = Rayleigh(0.02)

@@ -3,7 +3,7 @@
 The frame has 25 m members (the viaduct section of Table 4.2); the issue's case uses
 0.5 m elements, and coarser and finer meshes of the same frame show how the cost grows.
 For each mesh: wall time of meshing + assembly and of the sparse shift-invert eigensolver
-(`fe_frame.modal.solve_modes`, method="sparse"), best of ``--repeat`` runs; the ratio of
+(`fe_frame.fem.modal.solve_modes`, method="sparse"), best of ``--repeat`` runs; the ratio of
 each to a baseline measured in the same process (a dense LAPACK ``eigh`` of the coarsest
 mesh); and the fitted exponent p of time ∝ (free DOFs)^p.
 
@@ -18,10 +18,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from fe_frame.assembly import assemble
-from fe_frame.library import VIADUCT_SECTION
-from fe_frame.modal import solve_modes
-from fe_frame.structures import PlaneFrame
+from fe_frame.fem.assembly import assemble
+from fe_frame.fem.modal import solve_modes
+from fe_frame.structure.frames import PlaneFrame
+from fe_frame.structure.library import VIADUCT_SECTION
 
 BAYS, STOREYS, MEMBER = 10, 5, 25.0
 N_MODES = 20

@@ -24,8 +24,8 @@ import time
 import tracemalloc
 from pathlib import Path
 
-from scenarios.sweep import run_sweep
-from scenarios.sweep_spec import parse_sweep
+from scenarios.files.sweep_file import parse_sweep
+from scenarios.sweep.engine import run_sweep
 
 BEAM = """
 name = "{name}"

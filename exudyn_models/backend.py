@@ -3,7 +3,7 @@
 `run_exudyn` builds a fresh system per call; `ExudynSweep` builds it once for a
 scenario template and re-runs it at other speeds (only the kinematics x_i(t) and the
 wheels' initial velocities depend on V). Both return `fe_frame.results.Result` with the
-reference back end's channels and conventions (fe_frame.coupled): vehicle DOFs from
+reference back end's channels and conventions (fe_frame.solver.coupled): vehicle DOFs from
 static equilibrium on a level track, the structure undeformed at rest at t = 0 and
 loaded by the static wheel loads plus the dynamic part, contact force = upward rail force
 on the wheel including the static load.
@@ -15,7 +15,7 @@ exactly, Newton tolerances at Exudyn's defaults (DESIGN: loosened ones gave 250 
 and the Jacobian renewed every step: the constraint rows change every step, and with the
 Jacobian kept Exudyn's modified Newton needs ≈5 iterations per step and leaves 0.3 % of
 the peak in deck-acceleration histories, against 1 iteration and 0.006 %. A failed solve
-raises `fe_frame.reference.SimulationError` naming the scenario.
+raises `fe_frame.solver.reference.SimulationError` naming the scenario.
 """
 
 from __future__ import annotations
@@ -30,11 +30,11 @@ import numpy as np
 from exudyn_models.contact import ConstraintMode, WheelRailContact
 from exudyn_models.modal_body import add_modal_body
 from exudyn_models.vehicles import add_train
-from fe_frame.model import StructureModel
-from fe_frame.reduction import ReducedModel
-from fe_frame.reference import SimulationError
+from fe_frame.fem.model import StructureModel
+from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario, check_time_step
+from fe_frame.solver.reference import SimulationError
 
 #: Normal modes kept when neither the scenario nor the caller says how many.
 DEFAULT_N_MODES = 20
@@ -99,7 +99,7 @@ class ExudynSweep:
     reduced : ReducedModel, optional
         The reduced structure to use; if None, ``model.reduced(n)`` with n from
         ``n_modes``, else ``scenario.n_modes``, else the automatic rule
-        `fe_frame.mode_selection.select` (normal modes, capped at what dt resolves).
+        `fe_frame.reduction.mode_selection.select` (normal modes, capped at what dt resolves).
     n_modes : int, optional
         Normal modes to keep when ``reduced`` is None.
     jacobian_per_step : bool
@@ -131,10 +131,10 @@ class ExudynSweep:
         if reduced is None:
             n = n_modes if n_modes is not None else scenario.n_modes
             if n is None:
-                # No mode count given: the automatic rule of fe_frame.mode_selection picks the
+                # No mode count given: the automatic rule of fe_frame.reduction.mode_selection picks the
                 # modes (normal modes, capped at what dt resolves; its rule and error estimate
                 # go into the result's metadata).
-                from fe_frame.mode_selection import select
+                from fe_frame.reduction.mode_selection import select
 
                 self.selection = select(model, scenario, method="modal", on_time_step_limit="cap")
                 reduced = self.selection.reduced_model
@@ -345,7 +345,7 @@ def run_exudyn(
     Returns
     -------
     Result
-        Same channels as `fe_frame.reference.run_reference`.
+        Same channels as `fe_frame.solver.reference.run_reference`.
     """
     sweep = ExudynSweep(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
                         spectral_radius=spectral_radius, constraint=constraint)

@@ -17,7 +17,7 @@ dynamic part of the downward force on the rail: the upward rail force on wheel i
 W_i − λ_i.
 
 Changes of rail piece are treated as the reference back end treats them
-(fe_frame.coupled), where a wheel's motion is whatever the rail prescribes at each
+(fe_frame.solver.coupled), where a wheel's motion is whatever the rail prescribes at each
 instant. The rail is piecewise smooth: the approach track before the deck, one cubic per
 deck element, the track after it. Where a wheel passes from one piece to the next its
 prescribed height (deck-end settlement of a frame), slope (deck-end rotation) or
@@ -46,10 +46,10 @@ import numpy as np
 
 from exudyn_models.modal_body import ModalBody, matrix_container, zero_jacobian
 from exudyn_models.vehicles import TrainBodies
-from fe_frame.deck import DeckPath
-from fe_frame.elements import hermite
-from fe_frame.irregularity import Irregularity
-from fe_frame.reduction import ReducedModel
+from fe_frame.fem.deck import DeckPath
+from fe_frame.fem.elements import hermite
+from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.track.irregularity import Irregularity
 
 #: Steps whose constraint rows are computed together (memory BLOCK × n_w × r floats).
 BLOCK = 256
@@ -69,7 +69,7 @@ class DeckRows:
 
     Within deck element e the deflection is a cubic in ξ = (x − x_e)/L_e; its power
     coefficients in reduced coordinates, P[e] (4 × r), are set up once from
-    `fe_frame.elements.hermite` (sampled at four ξ, which fixes a cubic) and the basis at
+    `fe_frame.fem.elements.hermite` (sampled at four ξ, which fixes a cubic) and the basis at
     the element's four DOFs (u_y, θ at both ends; zero where fixed). A row is then
     Σ_p (ξ^p)^(d) / L^d · P[e, p]: no shape-function evaluation per call, which mattered
     (fe_frame's vectorised `hermite` took ≈0.1 ms per call here even for a few points).

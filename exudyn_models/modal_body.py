@@ -1,6 +1,6 @@
 """The reduced frame as one Exudyn body: `NodeGenericODE2` + `ObjectGenericODE2`.
 
-The body carries the reduced M, K, D of a `fe_frame.reduction.ReducedModel` on its r
+The body carries the reduced M, K, D of a `fe_frame.reduction.reduced_model.ReducedModel` on its r
 coordinates q (u ≈ Φ q): diagonal for mass-normalised normal modes, full for
 Craig–Bampton; modal or Rayleigh damping comes in through ``ReducedModel.D``. Its
 ``forceVector`` holds the deck loads Φᵀ Nᵀ P of the static wheel loads and moving forces
@@ -24,7 +24,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 import scipy.sparse as sp
 
-from fe_frame.reduction import ReducedModel
+from fe_frame.reduction.reduced_model import ReducedModel
 
 
 @dataclass(frozen=True)

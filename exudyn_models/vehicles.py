@@ -1,6 +1,6 @@
 """Trains as Exudyn bodies and spring-dampers, built from the fe_frame vehicle layouts.
 
-Every vehicle of a `fe_frame.train.Train` is read from its `VehicleLayout` (the same
+Every vehicle of a `fe_frame.vehicles.train.Train` is read from its `VehicleLayout` (the same
 object the reference back end turns into matrices), so each number exists once:
 
 * a body with pitch inertia (car body, bogie) is a `NodeGenericODE2` with the two
@@ -14,7 +14,7 @@ object the reference back end turns into matrices), so each number exists once:
 * a suspension (`SpringDamper`) is a linear spring-damper on the coordinates of the two
   bodies it joins: an `ObjectGenericODE2` with stiffness k·e·eᵀ and damping c·e·eᵀ, where
   e·q is the elongation (upper point) − (lower point) and carries the lever arms: a point
-  at s on a body centred at s_c moves y + (s_c − s)·θ (fe_frame.vehicles convention).
+  at s on a body centred at s_c moves y + (s_c − s)·θ (fe_frame.vehicles.models convention).
   Exudyn's `CoordinateSpringDamper` joins two single coordinates and cannot carry a lever
   arm; planar rigid bodies with position markers would add an x coordinate per body and
   make the suspension geometry nonlinear (sin θ), which the linear reference does not have;
@@ -22,7 +22,7 @@ object the reference back end turns into matrices), so each number exists once:
 
 Vehicle coordinates are measured from static equilibrium on a level track: no gravity
 acts in the Exudyn model, the springs carry no pre-load, and the static wheel loads are
-applied to the deck separately (fe_frame.coupled convention).
+applied to the deck separately (fe_frame.solver.coupled convention).
 """
 
 from __future__ import annotations
@@ -34,8 +34,8 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from exudyn_models.modal_body import matrix_container
-from fe_frame.train import Train, train_matrices
-from fe_frame.vehicles import VehicleLayout
+from fe_frame.vehicles.models import VehicleLayout
+from fe_frame.vehicles.train import Train, train_matrices
 
 #: Mass given to a massless wheel, as a fraction of its vehicle's non-wheel mass. Its
 #: inertia force m·ÿ enters the contact force; at 1e-6 it is below 1e-6 of the static load
@@ -45,7 +45,7 @@ MASSLESS_WHEEL_FRACTION = 1e-6
 
 @dataclass(frozen=True)
 class TrainBodies:
-    """Exudyn item numbers of a train, in the DOF order of `fe_frame.train.train_matrices`.
+    """Exudyn item numbers of a train, in the DOF order of `fe_frame.vehicles.train.train_matrices`.
 
     Attributes
     ----------

@@ -8,11 +8,11 @@ from typing import Literal
 import numpy as np
 
 from fe_frame._checks import non_negative, positive
-from fe_frame.damping import Modal, Rayleigh
-from fe_frame.irregularity import Irregularity
-from fe_frame.points import OutputPoint
-from fe_frame.structures import Structure
-from fe_frame.train import Train
+from fe_frame.fem.damping import Modal, Rayleigh
+from fe_frame.fem.points import OutputPoint
+from fe_frame.structure.frames import Structure
+from fe_frame.track.irregularity import Irregularity
+from fe_frame.vehicles.train import Train
 
 #: A run of more steps than this is refused: it would take hours and its histories would
 #: not fit in memory; split it or coarsen the step.
@@ -109,14 +109,14 @@ class Scenario:
     @property
     def x_lead0(self) -> float:
         """Position of the train's front end (s = 0) at t = 0 [m]."""
-        from fe_frame.train import train_matrices
+        from fe_frame.vehicles.train import train_matrices
 
         s_first = float(np.min(train_matrices(self.train).wheel_s))
         return self.entry + s_first
 
     def leave_time(self, deck_length: float) -> float:
         """t at which the last axle leaves the deck [s]."""
-        from fe_frame.train import train_matrices
+        from fe_frame.vehicles.train import train_matrices
 
         s = train_matrices(self.train).wheel_s
         return (deck_length - self.entry + float(s.max() - s.min())) / self.speed

@@ -5,10 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from fe_frame.assembly import Assembled, assemble
-from fe_frame.mesh import Mesh
-from fe_frame.modal import Modes, Participation, participation, solve_modes
-from fe_frame.structures import Structure
+from fe_frame.fem.assembly import Assembled, assemble
+from fe_frame.fem.mesh import Mesh
+from fe_frame.fem.modal import Modes, Participation, participation, solve_modes
+from fe_frame.structure.frames import Structure
 
 
 @dataclass(frozen=True)
@@ -81,7 +81,7 @@ def analyse(
 ) -> ModalAnalysis:
     """Mesh, assemble and solve ``structure`` for its lowest ``n_modes`` modes.
 
-    ``n_modes`` larger than the free DOFs is an error (raised by `fe_frame.modal.solve_modes`).
+    ``n_modes`` larger than the free DOFs is an error (raised by `fe_frame.fem.modal.solve_modes`).
     """
     mesh = structure.mesh()
     system = assemble(mesh, mass=mass)

@@ -20,8 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
-from fe_frame.model import StructureModel  # noqa: E402
-from fe_frame.points import OutputPoint  # noqa: E402
+from fe_frame.fem.model import StructureModel  # noqa: E402
+from fe_frame.fem.points import OutputPoint  # noqa: E402
 from fe_frame.results import Result  # noqa: E402
 from fe_frame.scenario import Scenario  # noqa: E402
 
@@ -81,7 +81,7 @@ def animate_crossing(
     path : str or Path
         GIF file to write.
     backend : str
-        "reference" or "exudyn" (via `scenarios.sweep_case.simulate_case`).
+        "reference" or "exudyn" (via `scenarios.sweep.case.simulate_case`).
     frames : int
         Frames drawn, evenly spread over the run (forced and free vibration).
     fps : int
@@ -96,7 +96,7 @@ def animate_crossing(
     -------
     Path
     """
-    from scenarios.sweep_case import simulate_case, structure_model
+    from scenarios.sweep.case import simulate_case, structure_model
 
     if frames < 2:
         raise ValueError(f"frames must be >= 2, got {frames!r}")

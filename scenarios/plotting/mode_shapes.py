@@ -17,10 +17,10 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
-from fe_frame.assembly import Assembled
-from fe_frame.elements import hermite
-from fe_frame.mesh import Mesh
-from fe_frame.modal import Modes, Participation
+from fe_frame.fem.assembly import Assembled
+from fe_frame.fem.elements import hermite
+from fe_frame.fem.mesh import Mesh
+from fe_frame.fem.modal import Modes, Participation
 
 #: Largest drawn displacement as a fraction of the structure's larger extent.
 DEFAULT_AMPLITUDE = 0.12

@@ -10,9 +10,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from fe_frame.postprocess import free_vibration_spectrum  # noqa: E402
+from fe_frame.post.postprocess import free_vibration_spectrum  # noqa: E402
 from fe_frame.results import Result  # noqa: E402
-from scenarios.sweep_post import match_mode  # noqa: E402
+from scenarios.sweep.post import match_mode  # noqa: E402
 
 
 def plot_spectrum(result: Result, points: list[str], path: str | Path, *, mode_frequencies: np.ndarray,

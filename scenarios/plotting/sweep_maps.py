@@ -1,6 +1,6 @@
 """Maps of a sweep table: DMF curves over speed, 2-D contour maps, 3-D surfaces, spectra over speed.
 
-Every function takes the gridded table (`scenarios.sweep_table.read_table`, an
+Every function takes the gridded table (`scenarios.sweep.table.read_table`, an
 ``xarray.Dataset`` with one dimension per axis) and writes one PNG. Where the table has
 more axes than a plot, the other axes are held at the grid cell of the largest value of
 the plotted quantity, and the title says so.
@@ -18,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from scenarios.sweep_post import COMFORT_LEVELS  # noqa: E402
+from scenarios.sweep.post import COMFORT_LEVELS  # noqa: E402
 
 #: Axis labels with units.
 LABELS = {

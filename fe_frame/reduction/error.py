@@ -1,0 +1,218 @@
+"""How far a reduced run is from the full-FE reference: the four peak metrics of a passage.
+
+A reduced structure is judged on what an engineer reads off a passage:
+
+* peak deck deflection max |w| over the deck points [m];
+* peak deck acceleration max |ẅ| [m/s²], **low-pass filtered** at the EN 1990
+  A2.4.4.2.1(4)P frequency f_EN = max(30 Hz, 1.5·f₁, f₃) of the deck;
+* peak car-body acceleration max |ÿ_body| of every vehicle body's vertical DOF [m/s²];
+* peak dynamic contact force max |P − W| over the wheels (static load W removed) [N],
+  filtered like the deck acceleration.
+
+Why filtered: in this model a wheel (or a moving force) comes off the rigid approach
+track onto the deck at a kink (the column top rotates), and the deck curvature of
+Hermite elements jumps at every node. Both are broadband shocks. Unfiltered deck
+accelerations and contact forces of the full FE model then depend on the time step
+itself (measured: 18–140 % between dt and dt/2 on undamped frames), so no reduced model
+can be said to agree with them to 0.5 %; below f_EN they converge. The raw peaks are
+kept beside the filtered ones for the record.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+
+import numpy as np
+import scipy.signal as sig
+
+from fe_frame.fem.modal import Modes, Participation
+from fe_frame.results import Result
+
+#: EN 1990 A2.4.4.2.1(4)P: deck accelerations count up to the greatest of 30 Hz, 1.5·f₁ and f₃.
+EN_MIN_FILTER_HZ = 30.0
+
+#: Butterworth order of the acceleration filter. It is applied forward and backward (zero
+#: phase), so its amplitude gain is |H|² = 1/(1 + (f/f_c)^(2·order)), see `filter_gain`.
+FILTER_ORDER = 4
+
+#: A mode counts as a deck mode for f₁, f₃ of EN 1990 when at least this share of its
+#: kinetic energy is vertical deck motion (the sway and column modes of a frame are < 0.06
+#: on every thesis frame, the deck modes > 0.1).
+DECK_MODE_SHARE = 0.1
+
+METRICS = ("deck_deflection", "deck_acceleration", "car_body_acceleration", "contact_force")
+
+
+def deck_mode_indices(participation: Participation, *, min_share: float = DECK_MODE_SHARE) -> np.ndarray:
+    """0-based indices of the modes whose deck-vertical energy share is ≥ ``min_share``."""
+    return np.flatnonzero(np.asarray(participation.deck_vertical) >= min_share)
+
+
+def en1991_filter_hz(modes: Modes, participation: Participation) -> float:
+    """f_EN = max(30 Hz, 1.5·f₁, f₃) [Hz] with f₁, f₃ the first and third deck modes.
+
+    EN 1990 names the modes "of the member being considered"; here the member is the
+    deck, so f₁ and f₃ are taken among the modes with a deck share ≥ `DECK_MODE_SHARE`
+    (the first *structural* mode of a frame is a sway mode the deck hardly feels).
+    If fewer than three deck modes were computed the highest computed one stands in for f₃.
+    """
+    deck = deck_mode_indices(participation)
+    if deck.size == 0:
+        raise ValueError(
+            f"no computed mode has a deck-vertical share >= {DECK_MODE_SHARE}; compute more modes "
+            f"(have {modes.n_modes}, up to {modes.frequencies_hz[-1]:.4g} Hz)"
+        )
+    f = modes.frequencies_hz
+    f1 = float(f[deck[0]])
+    f3 = float(f[deck[min(2, deck.size - 1)]])
+    return max(EN_MIN_FILTER_HZ, 1.5 * f1, f3)
+
+
+def filter_gain(f_hz: np.ndarray | float, cutoff_hz: float, order: int = FILTER_ORDER) -> np.ndarray:
+    """Amplitude gain of the zero-phase (forward–backward) Butterworth low-pass, 1/(1 + (f/f_c)^(2·order))."""
+    return 1.0 / (1.0 + (np.asarray(f_hz, dtype=float) / cutoff_hz) ** (2 * order))
+
+
+def filter_leakage_factor(tolerance: float, order: int = FILTER_ORDER) -> float:
+    """f/f_c above which the zero-phase filter passes less than ``tolerance`` of an amplitude [-].
+
+    With order 4 and tolerance 0.005 this is 199^(1/8) = 1.94: modes above 1.94·f_EN can
+    change a filtered peak by at most 0.5 % of their own (unfiltered) contribution.
+    """
+    if not 0.0 < tolerance < 1.0:
+        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
+    return float((1.0 / tolerance - 1.0) ** (1.0 / (2 * order)))
+
+
+def lowpass(history: np.ndarray, dt: float, cutoff_hz: float | None, order: int = FILTER_ORDER) -> np.ndarray:
+    """Zero-phase Butterworth low-pass of histories that start at rest (last axis is time, step ``dt`` [s]).
+
+    Before the first sample the structure was at rest, so the record is extended by zeros
+    there; after the last it is mirrored (the record's end is arbitrary). Both extensions
+    span one period of the cut-off. ``cutoff_hz`` None, or at or above the Nyquist
+    frequency 1/(2 dt), returns the input: such a run holds nothing above it to remove.
+    The last `edge_time` of the result is still touched by the mirror; `passage_metrics`
+    leaves it out of the peaks.
+    """
+    h = np.asarray(history, dtype=float)
+    if cutoff_hz is None or cutoff_hz >= 0.5 / dt or h.size == 0:
+        return h
+    sos = sig.butter(order, cutoff_hz, fs=1.0 / dt, output="sos")
+    pad = min(int(np.ceil(1.0 / (cutoff_hz * dt))), h.shape[-1] - 1)
+    # scipy's default odd padding pins the filtered ends to the raw end samples, and both
+    # ends are shocks here (t = 0: a wheel load appears; the end: undamped ringing).
+    lead = np.zeros(h.shape[:-1] + (pad,))
+    tail = h[..., -2 : -pad - 2 : -1]
+    ext = np.concatenate([lead, h, tail], axis=-1)
+    return sig.sosfiltfilt(sos, ext, axis=-1, padtype=None)[..., pad : pad + h.shape[-1]]
+
+
+def edge_time(cutoff_hz: float | None) -> float:
+    """Seconds at the end of a filtered record left out of its peaks, two periods of the cut-off [s]."""
+    return 0.0 if cutoff_hz is None else 2.0 / cutoff_hz
+
+
+@dataclass(frozen=True)
+class PassageMetrics:
+    """Peak values of one passage.
+
+    Attributes
+    ----------
+    deck_deflection : float
+        max |w| over the deck points and time [m].
+    deck_acceleration : float
+        max |ẅ| after the low-pass at ``filter_hz`` [m/s²].
+    car_body_acceleration : float
+        max |ÿ| of the vehicle bodies' vertical DOFs [m/s²]; NaN for a train without bodies.
+    contact_force : float
+        max |P − W| over wheels and time after the low-pass [N]; NaN for moving forces
+        (whose contact force is the constant W).
+    deck_acceleration_raw, contact_force_raw : float
+        The same peaks unfiltered [m/s², N].
+    filter_hz : float or None
+        Low-pass cut-off used [Hz].
+    """
+
+    deck_deflection: float
+    deck_acceleration: float
+    car_body_acceleration: float
+    contact_force: float
+    deck_acceleration_raw: float
+    contact_force_raw: float
+    filter_hz: float | None
+
+    def as_dict(self) -> dict[str, float | None]:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def passage_metrics(
+    result: Result,
+    static_loads: np.ndarray,
+    *,
+    filter_hz: float | None,
+    deck_points: Sequence[str] | None = None,
+) -> PassageMetrics:
+    """The peak metrics of ``result``.
+
+    Parameters
+    ----------
+    result : Result
+        A passage from either back end (uniform time step).
+    static_loads : ndarray, shape (n_w,)
+        Static wheel loads W [N] (`TrainMatrices.static_loads`), removed from the contact forces.
+    filter_hz : float or None
+        Low-pass cut-off for deck acceleration and contact force [Hz] (`en1991_filter_hz`).
+    deck_points : sequence of str, optional
+        Names of the result's vertical deck points; all points if None.
+    """
+    if result.t.size < 2:
+        raise ValueError(f"result has {result.t.size} samples; a passage needs at least 2")
+    dt = float(result.t[1] - result.t[0])
+    if deck_points is None:
+        rows = np.arange(len(result.point_names))
+    else:
+        missing = [p for p in deck_points if p not in result.point_names]
+        if missing:
+            raise ValueError(f"deck_points {missing} are not output points of the result {list(result.point_names)}")
+        rows = np.array([result.point_names.index(p) for p in deck_points], dtype=int)
+    if rows.size == 0:
+        raise ValueError("the result has no deck points to take peaks from")
+    w = result.displacement[rows]
+    a = result.acceleration[rows]
+    # Filtered peaks: not in the last edge_time, where the filter sees the record's end.
+    inner = result.t <= result.t[-1] - edge_time(filter_hz) + 1e-12
+    if not np.any(inner):
+        raise ValueError(f"the result lasts {result.t[-1]} s, shorter than the filter edge {edge_time(filter_hz)} s")
+    body = [i for i, n in enumerate(result.vehicle_dof_names) if n.endswith(".body.y")]
+    car = float(np.max(np.abs(result.vehicle_acceleration[body]))) if body else float("nan")
+    W = np.asarray(static_loads, dtype=float)
+    if W.shape != (result.contact_force.shape[0],):
+        raise ValueError(f"static_loads has shape {W.shape}, the result has {result.contact_force.shape[0]} wheels")
+    dyn = result.contact_force - W[:, None]
+    has_contact_dynamics = bool(body) or bool(np.any(np.abs(dyn) > 1e-9 * max(float(np.max(np.abs(W))), 1.0)))
+    return PassageMetrics(
+        deck_deflection=float(np.max(np.abs(w))),
+        deck_acceleration=float(np.max(np.abs(lowpass(a, dt, filter_hz)[:, inner]))),
+        car_body_acceleration=car,
+        contact_force=float(np.max(np.abs(lowpass(dyn, dt, filter_hz)[:, inner]))) if has_contact_dynamics
+        else float("nan"),
+        deck_acceleration_raw=float(np.max(np.abs(a))),
+        contact_force_raw=float(np.max(np.abs(dyn))) if has_contact_dynamics else float("nan"),
+        filter_hz=filter_hz,
+    )
+
+
+def relative_errors(approx: PassageMetrics, reference: PassageMetrics) -> dict[str, float]:
+    """|approx/reference − 1| of every metric [-]; NaN where the reference has no such metric."""
+    out: dict[str, float] = {}
+    for name in (*METRICS, "deck_acceleration_raw", "contact_force_raw"):
+        a, r = getattr(approx, name), getattr(reference, name)
+        out[name] = float(abs(a / r - 1.0)) if np.isfinite(r) and r != 0 else float("nan")
+    return out
+
+
+def worst_error(errors: dict[str, float], metrics: Sequence[str] = METRICS) -> float:
+    """The largest finite error among ``metrics`` [-] (NaN entries — metrics a train lacks — skipped)."""
+    vals = [errors[m] for m in metrics if np.isfinite(errors[m])]
+    return max(vals) if vals else float("nan")

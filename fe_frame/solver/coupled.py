@@ -1,0 +1,371 @@
+"""The coupled vehicle–structure system with wheels held on the rail (thesis eq. 3.9, 3.29, 3.50).
+
+Unknowns X = (u, z): structure DOFs u (full FE or reduced) and the free vehicle DOFs z.
+Each wheel follows the deck: y_i = G_i(t)·u + r(x_i), where G_i holds the deck
+interpolation at the wheel's position x_i(t) = x_lead(t) − s_i (zero off the deck: rigid
+approach track). With ẋ_i = V,
+
+    ẏ = G u̇ + V G' u + V r',      ÿ = G ü + 2V G' u̇ + V² G'' u + V² r'',
+
+and eliminating y gives (eq. 3.9 generalised to every vehicle model)
+
+    M(t) Ẍ + C(t) Ẋ + K(t) X = f(t),
+
+whose structure block gains G^T m G (mass), G^T (2V m G' + c G) (convective damping) and
+G^T (V² m G'' + V c G' + k G) (stiffness). Vehicle DOFs are measured from static
+equilibrium on a level track, so the wheels press the deck with their static loads W
+plus the dynamic part.
+
+The effective matrix A(t) = M + c_c·C + c_k·K of an implicit step differs from its
+constant structure part A0 only through G, G', G'' of the wheels on the deck. For the
+full FE model the step solves with A0's factorisation (done once) and a Woodbury
+correction of rank = number of wheels on the deck, using a cache of A0⁻¹ columns at the
+deck DOFs. No factorisation of the full system happens inside the time loop.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fe_frame.solver.structure_operator import FullStructure, StructureOperator
+from fe_frame.track.irregularity import Irregularity
+from fe_frame.vehicles.train import TrainMatrices
+
+
+@dataclass
+class Kinematics:
+    """Wheel positions and rail interpolation at one time.
+
+    ``on`` (n_w,) marks wheels on the deck; ``idx`` (p, k) and ``G`` (3, p, k) are the row
+    blocks of the p wheels on the deck; ``r`` (3, n_w) holds r, r', r'' at every wheel.
+    """
+
+    x: np.ndarray
+    on: np.ndarray
+    idx: np.ndarray
+    G: np.ndarray
+    r: np.ndarray
+
+
+class CoupledSystem:
+    """Matrices, loads and step solves of the coupled system.
+
+    Parameters
+    ----------
+    structure : FullStructure or ReducedStructure
+    train : TrainMatrices
+    speed : float
+        V [m/s].
+    x_lead0 : float
+        Position of the train's front end (s = 0) at t = 0 [m].
+    irregularity : callable or None
+        r(x, derivative) [m]; None for a smooth rail.
+    """
+
+    def __init__(
+        self,
+        structure: StructureOperator,
+        train: TrainMatrices,
+        speed: float,
+        x_lead0: float,
+        irregularity: Irregularity | None = None,
+    ) -> None:
+        self.s = structure
+        self.tr = train
+        self.V = float(speed)
+        self.x_lead0 = float(x_lead0)
+        self.irr = irregularity
+        self.n_s = structure.n
+        self.n_z = train.n_z
+        self.n = self.n_s + self.n_z
+        self._coeffs: tuple[float, float] | None = None
+        self.n_column_solves = 0
+        self._kin_cache: tuple[float, Kinematics] | None = None
+        self._grid: tuple[float, float, tuple[float, ...]] | None = None
+        self._blocks: dict[float, tuple[int, list[Kinematics]]] = {}
+
+    # -- kinematics ---------------------------------------------------------------------
+    #: Time-grid points whose kinematics are computed together (vectorised) ahead of use.
+    KINEMATICS_BLOCK = 256
+
+    def set_time_grid(self, t0: float, dt: float, phases: tuple[float, ...] = (0.0,)) -> None:
+        """Announce that kinematics will be asked at t0 + (k + phase)·dt, k = 0, 1, …
+
+        They are then computed in vectorised blocks of `KINEMATICS_BLOCK` times, which
+        removes most of the per-step Python cost of locating wheels and evaluating rows.
+        Any other time still works (computed on its own).
+        """
+        self._grid = (float(t0), float(dt), tuple(float(p) for p in phases))
+        self._blocks = {}
+
+    def kinematics(self, t: float) -> Kinematics:
+        """Wheel positions and deck rows at time t (the last one is cached: a step asks 3 times)."""
+        if self._kin_cache is not None and self._kin_cache[0] == t:
+            return self._kin_cache[1]
+        kin = self._from_grid(t)
+        if kin is None:
+            kin = self._kinematics_many(np.array([t]))[0]
+        self._kin_cache = (t, kin)
+        return kin
+
+    def _from_grid(self, t: float) -> Kinematics | None:
+        if self._grid is None:
+            return None
+        t0, dt, phases = self._grid
+        for ph in phases:
+            kf = (t - t0) / dt - ph
+            k = int(round(kf))
+            if k < 0 or abs(kf - k) > 1e-7:
+                continue
+            start, block = self._blocks.get(ph, (0, []))
+            if not start <= k < start + len(block):
+                times = t0 + (k + ph + np.arange(self.KINEMATICS_BLOCK)) * dt
+                block = self._kinematics_many(times)
+                start = k
+                self._blocks[ph] = (start, block)
+            return block[k - start]
+        return None
+
+    def _kinematics_many(self, times: np.ndarray) -> list[Kinematics]:
+        """Kinematics at each of ``times`` (n_t,), computed in one vectorised pass."""
+        x = self.x_lead0 + self.V * times[:, None] - self.tr.wheel_s[None, :]  # (n_t, n_w)
+        on = self.s.deck.on_deck(x)
+        counts = on.sum(1)
+        if counts.any():
+            idx_all, G_all = self.s.deck_rows(x[on])  # rows in time-major order
+        else:
+            idx_all, G_all = np.zeros((0, 4), dtype=int), np.zeros((3, 0, 4))
+        if self.irr is None:
+            r_all = np.zeros((3,) + x.shape)
+        else:
+            r_all = np.stack([self.irr(x, d) for d in range(3)])
+        ends = np.cumsum(counts)
+        out = []
+        for i in range(times.size):
+            a, b = ends[i] - counts[i], ends[i]
+            out.append(Kinematics(x[i], on[i], idx_all[a:b], G_all[:, a:b], r_all[:, i]))
+        return out
+
+    def _g(self, kin: Kinematics, d: int, u: np.ndarray) -> np.ndarray:
+        """G^(d) u for the wheels on the deck, shape (p,)."""
+        return np.einsum("pk,pk->p", kin.G[d], u[kin.idx]) if kin.idx.size else np.zeros(0)
+
+    def _gt(self, kin: Kinematics, w: np.ndarray) -> np.ndarray:
+        """Gᵀ w for on-deck wheel forces w (p,), shape (n_s,)."""
+        return np.bincount(kin.idx.ravel(), weights=(kin.G[0] * w[:, None]).ravel(), minlength=self.n_s)
+
+    def wheel_motion(self, kin: Kinematics, u, v, a=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # noqa: ANN001
+        """(y, ẏ, ÿ) of every wheel, each (n_w,), from the structure state (u, v, a); a = None: ü = 0."""
+        V = self.V
+        y = kin.r[0].copy()
+        yd = V * kin.r[1]
+        ydd = V**2 * kin.r[2]
+        if kin.idx.size:
+            on, idx = kin.on, kin.idx
+            gu = np.einsum("dpk,pk->dp", kin.G, u[idx])
+            gv = np.einsum("dpk,pk->dp", kin.G[:2], v[idx])
+            y[on] += gu[0]
+            yd[on] += gv[0] + V * gu[1]
+            ydd[on] += 2 * V * gv[1] + V**2 * gu[2]
+            if a is not None:
+                ydd[on] += self._g(kin, 0, a)
+        return y, yd, ydd
+
+    def contact_forces(self, kin: Kinematics, y, yd, ydd, z, zd) -> np.ndarray:
+        """Upward rail force on each wheel, static load included [N], shape (n_w,)."""
+        tr = self.tr
+        return tr.static_loads + tr.m_w * ydd + tr.c_w * yd + tr.k_w * y + tr.Cwz @ zd + tr.Kwz @ z
+
+    # -- step operators -----------------------------------------------------------------
+    def residual(self, t: float, X: np.ndarray, Xd: np.ndarray) -> np.ndarray:
+        """f(t) − C(t)·Ẋ − K(t)·X, shape (n,): the right-hand side for the accelerations."""
+        kin = self.kinematics(t)
+        u, z = X[: self.n_s], X[self.n_s :]
+        v, zd = Xd[: self.n_s], Xd[self.n_s :]
+        y, yd, ydd_no_a = self.wheel_motion(kin, u, v)
+        # Wheel forces with the (unknown) structure acceleration left out: they move to A.
+        P = self.contact_forces(kin, y, yd, ydd_no_a, z, zd)
+        b_u = -self.s.damping_stiffness_matvec(v, u)
+        if kin.idx.size:
+            b_u -= self._gt(kin, P[kin.on])
+        tr = self.tr
+        b_z = -(tr.Czz @ zd + tr.Kzz @ z + tr.Cwz.T @ yd + tr.Kwz.T @ y)
+        return np.concatenate([b_u, b_z])
+
+    def set_coefficients(self, cc: float, ck: float) -> None:
+        """Fix A = M + cc·C + ck·K for all later `solve` calls and factorise its constant parts."""
+        self._coeffs = (cc, ck)
+        self._lambda_cache = None
+        tr = self.tr
+        self.Azz = tr.Mzz + cc * tr.Czz + ck * tr.Kzz
+        # n_z is small (≤ ~10 per car): an explicit inverse makes each use one matvec.
+        self.Azz_inv = np.linalg.inv(self.Azz) if self.n_z else np.zeros((0, 0))
+        self.F = cc * tr.Cwz + ck * tr.Kwz  # (n_w, n_z)
+        if self.n_z:
+            AzF = self.Azz_inv @ self.F.T  # Azz⁻¹ Fᵀ, (n_z, n_w)
+            self.Q0 = self.F @ AzF  # F Azz⁻¹ Fᵀ
+            self.Q1 = ck * self.V * (self.F @ (self.Azz_inv @ tr.Cwz.T))
+        else:
+            self.Q0 = np.zeros((tr.n_w, tr.n_w))
+            self.Q1 = np.zeros((tr.n_w, tr.n_w))
+        V = self.V
+        self.pa = tr.m_w + cc * tr.c_w + ck * tr.k_w
+        self.pb = 2 * cc * V * tr.m_w + ck * V * tr.c_w
+        self.pc = ck * V**2 * tr.m_w
+        # Wheels that change the effective matrix: a moving force (no mass, no spring) does not,
+        # so a moving-force run needs no Woodbury correction at all.
+        self._coupled = (
+            (self.pa != 0) | (self.pb != 0) | (self.pc != 0) | np.any(self.Q0 != 0, 1) | np.any(self.Q1 != 0, 1)
+        )
+        if isinstance(self.s, FullStructure):
+            self.A0 = self.s.factor(1.0, cc, ck)
+            # Deck DOFs in the order the train meets them, for look-ahead batches of columns.
+            order = self.s.deck.dofs.ravel()
+            order = order[order >= 0]
+            _, first = np.unique(order, return_index=True)
+            self._deck_order = order[np.sort(first)]
+            self._order_pos = np.full(self.n_s, -1, dtype=int)
+            self._order_pos[self._deck_order] = np.arange(self._deck_order.size)
+            # Keep the columns of every DOF between the first and the last wheel, plus batches,
+            # so each column is solved once per run; memory n_deck × (train span / element).
+            span = float(tr.wheel_s.max() - tr.wheel_s.min()) if tr.n_w else 0.0
+            per_m = self._deck_order.size / max(self.s.deck.length, 1e-12)
+            size = min(int(per_m * span) + 4 * self.COLUMN_BATCH + 8 * max(tr.n_w, 1), self._deck_order.size)
+            self._pool = np.zeros((size, self._deck_order.size))
+            self._slot = np.full(self.n_s, -1, dtype=int)
+            self._slot_dof = np.full(size, -1, dtype=int)
+            self._last_used = np.zeros(size, dtype=np.int64)
+            self._clock = 0
+        else:
+            self.A0_dense = self.s.effective(1.0, cc, ck)
+
+    #: Columns of A0⁻¹ are solved in batches along the deck: a multi-right-hand-side
+    #: SuperLU solve costs ~4× less per column than single solves (measured, 3000 DOFs).
+    COLUMN_BATCH = 32
+
+    def _block(self, dofs: np.ndarray) -> np.ndarray:
+        """(A0⁻¹)[dofs, dofs] for deck DOFs ``dofs``, shape (n, n), from cached columns.
+
+        Columns are kept at the deck DOFs only (n_deck values each) in a fixed pool, so the
+        cache costs n_deck × (train span / element size) numbers; the least recently used
+        columns are overwritten.
+        """
+        self._clock += 1
+        slots = self._slot[dofs]
+        missing = dofs[slots < 0]
+        if missing.size:
+            start = int(self._order_pos[missing].min())
+            ahead = self._deck_order[start : start + self.COLUMN_BATCH]
+            batch = np.unique(np.concatenate([missing, ahead[self._slot[ahead] < 0]]))
+            E = np.zeros((self.n_s, batch.size), order="F")
+            E[batch, np.arange(batch.size)] = 1.0
+            X = self.A0.solve(E)[self._deck_order]  # rows in deck order
+            self.n_column_solves += int(batch.size)
+            # Overwrite the least recently used slots (never those in use this step).
+            self._last_used[self._slot[dofs[slots >= 0]]] = self._clock
+            free = np.argsort(self._last_used, kind="stable")[: batch.size]
+            if np.any(self._last_used[free] == self._clock):
+                raise RuntimeError("column cache too small for the wheels on the deck")
+            old = self._slot_dof[free]
+            self._slot[old[old >= 0]] = -1
+            self._pool[free] = X.T
+            self._slot[batch] = free
+            self._slot_dof[free] = batch
+            slots = self._slot[dofs]
+        self._last_used[slots] = self._clock
+        return self._pool[np.ix_(slots, self._order_pos[dofs])].T
+
+    def _lambda(self, on: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """P0, P1, P2 (p, p) of W = P0 G + P1 G' + P2 G'' for the wheels ``on`` (cached by set)."""
+        key = on.tobytes()
+        if self._lambda_cache is not None and self._lambda_cache[0] == key:
+            return self._lambda_cache[1]
+        P = self._lambda_uncached(on)
+        self._lambda_cache = (key, P)
+        return P
+
+    def _coupled_rows(self, kin: Kinematics) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(mask over all wheels, idx, G) of the on-deck wheels that enter the effective matrix."""
+        sel = self._coupled[kin.on]
+        return kin.on & self._coupled, kin.idx[sel], kin.G[:, sel]
+
+    def _lambda_uncached(self, on: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        P0 = np.diag(self.pa[on]) - self.Q0[np.ix_(on, on)]
+        P1 = np.diag(self.pb[on]) - self.Q1[np.ix_(on, on)]
+        P2 = np.diag(self.pc[on])
+        return P0, P1, P2
+
+    def solve(self, t: float, b: np.ndarray) -> np.ndarray:
+        """Solve A(t)·Ẍ = b with the coefficients of `set_coefficients`, shape (n,)."""
+        if self._coeffs is None:
+            raise RuntimeError("call set_coefficients before solve")
+        kin = self.kinematics(t)
+        b_u, b_z = b[: self.n_s], b[self.n_s :]
+        on = kin.on
+        if self.n_z:
+            Azb = self.Azz_inv @ b_z
+            c = b_u - (self._gt(kin, (self.F @ Azb)[on]) if kin.idx.size else 0.0)
+        else:
+            Azb = np.zeros(0)
+            c = b_u
+        if not self.s.dense:
+            a_u = self._solve_woodbury(kin, c)
+        else:
+            a_u = self._solve_dense(kin, c)
+        if self.n_z:
+            # A_zu a_u = Fᵀ G a_u + ck V Cwzᵀ G' a_u (on-deck wheels only)
+            ga = np.zeros(self.tr.n_w)
+            gpa = np.zeros(self.tr.n_w)
+            if kin.idx.size:
+                ga[on] = self._g(kin, 0, a_u)
+                gpa[on] = self._g(kin, 1, a_u)
+            ck = self._coeffs[1]
+            hz = self.F.T @ ga + ck * self.V * (self.tr.Cwz.T @ gpa)
+            a_z = Azb - self.Azz_inv @ hz
+        else:
+            a_z = np.zeros(0)
+        return np.concatenate([a_u, a_z])
+
+    def _solve_dense(self, kin: Kinematics, c: np.ndarray) -> np.ndarray:
+        A = self.A0_dense.copy()
+        on, _, G = self._coupled_rows(kin)
+        if G.shape[1]:
+            P = self._lambda(on)
+            # (p, r) rows: idx is 0..r-1 in every row of a reduced model
+            A += G[0].T @ (P[0] @ G[0] + P[1] @ G[1] + P[2] @ G[2])
+        return np.linalg.solve(A, c)
+
+    def _solve_woodbury(self, kin: Kinematics, c: np.ndarray) -> np.ndarray:
+        y = self.A0.solve(c)
+        on, idx, G = self._coupled_rows(kin)
+        if not idx.size:
+            return y
+        p, k = idx.shape
+        f, inv = np.unique(idx.ravel(), return_inverse=True)  # active DOFs; (p k,) -> f
+        S = self._block(f)  # A0⁻¹ restricted to the active DOFs, (n_f, n_f)
+        # Row blocks as (n_f, p) matrices: B_d[f(i,l), i] += G_d[i, l]
+        owner = np.repeat(np.arange(p), k)
+        B = np.zeros((3, f.size, p))
+        np.add.at(B, (slice(None), inv, owner), G.reshape(3, -1))
+        X = S @ B[0]  # (n_f, p): A0⁻¹ Gᵀ at the active DOFs
+        P = self._lambda(on)
+        cap = np.eye(p) + sum(P[d] @ (B[d].T @ X) for d in range(3))
+        yf = y[f]
+        s = np.linalg.solve(cap, sum(P[d] @ (B[d].T @ yf) for d in range(3)))
+        g_s = np.zeros(self.n_s)
+        np.add.at(g_s, f, B[0] @ s)  # Gᵀ s
+        return y - self.A0.solve(g_s)
+
+    # -- initial state ------------------------------------------------------------------
+    def initial_acceleration(self, t: float, X: np.ndarray, Xd: np.ndarray) -> np.ndarray:
+        """Ẍ(t) from M(t) Ẍ = f − C Ẋ − K X, with one factorisation of M(t) (before the loop)."""
+        saved = self._coeffs
+        self.set_coefficients(0.0, 0.0)
+        a = self.solve(t, self.residual(t, X, Xd))
+        if saved is not None:
+            self.set_coefficients(*saved)
+        else:
+            self._coeffs = None
+        return a

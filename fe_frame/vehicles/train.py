@@ -1,0 +1,185 @@
+"""Trains: vehicles coupled front to back, and their stacked matrices."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from fe_frame._checks import non_negative, positive_int
+from fe_frame.vehicles.models import GRAVITY, MovingForce, Vehicle, VehicleMatrices, vehicle_matrices
+
+#: Refuse trains with more wheels than this: beyond it a run is almost surely a typo
+#: (e.g. 10 000 cars) and would exhaust memory in the contact-force histories.
+MAX_WHEELS = 2000
+
+
+@dataclass(frozen=True)
+class Train:
+    """Vehicles and the position s [m] of each one's front end behind the train's front.
+
+    ``offsets[0]`` is 0; by default each car starts where the previous one ends.
+    """
+
+    vehicles: tuple[Vehicle, ...]
+    offsets: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "vehicles", tuple(self.vehicles))
+        object.__setattr__(self, "offsets", tuple(float(o) for o in self.offsets))
+        if len(self.vehicles) == 0:
+            raise ValueError("Train.vehicles must hold at least one vehicle, got 0")
+        if len(self.offsets) != len(self.vehicles):
+            raise ValueError(f"Train.offsets has {len(self.offsets)} entries for {len(self.vehicles)} vehicles")
+        for i in range(1, len(self.vehicles)):
+            gap = self.offsets[i] - self.offsets[i - 1] - self.vehicles[i - 1].layout().length
+            if gap < -1e-9:
+                raise ValueError(
+                    f"Train.offsets[{i}] = {self.offsets[i]} m makes vehicle {i + 1} overlap vehicle {i} by {-gap} m"
+                )
+        n_w = sum(v.layout().axle_loads.__len__() or sum(b.is_wheel for b in v.layout().bodies) for v in self.vehicles)
+        if n_w > MAX_WHEELS:
+            raise ValueError(f"the train has {n_w} wheels/axles, more than the {MAX_WHEELS} accepted")
+
+    @classmethod
+    def of(cls, vehicle: Vehicle, count: int) -> Train:
+        """``count`` identical vehicles coupled end to end."""
+        positive_int("count", count)
+        if count > 1:
+            _require_length(vehicle, "Train.of")
+        L = vehicle.layout().length
+        return cls((vehicle,) * count, tuple(i * L for i in range(count)))
+
+    @classmethod
+    def coupled(cls, vehicles: Sequence[Vehicle]) -> Train:
+        """Mixed vehicles coupled end to end, in order."""
+        for v in list(vehicles)[:-1]:
+            _require_length(v, "Train.coupled")
+        offs = np.concatenate([[0.0], np.cumsum([v.layout().length for v in vehicles])[:-1]])
+        return cls(tuple(vehicles), tuple(offs))
+
+    @classmethod
+    def moving_forces(cls, loads: Sequence[float], positions: Sequence[float] | None = None,
+                      spacing: float | None = None) -> Train:
+        """Moving forces P_i [N] at ``positions`` s_i [m] behind the first, or at a constant ``spacing``.
+
+        A single force needs neither; coincident positions (spacing 0) are allowed.
+        """
+        loads = list(loads)
+        if not loads:
+            raise ValueError("loads must hold at least one moving force, got []")
+        if positions is None:
+            if spacing is None and len(loads) > 1:
+                raise ValueError("give positions or spacing for a series of moving forces")
+            spacing = 0.0 if spacing is None else non_negative("spacing", spacing)
+            positions = [i * spacing for i in range(len(loads))]
+        positions = [float(p) for p in positions]
+        if len(positions) != len(loads):
+            raise ValueError(f"{len(loads)} loads but {len(positions)} positions")
+        if any(b < a for a, b in zip(positions[:-1], positions[1:])):
+            raise ValueError(f"moving-force positions must be non-decreasing, got {positions}")
+        gaps = np.diff(positions + [positions[-1] + 1.0])
+        vehicles = tuple(MovingForce(P, length=float(g)) for P, g in zip(loads, gaps))
+        return cls(vehicles, tuple(positions))
+
+    @property
+    def length(self) -> float:
+        """From the front end of the first vehicle to the rear end of the last [m]."""
+        return self.offsets[-1] + self.vehicles[-1].layout().length
+
+
+def _require_length(vehicle: Vehicle, where: str) -> None:
+    """Refuse a point vehicle (moving force, sprung mass) whose spacing to the next was never given."""
+    if getattr(vehicle, "length", 0.0) is None:
+        raise ValueError(
+            f"{where}: {type(vehicle).__name__}.length (the spacing to the next vehicle [m]) is not given; "
+            "set it, e.g. MovingForce(P, length=Lf)"
+        )
+
+
+@dataclass(frozen=True)
+class TrainMatrices:
+    """A train's DOFs: free body DOFs z (all cars), then wheels; block-diagonal by car.
+
+    Attributes
+    ----------
+    Mzz, Czz, Kzz : ndarray, shape (n_z, n_z)
+    Cwz, Kwz : ndarray, shape (n_w, n_z)
+        Coupling of wheel and body DOFs.
+    m_w, c_w, k_w : ndarray, shape (n_w,)
+        Wheel masses and the diagonal wheel–wheel damping and stiffness.
+    wheel_s : ndarray, shape (n_w,)
+        Wheel positions behind the train's front [m].
+    static_loads : ndarray, shape (n_w,)
+        Static downward wheel loads W [N].
+    z_names, wheel_names : tuple of str
+        e.g. "car2.body.y", "car2.wheel3".
+    z_car : ndarray of int, shape (n_z,); wheel_car : ndarray of int, shape (n_w,)
+        0-based car of each DOF / wheel.
+    z_is_translation : ndarray of bool, shape (n_z,)
+    """
+
+    Mzz: np.ndarray
+    Czz: np.ndarray
+    Kzz: np.ndarray
+    Cwz: np.ndarray
+    Kwz: np.ndarray
+    m_w: np.ndarray
+    c_w: np.ndarray
+    k_w: np.ndarray
+    wheel_s: np.ndarray
+    static_loads: np.ndarray
+    z_names: tuple[str, ...]
+    wheel_names: tuple[str, ...]
+    z_car: np.ndarray
+    wheel_car: np.ndarray
+    z_is_translation: np.ndarray
+
+    @property
+    def n_z(self) -> int:
+        return int(self.Mzz.shape[0])
+
+    @property
+    def n_w(self) -> int:
+        return int(self.m_w.size)
+
+
+def train_matrices(train: Train, g: float = GRAVITY) -> TrainMatrices:
+    """Stack the vehicles' matrices; raise if a wheel is coupled directly to another wheel."""
+    per: list[VehicleMatrices] = [vehicle_matrices(v.layout(), g) for v in train.vehicles]
+    zM, zC, zK, wz_C, wz_K = [], [], [], [], []
+    m_w, c_w, k_w, s_w, W = [], [], [], [], []
+    z_names, w_names, z_car, w_car, z_tr = [], [], [], [], []
+    for i, (vm, off) in enumerate(zip(per, train.offsets)):
+        nb = vm.n_body
+        Cww, Kww = vm.C[nb:, nb:], vm.K[nb:, nb:]
+        if np.any(np.abs(Cww - np.diag(np.diag(Cww))) > 0) or np.any(np.abs(Kww - np.diag(np.diag(Kww))) > 0):
+            raise ValueError(f"vehicle {i + 1}: wheels coupled to each other directly are not supported")
+        zM.append(vm.M[:nb, :nb])
+        zC.append(vm.C[:nb, :nb])
+        zK.append(vm.K[:nb, :nb])
+        wz_C.append(vm.C[nb:, :nb])
+        wz_K.append(vm.K[nb:, :nb])
+        m_w.append(np.diag(vm.M)[nb:] if vm.M.size else np.zeros(vm.wheel_s.size))
+        c_w.append(np.diag(Cww))
+        k_w.append(np.diag(Kww))
+        s_w.append(off + vm.wheel_s)
+        W.append(vm.static_wheel_loads)
+        names = vm.dof_names
+        z_names += [f"car{i + 1}.{n}" for n in names[:nb]]
+        w_names += [f"car{i + 1}.{n[:-2]}" for n in names[nb:]]
+        z_car += [i] * nb
+        w_car += [i] * vm.wheel_s.size
+        z_tr += [not n.endswith(".theta") for n in names[:nb]]
+    return TrainMatrices(
+        Mzz=sla.block_diag(*zM) if zM else np.zeros((0, 0)),
+        Czz=sla.block_diag(*zC), Kzz=sla.block_diag(*zK),
+        Cwz=sla.block_diag(*wz_C), Kwz=sla.block_diag(*wz_K),
+        m_w=np.concatenate(m_w), c_w=np.concatenate(c_w), k_w=np.concatenate(k_w),
+        wheel_s=np.concatenate(s_w), static_loads=np.concatenate(W),
+        z_names=tuple(z_names), wheel_names=tuple(w_names),
+        z_car=np.asarray(z_car, dtype=int), wheel_car=np.asarray(w_car, dtype=int),
+        z_is_translation=np.asarray(z_tr, dtype=bool),
+    )

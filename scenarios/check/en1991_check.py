@@ -1,0 +1,254 @@
+"""An EN 1991-2 dynamic check of one bridge and its one-page report.
+
+`check_scenario` runs `fe_frame.codes.en1991.run_check` on a scenario's structure with the ten
+HSLM-A Universal Trains and/or the scenario's own train (and any extra trains), with a
+progress bar; `write_report` writes DIR/report.md (one page: settings, verdict, figures,
+table), DIR/acceleration.png (peak deck acceleration vs speed per train, the HSLM envelope
+and the limit), DIR/dynamic_factor.png (y_dyn/y_stat vs speed) and DIR/check.json.
+
+Built-in checks (`BUILTIN_CHECKS`) pair a scenario with its check settings; the default is
+the thesis's 3-bay viaduct (the structure and coaches of ``vsi run``'s default scenario).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fe_frame.codes.en1991 import (
+    COMFORT_LEVELS,
+    DESIGN_SPEED_FACTOR,
+    CheckResult,
+    CheckSettings,
+    comfort_level,
+    run_check,
+)
+from fe_frame.codes.hslm import HSLM_A
+from fe_frame.scenario import Scenario
+from fe_frame.vehicles.train import Train
+from scenarios.data import BUILTIN_DIR, CHECK_BUILTIN_DIR
+
+
+@dataclass(frozen=True)
+class BuiltinCheck:
+    """A scenario file and the settings it is checked with."""
+
+    scenario: Path
+    settings: CheckSettings
+    description: str
+
+
+BUILTIN_CHECKS: dict[str, BuiltinCheck] = {
+    "thesis_viaduct": BuiltinCheck(
+        BUILTIN_DIR / "coaches_3_bay_viaduct.toml",
+        # The thesis gives no line speed or material class; 200 km/h (upgraded line) and a
+        # reinforced-concrete frame are this check's assumptions, printed in the report.
+        CheckSettings(line_speed_kmh=200.0, bridge_type="reinforced-concrete", track="ballasted",
+                      start_kmh=100.0, step_kmh=5.0),
+        "the thesis's 3-bay viaduct frame (Table 4.3, 3 × 30 m bays) with 5 Lou (2005) coaches",
+    ),
+    "ss_beam_25m": BuiltinCheck(
+        CHECK_BUILTIN_DIR / "ss_beam_25m.toml",
+        CheckSettings(line_speed_kmh=300.0, bridge_type="prestressed-concrete", track="ballasted",
+                      start_kmh=150.0, step_kmh=5.0),
+        "a simply supported 25 m prestressed-concrete span (f1 = 5 Hz) with an ICE 3",
+    ),
+}
+DEFAULT_CHECK = "thesis_viaduct"
+
+
+def select_trains(scenario: Scenario, which: str, extra: dict[str, Train] | None = None) -> dict[str, Train]:
+    """The trains to run: ``which`` "hslm", "own" (the scenario's train) or "all"; plus ``extra``."""
+    if which not in ("hslm", "own", "all"):
+        raise ValueError(f"trains must be 'hslm', 'own' or 'all', got {which!r}")
+    trains: dict[str, Train] = {}
+    if which in ("hslm", "all"):
+        trains.update({name: ut.train() for name, ut in HSLM_A.items()})
+    if which in ("own", "all"):
+        trains[f"{scenario.name} train"] = scenario.train
+    for name, t in (extra or {}).items():
+        if name in trains:
+            raise ValueError(f"train name {name!r} is used twice")
+        trains[name] = t
+    return trains
+
+
+def check_scenario(
+    scenario: Scenario,
+    settings: CheckSettings,
+    *,
+    trains: str = "all",
+    extra: dict[str, Train] | None = None,
+    workers: int = 1,
+    progress_bar: bool = True,
+    irregularity=None,  # noqa: ANN001 (callable r(x, derivative))
+) -> CheckResult:
+    """Run the EN 1991-2 sweep on ``scenario``'s structure (its damping and speed are not used)."""
+    chosen = select_trains(scenario, trains, extra)
+    bars: list = []
+
+    def progress(done: int, total: int) -> None:
+        if not progress_bar:
+            return
+        if not bars:
+            from tqdm import tqdm
+
+            bars.append(tqdm(total=total, unit="run", desc=f"vsi check {scenario.name}"))
+        bars[0].update(done - bars[0].n)
+
+    try:
+        return run_check(scenario.structure, chosen, settings, workers=workers, progress=progress,
+                         irregularity=irregularity)
+    finally:
+        for bar in bars:
+            bar.close()
+
+
+# --- report --------------------------------------------------------------------------------
+
+
+def _plots(result: CheckResult, out: Path, title: str) -> tuple[Path, Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    v = result.speeds_kmh
+    limit = result.settings.acceleration_limit
+    cmap = plt.get_cmap("viridis")
+    fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
+    n_h = sum(1 for n in result.train_names if n in HSLM_A)
+    k = 0
+    for i, name in enumerate(result.train_names):
+        if name in HSLM_A:
+            ax.plot(v, result.peak_acceleration[i], lw=0.9, color=cmap(k / max(n_h - 1, 1)), label=name)
+            k += 1
+        else:
+            ax.plot(v, result.peak_acceleration[i], lw=1.6, ls="--", label=name)
+    hslm_rows = tuple(n for n in result.train_names if n in HSLM_A)
+    if hslm_rows:
+        env, _ = result.envelope(hslm_rows)
+        # Wide and pale, under the trains' lines, so the train that sets it stays visible.
+        ax.plot(v, env, color="k", lw=5.0, alpha=0.25, zorder=1, label="HSLM-A envelope")
+    ax.axhline(limit, color="r", lw=1.5, ls=":", label=f"limit {limit:g} m/s² ({result.settings.track.value})")
+    ax.axvline(result.settings.line_speed_kmh, color="0.5", lw=0.8, ls="-.", label="line speed")
+    ax.set_ylim(bottom=0.0)
+    ax.set_xlabel("speed [km/h]")
+    ax.set_ylabel(f"peak deck acceleration [m/s²] (≤ {result.basis.cutoff_hz:.1f} Hz)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    acc_png = out / "acceleration.png"
+    fig.savefig(acc_png, dpi=130)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
+    dyn = result.dynamic_factor
+    k = 0
+    for i, name in enumerate(result.train_names):
+        style = dict(lw=0.9, color=cmap(k / max(n_h - 1, 1))) if name in HSLM_A else dict(lw=1.6, ls="--")
+        k += name in HSLM_A
+        ax.plot(v, dyn[i], label=name, **style)
+    ax.set_xlabel("speed [km/h]")
+    ax.set_ylabel("dynamic factor y_dyn / y_stat [-]")
+    ax.set_title("midspan deflection: dynamic over static (max over spans)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    dyn_png = out / "dynamic_factor.png"
+    fig.savefig(dyn_png, dpi=130)
+    plt.close(fig)
+    return acc_png, dyn_png
+
+
+def describe_structure(structure) -> str:  # noqa: ANN001 (any Structure)
+    """One line: kind, spans [m], deck section EI [N·m²] and m [kg/m], element size [m]."""
+    if hasattr(structure, "bay_lengths"):
+        sec = structure.beam_section
+        kind = (f"plane frame, {structure.n_bays} bay(s) of {', '.join(f'{b:g}' for b in structure.bay_lengths)} m, "
+                f"{structure.n_storeys} storey(s) of {', '.join(f'{h:g}' for h in structure.storey_heights)} m")
+    else:
+        sec = structure.section
+        kind = f"{type(structure).__name__}, {structure.length:g} m"
+    cracks = f", {len(structure.cracks)} crack(s)" if structure.cracks else ""
+    return (f"{kind}; deck EI = {sec.E * sec.I:.4g} N·m², m = {sec.mass_per_length:.4g} kg/m; "
+            f"elements ≤ {structure.element_size:g} m{cracks}")
+
+
+def report_markdown(result: CheckResult, *, title: str, description: str, acc_png: str, dyn_png: str,
+                    structure=None) -> str:  # noqa: ANN001
+    """The one-page Markdown report of ``result`` (``structure``: described in the settings table if given)."""
+    s, b = result.settings, result.basis
+    v = result.speeds_kmh
+    limit = s.acceleration_limit
+    i, j = np.unravel_index(np.argmax(result.peak_acceleration), result.peak_acceleration.shape)
+    a_max = result.peak_acceleration[i, j]
+    verdict = "PASSES" if result.passes_acceleration() else "FAILS"
+    dyn = result.dynamic_factor
+    k, m = np.unravel_index(np.argmax(dyn), dyn.shape)
+    lines = [
+        f"# EN 1991-2 dynamic check: {title}",
+        "",
+        f"{description}.",
+        "",
+        f"**Deck acceleration {verdict}**: max {a_max:.2f} m/s² ({result.train_names[i]} at {v[j]:g} km/h, "
+        f"x = {result.peak_acceleration_x[i, j]:.1f} m) against {limit:g} m/s² ({s.track.value} track, "
+        f"EN 1990 A2.4.4.2.1). Largest dynamic factor y_dyn/y_stat = {dyn[k, m]:.3f} "
+        f"(φ'_dyn = {dyn[k, m] - 1:.3f}; {result.train_names[k]} at {v[m]:g} km/h).",
+        "",
+        "| setting | value |",
+        "| --- | --- |",
+        *([f"| structure | {describe_structure(structure)} |"] if structure is not None else []),
+        f"| speeds | {v[0]:g} … {v[-1]:g} km/h in steps of {s.step_kmh:g} (1.2 × line speed {s.line_speed_kmh:g} km/h, "
+        f"EN 1991-2 §6.4.6.2) |",
+        f"| damping | {s.bridge_type.value}, span {result.span:g} m: ζ = {result.damping_vehicles * 100:.3f} % "
+        f"(Table 6.6); moving forces ζ + Δζ = {result.damping_moving_forces * 100:.3f} % (eq. 6.13) |",
+        f"| modes | f1 = {b.f1_hz:.3f} Hz, f3 = {b.f3_hz:.3f} Hz (deck modes); cut-off max(30, 1.5 f1, f3) = "
+        f"{b.cutoff_hz:.2f} Hz; {b.n_keep} modes kept, accelerations low-pass filtered at the cut-off |",
+        f"| solver | reference back end (Newmark), normal modes, Δt = {result.dt * 1e3:.3f} ms, "
+        f"{result.settings.points_per_span} deck points per span, {s.free_vibration:g} s free vibration |",
+        "",
+        f"![peak deck acceleration]({acc_png})",
+        "",
+        f"![dynamic factor]({dyn_png})",
+        "",
+        "| train | max a [m/s²] | at [km/h] | y_stat [mm] | max y_dyn/y_stat | at [km/h] | car body [m/s²] |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | --- |",
+    ]
+    for r, name in enumerate(result.train_names):
+        ja, jd = int(np.argmax(result.peak_acceleration[r])), int(np.argmax(dyn[r]))
+        body = result.car_body_acceleration[r]
+        if np.all(np.isnan(body)):
+            comfort = "—"
+        else:
+            jb = int(np.nanargmax(body))
+            comfort = f"{body[jb]:.2f} at {v[jb]:g} km/h ({comfort_level(body[jb])})"
+        flag = " **>**" if result.peak_acceleration[r, ja] > limit else ""
+        lines.append(
+            f"| {name} | {result.peak_acceleration[r, ja]:.2f}{flag} | {v[ja]:g} | "
+            f"{result.static_displacement[r].max() * 1e3:.2f} | {dyn[r, jd]:.3f} | {v[jd]:g} | {comfort} |"
+        )
+    levels = ", ".join(f"{n} ≤ {a:g}" for n, a in COMFORT_LEVELS)
+    lines += [
+        "",
+        f"Car-body comfort (vehicle-model trains only): max vertical acceleration over body centres and bogie "
+        f"pivots, EN 1990 Table A2.9 levels {levels} m/s². Static deflections: the train's static axle loads at "
+        "every position (influence line, full FE model). Accelerations: max over the deck points of |a| after "
+        f"the low-pass; max design speed = {DESIGN_SPEED_FACTOR:g} × line speed.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_report(result: CheckResult, out: str | Path, *, title: str, description: str, structure=None) -> Path:  # noqa: ANN001
+    """Write report.md, acceleration.png, dynamic_factor.png and check.json into ``out``; returns report.md."""
+    d = Path(out)
+    d.mkdir(parents=True, exist_ok=True)
+    acc_png, dyn_png = _plots(result, d, title)
+    md = report_markdown(result, title=title, description=description, acc_png=acc_png.name, dyn_png=dyn_png.name,
+                         structure=structure)
+    (d / "report.md").write_text(md, encoding="utf-8")
+    (d / "check.json").write_text(json.dumps(result.to_dict(), indent=1), encoding="utf-8")
+    return d / "report.md"

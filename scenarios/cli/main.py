@@ -1,0 +1,62 @@
+"""The ``vsi`` command line: one subcommand per study.
+
+`SUBCOMMANDS` maps each subcommand to the module that implements it. Such a module
+provides ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``; adding a
+subcommand is one entry here. Modules are imported only when the parser is built, and
+should import heavy back ends (Exudyn) inside ``run``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+#: Subcommand name -> module path (the module provides HELP, add_arguments, run).
+SUBCOMMANDS: dict[str, str] = {
+    "modes": "scenarios.cli.modes",
+    "run": "scenarios.cli.run",
+    "sweep": "scenarios.cli.sweep",
+    "plot": "scenarios.cli.plot",
+    "check": "scenarios.cli.check",
+    "study": "scenarios.cli.study",
+    "report": "scenarios.cli.report",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``vsi`` parser with every registered subcommand."""
+    parser = argparse.ArgumentParser(
+        prog="vsi",
+        description="Train–bridge (vehicle–structure) interaction on plane frames.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name, module_path in SUBCOMMANDS.items():
+        module = importlib.import_module(module_path)
+        p = sub.add_parser(
+            name, help=module.HELP, description=module.__doc__,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        module.add_arguments(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``vsi`` with ``argv`` (default: the process arguments); returns the exit code.
+
+    Input errors (ValueError, OSError) are reported on stderr as ``vsi COMMAND: error: ...``
+    with exit code 2; argparse usage errors exit with 2 as usual.
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._run(args) or 0)
+    except (ValueError, OSError) as exc:
+        print(f"vsi {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,82 @@
+"""vsi modes: natural frequencies, participation and mode-shape plots of one structure.
+
+The structure is a TOML description (see scenarios/files/structure_file.py and the README), or a
+thesis structure by --name (list them with --list). Without either, the 3-bay viaduct
+frame of Table 4.3 is analysed. Prints per mode the frequency, the shares of the kinetic
+energy in deck-vertical, horizontal and vertical motion, and the dominant kind; draws the
+mode shapes (PNG) and, with --json, writes the same as JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from fe_frame.structure.library import DEFAULT_NAME, NAMES, describe, structure_by_name
+from scenarios.files.structure_file import StructureDescription, load_structure
+from scenarios.modal_analysis import analyse
+from scenarios.plotting.mode_shapes import plot_modes
+
+HELP = "natural frequencies, participation and mode plots of a structure"
+
+DEFAULT_N_MODES = 8
+DEFAULT_OUT = "out/modes"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``vsi modes``."""
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("structure", nargs="?", metavar="STRUCTURE.toml", help="structure description file")
+    which.add_argument("--name", help=f"a thesis structure by name (default {DEFAULT_NAME})")
+    which.add_argument("--list", action="store_true", help="list the thesis structures and exit")
+    parser.add_argument("--n-modes", type=int, default=DEFAULT_N_MODES, metavar="N",
+                        help=f"number of modes (default {DEFAULT_N_MODES})")
+    parser.add_argument("--json", metavar="PATH", help="write frequencies and participation as JSON")
+    parser.add_argument("--out", metavar="DIR", default=DEFAULT_OUT,
+                        help=f"folder for the mode-shape PNG (default {DEFAULT_OUT})")
+    parser.add_argument("--no-plots", action="store_true", help="do not draw the mode shapes")
+    parser.add_argument("--mass", choices=("consistent", "lumped"), default="consistent",
+                        help="element mass matrix (default consistent, as the thesis)")
+    parser.add_argument("--method", choices=("auto", "dense", "sparse"), default="auto",
+                        help="eigensolver (default auto: dense below 1500 free DOFs)")
+
+
+def _resolve(args: argparse.Namespace) -> StructureDescription:
+    if args.structure:
+        return load_structure(args.structure)
+    name = args.name or DEFAULT_NAME
+    return StructureDescription(name, structure_by_name(name))
+
+
+def run(args: argparse.Namespace) -> int:
+    """Carry out ``vsi modes``; returns the exit code."""
+    if args.list:
+        width = max(len(n) for n in NAMES)
+        for n in NAMES:
+            print(f"{n:<{width}}  {describe(n)}")
+        return 0
+    if args.n_modes < 1:
+        raise ValueError(f"--n-modes must be an integer >= 1, got {args.n_modes}")
+    desc = _resolve(args)
+    mesh = desc.structure.mesh()
+    n_free = mesh.n_dofs - mesh.fixed_dofs.size
+    if args.n_modes > n_free:
+        raise ValueError(f"--n-modes = {args.n_modes} exceeds the {n_free} free DOFs of {desc.label}")
+    study = analyse(desc.structure, args.n_modes, label=desc.label, mass=args.mass, method=args.method)
+    about = describe(desc.label) if desc.label in NAMES else f"from {args.structure}"
+    print(f"{desc.label}: {about}")
+    print(f"{mesh.n_elements} elements, {study.system.dofs.n_free} free DOFs, {args.mass} mass\n")
+    print(study.table())
+    record = study.record()
+    if not args.no_plots:
+        png = plot_modes(study.mesh, study.system, study.modes, Path(args.out) / f"{desc.label}_modes.png",
+                         title=f"{desc.label}: {about}", participation=study.participation)
+        record["plot"] = str(png)
+        print(f"\nmode shapes: {png}")
+    if args.json:
+        path = Path(args.json)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8")
+        print(f"json: {path}")
+    return 0

@@ -1,0 +1,193 @@
+"""vsi plot: draw the maps of a finished (or partly finished) sweep from its table.
+
+Reads DIR/sweep.nc and writes PNGs into DIR/plots/: for every DMF point the DMF over
+speed (critical speeds f·Lf/k and cancellation speeds marked), a contour map and a 3-D
+surface over speed × each other axis (speed × Lf/L₁, speed × crack location, ...), the
+mean DMF over speeds against Lf/L₁ (eq. 2.19), the free-vibration spectrum over speed
+(speed × frequency × amplitude, map and surface), car-body comfort over speed, and the
+kept histories of the extreme case. With --case (an id, or "peak" for the case of the
+largest DMF) that case is run again to draw its full histories, its spectrum and, with
+--animate, a GIF of the train crossing the deformed frame. --quantity maps any other
+column of the table (e.g. p4.displacement, car5.body.y.displacement).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+HELP = "draw the maps of a sweep (contours, surfaces, spectra, comfort; one case's animation)"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``vsi plot``."""
+    parser.add_argument("dir", metavar="DIR", help="sweep folder written by `vsi sweep`")
+    parser.add_argument("--out", metavar="DIR", default=None, help="where the PNGs go (default DIR/plots)")
+    parser.add_argument("--case", metavar="ID", default=None,
+                        help='re-run one case ("peak": the largest DMF) for its histories and spectrum')
+    parser.add_argument("--animate", action="store_true", help="with --case: also write crossing.gif")
+    parser.add_argument("--frames", type=int, default=80, help="frames of the animation (default 80)")
+    parser.add_argument("--quantity", action="append", default=None, metavar="COLUMN",
+                        help="map this table column instead of the DMFs (repeatable), e.g. p4.displacement "
+                             "or car5.body.y.displacement")
+
+
+def _first_dmf(ds) -> str | None:  # noqa: ANN001
+    names = [v for v in ds.data_vars if str(v).endswith(".dmf")]
+    return str(names[0]) if names else None
+
+
+def run(args: argparse.Namespace) -> int:
+    """Carry out ``vsi plot``; returns the exit code."""
+    from scenarios.plotting import sweep_maps as sm
+    from scenarios.sweep.table import read_table
+
+    d = Path(args.dir)
+    ds = read_table(d)
+    out = Path(args.out) if args.out else d / "plots"
+    axes = sm.axes_of(ds)
+    wrote: list[Path] = []
+    if args.quantity:
+        missing = [q for q in args.quantity if q not in ds.data_vars]
+        if missing:
+            raise ValueError(f"--quantity {missing[0]!r} is not a column of {d}/sweep.nc; columns: "
+                             f"{', '.join(sorted(str(v) for v in ds.data_vars))}")
+        quantities = list(args.quantity)
+    else:
+        quantities = [str(v) for v in ds.data_vars if str(v).endswith(".dmf")]
+    if not quantities:  # no DMF points: the peak displacements
+        quantities = [str(v) for v in ds.data_vars if str(v).endswith(".displacement")][:4]
+    speeds = _read_rows(d / "speeds.csv")
+    varying = [a for a in axes if ds.sizes[a] > 1]
+    for z in quantities:
+        tag = z.replace(".", "_")
+        if "speed" in varying:
+            wrote.append(sm.plot_curves(ds, z, out / f"{tag}_over_speed.png", marks=_marks(speeds, z)))
+            others = [a for a in varying if a != "speed"]
+            for y in others:
+                wrote.append(sm.plot_map(ds, z, out / f"{tag}_map_speed_{y}.png", x="speed", y=y))
+                wrote.append(sm.plot_surface(ds, z, out / f"{tag}_surface_speed_{y}.png", x="speed", y=y))
+        elif len(varying) >= 2:
+            wrote.append(sm.plot_map(ds, z, out / f"{tag}_map.png", x=varying[0], y=varying[1]))
+            wrote.append(sm.plot_surface(ds, z, out / f"{tag}_surface.png", x=varying[0], y=varying[1]))
+        elif varying:
+            wrote.append(sm.plot_curves(ds, z, out / f"{tag}_over_{varying[0]}.png", x=varying[0]))
+    mean_rows = _read_rows(d / "mean_dmf.csv")
+    if mean_rows and "spacing" in varying:
+        wrote.append(sm.plot_mean_dmf(mean_rows, out / "mean_dmf.png"))
+    x = "speed" if "speed" in varying else (varying[0] if varying else None)
+    if "spectrum" in ds and x is not None and np.any(np.isfinite(ds["spectrum"].values)):
+        fm = _mode_frequencies(ds)
+        wrote.append(sm.plot_spectrum_map(ds, out / f"spectrum_map_{x}.png", x=x, mode_frequencies=fm))
+        wrote.append(sm.plot_spectrum_map(ds, out / f"spectrum_surface_{x}.png", x=x, surface=True))
+    if "comfort.a_max_m_s2" in ds and x is not None:
+        wrote.append(sm.plot_comfort(ds, out / f"comfort_{x}.png", x=x))
+    hist = _stored_histories(d, ds, quantities[0] if quantities else None)
+    if hist:
+        wrote.append(sm.plot_stored_histories(hist, out / "kept_histories.png"))
+    if args.case:
+        wrote += _replot_case(d, ds, args, out)
+    for p in wrote:
+        print(f"  wrote {p}")
+    if not wrote:
+        print(f"  nothing to draw: {d} has no varying axis with finished cases")
+    return 0
+
+
+def _read_rows(path: Path) -> list[dict[str, str]]:
+    if not path.exists():
+        return []
+    with open(path, encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _marks(rows: list[dict[str, str]], z: str) -> dict[str, list[float]]:
+    """Critical and cancellation speeds of ``z``'s point, from the speed-summary row of its largest DMF."""
+    point = z[: -len(".dmf")] if z.endswith(".dmf") else None
+    mine = [r for r in rows if r.get("point") == point and r.get("max_dmf")]
+    if not mine:
+        return {}
+    row = max(mine, key=lambda r: float(r["max_dmf"]))
+    crit = [float(row[k]) for k in row if k.startswith("critical_k") and row[k]]
+    canc = [float(row[k]) for k in row if k.startswith("cancellation_i") and row[k]]
+    mode, lf = row.get("mode", "?"), float(row.get("Lf_m") or "nan")
+    return {f"critical f·Lf/k (mode {mode}, Lf = {lf:.3g} m)": crit,
+            f"cancellation 2fL/(2i−1) (mode {mode})": canc}
+
+
+def _mode_frequencies(ds) -> np.ndarray:  # noqa: ANN001
+    out = []
+    for i in range(1, 50):
+        k = f"f{i}_hz"
+        if k not in ds:
+            break
+        v = np.asarray(ds[k].values, dtype=float)
+        out.append(float(np.nanmedian(v)) if np.any(np.isfinite(v)) else np.nan)
+    return np.asarray(out)
+
+
+def _stored_histories(d: Path, ds, z: str | None):  # noqa: ANN001, ANN202
+    """Kept histories of the cases with the largest and smallest ``z`` (if histories were kept)."""
+    from scenarios.sweep.engine import read_case
+
+    if z is None or "case_id" not in ds:
+        return []
+    vals = np.asarray(ds[z].values, dtype=float).ravel()
+    ids = np.asarray(ds["case_id"].values).ravel()
+    if not np.any(np.isfinite(vals)):
+        return []
+    series = []
+    for label, k in (("largest", int(np.nanargmax(vals))), ("smallest", int(np.nanargmin(vals)))):
+        rec = read_case(d, str(ids[k]), arrays=True)
+        if not rec or "t" not in rec.get("arrays", {}):
+            return []
+        arrays = dict(rec["arrays"])
+        t = arrays.pop("t")
+        arrays.pop("spectrum", None)
+        params = ", ".join(f"{p}={v}" for p, v in rec["params"].items())
+        series.append((f"{label} {z}: {params}", t, arrays, float(rec["row"].get("t_leave_s", 0.0))))
+    return series
+
+
+def _replot_case(d: Path, ds, args: argparse.Namespace, out: Path) -> list[Path]:  # noqa: ANN001
+    from scenarios.files.sweep_file import load_sweep
+    from scenarios.plotting.histories import plot_histories
+    from scenarios.plotting.spectra import plot_spectrum
+    from scenarios.sweep.case import simulate_case, structure_model
+    from scenarios.sweep.engine import read_case
+
+    sweep = load_sweep(d / "sweep.toml")
+    constants = json.loads(ds.attrs.get("constants", "{}"))
+    for k, v in constants.items():
+        if k not in sweep.constants:
+            sweep = sweep.with_constant(k, v)  # e.g. the --backend the sweep was run with
+    case_id = args.case
+    if case_id == "peak":
+        z = _first_dmf(ds)
+        if z is None:
+            raise ValueError("--case peak needs DMF points in the table; give a case id instead")
+        vals = np.asarray(ds[z].values, dtype=float).ravel()
+        case_id = str(np.asarray(ds["case_id"].values).ravel()[int(np.nanargmax(vals))])
+    rec = read_case(d, case_id)
+    if rec is None:
+        raise ValueError(f"--case {case_id!r} is not stored in {d}/cases")
+    scenario = sweep.case_scenario(rec["params"])
+    backend = sweep.backend_of(rec["params"])
+    result = simulate_case(scenario, backend)
+    model = structure_model(scenario.structure, scenario.damping)
+    label = ", ".join(f"{k}={v}" for k, v in rec["params"].items())
+    paths = [plot_histories(result, out / f"case_{case_id}_histories.png", title=f"{scenario.name} ({backend})")]
+    vertical = [p.name for p in scenario.outputs if p.direction == "vertical"] or list(result.point_names[:1])
+    if np.count_nonzero(result.t >= result.t_leave) >= 16 and vertical:
+        paths.append(plot_spectrum(result, vertical, out / f"case_{case_id}_spectrum.png",
+                                   mode_frequencies=model.modes.frequencies_hz, title=f"free vibration: {label}"))
+    if args.animate:
+        from scenarios.plotting.animation import animate_crossing
+
+        paths.append(animate_crossing(scenario, out / f"case_{case_id}_crossing.gif", backend=backend,
+                                      frames=args.frames, model=model))
+    return paths

@@ -1,0 +1,91 @@
+"""vsi run: one train passage on one back end; writes time histories and a summary.
+
+SCENARIO.toml describes the run (format: scenarios/files/scenario_file.py and the README);
+without one, the built-in default (5 coaches over the thesis's 3-bay viaduct at 50 m/s)
+runs. Writes DIR/histories.csv (one column per channel, SI units), DIR/summary.json (the
+peak of every channel, loss-of-contact events, the run's metadata) and DIR/histories.png.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from fe_frame.results import Result
+from fe_frame.scenario import Scenario
+from scenarios.data import BUILTIN_DIR
+from scenarios.files.scenario_file import load_scenario
+
+HELP = "simulate one train passage (reference or Exudyn back end)"
+
+DEFAULT_SCENARIO = "coaches_3_bay_viaduct"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``vsi run``."""
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario description")
+    which.add_argument("--builtin", metavar="NAME", help=f"a built-in scenario (default {DEFAULT_SCENARIO})")
+    which.add_argument("--list", action="store_true", help="list the built-in scenarios and exit")
+    parser.add_argument("--backend", choices=("reference", "exudyn"), default="reference",
+                        help="full-FE direct integration (default) or the Exudyn modal co-simulation")
+    parser.add_argument("--out", metavar="DIR", default="out/run", help="output folder (default out/run)")
+    parser.add_argument("--no-plots", action="store_true", help="do not draw the histories")
+
+
+def builtin_names() -> list[str]:
+    return sorted(p.stem for p in BUILTIN_DIR.glob("*.toml"))
+
+
+def resolve(args: argparse.Namespace) -> Scenario:
+    if args.scenario:
+        return load_scenario(args.scenario)
+    name = args.builtin or DEFAULT_SCENARIO
+    path = BUILTIN_DIR / f"{name}.toml"
+    if not path.exists():
+        raise ValueError(f"--builtin {name!r} is unknown; built-in scenarios: {', '.join(builtin_names())}")
+    return load_scenario(path)
+
+
+def simulate(scenario: Scenario, backend: str) -> Result:
+    """Run ``scenario`` on ``backend`` ("reference" or "exudyn")."""
+    if backend == "reference":
+        from fe_frame.solver.reference import run_reference
+
+        return run_reference(scenario)
+    if backend == "exudyn":
+        from exudyn_models.backend import run_exudyn
+
+        return run_exudyn(scenario)
+    raise ValueError(f"backend must be 'reference' or 'exudyn', got {backend!r}")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Carry out ``vsi run``; returns the exit code."""
+    if args.list:
+        for n in builtin_names():
+            first = (BUILTIN_DIR / f"{n}.toml").read_text(encoding="utf-8").splitlines()[0].lstrip("# ")
+            print(f"{n:<32} {first}")
+        return 0
+    scenario = resolve(args)
+    result = simulate(scenario, args.backend)
+    out = result.write(args.out)
+    peaks = result.peaks()
+    print(f"{scenario.name}: {args.backend} back end, {result.metadata.get('n_steps')} steps, "
+          f"{result.metadata.get('wall_time_s', float('nan')):.2f} s")
+    for name in result.point_names:
+        print(f"  {name:<28} max |u| = {peaks[f'{name}.displacement'] * 1e3:9.4f} mm   "
+              f"max |a| = {peaks[f'{name}.acceleration']:8.4f} m/s²")
+    bodies = [n for n in result.vehicle_dof_names if n.endswith("body.y")]
+    if bodies:
+        worst = max(bodies, key=lambda n: peaks[f"{n}.acceleration"])
+        print(f"  car bodies: max |a| = {peaks[f'{worst}.acceleration']:.4f} m/s² ({worst})")
+    lost = result.loss_of_contact()
+    print(f"  contact force min {result.contact_force.min() / 1e3:.2f} kN"
+          + (f"; LOSS OF CONTACT at {lost[0][0]} t = {lost[0][1]:.3f} s" if lost else ""))
+    if not args.no_plots:
+        from scenarios.plotting.histories import plot_histories
+
+        png = plot_histories(result, out / "histories.png", title=f"{scenario.name} ({args.backend})")
+        print(f"  plot: {png}")
+    print(f"  wrote {out / 'histories.csv'} and {out / 'summary.json'}")
+    return 0

@@ -1,0 +1,94 @@
+"""vsi sweep: run a scenario over a grid of parameters, resumably, in parallel or on a Dask cluster.
+
+SWEEP.toml is a scenario file with a [sweep] table (format: scenarios/files/sweep_file.py and
+the README): lists or ranges are axes, single values constants; the cases are the product
+of the axes. Every finished case is stored at once in DIR/cases/; rerunning the same
+command skips them, so an interrupted sweep (Ctrl-C, a lost machine) resumes where it
+stopped. A failing case is stored with its error and the sweep goes on.
+
+Writes DIR/sweep.csv and DIR/sweep.nc (one row / grid cell per case: parameters, every
+peak, DMF, impact factor, Sv, dominant free-vibration frequency and mode, comfort class),
+DIR/speeds.csv and DIR/mean_dmf.csv for speed sweeps, DIR/sweep.toml and
+DIR/manifest.json (software version, git commit). `vsi plot DIR` draws the maps.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from scenarios.files.sweep_file import BACKENDS, load_sweep
+
+HELP = "run a scenario over a grid of parameters (resumable; local processes or Dask)"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``vsi sweep``."""
+    parser.add_argument("sweep", metavar="SWEEP.toml", help="scenario file with a [sweep] table")
+    parser.add_argument("--out", metavar="DIR", default=None, help="output folder (default out/sweep/<name>)")
+    parser.add_argument("--workers", type=int, default=2, metavar="N",
+                        help="local worker processes (default 2; 1 runs serially in this process)")
+    parser.add_argument("--scheduler", metavar="ADDR", default=None,
+                        help="run on the Dask cluster whose scheduler listens at ADDR (e.g. tcp://host:8786)")
+    parser.add_argument("--backend", choices=BACKENDS, default=None,
+                        help="back end of every case (overrides the sweep's constant; not with a backend axis)")
+    parser.add_argument("--retry-failed", action="store_true", help="run again the cases stored with an error")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Carry out ``vsi sweep``; returns the exit code (130 when interrupted)."""
+    from scenarios.sweep.engine import run_sweep
+
+    sweep = load_sweep(args.sweep)
+    if args.backend is not None:
+        sweep = sweep.with_constant("backend", args.backend)
+    out = args.out or f"out/sweep/{sweep.scenario.name}"
+    axes = " × ".join(f"{a.name}[{len(a.values)}]" for a in sweep.axes) or "one case"
+    where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
+    print(f"{sweep.scenario.name}: {sweep.n_cases} cases ({axes}) on {where} -> {out}")
+    try:
+        summary = run_sweep(sweep, out, workers=args.workers, scheduler=args.scheduler,
+                            progress=not args.no_progress, retry_failed=args.retry_failed)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: finished cases are stored in {out}/cases; run the same command to resume",
+              file=sys.stderr)
+        return 130
+    print(f"  {summary.n_run} case(s) run in {summary.wall_time_s:.1f} s; {summary.n_ok} ok, "
+          f"{summary.n_failed} failed, {summary.n_cases - summary.n_ok - summary.n_failed} missing")
+    if summary.n_failed:
+        import numpy as np
+
+        from scenarios.sweep.table import collect
+
+        cols, _ = collect(sweep, summary.out)
+        for i in np.flatnonzero(cols["status"] == "error")[:5]:
+            params = ", ".join(f"{a.name}={cols[a.name][i]}" for a in sweep.axes)
+            print(f"  FAILED {cols['case_id'][i]} ({params}): {cols['error'][i]}")
+    for key in ("csv", "netcdf", "speeds", "mean_dmf"):
+        if key in summary.table:
+            print(f"  wrote {summary.table[key]}")
+    if "speeds" in summary.table:
+        _print_speeds(summary.table["speeds"])
+    return 0 if summary.n_failed == 0 else 1
+
+
+def _print_speeds(path) -> None:  # noqa: ANN001
+    import csv
+
+    with open(path, encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows:
+        return
+    print("  critical speeds f·Lf/k and cancellation speeds beside the numerical DMF peaks [m/s]:")
+    for r in rows[:12]:
+        label = ", ".join(f"{k}={r[k]}" for k in r if k not in _SPEED_FIELDS and not k.startswith(_SPEED_PREFIX))
+        crit = " ".join(f"{float(r[k]):.1f}" for k in ("critical_k1", "critical_k2") if r.get(k))
+        canc = " ".join(f"{float(r[k]):.1f}" for k in ("cancellation_i1", "cancellation_i2") if r.get(k))
+        peak = f"{float(r['speed_at_max_dmf']):.1f} (DMF {float(r['max_dmf']):.3f})"
+        print(f"    {label or 'all'} {r['point']}: max at {peak}; mode {r['mode']} f = {float(r['f_hz']):.4g} Hz: "
+              f"critical {crit or '-'}; cancellation {canc or '-'}")
+
+
+_SPEED_FIELDS = {"point", "mode", "f_hz", "Lf_m", "L_m", "max_dmf", "speed_at_max_dmf"}
+_SPEED_PREFIX = ("peak", "trough", "critical", "cancellation")

@@ -1,0 +1,210 @@
+"""Scenario descriptions in TOML: structure, train, run, damping, irregularity, outputs.
+
+::
+
+    name = "coaches_on_3_bay_viaduct"
+
+    [structure]                 # a structure description (scenarios/files/structure_file.py)
+    name = "table_4_2_viaduct_3_bay"
+
+    [train]                     # a named vehicle × count ...
+    vehicle = "lou2005_coach"   # fe_frame.vehicles.library names
+    count = 5
+    # ... or mixed named cars, front to rear (repeated count times):
+    # vehicles = ["lou2005_coach", "yang1999_car"]
+    # ... or an inline vehicle: [train.vehicle] type = "BogieCoach" (or "SprungMass",
+    # "TwoAxleCar", "MovingForce") with that class's fields; or moving forces:
+    # loads = [50.0, 50.0]  with  spacing = 1.0  or  positions = [0.0, 1.0]   [N], [m]
+
+    [run]
+    speed = 50.0                # [m/s]  (or speed_kmh)
+    dt = 0.005                  # time step [s]
+    free_vibration = 2.0        # [s] after the last axle leaves (or t_end = ... [s])
+    entry = 0.0                 # x of the first axle at t = 0 [m], <= 0
+    integrator = "newmark"      # or "wilson" (reference back end)
+    n_modes = 20                # modes kept by the Exudyn back end
+    max_frequency_hz = 10.0     # optional: refuse a dt that cannot resolve it
+
+    [damping]                   # optional
+    type = "rayleigh"           # zeta at modes [i, j]  (or "modal": zeta on the first n_modes)
+    zeta = 0.02
+    modes = [1, 2]
+
+    [irregularity]              # optional
+    type = "sinusoid"           # r(x) = amplitude·sin(2πx/wavelength)
+    amplitude = 0.5e-3          # [m]
+    wavelength = 5.0            # [m]
+
+    [[outputs]]                 # structure points: point = N (thesis numbering), deck_x = x [m],
+    name = "p2"                 # or member = i with xi = fraction; direction "vertical" or "horizontal"
+    deck_x = 45.0
+
+Every mistake raises ValueError naming the file, the field and its value.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from fe_frame.fem.damping import Modal, Rayleigh
+from fe_frame.fem.points import OutputPoint
+from fe_frame.scenario import Scenario
+from fe_frame.track.irregularity import Sinusoid
+from fe_frame.vehicles.library import train_by_names, vehicle_by_name
+from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
+from fe_frame.vehicles.train import Train
+from scenarios.files.structure_file import structure_from_mapping
+
+VEHICLE_TYPES = {"BogieCoach": BogieCoach, "TwoAxleCar": TwoAxleCar, "SprungMass": SprungMass,
+                 "MovingForce": MovingForce}
+_TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs"}
+_RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
+_OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read a scenario TOML file (format: module docstring)."""
+    p = Path(path)
+    return parse_scenario(p.read_text(encoding="utf-8"), source=str(p), default_name=p.stem)
+
+
+def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "scenario") -> Scenario:
+    """Parse scenario TOML ``text``; errors are prefixed by ``source``."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{source}: not valid TOML: {exc}") from None
+    try:
+        return scenario_from_mapping(data, default_name=default_name)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"{source}: {exc}") from None
+
+
+def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scenario") -> Scenario:
+    """Build a `Scenario` from a parsed description."""
+    _keys(data, _TOP, "the top level")
+    for table in ("structure", "train", "run"):
+        if table not in data:
+            raise ValueError(f"[{table}] is missing")
+    name = str(data.get("name", default_name))
+    structure = structure_from_mapping(data["structure"], source="[structure]", label=name).structure
+    run = data["run"]
+    _keys(run, _RUN, "[run]")
+    if "speed" in run and "speed_kmh" in run:
+        raise ValueError("[run] give speed [m/s] or speed_kmh, not both")
+    if "speed" in run:
+        speed = _num("run.speed", run["speed"])
+    elif "speed_kmh" in run:
+        speed = _num("run.speed_kmh", run["speed_kmh"]) / 3.6
+    else:
+        raise ValueError("run.speed is missing (train speed [m/s], or speed_kmh)")
+    if "dt" not in run:
+        raise ValueError("run.dt is missing (time step [s])")
+    kwargs: dict[str, Any] = {
+        "dt": _num("run.dt", run["dt"]),
+        "free_vibration": float(run.get("free_vibration", 0.0)),
+        "entry": float(run.get("entry", 0.0)),
+        "integrator": run.get("integrator", "newmark"),
+    }
+    if "t_end" in run:
+        kwargs["t_end"] = _num("run.t_end", run["t_end"])
+    if "n_modes" in run:
+        n = run["n_modes"]
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"run.n_modes must be an integer >= 1, got {n!r}")
+        kwargs["n_modes"] = n
+    if "max_frequency_hz" in run:
+        kwargs["max_frequency_hz"] = _num("run.max_frequency_hz", run["max_frequency_hz"])
+    return Scenario(
+        structure=structure, train=_train(data["train"]), speed=speed, damping=_damping(data.get("damping")),
+        irregularity=_irregularity(data.get("irregularity")), outputs=_outputs(data.get("outputs", [])),
+        name=name, **kwargs,
+    )
+
+
+def _keys(table: Any, allowed: set[str], where: str) -> None:
+    if not isinstance(table, Mapping):
+        raise ValueError(f"{where} must be a table, got {table!r}")
+    for k in table:
+        if k not in allowed:
+            raise ValueError(f"unknown key {k!r} in {where}; allowed: {', '.join(sorted(allowed))}")
+
+
+def _num(field: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{field} must be a finite number > 0, got {value!r}")
+    return float(value)
+
+
+def _train(t: Any) -> Train:
+    _keys(t, {"vehicle", "vehicles", "count", "loads", "spacing", "positions"}, "[train]")
+    if "loads" in t:
+        if "vehicle" in t or "vehicles" in t or "count" in t:
+            raise ValueError("[train] give either loads (moving forces) or vehicle + count")
+        return Train.moving_forces(t["loads"], positions=t.get("positions"), spacing=t.get("spacing"))
+    if "vehicles" in t:
+        if "vehicle" in t:
+            raise ValueError("[train] give either vehicle (one kind of car) or vehicles (a list of names), not both")
+        return train_by_names(t["vehicles"], count=t.get("count", 1))
+    if "vehicle" not in t:
+        raise ValueError("train.vehicle is missing (a vehicle name or an inline [train.vehicle] table)")
+    v = t["vehicle"]
+    if isinstance(v, str):
+        vehicle = vehicle_by_name(v)
+    else:
+        if not isinstance(v, Mapping) or "type" not in v:
+            raise ValueError(f"train.vehicle must be a name or a table with a type, got {v!r}")
+        cls = VEHICLE_TYPES.get(v["type"])
+        if cls is None:
+            raise ValueError(f"train.vehicle.type must be one of {', '.join(VEHICLE_TYPES)}, got {v['type']!r}")
+        fields = {k: val for k, val in v.items() if k != "type"}
+        try:
+            vehicle = cls(**fields)
+        except TypeError as exc:
+            raise ValueError(f"train.vehicle ({v['type']}): {exc}") from None
+    count = t.get("count", 1)
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise ValueError(f"train.count must be an integer >= 1, got {count!r}")
+    return Train.of(vehicle, count)
+
+
+def _damping(d: Any) -> Rayleigh | Modal | None:
+    if d is None:
+        return None
+    _keys(d, {"type", "zeta", "modes", "n_modes"}, "[damping]")
+    kind = d.get("type")
+    if "zeta" not in d:
+        raise ValueError("damping.zeta is missing (damping ratio, e.g. 0.02)")
+    if kind == "rayleigh":
+        return Rayleigh(float(d["zeta"]), tuple(d.get("modes", (1, 2))))
+    if kind == "modal":
+        return Modal(float(d["zeta"]), int(d.get("n_modes", 20)))
+    raise ValueError(f"damping.type must be 'rayleigh' or 'modal', got {kind!r}")
+
+
+def _irregularity(r: Any) -> Sinusoid | None:
+    if r is None:
+        return None
+    _keys(r, {"type", "amplitude", "wavelength", "phase"}, "[irregularity]")
+    if r.get("type") != "sinusoid":
+        raise ValueError(f"irregularity.type must be 'sinusoid', got {r.get('type')!r}")
+    for k in ("amplitude", "wavelength"):
+        if k not in r:
+            raise ValueError(f"irregularity.{k} is missing")
+    return Sinusoid(float(r["amplitude"]), float(r["wavelength"]), float(r.get("phase", 0.0)))
+
+
+def _outputs(items: Any) -> tuple[OutputPoint, ...]:
+    if not isinstance(items, list):
+        raise ValueError(f"outputs must be an array of tables [[outputs]], got {items!r}")
+    out = []
+    for i, o in enumerate(items):
+        _keys(o, _OUTPUT, f"outputs[{i}]")
+        if "name" not in o:
+            raise ValueError(f"outputs[{i}].name is missing")
+        out.append(OutputPoint(**o))
+    return tuple(out)

@@ -1,0 +1,548 @@
+"""Sweep files: a scenario file with a ``[sweep]`` table, its axes, its cases and their scenarios.
+
+::
+
+    name = "forces_on_1_bay_frame"
+    [structure]
+    name = "table_2_1_frame_1_bay"
+    [train]
+    loads = [50.0, 50.0, 50.0, 50.0, 50.0, 50.0, 50.0, 50.0, 50.0, 50.0]
+    spacing = 1.0
+    [run]
+    speed = 10.0
+    dt = 2e-4
+    free_vibration = 0.1
+    [[outputs]]
+    name = "p1"
+    point = 6
+
+    [sweep]                     # every key is a parameter: a list or range is an axis,
+    speed = {start = 5.0, stop = 100.0, step = 5.0}    # [m/s]  (or {start, stop, num})
+    spacing = [0.0, 0.5, 1.0, 1.5, 2.0]                 # Lf [m]
+    backend = "reference"       # a single value is a constant applied to every case
+
+    [sweep.options]             # post-processing and execution (all optional)
+    dmf_points = ["p1"]         # DMF / impact factor at these outputs (default: every vertical one)
+    static = "crossing"         # Rs: max static response as the train crosses, or "lumped"
+                                # (the whole train's load at the point, thesis §2.3.1.3)
+    fft_point = "p1"            # FFT of its free vibration (default: first DMF point)
+    histories = ["p1.displacement"]   # channels kept per case (Result.columns() names)
+    spectrum_bins = 200         # free-vibration spectrum kept per case on a fixed grid ...
+    spectrum_f_max = 150.0      # ... up to this frequency [Hz] (default 1.25 × the 6th mode)
+    superposition = "auto"      # moving forces: one single-force run per speed ("on", "off")
+    span = 1.0                  # L₁ of Sv and Lf/L [m] (default: the first bay)
+
+The cases are the product of the axes, in the order the axes are written (the last
+varies fastest). Parameters (`PARAMETERS`): speed, spacing (Lf, distance between the
+front ends of consecutive vehicles or forces), cars (number of vehicles or forces; the
+train's sequence is repeated), crack_point (thesis point number) / crack_deck_x (x on the
+deck) / crack_member + crack_position (member index, distance from its start), crack_depth
+(a/h), bays, storeys (every bay / storey as the first), backend, n_modes, dt,
+free_vibration, integrator, zeta (damping ratio). Crack parameters move the structure's
+last crack (a structure without cracks gets one; its depth then comes from crack_depth).
+
+Each case is identified by a hash of the base scenario, the options and its parameter
+values: changing a range keeps the cases already computed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field, replace
+from itertools import product
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from fe_frame.scenario import Scenario
+from fe_frame.structure.frames import Crack, PlaneFrame, Structure
+from fe_frame.structure.library import crack_at_point
+from fe_frame.vehicles.models import MovingForce, SprungMass
+from fe_frame.vehicles.train import Train
+from scenarios.files.scenario_file import scenario_from_mapping
+
+#: Sweepable parameters: name -> (value type, description with unit).
+PARAMETERS: dict[str, tuple[type, str]] = {
+    "speed": (float, "train speed V [m/s]"),
+    "spacing": (float, "Lf: distance between the front ends of consecutive vehicles / forces [m]"),
+    "cars": (int, "number of vehicles (or moving forces) in the train"),
+    "crack_point": (int, "thesis point number of the cracked element centre"),
+    "crack_deck_x": (float, "crack position along the deck from its left end [m]"),
+    "crack_member": (int, "0-based member index of the crack"),
+    "crack_position": (float, "crack distance from its member's start node [m]"),
+    "crack_depth": (float, "crack depth ratio a/h [-]"),
+    "bays": (int, "number of bays (each as long as the first)"),
+    "storeys": (int, "number of storeys (each as high as the first)"),
+    "backend": (str, "back end: reference or exudyn"),
+    "n_modes": (int, "modes kept by reduced back ends"),
+    "dt": (float, "time step [s]"),
+    "free_vibration": (float, "free vibration after the last axle leaves [s]"),
+    "integrator": (str, "newmark or wilson"),
+    "zeta": (float, "structural damping ratio [-]"),
+}
+
+BACKENDS = ("reference", "exudyn")
+_CHOICES = {"backend": BACKENDS, "integrator": ("newmark", "wilson")}
+_CRACK_KEYS = ("crack_point", "crack_deck_x", "crack_member", "crack_position", "crack_depth")
+_OPTION_KEYS = {"dmf_points", "static", "fft_point", "histories", "spectrum_bins", "spectrum_f_max",
+                "superposition", "span", "n_frequencies"}
+#: Parameters that only change a moving-force train: cases differing in them share one
+#: single-force run under superposition.
+TRAIN_ONLY = ("spacing", "cars")
+#: Parameters that change the structure (and so its model: mesh, matrices, modes).
+STRUCTURE_AXES = ("bays", "storeys", *_CRACK_KEYS, "zeta")
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One swept parameter: ``name`` (a `PARAMETERS` key) and its ``values``."""
+
+    name: str
+    values: tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class SweepOptions:
+    """Post-processing and execution options of a sweep (``[sweep.options]``).
+
+    Attributes
+    ----------
+    dmf_points : tuple of str or None
+        Outputs at which DMF and impact factor are computed; None: every vertical output.
+    static : {"crossing", "lumped"}
+        Static reference Rs: the largest static response as the train crosses the deck,
+        or the whole train's load at the point (thesis §2.3.1.3).
+    fft_point : str or None
+        Output whose free vibration is transformed; None: the first DMF point.
+    histories : tuple of str
+        Result channels (`Result.columns` names) kept for every case.
+    spectrum_bins : int
+        Samples of the kept free-vibration spectrum (0: keep none).
+    spectrum_f_max : float or None
+        Upper frequency of the kept spectrum [Hz]; None: 1.25 × the base structure's 6th mode.
+    superposition : {"auto", "on", "off"}
+        Moving-force trains: build spacing / car-count variants from one single-force run.
+    span : float or None
+        L₁ [m] of Sv = πV/(ω₂L₁) and Lf/L₁; None: the first bay (or the beam) of each case.
+    n_frequencies : int
+        Natural frequencies recorded per case (f1_hz, f2_hz, ...).
+    """
+
+    dmf_points: tuple[str, ...] | None = None
+    static: Literal["crossing", "lumped"] = "crossing"
+    fft_point: str | None = None
+    histories: tuple[str, ...] = ()
+    spectrum_bins: int = 200
+    spectrum_f_max: float | None = None
+    superposition: Literal["auto", "on", "off"] = "auto"
+    span: float | None = None
+    n_frequencies: int = 6
+
+    def __post_init__(self) -> None:
+        if self.static not in ("crossing", "lumped"):
+            raise ValueError(f"sweep.options.static must be 'crossing' or 'lumped', got {self.static!r}")
+        if self.superposition not in ("auto", "on", "off"):
+            raise ValueError(f"sweep.options.superposition must be 'auto', 'on' or 'off', got {self.superposition!r}")
+        if isinstance(self.spectrum_bins, bool) or not isinstance(self.spectrum_bins, int) or self.spectrum_bins < 0:
+            raise ValueError(f"sweep.options.spectrum_bins must be an integer >= 0, got {self.spectrum_bins!r}")
+        if isinstance(self.n_frequencies, bool) or not isinstance(self.n_frequencies, int) or self.n_frequencies < 2:
+            raise ValueError(f"sweep.options.n_frequencies must be an integer >= 2, got {self.n_frequencies!r}")
+        for key in ("spectrum_f_max", "span"):
+            v = getattr(self, key)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0):
+                raise ValueError(f"sweep.options.{key} must be a number > 0, got {v!r}")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One case of a sweep.
+
+    Attributes
+    ----------
+    index : tuple of int
+        Position in the axes' grid.
+    params : dict
+        Axis name -> value of this case (constants excluded).
+    case_id : str
+        16 hex digits hashing the base scenario, the options, the constants and ``params``.
+    """
+
+    index: tuple[int, ...]
+    params: dict[str, Any]
+    case_id: str
+
+
+@dataclass(frozen=True)
+class SweepFile:
+    """A parsed sweep file.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The base scenario (the file without its ``[sweep]`` table).
+    axes : tuple of Axis
+    constants : dict
+        Parameters given a single value, applied to every case.
+    options : SweepOptions
+    text : str
+        The file's text (stored beside the results).
+    digest : str
+        Hash of everything but the axes (part of every case id).
+    scenario_data : dict
+        The parsed file without its ``[sweep]`` table.
+    """
+
+    scenario: Scenario
+    axes: tuple[Axis, ...]
+    constants: dict[str, Any]
+    options: SweepOptions
+    text: str
+    digest: str = field(repr=False, default="")
+    scenario_data: Mapping[str, Any] = field(repr=False, default_factory=dict)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(len(a.values) for a in self.axes)
+
+    @property
+    def n_cases(self) -> int:
+        return int(np.prod(self.shape)) if self.axes else 1
+
+    @property
+    def axis_names(self) -> tuple[str, ...]:
+        return tuple(a.name for a in self.axes)
+
+    def case(self, index: tuple[int, ...]) -> Case:
+        """The case at grid position ``index``."""
+        params = {a.name: a.values[i] for a, i in zip(self.axes, index)}
+        return Case(tuple(index), params, case_id(self.digest, {**self.constants, **params}))
+
+    def cases(self) -> Iterator[Case]:
+        """Every case, lazily (memory does not grow with the number of cases)."""
+        for index in product(*(range(n) for n in self.shape)):
+            yield self.case(index)
+
+    def backend_of(self, params: Mapping[str, Any]) -> str:
+        """The back end of a case: its parameter, else the sweep's constant, else "reference"."""
+        return str(params.get("backend", self.constants.get("backend", "reference")))
+
+    def case_scenario(self, params: Mapping[str, Any]) -> Scenario:
+        """The scenario of the case with parameters ``params`` (constants applied first)."""
+        return apply_params(self.scenario, {**self.constants, **params})
+
+    def with_constant(self, name: str, value: Any) -> SweepFile:
+        """A copy with parameter ``name`` held at ``value`` (e.g. the CLI's --backend)."""
+        if name in self.axis_names:
+            raise ValueError(f"{name} is an axis of this sweep ({', '.join(self.axis_names)}); "
+                             f"it cannot also be fixed to {value!r}")
+        constants = {**self.constants, name: _check_value(name, value, f"sweep.{name}")}
+        return replace(self, constants=constants, digest=_digest(self.scenario_data, self.options, constants))
+
+
+def case_id(digest: str, params: Mapping[str, Any]) -> str:
+    """16-hex-digit identity of a case: hash of ``digest`` and the canonical JSON of ``params``."""
+    blob = json.dumps({"base": digest, "params": {k: params[k] for k in sorted(params)}}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def load_sweep(path: str | Path) -> SweepFile:
+    """Read a sweep file (format: module docstring)."""
+    p = Path(path)
+    return parse_sweep(p.read_text(encoding="utf-8"), source=str(p), default_name=p.stem)
+
+
+def parse_sweep(text: str, *, source: str = "<string>", default_name: str = "sweep") -> SweepFile:
+    """Parse sweep TOML ``text``; errors are prefixed by ``source`` and name the field and value."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{source}: not valid TOML: {exc}") from None
+    try:
+        return sweep_from_mapping(data, text=text, default_name=default_name)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"{source}: {exc}") from None
+
+
+def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name: str = "sweep") -> SweepFile:
+    """Build a `SweepFile` from a parsed description."""
+    if "sweep" not in data:
+        raise ValueError("[sweep] is missing: a sweep file is a scenario file with a [sweep] table of parameters")
+    table = data["sweep"]
+    if not isinstance(table, Mapping):
+        raise ValueError(f"sweep must be a table, got {table!r}")
+    scenario_data = {k: v for k, v in data.items() if k != "sweep"}
+    base = scenario_from_mapping(scenario_data, default_name=default_name)
+    options = _options(table.get("options", {}))
+    axes: list[Axis] = []
+    constants: dict[str, Any] = {}
+    for key, spec in table.items():
+        if key == "options":
+            continue
+        if key not in PARAMETERS:
+            raise ValueError(f"unknown sweep parameter {key!r}; known: {', '.join(PARAMETERS)} (and [sweep.options])")
+        if isinstance(spec, list) or isinstance(spec, Mapping):
+            values = _axis_values(key, spec)
+            axes.append(Axis(key, values))
+        else:
+            constants[key] = _check_value(key, spec, f"sweep.{key}")
+    sweep = SweepFile(base, tuple(axes), constants, options, text,
+                      _digest(scenario_data, options, constants), scenario_data)
+    _validate(sweep)
+    return sweep
+
+
+def _digest(scenario_data: Mapping[str, Any], options: SweepOptions, constants: Mapping[str, Any]) -> str:
+    blob = json.dumps({"scenario": scenario_data, "options": options.__dict__, "constants": constants},
+                      sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def _options(table: Any) -> SweepOptions:
+    if not isinstance(table, Mapping):
+        raise ValueError(f"sweep.options must be a table, got {table!r}")
+    for k in table:
+        if k not in _OPTION_KEYS:
+            raise ValueError(f"unknown key {k!r} in [sweep.options]; allowed: {', '.join(sorted(_OPTION_KEYS))}")
+    kw = dict(table)
+    for key in ("dmf_points", "histories"):
+        if key in kw:
+            v = kw[key]
+            if not isinstance(v, list) or not all(isinstance(s, str) for s in v):
+                raise ValueError(f"sweep.options.{key} must be a list of names, got {v!r}")
+            kw[key] = tuple(v)
+    return SweepOptions(**kw)
+
+
+def _round(v: float) -> float:
+    # Range arithmetic (start + i·step) leaves 0.30000000000000004 behind; 12 significant
+    # digits keep values, coordinates and case hashes clean and reproducible.
+    return float(f"{v:.12g}")
+
+
+def _axis_values(key: str, spec: Any) -> tuple[Any, ...]:
+    where = f"sweep.{key}"
+    if isinstance(spec, list):
+        if not spec:
+            raise ValueError(f"{where} must hold at least one value, got []")
+        values = tuple(_check_value(key, v, f"{where}[{i}]") for i, v in enumerate(spec))
+    else:
+        allowed = {"start", "stop", "step", "num"}
+        for k in spec:
+            if k not in allowed:
+                raise ValueError(f"unknown key {k!r} in {where}; a range takes start, stop and step or num")
+        if "start" not in spec or "stop" not in spec or (("step" in spec) == ("num" in spec)):
+            raise ValueError(f"{where} must be a list or a range {{start, stop, step}} or {{start, stop, num}}, "
+                             f"got {dict(spec)!r}")
+        start, stop = spec["start"], spec["stop"]
+        for k in ("start", "stop", "step"):
+            v = spec.get(k, 0.0)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ValueError(f"{where}.{k} must be a finite number, got {v!r}")
+        if "step" in spec:
+            step = spec["step"]
+            if not step > 0:
+                raise ValueError(f"{where}.step must be > 0, got {step!r}")
+            n = int(math.floor((stop - start) / step + 1e-9)) + 1
+            if n < 1:
+                raise ValueError(f"{where}: stop = {stop!r} is below start = {start!r}")
+            raw = [start + i * step for i in range(n)]
+        else:
+            num = spec["num"]
+            if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+                raise ValueError(f"{where}.num must be an integer >= 1, got {num!r}")
+            raw = list(np.linspace(start, stop, num))
+        if PARAMETERS[key][0] is int:
+            if not all(float(v).is_integer() for v in raw):
+                raise ValueError(f"{where} must give whole numbers for {key}, got {dict(spec)!r}")
+            raw = [int(round(v)) for v in raw]
+        else:
+            raw = [_round(v) for v in raw]
+        values = tuple(_check_value(key, v, where) for v in raw)
+    if len(set(values)) != len(values):
+        raise ValueError(f"{where} repeats values: {list(values)}")
+    return values
+
+
+def _check_value(key: str, value: Any, where: str) -> Any:
+    kind = PARAMETERS[key][0]
+    if kind is str:
+        if not isinstance(value, str):
+            raise ValueError(f"{where} must be a string, got {value!r}")
+        if key in _CHOICES and value not in _CHOICES[key]:
+            raise ValueError(f"{where} must be one of {', '.join(_CHOICES[key])}, got {value!r}")
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{where} must be a finite number ({PARAMETERS[key][1]}), got {value!r}")
+    if kind is int:
+        if not float(value).is_integer():
+            raise ValueError(f"{where} must be a whole number ({PARAMETERS[key][1]}), got {value!r}")
+        return int(value)
+    return _round(float(value))
+
+
+def _validate(sweep: SweepFile) -> None:
+    """Build the first case and, per axis, the case with its last value: a bad sweep fails now."""
+    first = {a.name: a.values[0] for a in sweep.axes}
+    probes = [first] + [{**first, a.name: a.values[-1]} for a in sweep.axes if len(a.values) > 1]
+    for p in probes:
+        try:
+            s = sweep.case_scenario(p)
+            s.structure.mesh()
+        except ValueError as exc:
+            what = ", ".join(f"{k} = {v!r}" for k, v in p.items()) or "the constants"
+            raise ValueError(f"sweep case with {what}: {exc}") from None
+    opts = sweep.options
+    names = [o.name for o in sweep.scenario.outputs]
+    for key in ("dmf_points",):
+        for n in getattr(opts, key) or ():
+            if n not in names:
+                raise ValueError(f"sweep.options.{key} names {n!r}, which is not an output; outputs: {names}")
+    if opts.fft_point is not None and opts.fft_point not in names:
+        raise ValueError(f"sweep.options.fft_point = {opts.fft_point!r} is not an output; outputs: {names}")
+    if opts.superposition == "on" and not all(isinstance(v, MovingForce) for v in sweep.scenario.train.vehicles):
+        raise ValueError("sweep.options.superposition = 'on' needs a train of moving forces only")
+
+
+# --- applying parameters --------------------------------------------------------------
+
+
+def apply_params(base: Scenario, params: Mapping[str, Any]) -> Scenario:
+    """``base`` with the sweep parameters ``params`` applied (via `dataclasses.replace`).
+
+    Geometry first (bays, storeys), then the crack, the train (cars, spacing) and the
+    run settings; ``backend`` is not part of a scenario and is ignored here.
+    """
+    for k in params:
+        if k not in PARAMETERS:
+            raise ValueError(f"unknown sweep parameter {k!r}; known: {', '.join(PARAMETERS)}")
+    structure = base.structure
+    if "bays" in params or "storeys" in params:
+        structure = _resize(structure, params.get("bays"), params.get("storeys"))
+    if any(k in params for k in _CRACK_KEYS):
+        structure = _move_crack(structure, params)
+    train = base.train
+    if "cars" in params or "spacing" in params:
+        train = retrain(train, cars=params.get("cars"), spacing=params.get("spacing"))
+    damping = base.damping
+    if "zeta" in params:
+        if damping is None:
+            raise ValueError(f"sweep parameter zeta = {params['zeta']!r} needs a [damping] table in the scenario")
+        damping = replace(damping, zeta=float(params["zeta"]))
+    run = {k: params[k] for k in ("speed", "dt", "n_modes", "free_vibration", "integrator") if k in params}
+    label = ",".join(f"{k}={params[k]}" for k in params)
+    return replace(base, structure=structure, train=train, damping=damping,
+                   name=f"{base.name}[{label}]" if label else base.name, **run)
+
+
+def _resize(structure: Structure, bays: int | None, storeys: int | None) -> Structure:
+    if not isinstance(structure, PlaneFrame):
+        raise ValueError(f"sweep parameters bays/storeys need a frame structure, got {type(structure).__name__}")
+    kw: dict[str, Any] = {}
+    if bays is not None:
+        if bays < 1:
+            raise ValueError(f"sweep parameter bays must be >= 1, got {bays!r}")
+        kw["bay_lengths"] = (structure.bay_lengths[0],) * bays
+    if storeys is not None:
+        if storeys < 1:
+            raise ValueError(f"sweep parameter storeys must be >= 1, got {storeys!r}")
+        kw["storey_heights"] = (structure.storey_heights[0],) * storeys
+    return replace(structure, **kw)
+
+
+def _move_crack(structure: Structure, params: Mapping[str, Any]) -> Structure:
+    """Move (or add) the structure's last crack to the location / depth in ``params``."""
+    cracks = tuple(structure.cracks)
+    old = cracks[-1] if cracks else None
+    keep = cracks[:-1] if old is not None else cracks
+    if "crack_depth" in params:
+        depth = float(params["crack_depth"])
+    elif old is not None:
+        depth = old.depth_ratio
+    else:
+        raise ValueError("the structure has no crack to move: give sweep parameter crack_depth (a/h) for the new one")
+    plane = old.plane if old is not None else "strain"
+    located = [k for k in ("crack_point", "crack_deck_x") if k in params]
+    if len(located) > 1 or (located and ("crack_member" in params or "crack_position" in params)):
+        raise ValueError("give one crack location: crack_point, crack_deck_x, or crack_member + crack_position")
+    bare = replace(structure, cracks=keep)
+    if "crack_point" in params:
+        new = crack_at_point(bare, int(params["crack_point"]), depth, plane)
+    elif "crack_deck_x" in params:
+        new = _crack_on_deck(bare, float(params["crack_deck_x"]), depth, plane)
+    elif "crack_member" in params or "crack_position" in params:
+        if old is None and not ("crack_member" in params and "crack_position" in params):
+            raise ValueError("a new crack needs both crack_member and crack_position")
+        member = int(params.get("crack_member", old.member if old else 0))
+        position = float(params.get("crack_position", old.position if old else 0.0))
+        new = Crack(member, position, depth, plane)
+    elif old is not None:
+        new = replace(old, depth_ratio=depth)
+    else:
+        raise ValueError("a new crack needs a location: crack_point, crack_deck_x or crack_member + crack_position")
+    return replace(structure, cracks=keep + (new,))
+
+
+def _crack_on_deck(structure: Structure, x: float, depth: float, plane: str) -> Crack:
+    from fe_frame.fem.assembly import assemble
+    from fe_frame.fem.deck import DeckPath
+
+    mesh = structure.mesh()
+    deck = DeckPath.from_mesh(mesh, assemble(mesh).dofs)
+    if not 0.0 <= x <= deck.length:
+        raise ValueError(f"sweep parameter crack_deck_x = {x!r} m is off the deck (0 .. {deck.length} m)")
+    k, xi = deck.locate(x)
+    e = int(deck.elements[int(k[0])])
+    m = int(mesh.element_member[e])
+    j = mesh.members[m].elements.index(e)
+    return Crack(m, (j + float(xi[0])) * mesh.element_length(e), depth, plane)
+
+
+def _uniform_gap(train: Train) -> float | None:
+    gaps = np.diff(train.offsets)
+    if gaps.size and np.allclose(gaps, gaps[0], rtol=1e-12, atol=1e-12):
+        return float(gaps[0])
+    return None
+
+
+def retrain(train: Train, *, cars: int | None = None, spacing: float | None = None) -> Train:
+    """``train`` with ``cars`` vehicles (its sequence repeated) at front-end spacing ``spacing`` [m].
+
+    Moving forces and sprung masses take the spacing as their length (what `Train.of`
+    then spaces them by); other vehicles keep their length and must fit in ``spacing``.
+    Moving forces at spacing 0 coincide: they become one force carrying their sum.
+    """
+    pattern = train.vehicles
+    n = len(pattern) if cars is None else int(cars)
+    if n < 1:
+        raise ValueError(f"sweep parameter cars must be >= 1, got {cars!r}")
+    vehicles = [pattern[i % len(pattern)] for i in range(n)]
+    if spacing is None:
+        d = _uniform_gap(train)
+        if d is not None or len(pattern) == 1:
+            gap = d if d is not None else pattern[0].layout().length
+            offsets = [i * gap for i in range(n)]
+        else:
+            base_gaps = list(np.diff(train.offsets)) + [pattern[-1].layout().length]
+            offsets = list(np.concatenate([[0.0], np.cumsum([base_gaps[i % len(pattern)] for i in range(n - 1)])]))
+        return Train(tuple(vehicles), tuple(offsets))
+    if spacing < 0:
+        raise ValueError(f"sweep parameter spacing must be >= 0 m, got {spacing!r}")
+    if spacing == 0:
+        if not all(isinstance(v, MovingForce) for v in vehicles):
+            raise ValueError("sweep parameter spacing = 0 is possible for moving forces only (they merge into one)")
+        return Train((MovingForce(float(sum(v.load for v in vehicles)), vehicles[0].length),), (0.0,))
+    out = []
+    for v in vehicles:
+        if isinstance(v, (MovingForce, SprungMass)):
+            out.append(replace(v, length=float(spacing)))
+        else:
+            if v.layout().length > spacing * (1 + 1e-12):
+                raise ValueError(f"sweep parameter spacing = {spacing!r} m is shorter than a "
+                                 f"{type(v).__name__} ({v.layout().length} m long)")
+            out.append(v)
+    return Train(tuple(out), tuple(i * float(spacing) for i in range(n)))

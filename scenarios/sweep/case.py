@@ -1,0 +1,223 @@
+"""The worker side of a sweep: run a case (or a superposition group) and reduce it to a table row.
+
+A task is a tuple of cases run in one worker process. A Result never leaves the worker:
+what comes back is, per case, a row of scalars (the peaks and derived figures) and the
+few arrays asked for (histories, the free-vibration spectrum), so the main process and
+the network carry a few kilobytes per case whatever the length of the run.
+
+Structure models (mesh, matrices, modes, damping) and static references are cached per
+process: a speed sweep builds its frame once per worker.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from fe_frame.fem.damping import Modal, Rayleigh
+from fe_frame.fem.model import StructureModel
+from fe_frame.fem.points import OutputPoint
+from fe_frame.post.postprocess import (
+    dynamic_magnification_factor,
+    free_vibration_spectrum,
+    max_static_response,
+    speed_parameter,
+)
+from fe_frame.results import Result
+from fe_frame.scenario import Scenario
+from fe_frame.structure.frames import Structure
+from fe_frame.vehicles.train import Train, train_matrices
+from scenarios.files.sweep_file import Case, SweepFile, SweepOptions
+from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode, worst_comfort
+from scenarios.sweep.superposition import single_force_scenario, superpose
+
+#: Cached structure models per worker process; a sweep over crack positions holds one per position.
+MODEL_CACHE_SIZE = 16
+
+
+@lru_cache(maxsize=MODEL_CACHE_SIZE)
+def structure_model(structure: Structure, damping: Rayleigh | Modal | None) -> StructureModel:
+    """The `StructureModel` of ``structure`` with ``damping``, built once per process."""
+    return StructureModel.build(structure, damping)
+
+
+@lru_cache(maxsize=256)
+def _static_crossing(structure: Structure, damping: Any, train: Train, point: OutputPoint) -> float:
+    return max_static_response(structure_model(structure, damping), train, point).value
+
+
+def simulate_case(scenario: Scenario, backend: str) -> Result:
+    """Run one case: the reference back end on the cached model, others via `scenarios.cli.run.simulate`."""
+    if backend == "reference":
+        from fe_frame.solver.reference import run_reference
+
+        return run_reference(scenario, model=structure_model(scenario.structure, scenario.damping))
+    from scenarios.cli.run import simulate
+
+    return simulate(scenario, backend)
+
+
+def span_of(structure: Structure) -> float:
+    """L₁ [m]: the first bay of a frame, the length of a beam."""
+    return float(structure.bay_lengths[0]) if hasattr(structure, "bay_lengths") else float(structure.length)
+
+
+def train_spacing(train: Train) -> float:
+    """Lf [m]: distance between the front ends of the first two vehicles (one vehicle: its length)."""
+    if len(train.offsets) > 1:
+        return float(train.offsets[1] - train.offsets[0])
+    return float(train.vehicles[0].layout().length)
+
+
+def case_row(
+    scenario: Scenario, result: Result, options: SweepOptions, *, spectrum_f_max: float | None,
+    spacing: float | None = None,
+) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """The table row and kept arrays of one finished case.
+
+    Row keys: every `Result.peaks` channel (max |value|, contact-force max/min); ``span_m``,
+    ``Lf_m``, ``Lf_over_L``, ``Sv`` (eq. 2.17 with ω₂), ``f1_hz``...; per DMF point
+    ``<p>.static_m`` (signed Rs), ``<p>.dmf``, ``<p>.impact_factor``; ``fft.frequency_hz``,
+    ``fft.amplitude``, ``fft.mode``, ``fft.mode_frequency_hz`` (free vibration of the FFT
+    point); ``<car>.body.comfort`` per car body and ``comfort.worst``, ``comfort.a_max_m_s2``;
+    ``t_leave_s``, ``n_steps``, ``backend_run``.
+
+    Arrays: ``t`` [s] and each requested history channel, shape (n_t,); ``spectrum``,
+    shape (spectrum_bins,), the free-vibration amplitude on ``linspace(0, spectrum_f_max, bins)``.
+
+    ``spacing`` [m] is the case's swept Lf, reported instead of the train's own (moving
+    forces at Lf = 0 are merged into one force, whose train has no spacing).
+    """
+    model = structure_model(scenario.structure, scenario.damping)
+    peaks = result.peaks()
+    row: dict[str, Any] = dict(peaks)
+    span = options.span if options.span is not None else span_of(scenario.structure)
+    freqs = model.modes.frequencies_hz
+    for i in range(options.n_frequencies):
+        row[f"f{i + 1}_hz"] = float(freqs[i]) if i < freqs.size else float("nan")
+    lf = train_spacing(scenario.train) if spacing is None else float(spacing)
+    row.update({
+        "span_m": span, "Lf_m": lf, "Lf_over_L": lf / span,
+        "Sv": float(speed_parameter(scenario.speed, 2 * np.pi * float(freqs[1]), span)),
+        "t_leave_s": result.t_leave, "n_steps": int(result.t.size - 1),
+        "backend_run": str(result.metadata.get("backend", "")),
+    })
+    points = {p.name: p for p in scenario.outputs}
+    dmf_points = options.dmf_points
+    if dmf_points is None:
+        dmf_points = tuple(p.name for p in scenario.outputs if p.direction == "vertical")
+    for name in dmf_points:
+        point = points[name]
+        if options.static == "lumped":
+            total = float(np.sum(train_matrices(scenario.train).static_loads))
+            rs = lumped_static_response(model, point, total)
+        else:
+            rs = _static_crossing(scenario.structure, scenario.damping, scenario.train, point)
+        row[f"{name}.static_m"] = rs
+        dmf = float(dynamic_magnification_factor(peaks[f"{name}.displacement"], rs)) if rs != 0 else float("nan")
+        row[f"{name}.dmf"] = dmf
+        row[f"{name}.impact_factor"] = dmf - 1.0
+    arrays: dict[str, np.ndarray] = {}
+    fft_point = options.fft_point or (dmf_points[0] if dmf_points else (
+        scenario.outputs[0].name if scenario.outputs else None))
+    if fft_point is not None and np.count_nonzero(result.t >= result.t_leave - 1e-12) >= 16:
+        spec = free_vibration_spectrum(result.t, result.point(fft_point), result.t_leave)
+        row["fft.frequency_hz"] = spec.dominant_frequency
+        row["fft.amplitude"] = spec.dominant_amplitude
+        if spec.dominant_frequency > 0:
+            m = match_mode(spec.dominant_frequency, freqs)
+            row["fft.mode"] = m.mode
+            row["fft.mode_frequency_hz"] = m.frequency_hz
+        if options.spectrum_bins and spectrum_f_max:
+            grid = np.linspace(0.0, spectrum_f_max, options.spectrum_bins)
+            arrays["spectrum"] = np.interp(grid, spec.frequency, spec.amplitude, right=np.nan)
+    comfort = car_body_comfort(peaks)
+    for body, (_, level) in comfort.items():
+        row[f"{body}.comfort"] = level
+    if comfort:
+        row["comfort.worst"] = worst_comfort([lvl for _, lvl in comfort.values()])
+        row["comfort.a_max_m_s2"] = max(a for a, _ in comfort.values())
+    if options.histories:
+        cols = result.columns()
+        missing = [h for h in options.histories if h not in cols]
+        if missing:
+            raise ValueError(f"sweep.options.histories names {missing}, not channels of this case; "
+                             f"channels: {list(cols)[:12]}...")
+        arrays["t"] = result.t
+        for h in options.histories:
+            arrays[h] = cols[h]
+    return row, arrays
+
+
+def _record(case: Case, status: str, *, row: dict | None = None, arrays: dict | None = None,
+            error: str | None = None, wall: float = 0.0) -> dict[str, Any]:
+    return {"case_id": case.case_id, "index": list(case.index), "params": case.params, "status": status,
+            "error": error, "wall_time_s": wall, "row": row or {}, "arrays": arrays or {}}
+
+
+def _error_text(exc: Exception) -> str:
+    # The message names the field and value; the last frame says where it was raised.
+    tb = traceback.extract_tb(exc.__traceback__)
+    where = f" (at {tb[-1].filename.rsplit('/', 1)[-1]}:{tb[-1].lineno})" if tb else ""
+    return f"{type(exc).__name__}: {exc}{where}"
+
+
+def run_task(sweep: SweepFile, cases: tuple[Case, ...], superposed: bool,
+             spectrum_f_max: float | None) -> list[dict[str, Any]]:
+    """Run ``cases`` (one, or a superposition group) and return one record per case.
+
+    A case that raises an ``Exception`` is recorded with status "error" and its message;
+    the others go on. KeyboardInterrupt and SystemExit propagate (they stop the sweep).
+    """
+    if superposed:
+        return _run_group(sweep, cases, spectrum_f_max)
+    out = []
+    for case in cases:
+        t0 = time.perf_counter()
+        try:
+            scenario = sweep.case_scenario(case.params)
+            result = simulate_case(scenario, sweep.backend_of(case.params))
+            row, arrays = case_row(scenario, result, sweep.options, spectrum_f_max=spectrum_f_max,
+                                   spacing=case.params.get("spacing", sweep.constants.get("spacing")))
+        except Exception as exc:  # a failing case is recorded, the sweep goes on
+            out.append(_record(case, "error", error=_error_text(exc), wall=time.perf_counter() - t0))
+            continue
+        out.append(_record(case, "ok", row=row, arrays=arrays, wall=time.perf_counter() - t0))
+    return out
+
+
+def _run_group(sweep: SweepFile, cases: tuple[Case, ...], spectrum_f_max: float | None) -> list[dict[str, Any]]:
+    """Cases differing only in spacing / car count of a moving-force train: one single-force run."""
+    t0 = time.perf_counter()
+    out: list[dict[str, Any]] = []
+    built: list[tuple[Case, Scenario]] = []
+    for case in cases:
+        try:
+            built.append((case, sweep.case_scenario(case.params)))
+        except Exception as exc:
+            out.append(_record(case, "error", error=_error_text(exc)))
+    if not built:
+        return out
+    backend = sweep.backend_of(built[0][0].params)
+    try:
+        model = structure_model(built[0][1].structure, built[0][1].damping)
+        single = simulate_case(single_force_scenario([s for _, s in built], model.deck.length), backend)
+    except Exception as exc:
+        msg = f"single-force run for superposition failed: {_error_text(exc)}"
+        return out + [_record(c, "error", error=msg, wall=time.perf_counter() - t0) for c, _ in built]
+    shared = (time.perf_counter() - t0) / len(built)
+    for case, scenario in built:
+        t1 = time.perf_counter()
+        try:
+            result = superpose(single, scenario, model.deck.length)
+            row, arrays = case_row(scenario, result, sweep.options, spectrum_f_max=spectrum_f_max,
+                                   spacing=case.params.get("spacing", sweep.constants.get("spacing")))
+        except Exception as exc:
+            out.append(_record(case, "error", error=_error_text(exc), wall=shared + time.perf_counter() - t1))
+            continue
+        out.append(_record(case, "ok", row=row, arrays=arrays, wall=shared + time.perf_counter() - t1))
+    return out

@@ -1,0 +1,409 @@
+"""The sweep engine: plan tasks, run them in parallel (local processes or Dask), store each case.
+
+`run_sweep` runs every case of a `SweepFile` (format: `scenarios.files.sweep_file`) and writes
+into the output folder:
+
+* ``cases/<case_id>.json`` (+ ``.npz`` for kept arrays), one per case, written as soon as
+  the case finishes (atomically: a file is complete or absent). A rerun skips the cases
+  whose file exists, so an interrupted sweep resumes where it stopped; a failing case is
+  stored with status "error" and its message (``retry_failed`` runs it again).
+* ``sweep.toml`` (the sweep file as given), ``manifest.json`` (software version, git
+  commit, axes, counts, times), and the table (`scenarios.sweep.table`).
+
+Cases run in a pool of processes (`concurrent.futures.ProcessPoolExecutor`, 2 by
+default), serially in this process for ``workers=1``, or on a Dask cluster given a
+scheduler address (dask.distributed's concurrent.futures interface, so the loop is one).
+At most a few tasks per worker are in flight: memory stays flat however many cases.
+Moving-force trains swept over spacing or car count are grouped: one single-force run
+per group gives every case of the group by superposition (`scenarios.sweep.superposition`).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import os
+import subprocess
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from importlib import metadata
+from itertools import product
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fe_frame.vehicles.models import MovingForce
+from scenarios.files.sweep_file import STRUCTURE_AXES, TRAIN_ONLY, Case, SweepFile
+from scenarios.sweep import case as sweep_case
+
+#: Tasks kept in flight per worker: enough to hide the hand-over latency, few enough that
+#: pending work (and its memory) stays bounded.
+IN_FLIGHT_PER_WORKER = 4
+
+#: Status values of a stored case.
+OK, ERROR = "ok", "error"
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """What a `run_sweep` call did.
+
+    Attributes
+    ----------
+    out : Path
+        Output folder.
+    n_cases : int
+        Cases in the sweep.
+    n_run : int
+        Cases run by this call (the others were already stored).
+    n_ok, n_failed : int
+        Stored cases with status "ok" / "error" after this call.
+    wall_time_s : float
+    table : dict
+        Paths of the written table files (see `scenarios.sweep.table.write_table`).
+    """
+
+    out: Path
+    n_cases: int
+    n_run: int
+    n_ok: int
+    n_failed: int
+    wall_time_s: float
+    table: dict
+
+
+def software_version() -> dict[str, str]:
+    """Installed ``frame-vsi`` version (importlib.metadata) and the git commit of the source, if any."""
+    try:
+        version = metadata.version("frame-vsi")
+    except metadata.PackageNotFoundError:
+        version = "not installed"
+    info = {"frame_vsi": version}
+    root = Path(__file__).resolve().parents[2]
+    try:
+        proc = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=10, check=False)
+        if proc.returncode == 0:
+            info["git_commit"] = proc.stdout.strip()
+            dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                                   capture_output=True, text=True, timeout=10, check=False)
+            info["git_dirty"] = "yes" if dirty.stdout.strip() else "no"
+    except (OSError, subprocess.SubprocessError):
+        pass  # no git: the package version alone identifies the software
+    return info
+
+
+# --- the case store -------------------------------------------------------------------
+
+
+def case_file(out: Path, case_id: str) -> Path:
+    """The JSON file of case ``case_id`` in sweep folder ``out``."""
+    return Path(out) / "cases" / f"{case_id}.json"
+
+
+def _atomic_write(path: Path, write: Callable[[Path], None]) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def write_case(out: Path, record: dict[str, Any]) -> None:
+    """Store one case record: arrays in ``<id>.npz`` first, then ``<id>.json`` (its presence marks it done)."""
+    path = case_file(out, record["case_id"])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    arrays = record.get("arrays") or {}
+    if arrays:
+        npz = path.with_suffix(".npz")
+
+        def save(p: Path) -> None:
+            with open(p, "wb") as fh:
+                np.savez(fh, **{k: np.asarray(v) for k, v in arrays.items()})
+
+        _atomic_write(npz, save)
+    meta = {k: v for k, v in record.items() if k != "arrays"}
+    meta["arrays"] = sorted(arrays)
+    _atomic_write(path, lambda p: p.write_text(json.dumps(_jsonable(meta), allow_nan=True)))
+
+
+def read_case(out: Path, case_id: str, *, arrays: bool = False) -> dict[str, Any] | None:
+    """The stored record of ``case_id`` (with its arrays if asked), or None if it is not stored."""
+    path = case_file(out, case_id)
+    try:
+        rec = json.loads(path.read_text())
+    except FileNotFoundError:
+        return None
+    except (json.JSONDecodeError, UnicodeDecodeError):
+        return None  # a torn file cannot come from the atomic writer; treat as not done
+    if arrays:
+        rec["arrays"] = {}
+        npz = path.with_suffix(".npz")
+        if npz.exists():
+            with np.load(npz) as data:
+                rec["arrays"] = {k: data[k] for k in data.files}
+    return rec
+
+
+def stored_status(out: Path, case_id: str) -> str | None:
+    """"ok", "error" or None (not stored)."""
+    rec = read_case(out, case_id)
+    return None if rec is None else rec.get("status")
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.generic):
+        return x.item()
+    return x
+
+
+# --- planning ----------------------------------------------------------------------------
+
+
+def uses_superposition(sweep: SweepFile) -> bool:
+    """Whether cases are grouped into single-force superposition runs.
+
+    "auto": the train is made of moving forces and spacing or cars is an axis; "on":
+    always (moving forces required); "off": never.
+    """
+    mode = sweep.options.superposition
+    if mode == "off":
+        return False
+    forces = all(isinstance(v, MovingForce) for v in sweep.scenario.train.vehicles)
+    if mode == "on":
+        return forces
+    return forces and any(a.name in TRAIN_ONLY and len(a.values) > 1 for a in sweep.axes)
+
+
+def plan_tasks(sweep: SweepFile, pending: Callable[[Case], bool]) -> Iterator[tuple[tuple[Case, ...], bool]]:
+    """Tasks (cases, superposed) covering every case for which ``pending(case)`` is true, lazily.
+
+    Without superposition each case is a task. With it, the cases that share every
+    parameter but spacing and cars form one task. Tasks are issued with the axes that
+    change the structure (geometry, crack) varying slowest, so that a worker's cached
+    structure model serves many cases in a row; the table is in grid order regardless.
+    """
+    axes = sweep.axes
+    grouped = uses_superposition(sweep)
+    inner = [i for i, a in enumerate(axes) if grouped and a.name in TRAIN_ONLY]
+    rest = [i for i in range(len(axes)) if i not in inner]
+    outer = sorted(rest, key=lambda i: axes[i].name not in STRUCTURE_AXES)  # stable: file order otherwise
+    shape = sweep.shape
+    for o in product(*(range(shape[i]) for i in outer)):
+        group = []
+        for n in product(*(range(shape[i]) for i in inner)):
+            index = [0] * len(axes)
+            for i, v in zip(outer, o):
+                index[i] = v
+            for i, v in zip(inner, n):
+                index[i] = v
+            case = sweep.case(tuple(index))
+            if pending(case):
+                group.append(case)
+        if not group:
+            continue
+        if grouped:
+            yield tuple(group), True
+        else:
+            yield (group[0],), False
+
+
+def spectrum_f_max(sweep: SweepFile) -> float | None:
+    """Upper frequency of the kept spectra [Hz]: the option, else 1.25 × the base structure's 6th mode.
+
+    Capped at the Nyquist frequency of the time step.
+    """
+    if not sweep.options.spectrum_bins:
+        return None
+    base = sweep.case_scenario({a.name: a.values[0] for a in sweep.axes})
+    f_nyq = 0.5 / base.dt
+    if sweep.options.spectrum_f_max is not None:
+        return float(min(sweep.options.spectrum_f_max, f_nyq))
+    model = sweep_case.structure_model(base.structure, base.damping)
+    f = model.modes.frequencies_hz
+    return float(min(1.25 * f[min(5, f.size - 1)], f_nyq))
+
+
+# --- execution ---------------------------------------------------------------------------
+
+
+class _Serial:
+    """The executor interface, running each task at submission in this process."""
+
+    def submit(self, fn: Callable, *args: Any) -> cf.Future:
+        fut: cf.Future = cf.Future()
+        try:
+            fut.set_result(fn(*args))
+        except Exception as exc:
+            fut.set_exception(exc)
+        return fut
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        pass
+
+
+def _executor(workers: int, scheduler: str | None) -> tuple[Any, int, Callable[[], None]]:
+    """(executor, worker count, close) for local processes, this process, or a Dask cluster."""
+    if scheduler is not None:
+        try:
+            from dask.distributed import Client
+        except ImportError as exc:  # pragma: no cover - dask is a declared dependency
+            raise ValueError(f"--scheduler {scheduler!r} needs dask.distributed: {exc}") from None
+        client = Client(scheduler, timeout=30)
+        n = max(1, sum(client.nthreads().values()))
+        return client.get_executor(pure=False), n, client.close
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers!r}")
+    if workers == 1:
+        return _Serial(), 1, lambda: None
+    pool = cf.ProcessPoolExecutor(max_workers=workers)
+    return pool, workers, lambda: pool.shutdown(wait=True, cancel_futures=True)
+
+
+def run_sweep(
+    sweep: SweepFile,
+    out: str | Path,
+    *,
+    workers: int = 2,
+    scheduler: str | None = None,
+    progress: bool = True,
+    retry_failed: bool = False,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> SweepSummary:
+    """Run every case of ``sweep`` not yet stored in ``out``; write the table.
+
+    Parameters
+    ----------
+    sweep : SweepFile
+    out : str or Path
+        Sweep folder (created); cases already stored there are not run again.
+    workers : int
+        Local worker processes (1: serially in this process). Ignored with ``scheduler``.
+    scheduler : str, optional
+        Address of a Dask scheduler (e.g. "tcp://10.0.0.5:8786"); tasks run on its workers.
+    progress : bool
+        Show a progress bar with the rate and ETA (tqdm, on stderr).
+    retry_failed : bool
+        Run again the cases stored with status "error".
+    on_record : callable, optional
+        Called with every record as it is stored (benchmarks measure memory with it).
+
+    Returns
+    -------
+    SweepSummary
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Re-raised after the cases already finished are stored; rerun to resume.
+    """
+    from tqdm import tqdm
+
+    from scenarios.sweep.table import write_table
+
+    t0 = time.perf_counter()
+    out = Path(out)
+    (out / "cases").mkdir(parents=True, exist_ok=True)
+    (out / "sweep.toml").write_text(sweep.text, encoding="utf-8")
+    started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
+
+    def pending(case: Case) -> bool:
+        if not retry_failed:
+            return not case_file(out, case.case_id).exists()
+        status = stored_status(out, case.case_id)
+        return status is None or status == ERROR
+
+    n_total = sweep.n_cases
+    # Count what is stored already (cheap: one stat per case) for the bar's start.
+    n_pending = sum(1 for c in sweep.cases() if pending(c))
+    f_max = spectrum_f_max(sweep)
+    executor, n_workers, close = _executor(workers, scheduler)
+    bar = tqdm(total=n_total, initial=n_total - n_pending, unit="case", desc=sweep.scenario.name,
+               disable=not progress, dynamic_ncols=True, smoothing=0.1)
+    n_run = 0
+    tasks = plan_tasks(sweep, pending)
+    in_flight: dict[cf.Future, tuple[Case, ...]] = {}
+    limit = IN_FLIGHT_PER_WORKER * n_workers
+    interrupt: BaseException | None = None
+
+    def store(records: list[dict[str, Any]]) -> None:
+        nonlocal n_run
+        for rec in records:
+            write_case(out, rec)
+            if on_record is not None:
+                on_record(rec)
+        n_run += len(records)
+        bar.update(len(records))
+
+    try:
+        exhausted = False
+        while True:
+            while not exhausted and len(in_flight) < limit:
+                try:
+                    cases, superposed = next(tasks)
+                except StopIteration:
+                    exhausted = True
+                    break
+                fut = executor.submit(sweep_case.run_task, sweep, cases, superposed, f_max)
+                in_flight[fut] = cases
+            if not in_flight:
+                break
+            done, _ = cf.wait(list(in_flight), return_when=cf.FIRST_COMPLETED)
+            for fut in done:
+                cases = in_flight.pop(fut)
+                try:
+                    records = fut.result()
+                except cf.CancelledError:
+                    continue
+                except cf.process.BrokenProcessPool as exc:
+                    interrupt = RuntimeError(f"a worker process died ({exc}); stored cases are kept, rerun to resume")
+                    continue
+                except Exception as exc:  # the task itself failed (e.g. could not be sent): record its cases
+                    msg = f"{type(exc).__name__}: {exc}"
+                    records = [{"case_id": c.case_id, "index": list(c.index), "params": c.params,
+                                "status": ERROR, "error": msg, "wall_time_s": 0.0, "row": {}, "arrays": {}}
+                               for c in cases]
+                except BaseException as exc:  # KeyboardInterrupt / SystemExit inside a case: stop
+                    interrupt = exc
+                    continue
+                store(records)
+            if interrupt is not None:
+                break
+    except BaseException as exc:  # Ctrl-C in this process: keep what has finished
+        interrupt = exc
+    finally:
+        if interrupt is not None:
+            for fut in list(in_flight):
+                fut.cancel()
+            for fut in [f for f in in_flight if f.done() and not f.cancelled()]:
+                try:
+                    store(fut.result())
+                except BaseException:  # noqa: B036 - already stopping; a second failure adds nothing
+                    pass
+        bar.close()
+        close()
+    _write_manifest(out, sweep, started, time.perf_counter() - t0, n_run, interrupted=interrupt is not None)
+    if interrupt is not None:
+        raise interrupt
+    table = write_table(sweep, out)
+    n_ok = table["n_ok"]
+    n_failed = table["n_failed"]
+    return SweepSummary(out, n_total, n_run, n_ok, n_failed, time.perf_counter() - t0, table)
+
+
+def _write_manifest(out: Path, sweep: SweepFile, started: str, wall: float, n_run: int, *, interrupted: bool) -> None:
+    manifest = {
+        "software": software_version(),
+        "scenario": sweep.scenario.name,
+        "axes": {a.name: list(a.values) for a in sweep.axes},
+        "constants": sweep.constants,
+        "options": {k: (list(v) if isinstance(v, tuple) else v) for k, v in sweep.options.__dict__.items()},
+        "n_cases": sweep.n_cases,
+        "superposition": uses_superposition(sweep),
+        "last_run": {"started": started, "wall_time_s": wall, "cases_run": n_run, "interrupted": interrupted},
+    }
+    _atomic_write(out / "manifest.json", lambda p: p.write_text(json.dumps(manifest, indent=2)))

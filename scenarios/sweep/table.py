@@ -1,0 +1,276 @@
+"""The sweep table: one row per case, as CSV and as a gridded NetCDF file, plus speed summaries.
+
+Files written into the sweep folder by `write_table`:
+
+* ``sweep.csv``: one row per case in grid order: ``case_id``, ``status``, the axis
+  values, then every peak of `Result.peaks` (max |value| in SI units; contact forces
+  ``.max``/``.min``) and the derived figures of `scenarios.sweep.case.case_row`, ``error`` last.
+* ``sweep.nc``: the same numbers on the sweep's grid (NetCDF-3 via xarray): one
+  dimension per axis with its values as coordinate, one variable per column (NaN / ""
+  for failed cases), ``spectrum`` over (axes..., frequency) when spectra are kept;
+  attributes ``scenario_toml`` (the sweep file), ``software`` (JSON: version, git commit),
+  ``constants`` and ``options`` (JSON).
+* ``speeds.csv`` (sweeps over speed): per combination of the other axes and DMF point,
+  the speeds of the largest DMF peaks and troughs beside the critical speeds f·Lf/k and
+  the cancellation speeds 2fL/(2i − 1) of the dominant free-vibration mode.
+* ``mean_dmf.csv`` (sweeps over speed): the mean DMF over the speeds, eq. 2.19.
+
+NetCDF rather than Parquet: a product sweep is a grid, and NetCDF keeps it one, with
+labelled axes (``ds["p1.dmf"].sel(spacing=1.0)``), per-case spectra as one more
+dimension, and the scenario and software version in the same self-describing file; it
+is written by scipy's NetCDF-3 writer (no HDF5 or Arrow binaries) and read by xarray,
+netCDF4, MATLAB, ncdump and ParaView alike.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from itertools import product
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from scenarios.files.sweep_file import SweepFile
+from scenarios.sweep.engine import OK, read_case, software_version
+from scenarios.sweep.post import compare_speeds
+
+#: Columns that lead every row, in this order (then the axes, the figures, and "error" last).
+LEAD = ("case_id", "status")
+
+
+def collect(sweep: SweepFile, out: Path) -> tuple[dict[str, np.ndarray], np.ndarray | None]:
+    """Read every stored case of ``sweep`` into columns (grid order) and the spectra.
+
+    Returns
+    -------
+    columns : dict of str -> ndarray, shape (n_cases,)
+        float64 for numbers (NaN where missing), object (str, "" where missing) otherwise.
+        Cases not stored have status "missing".
+    spectra : ndarray, shape (n_cases, spectrum_bins), or None
+    """
+    n = sweep.n_cases
+    cols: dict[str, np.ndarray] = {"case_id": np.full(n, "", dtype=object), "status": np.full(n, "missing",
+                                                                                          dtype=object)}
+    for a in sweep.axes:
+        # Every case has its axis values, so integer axes stay integers (no NaN needed).
+        if any(isinstance(v, str) for v in a.values):
+            cols[a.name] = np.full(n, "", dtype=object)
+        elif all(isinstance(v, int) for v in a.values):
+            cols[a.name] = np.zeros(n, dtype=np.int64)
+        else:
+            cols[a.name] = np.full(n, np.nan)
+    bins = sweep.options.spectrum_bins
+    spectra = None
+    for i, case in enumerate(sweep.cases()):
+        cols["case_id"][i] = case.case_id
+        for k, v in case.params.items():
+            cols[k][i] = v
+        rec = read_case(out, case.case_id, arrays=bool(bins))
+        if rec is None:
+            continue
+        cols["status"][i] = rec["status"]
+        row = dict(rec.get("row") or {})
+        row["wall_time_s"] = rec.get("wall_time_s", math.nan)
+        if rec.get("error"):
+            row["error"] = rec["error"]
+        for k, v in row.items():
+            if k not in cols:
+                is_str = isinstance(v, str)
+                cols[k] = np.full(n, "" if is_str else np.nan, dtype=object if is_str else float)
+            col = cols[k]
+            if col.dtype == object:
+                col[i] = "" if v is None else str(v)
+            else:
+                col[i] = math.nan if v is None else float(v)
+        spec = (rec.get("arrays") or {}).get("spectrum")
+        if spec is not None:
+            if spectra is None:
+                spectra = np.full((n, bins), np.nan)
+            spectra[i] = spec
+    if "error" in cols:  # error last, for a readable CSV
+        cols["error"] = cols.pop("error")
+    return cols, spectra
+
+
+def write_table(sweep: SweepFile, out: str | Path) -> dict[str, Any]:
+    """Write ``sweep.csv``, ``sweep.nc`` and the speed summaries; returns their paths and counts."""
+    out = Path(out)
+    cols, spectra = collect(sweep, out)
+    status = cols["status"]
+    paths: dict[str, Any] = {"n_ok": int(np.sum(status == OK)), "n_failed": int(np.sum(status == "error")),
+                             "n_missing": int(np.sum(status == "missing"))}
+    paths["csv"] = _write_csv(out / "sweep.csv", cols)
+    paths["netcdf"] = _write_netcdf(out / "sweep.nc", sweep, cols, spectra)
+    if "speed" in sweep.axis_names:
+        paths["speeds"] = _write_rows(out / "speeds.csv", speed_summary(sweep, cols))
+        paths["mean_dmf"] = _write_rows(out / "mean_dmf.csv", mean_dmf_summary(sweep, cols))
+    return paths
+
+
+def _fmt(v: Any) -> Any:
+    if isinstance(v, float):
+        return "" if math.isnan(v) else repr(v)
+    return v
+
+
+def _write_csv(path: Path, cols: dict[str, np.ndarray]) -> Path:
+    names = list(cols)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(names)
+        n = len(cols["case_id"])
+        for i in range(n):
+            w.writerow([_fmt(cols[k][i].item() if isinstance(cols[k][i], np.generic) else cols[k][i])
+                        for k in names])
+    return path
+
+
+def _write_rows(path: Path, rows: list[dict[str, Any]]) -> Path:
+    names: list[str] = []
+    for r in rows:
+        names += [k for k in r if k not in names]
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=names)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: _fmt(v) for k, v in r.items()})
+    return path
+
+
+def _write_netcdf(path: Path, sweep: SweepFile, cols: dict[str, np.ndarray], spectra: np.ndarray | None) -> Path:
+    import xarray as xr
+
+    if sweep.axes:
+        dims = sweep.axis_names
+        shape = sweep.shape
+        coords: dict[str, Any] = {a.name: list(a.values) for a in sweep.axes}
+    else:
+        dims, shape, coords = ("case",), (1,), {"case": [0]}
+    data = {}
+    for k, v in cols.items():
+        if k in sweep.axis_names:
+            continue
+        data[k] = (dims, v.reshape(shape))
+    if spectra is not None:
+        from scenarios.sweep.engine import spectrum_f_max
+
+        f = np.linspace(0.0, spectrum_f_max(sweep), spectra.shape[1])
+        coords["frequency"] = f
+        data["spectrum"] = ((*dims, "frequency"), spectra.reshape(*shape, f.size))
+    ds = xr.Dataset(data, coords=coords)
+    if spectra is not None:
+        ds["frequency"].attrs["units"] = "Hz"
+        ds["spectrum"].attrs["long_name"] = "free-vibration amplitude spectrum of the FFT point [m]"
+    ds.attrs.update({
+        "title": f"sweep {sweep.scenario.name}",
+        "scenario_toml": sweep.text,
+        "software": json.dumps(software_version()),
+        "constants": json.dumps(sweep.constants),
+        "options": json.dumps({k: (list(v) if isinstance(v, tuple) else v)
+                               for k, v in sweep.options.__dict__.items()}),
+        "axes": json.dumps(list(sweep.axis_names)),
+    })
+    tmp = path.with_name(path.name + ".tmp")
+    ds.to_netcdf(tmp, engine="scipy")
+    tmp.replace(path)
+    return path
+
+
+def _groups(sweep: SweepFile) -> tuple[int, list[tuple[dict[str, Any], np.ndarray]]]:
+    """(speed axis position, [(other-axis values, flat case indices along speed)]) in grid order."""
+    names = sweep.axis_names
+    ks = names.index("speed")
+    shape = sweep.shape
+    flat = np.arange(sweep.n_cases).reshape(shape)
+    others = [i for i in range(len(names)) if i != ks]
+    groups = []
+    for o in product(*(range(shape[i]) for i in others)):
+        index: list[Any] = [0] * len(names)
+        for i, v in zip(others, o):
+            index[i] = v
+        index[ks] = slice(None)
+        params = {names[i]: sweep.axes[i].values[v] for i, v in zip(others, o)}
+        groups.append((params, flat[tuple(index)]))
+    return ks, groups
+
+
+def _dmf_points(cols: dict[str, np.ndarray]) -> list[str]:
+    return [k[: -len(".dmf")] for k in cols if k.endswith(".dmf")]
+
+
+def speed_summary(sweep: SweepFile, cols: dict[str, np.ndarray]) -> list[dict[str, Any]]:
+    """Critical / cancellation speeds beside the numerical DMF peaks and troughs (rows of ``speeds.csv``).
+
+    The mode is the one the free vibration's FFT identifies at the largest DMF of the
+    group (mode 2, as the thesis, where the FFT is not available).
+    """
+    _, groups = _groups(sweep)
+    speeds = np.asarray(sweep.axes[sweep.axis_names.index("speed")].values, dtype=float)
+    rows = []
+    for params, idx in groups:
+        for p in _dmf_points(cols):
+            y = cols[f"{p}.dmf"][idx].astype(float)
+            if not np.any(np.isfinite(y)):
+                continue
+            best = idx[int(np.nanargmax(y))]
+            mode = cols.get("fft.mode", np.full(len(cols["case_id"]), np.nan))[best]
+            f = cols.get("fft.mode_frequency_hz", np.full(len(cols["case_id"]), np.nan))[best]
+            if not np.isfinite(f):
+                mode, f = 2, cols["f2_hz"][best]
+            cmp = compare_speeds(speeds, y, frequency_hz=float(f), spacing=float(cols["Lf_m"][best]),
+                                 span=float(cols["span_m"][best]))
+            row: dict[str, Any] = dict(params)
+            row.update({"point": p, "mode": int(mode), "f_hz": float(f), "Lf_m": cmp.spacing, "L_m": cmp.span,
+                        "max_dmf": float(np.nanmax(y)), "speed_at_max_dmf": float(speeds[int(np.nanargmax(y))])})
+            for j, (v, d) in enumerate(cmp.peaks, 1):
+                row[f"peak{j}_speed"], row[f"peak{j}_dmf"] = v, d
+            for j, (v, d) in enumerate(cmp.troughs, 1):
+                row[f"trough{j}_speed"], row[f"trough{j}_dmf"] = v, d
+            for j, v in enumerate(cmp.critical, 1):
+                row[f"critical_k{j}"] = float(v)
+            for j, v in enumerate(cmp.cancellation, 1):
+                row[f"cancellation_i{j}"] = float(v)
+            rows.append(row)
+    return rows
+
+
+def mean_dmf_summary(sweep: SweepFile, cols: dict[str, np.ndarray]) -> list[dict[str, Any]]:
+    """Mean DMF over the swept speeds, eq. 2.19, per combination of the other axes and DMF point.
+
+    The mean is over the cases that finished; ``n_speeds`` says how many that was.
+    """
+    from fe_frame.post.postprocess import mean_dmf
+
+    _, groups = _groups(sweep)
+    rows = []
+    for params, idx in groups:
+        for p in _dmf_points(cols):
+            y = cols[f"{p}.dmf"][idx].astype(float)
+            ok = np.isfinite(y)
+            if not np.any(ok):
+                continue
+            row: dict[str, Any] = dict(params)
+            row.update({"point": p, "Lf_over_L": float(np.nanmean(cols["Lf_over_L"][idx])),
+                        "mean_dmf": float(mean_dmf(y[ok])), "n_speeds": int(ok.sum())})
+            rows.append(row)
+    return rows
+
+
+def read_table(out: str | Path):  # noqa: ANN201 (xarray is imported lazily)
+    """The sweep table of folder ``out`` as an ``xarray.Dataset`` (from ``sweep.nc``)."""
+    import xarray as xr
+
+    path = Path(out) / "sweep.nc"
+    if not path.exists():
+        raise ValueError(f"{path} does not exist: run `vsi sweep` into {out} first")
+    with xr.open_dataset(path, engine="scipy") as ds:
+        return ds.load()
+
+
+def stored_case_ids(out: str | Path) -> list[str]:
+    """Case ids stored in folder ``out`` (in no particular order)."""
+    return sorted(p.stem for p in (Path(out) / "cases").glob("*.json"))
+

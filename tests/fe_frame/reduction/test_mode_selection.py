@@ -1,0 +1,187 @@
+"""Automatic mode selection (fe_frame.reduction.mode_selection) and the passage metrics it is judged on."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from fe_frame.fem.modal import participation, solve_modes
+from fe_frame.fem.model import StructureModel
+from fe_frame.reduction.error import (
+    en1991_filter_hz,
+    filter_gain,
+    filter_leakage_factor,
+    lowpass,
+    passage_metrics,
+    relative_errors,
+)
+from fe_frame.reduction.mode_selection import (
+    DEFAULT_METHOD,
+    STEPS_PER_PERIOD,
+    StaticLoadCases,
+    select,
+    static_correction,
+)
+from fe_frame.reduction.reduced_model import modal_reduction
+from fe_frame.scenario import Scenario
+from fe_frame.solver.reference import run_reference
+from fe_frame.structure.library import structure_by_name
+from fe_frame.vehicles.library import vehicle_by_name
+from fe_frame.vehicles.train import Train
+from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, prepare
+
+TARGET = 0.005  # issue 7: every metric within 0.5 % of the full-FE reference
+
+
+# --- the filter -------------------------------------------------------------------------
+
+
+def test_filter_leakage_factor_is_where_the_gain_meets_the_tolerance():
+    k = filter_leakage_factor(0.005)
+    assert k == pytest.approx(199 ** (1 / 8), rel=1e-12)
+    assert filter_gain(k * 30.0, 30.0) == pytest.approx(0.005, rel=1e-12)
+    assert filter_gain(30.0, 30.0) == pytest.approx(0.5, rel=1e-12)  # Butterworth: |H|² = 1/2 at the cut-off
+    with pytest.raises(ValueError, match="tolerance"):
+        filter_leakage_factor(1.5)
+
+
+def test_lowpass_keeps_the_band_and_removes_what_lies_above():
+    dt = 1e-3
+    t = np.arange(0.0, 2.0, dt)
+    slow = np.sin(2 * np.pi * 3.0 * t)  # starts at rest, like a passage
+    fast = np.sin(2 * np.pi * 240.0 * t)
+    out = lowpass(np.vstack([slow, slow + fast]), dt, 30.0)
+    inner = slice(100, -100)
+    # 3 Hz lies 10× below the cut-off: gain 1 − 1e-8; the mirror tail and the zero lead
+    # disturb < 1e-3 outside the first and last 0.1 s (measured 4e-5).
+    assert np.abs(out[0, inner] - slow[inner]).max() < 1e-3
+    # 240 Hz = 8 f_c: gain 1/(1 + 8^8) = 6e-8 in steady state; the sine's abrupt start rings
+    # the filter, < 1e-4 after 0.1 s (measured 1.6e-5).
+    assert np.abs(out[1, inner] - out[0, inner]).max() < 1e-4
+    assert lowpass(slow, dt, 600.0) is not None and np.array_equal(lowpass(slow, dt, 600.0), slow)  # above Nyquist
+
+
+def test_en1991_filter_frequency_of_a_simple_beam_is_its_third_mode():
+    # Simply supported 25 m beam (Table 3.1): f_k = k² f_1, f_1 = 4.78 Hz, so
+    # max(30, 1.5 f_1, f_3) = f_3 = 9 f_1 = 43 Hz (10 Hermite elements: f_3 within 0.01 %).
+    beam = structure_by_name("neves_beam")
+    model = StructureModel.build(beam, None, n_modes=12)
+    sec = beam.section
+    f1 = np.pi / (2 * beam.length**2) * np.sqrt(sec.E * sec.I / sec.mass_per_length)
+    f_en = en1991_filter_hz(model.modes, participation(model.mesh, model.system, model.modes))
+    assert f_en == pytest.approx(9 * f1, rel=1e-3)
+
+
+# --- static residual and static correction ----------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def viaduct():
+    frame = structure_by_name("table_4_2_viaduct_1_bay")
+    model = StructureModel.build(frame, None, n_modes=20)
+    sc = Scenario(frame, Train.of(vehicle_by_name("lou2005_coach"), 2), speed=40.0, dt=1e-3, name="viaduct")
+    return model, sc, StaticLoadCases(model, sc)
+
+
+def test_static_residual_falls_with_nested_modes_and_vanishes_with_all(viaduct):
+    model, sc, cases = viaduct
+    modes = solve_modes(model.system, model.system.dofs.n_free)
+    eps = [cases.residual(modal_reduction(model.system, model.deck, modes, np.arange(n), model.damping))
+           for n in (2, 5, 10, 20, modes.n_modes)]
+    # Galerkin on nested bases: the static error norm falls; its max along the deck nearly so
+    # (measured strictly falling here).
+    assert all(b <= a for a, b in zip(eps, eps[1:]))
+    assert eps[-1] < 1e-9  # all modes: K⁻¹F exactly (round-off)
+    assert eps[0] > 0.1  # mode 1 is a sway mode: two modes miss most of the deck
+
+
+def test_static_correction_is_m_orthonormal_and_recovers_the_static_deflection(viaduct):
+    model, sc, cases = viaduct
+    base = model.reduced(4)
+    red = static_correction(model, base, cases, 40)
+    T = red.basis
+    assert np.allclose(T.T @ (model.system.M @ T), np.eye(red.n), atol=1e-9)
+    KT = T.T @ (model.system.K @ T)
+    assert np.allclose(KT, np.diag(red.omega**2), rtol=0, atol=1e-8 * np.abs(KT).max())
+    # The kept modes are untouched and come first.
+    assert np.allclose(T[:, :4], base.basis)
+    # The residual of the load cases has rank ≤ 40 here in practice: ε_s falls to round-off.
+    assert cases.residual(base) > 1e-2
+    assert cases.residual(red) < 1e-6
+
+
+# --- the rule ---------------------------------------------------------------------------
+
+
+def test_select_keeps_the_band_and_meets_its_own_estimate(viaduct):
+    model, sc, _ = viaduct
+    s = select(model, sc, method="modal", max_frequency_hz=np.inf)
+    f = s.reduced_model.omega / (2 * np.pi)
+    assert s.n_modes == s.reduced_model.n == s.mode_numbers.size
+    # Every computed mode up to the cut-off is in (step 1), sway modes included.
+    assert np.all(np.isin(np.flatnonzero(model.modes.frequencies_hz <= s.band.cutoff_hz) + 1, s.mode_numbers))
+    assert f.max() == pytest.approx(s.max_frequency_hz)
+    assert s.band.cutoff_hz == pytest.approx(max(filter_leakage_factor(TARGET) * s.band.filter_hz,
+                                                 1.5 * s.band.dominant_hz, 1.5 * s.band.axle_hz,
+                                                 1.5 * s.band.element_hz))
+    assert s.static_residual <= TARGET and s.estimated_error <= TARGET
+    assert not s.limited_by_time_step
+    assert "modal" in s.rule
+
+
+def test_select_refuses_or_caps_a_coarse_time_step(viaduct):
+    model, sc, _ = viaduct
+    coarse = replace(sc, dt=0.01)  # resolves 10 Hz: far below the 58 Hz band
+    with pytest.raises(ValueError, match=r"Scenario.dt = 0.01 s .* use dt <="):
+        select(model, coarse)
+    s = select(model, coarse, on_time_step_limit="cap")
+    assert s.limited_by_time_step
+    assert s.max_frequency_hz <= 1 / (STEPS_PER_PERIOD * coarse.dt)
+    with pytest.raises(ValueError, match="method"):
+        select(model, sc, method="guess")
+    with pytest.raises(ValueError, match="tolerance"):
+        select(model, sc, tolerance=0.0)
+
+
+@pytest.mark.parametrize("method", ["static-correction", "craig-bampton"])
+def test_other_methods_meet_the_static_tolerance(viaduct, method):
+    model, sc, cases = viaduct
+    s = select(model, sc, method=method, max_frequency_hz=np.inf)
+    assert s.method == method and s.n_extra > 0
+    assert cases.residual(s.reduced_model) == pytest.approx(s.static_residual)
+    assert s.static_residual <= TARGET
+
+
+# --- against the full-FE reference ------------------------------------------------------
+
+
+def _errors(key: str, method: str) -> tuple[dict, object]:
+    p = prepare(case_by_key(key), quick=True)
+    s = p.selections[method]
+    f_en = s.band.filter_hz
+    ref = passage_metrics(run_reference(p.scenario, model=p.model), p.static_loads, filter_hz=f_en)
+    red = passage_metrics(run_reference(p.scenario, model=p.model, reduced=s.reduced_model), p.static_loads,
+                          filter_hz=f_en)
+    return relative_errors(red, ref), s
+
+
+def _assert_within_target(errors: dict, s, key: str) -> None:  # noqa: ANN001
+    for metric in ("deck_deflection", "deck_acceleration", "car_body_acceleration", "contact_force"):
+        e = errors[metric]
+        assert np.isnan(e) or e < TARGET, f"{key}: {metric} error {e:.3%} with {s.n_modes} coordinates ({s.rule})"
+
+
+@pytest.mark.parametrize("key", QUICK_KEYS)
+def test_default_rule_meets_half_a_percent_on_representative_cases(key):
+    # Moving forces on the 2-storey frame (undamped), oscillators on the cracked 1-bay frame
+    # (undamped), 10-DOF coaches on the 1-bay viaduct (Rayleigh 2 %).
+    errors, s = _errors(key, DEFAULT_METHOD)
+    _assert_within_target(errors, s, key)
+    assert s.estimated_error <= TARGET
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", [c.key for c in CASES])
+def test_default_rule_meets_half_a_percent_on_every_case(key):
+    errors, s = _errors(key, DEFAULT_METHOD)
+    _assert_within_target(errors, s, key)

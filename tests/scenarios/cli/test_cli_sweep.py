@@ -1,0 +1,199 @@
+"""`vsi sweep` end to end: interrupt and resume, failing cases, parallel and serial tables, `vsi plot`."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from scenarios.cli.main import main
+from scenarios.sweep import case as sweep_case
+
+#: 10 forces of 50 N on the Table 2.1 frame (the thesis's §2.3.1.3), 4 speeds × 3 spacings:
+#: 12 cases from 4 single-force runs (superposition), each a few hundred steps.
+SWEEP = """
+name = "small_sweep"
+[structure]
+name = "table_2_1_frame_1_bay"
+[train]
+loads = [50.0, 50.0, 50.0, 50.0, 50.0]
+spacing = 1.0
+[run]
+speed = 10.0
+dt = 5e-4
+free_vibration = 0.05
+[[outputs]]
+name = "p1"
+point = 6
+[[outputs]]
+name = "column"
+member = 0
+xi = 0.5
+direction = "horizontal"
+[sweep]
+speed = [40.0, 50.0, 60.0, 70.0]
+spacing = [0.5, 1.0, 1.5]
+[sweep.options]
+histories = ["p1.displacement"]
+spectrum_bins = 64
+"""
+
+#: The same without superposition: each case integrates its own train.
+SWEEP_DIRECT = SWEEP.replace("spectrum_bins = 64", "spectrum_bins = 64\nsuperposition = \"off\"").replace(
+    "spacing = [0.5, 1.0, 1.5]", "cars = [1, 2]").replace("name = \"small_sweep\"", "name = \"direct\"")
+
+
+def _table(out: Path) -> list[dict[str, str]]:
+    with open(out / "sweep.csv", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        r.pop("wall_time_s")  # the only column that differs between two runs of a case
+    return rows
+
+
+def _assert_same_tables(a: Path, b: Path) -> None:
+    ra, rb = _table(a), _table(b)
+    assert [r["case_id"] for r in ra] == [r["case_id"] for r in rb]
+    for x, y in zip(ra, rb):
+        assert x.keys() == y.keys()
+        for k in x:
+            if x[k] == y[k]:
+                continue
+            # Numbers from different processes may differ in the last bits of BLAS sums:
+            # 1e-12 relative is far below any physical digit yet catches a different case.
+            assert float(x[k]) == pytest.approx(float(y[k]), rel=1e-12, abs=1e-300), (x["case_id"], k)
+
+
+def _interrupt_at(speed: float, monkeypatch: pytest.MonkeyPatch) -> None:
+    real = sweep_case.simulate_case
+
+    def simulate(scenario, backend):  # noqa: ANN001, ANN202
+        if scenario.speed == speed:
+            raise KeyboardInterrupt
+        return real(scenario, backend)
+
+    monkeypatch.setattr(sweep_case, "simulate_case", simulate)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_an_interrupted_sweep_resumes_to_the_uninterrupted_table(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, workers: int
+) -> None:
+    f = tmp_path / "sweep.toml"
+    f.write_text(SWEEP)
+    full, part = tmp_path / "full", tmp_path / "part"
+    assert main(["sweep", str(f), "--out", str(full), "--workers", "1", "--no-progress"]) == 0
+
+    with monkeypatch.context() as m:
+        _interrupt_at(60.0, m)  # the third of four speeds: half way
+        assert main(["sweep", str(f), "--out", str(part), "--workers", str(workers), "--no-progress"]) == 130
+    stored = sorted((part / "cases").glob("*.json"))
+    assert 0 < len(stored) < 12
+    assert not (part / "sweep.csv").exists()  # no table from an interrupted run
+    if workers == 1:  # serial: exactly the speeds before the interruption are done
+        assert len(stored) == 6
+
+    calls: list[float] = []
+    real = sweep_case.simulate_case
+
+    def counting(scenario, backend):  # noqa: ANN001, ANN202
+        calls.append(scenario.speed)
+        return real(scenario, backend)
+
+    monkeypatch.setattr(sweep_case, "simulate_case", counting)
+    assert main(["sweep", str(f), "--out", str(part), "--workers", "1", "--no-progress"]) == 0
+    done_before = {p.stem for p in stored}
+    assert 60.0 in calls and len(calls) == 4 - len(done_before) // 3  # one single-force run per missing speed
+    _assert_same_tables(full, part)
+    # A third run has nothing left to do.
+    calls.clear()
+    assert main(["sweep", str(f), "--out", str(part), "--workers", "1", "--no-progress"]) == 0
+    assert calls == []
+
+
+def test_a_failing_case_is_recorded_and_the_others_complete(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture
+) -> None:
+    f = tmp_path / "sweep.toml"
+    f.write_text(SWEEP_DIRECT)
+    out = tmp_path / "out"
+    real = sweep_case.simulate_case
+
+    def failing(scenario, backend):  # noqa: ANN001, ANN202
+        if scenario.speed == 50.0 and len(scenario.train.vehicles) == 2:
+            raise ValueError(f"made to fail at speed = {scenario.speed}")
+        return real(scenario, backend)
+
+    with monkeypatch.context() as m:
+        m.setattr(sweep_case, "simulate_case", failing)
+        assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress"]) == 1
+    rows = _table(out)
+    assert len(rows) == 8
+    bad = [r for r in rows if r["status"] == "error"]
+    assert [(r["speed"], r["cars"]) for r in bad] == [("50.0", "2")]
+    assert "ValueError: made to fail at speed = 50.0" in bad[0]["error"]
+    assert bad[0]["p1.displacement"] == ""
+    assert all(r["status"] == "ok" and float(r["p1.dmf"]) > 0 for r in rows if r is not bad[0])
+    assert "FAILED" in capsys.readouterr().out
+    # Failed cases stay failed on a plain rerun and are run again with --retry-failed.
+    assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress"]) == 1
+    assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress", "--retry-failed"]) == 0
+    assert all(r["status"] == "ok" for r in _table(out))
+
+
+def test_parallel_workers_give_the_serial_table_and_files_beside_it(tmp_path: Path) -> None:
+    import json
+
+    import xarray as xr
+
+    f = tmp_path / "sweep.toml"
+    f.write_text(SWEEP_DIRECT)
+    assert main(["sweep", str(f), "--out", str(tmp_path / "serial"), "--workers", "1", "--no-progress"]) == 0
+    assert main(["sweep", str(f), "--out", str(tmp_path / "pool"), "--workers", "2", "--no-progress"]) == 0
+    _assert_same_tables(tmp_path / "serial", tmp_path / "pool")
+    out = tmp_path / "pool"
+    assert (out / "sweep.toml").read_text() == SWEEP_DIRECT
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["software"]["frame_vsi"] and manifest["n_cases"] == 8
+    with xr.open_dataset(out / "sweep.nc", engine="scipy") as ds:
+        assert ds["p1.dmf"].dims == ("speed", "cars") and ds["p1.dmf"].shape == (4, 2)
+        assert ds.attrs["scenario_toml"] == SWEEP_DIRECT
+        assert json.loads(ds.attrs["software"])["frame_vsi"] == manifest["software"]["frame_vsi"]
+        assert ds["spectrum"].dims == ("speed", "cars", "frequency")
+        rows = _table(out)
+        assert float(ds["p1.dmf"].sel(speed=60.0, cars=2).item()) == pytest.approx(
+            next(float(r["p1.dmf"]) for r in rows if r["speed"] == "60.0" and r["cars"] == "2"), rel=1e-15)
+    # Every peak of Result.peaks() is a column; the derived figures too.
+    cols = rows[0].keys()
+    for k in ("p1.displacement", "p1.velocity", "p1.acceleration", "column.displacement",
+              "car1.axle1.contact_force.max", "p1.dmf", "p1.impact_factor", "Sv", "fft.frequency_hz", "fft.mode"):
+        assert k in cols
+
+
+def test_vsi_plot_draws_the_maps_and_one_case(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    from PIL import Image
+
+    f = tmp_path / "sweep.toml"
+    f.write_text(SWEEP)
+    out = tmp_path / "out"
+    assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    capsys.readouterr()
+    assert main(["plot", str(out), "--case", "peak", "--animate", "--frames", "6"]) == 0
+    plots = out / "plots"
+    for name in ("p1_dmf_over_speed.png", "p1_dmf_map_speed_spacing.png", "p1_dmf_surface_speed_spacing.png",
+                 "mean_dmf.png", "spectrum_map_speed.png", "spectrum_surface_speed.png", "kept_histories.png"):
+        with Image.open(plots / name) as im:
+            assert im.size[0] > 400 and im.size[1] > 300, name
+            assert np.asarray(im.convert("L")).std() > 5, name  # not a blank canvas
+    gif = next(plots.glob("case_*_crossing.gif"))
+    with Image.open(gif) as im:
+        assert im.n_frames == 6
+    assert next(plots.glob("case_*_histories.png")).stat().st_size > 10_000
+    assert main(["plot", str(out), "--quantity", "column.displacement"]) == 0
+    assert (plots / "column_displacement_map_speed_spacing.png").exists()
+    assert main(["plot", str(out), "--quantity", "nothing.here"]) == 2
+    with pytest.raises(SystemExit):
+        main(["plot"])
+    assert main(["plot", str(tmp_path / "nowhere")]) == 2
