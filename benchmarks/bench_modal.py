@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from fe_frame.fem.assembly import assemble
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import solve_modes
 from fe_frame.structure.frames import PlaneFrame
 from fe_frame.structure.library import VIADUCT_SECTION
@@ -59,7 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"--repeat must be >= 1, got {args.repeat}")
     sizes = sorted(args.sizes, reverse=True)
 
-    coarse = assemble(frame(sizes[0]).mesh())
+    coarse = assemble(mesh_structure(frame(sizes[0])))
     t_base, base_modes = best_time(lambda: solve_modes(coarse, N_MODES, method="dense"), args.repeat)
     print(f"{BAYS}-bay × {STOREYS}-storey frame, {MEMBER:g} m members, first {N_MODES} modes")
     print(f"baseline: dense eigh, {sizes[0]:g} m elements, {coarse.dofs.n_free} free DOFs: {t_base:.3f} s\n")
@@ -68,11 +69,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(head)
     rows = []
     for h in sizes:
-        t_asm, system = best_time(lambda h=h: assemble(frame(h).mesh()), args.repeat)
+        t_asm, system = best_time(lambda h=h: assemble(mesh_structure(frame(h))), args.repeat)
         t_solve, modes = best_time(lambda s=system: solve_modes(s, N_MODES, method="sparse"), args.repeat)
         f = modes.frequencies_hz
         rows.append((h, system.dofs.n_free, t_asm, t_solve))
-        n_el = frame(h).mesh().n_elements
+        n_el = mesh_structure(frame(h)).n_elements
         mark = "  <- issue case" if abs(h - ISSUE_ELEMENT_SIZE) < 1e-12 else ""
         print(f"{h:>6g} {n_el:>8} {system.dofs.n_free:>9} {t_asm:>12.3f} {t_solve:>10.3f} "
               f"{t_solve / t_base:>10.3f} {f[0]:>9.5f} {f[-1]:>9.5f}{mark}")

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from fe_frame.fem.assembly import Assembled, assemble
-from fe_frame.fem.mesh import Mesh
+from fe_frame.fem.mesh import Mesh, mesh_structure
 from fe_frame.fem.modal import Modes, Participation, participation, solve_modes
 from fe_frame.structure.frames import Structure
 
@@ -83,7 +83,7 @@ def analyse(
 
     ``n_modes`` larger than the free DOFs is an error (raised by `fe_frame.fem.modal.solve_modes`).
     """
-    mesh = structure.mesh()
+    mesh = mesh_structure(structure)
     system = assemble(mesh, mass=mass)
     modes = solve_modes(system, n_modes, method=method)
     return ModalAnalysis(label, structure, mesh, system, modes, participation(mesh, system, modes))

@@ -37,6 +37,7 @@ import numpy as np
 
 from fe_frame._checks import non_negative, positive, positive_int
 from fe_frame.fem.damping import Modal
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
@@ -243,7 +244,7 @@ class ModalBasis:
 
 def modal_basis(structure: Structure) -> ModalBasis:
     """Compute enough modes of ``structure`` to reach the EN cut-off and decide which to keep."""
-    mesh = structure.mesh()
+    mesh = mesh_structure(structure)
     from fe_frame.fem.assembly import assemble
     from fe_frame.fem.modal import Modes, solve_modes
 

@@ -13,7 +13,7 @@ from typing import Literal
 
 import numpy as np
 
-from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam
+from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.section import Section
 
 DOF_PER_NODE = 3
@@ -243,3 +243,16 @@ def mesh_single_beam(beam: SimplySupportedBeam | Cantilever, *, supports: str) -
     else:
         raise ValueError(f"supports must be 'pinned-roller' or 'clamped-free', got {supports!r}")
     return mb.finish(fixed, beam.cracks, list(mb.members[0].elements))
+
+
+def mesh_structure(structure: Structure) -> Mesh:
+    """The mesh of any structure description: frames in the thesis's point order, beams pinned-roller,
+    cantilevers clamped-free."""
+    if isinstance(structure, PlaneFrame):
+        return mesh_plane_frame(structure)
+    if isinstance(structure, SimplySupportedBeam):
+        return mesh_single_beam(structure, supports="pinned-roller")
+    if isinstance(structure, Cantilever):
+        return mesh_single_beam(structure, supports="clamped-free")
+    raise TypeError("structure must be a PlaneFrame, SimplySupportedBeam or Cantilever, "
+                    f"not {type(structure).__name__}")

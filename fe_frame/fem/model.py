@@ -9,7 +9,7 @@ import numpy as np
 from fe_frame.fem.assembly import Assembled, assemble
 from fe_frame.fem.damping import DampingModel, Modal, Rayleigh, damping_model
 from fe_frame.fem.deck import DeckPath
-from fe_frame.fem.mesh import Mesh
+from fe_frame.fem.mesh import Mesh, mesh_structure
 from fe_frame.fem.modal import Modes, solve_modes
 from fe_frame.fem.points import OutputPoint, output_matrix
 from fe_frame.reduction.reduced_model import ReducedModel, modal_reduction
@@ -31,7 +31,7 @@ class StructureModel:
     def build(
         cls, structure: Structure, damping: Rayleigh | Modal | None = None, *, n_modes: int = 20
     ) -> StructureModel:
-        mesh = structure.mesh()
+        mesh = mesh_structure(structure)
         system = assemble(mesh)
         deck = DeckPath.from_mesh(mesh, system.dofs)
         need = n_modes

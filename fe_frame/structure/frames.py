@@ -129,11 +129,6 @@ class PlaneFrame:
     def n_storeys(self) -> int:
         return len(self.storey_heights)
 
-    def mesh(self):  # noqa: ANN201 (Mesh imported lazily to keep modules acyclic)
-        from fe_frame.fem.mesh import mesh_plane_frame
-
-        return mesh_plane_frame(self)
-
 
 @dataclass(frozen=True)
 class SimplySupportedBeam:
@@ -154,11 +149,6 @@ class SimplySupportedBeam:
                 f"member ({self.length} m)"
             )
 
-    def mesh(self):  # noqa: ANN201
-        from fe_frame.fem.mesh import mesh_single_beam
-
-        return mesh_single_beam(self, supports="pinned-roller")
-
 
 @dataclass(frozen=True)
 class Cantilever:
@@ -178,11 +168,6 @@ class Cantilever:
                 f"Cantilever.element_size = {self.element_size} m is larger than the member "
                 f"({self.length} m)"
             )
-
-    def mesh(self):  # noqa: ANN201
-        from fe_frame.fem.mesh import mesh_single_beam
-
-        return mesh_single_beam(self, supports="clamped-free")
 
 
 Structure = PlaneFrame | SimplySupportedBeam | Cantilever

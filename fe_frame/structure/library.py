@@ -35,6 +35,7 @@ from dataclasses import replace
 from typing import Literal
 
 from fe_frame._checks import in_range, positive_int
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.section import Section
 
@@ -106,7 +107,7 @@ def crack_at_point(
     Crack
         Referring to the member, at the element centre's distance from the member start [m].
     """
-    mesh = structure.mesh()
+    mesh = mesh_structure(structure)
     e, xi = mesh.point(point)
     m = int(mesh.element_member[e])
     k = mesh.members[m].elements.index(e)

@@ -13,6 +13,7 @@ import argparse
 import json
 from pathlib import Path
 
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.structure.library import DEFAULT_NAME, NAMES, describe, structure_by_name
 from scenarios.files.structure_file import StructureDescription, load_structure
 from scenarios.modal_analysis import analyse
@@ -59,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     if args.n_modes < 1:
         raise ValueError(f"--n-modes must be an integer >= 1, got {args.n_modes}")
     desc = _resolve(args)
-    mesh = desc.structure.mesh()
+    mesh = mesh_structure(desc.structure)
     n_free = mesh.n_dofs - mesh.fixed_dofs.size
     if args.n_modes > n_free:
         raise ValueError(f"--n-modes = {args.n_modes} exceeds the {n_free} free DOFs of {desc.label}")

@@ -132,7 +132,7 @@ def _mode_frequencies(ds) -> np.ndarray:  # noqa: ANN001
 
 def _stored_histories(d: Path, ds, z: str | None):  # noqa: ANN001, ANN202
     """Kept histories of the cases with the largest and smallest ``z`` (if histories were kept)."""
-    from scenarios.sweep.engine import read_case
+    from scenarios.sweep.store import read_case
 
     if z is None or "case_id" not in ds:
         return []
@@ -158,7 +158,7 @@ def _replot_case(d: Path, ds, args: argparse.Namespace, out: Path) -> list[Path]
     from scenarios.plotting.histories import plot_histories
     from scenarios.plotting.spectra import plot_spectrum
     from scenarios.sweep.case import simulate_case, structure_model
-    from scenarios.sweep.engine import read_case
+    from scenarios.sweep.store import read_case
 
     sweep = load_sweep(d / "sweep.toml")
     constants = json.loads(ds.attrs.get("constants", "{}"))

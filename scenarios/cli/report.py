@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from scenarios.thesis.sweeps import BACKENDS
+from scenarios.simulate import BACKENDS
 
 HELP = "run every thesis study and write the report of our numbers beside the thesis's"
 

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import argparse
 
-from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
+from scenarios.simulate import BACKENDS, simulate
 
 HELP = "simulate one train passage (reference or Exudyn back end)"
 
@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     which.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario description")
     which.add_argument("--builtin", metavar="NAME", help=f"a built-in scenario (default {DEFAULT_SCENARIO})")
     which.add_argument("--list", action="store_true", help="list the built-in scenarios and exit")
-    parser.add_argument("--backend", choices=("reference", "exudyn"), default="reference",
+    parser.add_argument("--backend", choices=BACKENDS, default="reference",
                         help="full-FE direct integration (default) or the Exudyn modal co-simulation")
     parser.add_argument("--out", metavar="DIR", default="out/run", help="output folder (default out/run)")
     parser.add_argument("--no-plots", action="store_true", help="do not draw the histories")
@@ -44,19 +44,6 @@ def resolve(args: argparse.Namespace) -> Scenario:
     if not path.exists():
         raise ValueError(f"--builtin {name!r} is unknown; built-in scenarios: {', '.join(builtin_names())}")
     return load_scenario(path)
-
-
-def simulate(scenario: Scenario, backend: str) -> Result:
-    """Run ``scenario`` on ``backend`` ("reference" or "exudyn")."""
-    if backend == "reference":
-        from fe_frame.solver.reference import run_reference
-
-        return run_reference(scenario)
-    if backend == "exudyn":
-        from exudyn_models.backend import run_exudyn
-
-        return run_exudyn(scenario)
-    raise ValueError(f"backend must be 'reference' or 'exudyn', got {backend!r}")
 
 
 def run(args: argparse.Namespace) -> int:

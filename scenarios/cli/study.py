@@ -18,8 +18,8 @@ import importlib
 from collections.abc import Sequence
 from pathlib import Path
 
+from scenarios.simulate import BACKENDS
 from scenarios.thesis.compare import StudyResult
-from scenarios.thesis.sweeps import BACKENDS
 
 HELP = "run one study of the thesis (§2.3, §2.4, §4, §5.1, §5.2) and compare with its numbers"
 

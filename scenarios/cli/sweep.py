@@ -17,7 +17,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from scenarios.files.sweep_file import BACKENDS, load_sweep
+from scenarios.files.sweep_file import load_sweep
+from scenarios.simulate import BACKENDS
 
 HELP = "run a scenario over a grid of parameters (resumable; local processes or Dask)"
 

@@ -42,6 +42,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.library import crack_at_point, structure_by_name
 from fe_frame.structure.section import Section
@@ -121,7 +122,7 @@ def _named(data: Mapping[str, Any]) -> StructureDescription:
     cracks = _cracks(data.get("cracks", []), structure)
     if cracks:
         structure = replace(structure, cracks=structure.cracks + cracks)
-    structure.mesh()  # places the cracks now, so that their errors surface here
+    mesh_structure(structure)  # places the cracks now, so that their errors surface here
     return StructureDescription(name, structure)
 
 
@@ -153,7 +154,7 @@ def _explicit(data: Mapping[str, Any]) -> Structure:
     cracks = _cracks(data.get("cracks", []), structure)
     if cracks:
         structure = replace(structure, cracks=cracks)
-    structure.mesh()
+    mesh_structure(structure)
     return structure
 
 

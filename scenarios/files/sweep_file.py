@@ -59,12 +59,14 @@ from typing import Any, Literal
 
 import numpy as np
 
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import Crack, PlaneFrame, Structure
 from fe_frame.structure.library import crack_at_point
 from fe_frame.vehicles.models import MovingForce, SprungMass
 from fe_frame.vehicles.train import Train
 from scenarios.files.scenario_file import scenario_from_mapping
+from scenarios.simulate import BACKENDS
 
 #: Sweepable parameters: name -> (value type, description with unit).
 PARAMETERS: dict[str, tuple[type, str]] = {
@@ -86,7 +88,6 @@ PARAMETERS: dict[str, tuple[type, str]] = {
     "zeta": (float, "structural damping ratio [-]"),
 }
 
-BACKENDS = ("reference", "exudyn")
 _CHOICES = {"backend": BACKENDS, "integrator": ("newmark", "wilson")}
 _CRACK_KEYS = ("crack_point", "crack_deck_x", "crack_member", "crack_position", "crack_depth")
 _OPTION_KEYS = {"dmf_points", "static", "fft_point", "histories", "spectrum_bins", "spectrum_f_max",
@@ -392,7 +393,7 @@ def _validate(sweep: SweepFile) -> None:
     for p in probes:
         try:
             s = sweep.case_scenario(p)
-            s.structure.mesh()
+            mesh_structure(s.structure)
         except ValueError as exc:
             what = ", ".join(f"{k} = {v!r}" for k, v in p.items()) or "the constants"
             raise ValueError(f"sweep case with {what}: {exc}") from None
@@ -491,7 +492,7 @@ def _crack_on_deck(structure: Structure, x: float, depth: float, plane: str) -> 
     from fe_frame.fem.assembly import assemble
     from fe_frame.fem.deck import DeckPath
 
-    mesh = structure.mesh()
+    mesh = mesh_structure(structure)
     deck = DeckPath.from_mesh(mesh, assemble(mesh).dofs)
     if not 0.0 <= x <= deck.length:
         raise ValueError(f"sweep parameter crack_deck_x = {x!r} m is off the deck (0 .. {deck.length} m)")

@@ -32,6 +32,7 @@ from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 from scenarios.files.sweep_file import Case, SweepFile, SweepOptions
+from scenarios.simulate import simulate
 from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode, worst_comfort
 from scenarios.sweep.superposition import single_force_scenario, superpose
 
@@ -51,14 +52,8 @@ def _static_crossing(structure: Structure, damping: Any, train: Train, point: Ou
 
 
 def simulate_case(scenario: Scenario, backend: str) -> Result:
-    """Run one case: the reference back end on the cached model, others via `scenarios.cli.run.simulate`."""
-    if backend == "reference":
-        from fe_frame.solver.reference import run_reference
-
-        return run_reference(scenario, model=structure_model(scenario.structure, scenario.damping))
-    from scenarios.cli.run import simulate
-
-    return simulate(scenario, backend)
+    """Run one case on ``backend`` (`scenarios.simulate.simulate`) with this worker's cached structure model."""
+    return simulate(scenario, backend, model=structure_model(scenario.structure, scenario.damping))
 
 
 def span_of(structure: Structure) -> float:
@@ -221,3 +216,19 @@ def _run_group(sweep: SweepFile, cases: tuple[Case, ...], spectrum_f_max: float 
             continue
         out.append(_record(case, "ok", row=row, arrays=arrays, wall=shared + time.perf_counter() - t1))
     return out
+
+
+def spectrum_f_max(sweep: SweepFile) -> float | None:
+    """Upper frequency of the kept spectra [Hz]: the option, else 1.25 × the base structure's 6th mode.
+
+    Capped at the Nyquist frequency of the time step.
+    """
+    if not sweep.options.spectrum_bins:
+        return None
+    base = sweep.case_scenario({a.name: a.values[0] for a in sweep.axes})
+    f_nyq = 0.5 / base.dt
+    if sweep.options.spectrum_f_max is not None:
+        return float(min(sweep.options.spectrum_f_max, f_nyq))
+    model = structure_model(base.structure, base.damping)
+    f = model.modes.frequencies_hz
+    return float(min(1.25 * f[min(5, f.size - 1)], f_nyq))

@@ -22,29 +22,22 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import json
-import os
-import subprocess
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from importlib import metadata
 from itertools import product
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from fe_frame.vehicles.models import MovingForce
 from scenarios.files.sweep_file import STRUCTURE_AXES, TRAIN_ONLY, Case, SweepFile
 from scenarios.sweep import case as sweep_case
+from scenarios.sweep.case import spectrum_f_max
+from scenarios.sweep.store import ERROR, atomic_write, case_file, software_version, stored_status, write_case
 
 #: Tasks kept in flight per worker: enough to hide the hand-over latency, few enough that
 #: pending work (and its memory) stays bounded.
 IN_FLIGHT_PER_WORKER = 4
-
-#: Status values of a stored case.
-OK, ERROR = "ok", "error"
-
 
 @dataclass(frozen=True)
 class SweepSummary:
@@ -72,93 +65,6 @@ class SweepSummary:
     n_failed: int
     wall_time_s: float
     table: dict
-
-
-def software_version() -> dict[str, str]:
-    """Installed ``frame-vsi`` version (importlib.metadata) and the git commit of the source, if any."""
-    try:
-        version = metadata.version("frame-vsi")
-    except metadata.PackageNotFoundError:
-        version = "not installed"
-    info = {"frame_vsi": version}
-    root = Path(__file__).resolve().parents[2]
-    try:
-        proc = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
-                              timeout=10, check=False)
-        if proc.returncode == 0:
-            info["git_commit"] = proc.stdout.strip()
-            dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-                                   capture_output=True, text=True, timeout=10, check=False)
-            info["git_dirty"] = "yes" if dirty.stdout.strip() else "no"
-    except (OSError, subprocess.SubprocessError):
-        pass  # no git: the package version alone identifies the software
-    return info
-
-
-# --- the case store -------------------------------------------------------------------
-
-
-def case_file(out: Path, case_id: str) -> Path:
-    """The JSON file of case ``case_id`` in sweep folder ``out``."""
-    return Path(out) / "cases" / f"{case_id}.json"
-
-
-def _atomic_write(path: Path, write: Callable[[Path], None]) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    write(tmp)
-    os.replace(tmp, path)
-
-
-def write_case(out: Path, record: dict[str, Any]) -> None:
-    """Store one case record: arrays in ``<id>.npz`` first, then ``<id>.json`` (its presence marks it done)."""
-    path = case_file(out, record["case_id"])
-    path.parent.mkdir(parents=True, exist_ok=True)
-    arrays = record.get("arrays") or {}
-    if arrays:
-        npz = path.with_suffix(".npz")
-
-        def save(p: Path) -> None:
-            with open(p, "wb") as fh:
-                np.savez(fh, **{k: np.asarray(v) for k, v in arrays.items()})
-
-        _atomic_write(npz, save)
-    meta = {k: v for k, v in record.items() if k != "arrays"}
-    meta["arrays"] = sorted(arrays)
-    _atomic_write(path, lambda p: p.write_text(json.dumps(_jsonable(meta), allow_nan=True)))
-
-
-def read_case(out: Path, case_id: str, *, arrays: bool = False) -> dict[str, Any] | None:
-    """The stored record of ``case_id`` (with its arrays if asked), or None if it is not stored."""
-    path = case_file(out, case_id)
-    try:
-        rec = json.loads(path.read_text())
-    except FileNotFoundError:
-        return None
-    except (json.JSONDecodeError, UnicodeDecodeError):
-        return None  # a torn file cannot come from the atomic writer; treat as not done
-    if arrays:
-        rec["arrays"] = {}
-        npz = path.with_suffix(".npz")
-        if npz.exists():
-            with np.load(npz) as data:
-                rec["arrays"] = {k: data[k] for k in data.files}
-    return rec
-
-
-def stored_status(out: Path, case_id: str) -> str | None:
-    """"ok", "error" or None (not stored)."""
-    rec = read_case(out, case_id)
-    return None if rec is None else rec.get("status")
-
-
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
 
 
 # --- planning ----------------------------------------------------------------------------
@@ -210,22 +116,6 @@ def plan_tasks(sweep: SweepFile, pending: Callable[[Case], bool]) -> Iterator[tu
             yield tuple(group), True
         else:
             yield (group[0],), False
-
-
-def spectrum_f_max(sweep: SweepFile) -> float | None:
-    """Upper frequency of the kept spectra [Hz]: the option, else 1.25 × the base structure's 6th mode.
-
-    Capped at the Nyquist frequency of the time step.
-    """
-    if not sweep.options.spectrum_bins:
-        return None
-    base = sweep.case_scenario({a.name: a.values[0] for a in sweep.axes})
-    f_nyq = 0.5 / base.dt
-    if sweep.options.spectrum_f_max is not None:
-        return float(min(sweep.options.spectrum_f_max, f_nyq))
-    model = sweep_case.structure_model(base.structure, base.damping)
-    f = model.modes.frequencies_hz
-    return float(min(1.25 * f[min(5, f.size - 1)], f_nyq))
 
 
 # --- execution ---------------------------------------------------------------------------
@@ -406,4 +296,4 @@ def _write_manifest(out: Path, sweep: SweepFile, started: str, wall: float, n_ru
         "superposition": uses_superposition(sweep),
         "last_run": {"started": started, "wall_time_s": wall, "cases_run": n_run, "interrupted": interrupted},
     }
-    _atomic_write(out / "manifest.json", lambda p: p.write_text(json.dumps(manifest, indent=2)))
+    atomic_write(out / "manifest.json", lambda p: p.write_text(json.dumps(manifest, indent=2)))

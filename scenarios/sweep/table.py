@@ -34,8 +34,9 @@ from typing import Any
 import numpy as np
 
 from scenarios.files.sweep_file import SweepFile
-from scenarios.sweep.engine import OK, read_case, software_version
+from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.post import compare_speeds
+from scenarios.sweep.store import OK, read_case, software_version
 
 #: Columns that lead every row, in this order (then the axes, the figures, and "error" last).
 LEAD = ("case_id", "status")
@@ -155,7 +156,6 @@ def _write_netcdf(path: Path, sweep: SweepFile, cols: dict[str, np.ndarray], spe
             continue
         data[k] = (dims, v.reshape(shape))
     if spectra is not None:
-        from scenarios.sweep.engine import spectrum_f_max
 
         f = np.linspace(0.0, spectrum_f_max(sweep), spectra.shape[1])
         coords["frequency"] = f

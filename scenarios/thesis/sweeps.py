@@ -30,11 +30,9 @@ from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.postprocess import influence_line
 from fe_frame.structure.frames import Structure
+from scenarios.simulate import check_backend
 
 Backend = Literal["exudyn", "reference"]
-
-#: Back ends a study runs on (the sweep engine's), the co-simulation first: the default.
-BACKENDS: tuple[str, ...] = ("exudyn", "reference")
 
 #: OpenBLAS entry points that set its thread count (scipy-openblas 64- and 32-bit builds, plain OpenBLAS).
 _BLAS_THREAD_SETTERS = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
@@ -71,8 +69,7 @@ class StudySettings:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "out_dir", Path(self.out_dir))
-        if self.backend not in BACKENDS:
-            raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {self.backend!r}")
+        check_backend(self.backend)
         if isinstance(self.workers, bool) or not isinstance(self.workers, int) or self.workers < 1:
             raise ValueError(f"workers must be an integer >= 1, got {self.workers!r}")
 
@@ -241,7 +238,7 @@ def case_record(sweep: StudySweep, **at: float) -> tuple[dict[str, Any], dict[st
     ``row`` holds the case's scalars (`scenarios.sweep.case.case_row`), ``arrays`` its kept
     histories (``t`` and the requested channels) and spectrum.
     """
-    from scenarios.sweep.engine import read_case
+    from scenarios.sweep.store import read_case
 
     cid = sweep.table["case_id"].sel(at, method="nearest") if at else sweep.table["case_id"]
     rec = read_case(sweep.path, str(np.asarray(cid.values).ravel()[0]), arrays=True)

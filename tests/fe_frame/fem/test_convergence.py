@@ -11,6 +11,7 @@ import pytest
 from scipy.optimize import brentq
 
 from fe_frame.fem.assembly import assemble
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import participation, solve_modes
 from fe_frame.structure.frames import Cantilever, SimplySupportedBeam
 from fe_frame.structure.section import Section
@@ -23,7 +24,7 @@ C = np.sqrt(SEC.E * SEC.I / SEC.mass_per_length)  # ω = (β L)² C / L²
 
 def bending_omegas(structure, n: int) -> np.ndarray:
     """The lowest ``n`` circular frequencies of modes dominated by vertical motion [rad/s]."""
-    mesh = structure.mesh()
+    mesh = mesh_structure(structure)
     system = assemble(mesh)
     modes = solve_modes(system, min(n + 4, system.dofs.n_free))
     vertical = participation(mesh, system, modes).vertical > 0.5

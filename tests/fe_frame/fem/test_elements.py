@@ -8,6 +8,7 @@ import pytest
 from fe_frame.fem.assembly import assemble, element_matrices
 from fe_frame.fem.cracked import cracked_local_stiffness
 from fe_frame.fem.elements import local_mass, local_stiffness, rotation, to_global
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.structure.library import structure_by_name
 from fe_frame.structure.section import Section
 
@@ -58,7 +59,7 @@ def test_free_element_has_three_rigid_body_modes(angle, crack):
 @pytest.mark.parametrize("name", ["table_4_2_viaduct_2_bay", "table_2_3_storey_frame_2", "neves_beam"])
 @pytest.mark.parametrize("mass_kind", ["consistent", "lumped"])
 def test_total_mass_is_exact(name, mass_kind):
-    mesh = structure_by_name(name).mesh()
+    mesh = mesh_structure(structure_by_name(name))
     free = replace(mesh, fixed_dofs=np.zeros(0, dtype=int))  # no supports: the full M
     M = assemble(free, mass=mass_kind).M
     total = sum(free.element_section(e).mass_per_length * free.element_length(e) for e in range(free.n_elements))
@@ -112,10 +113,10 @@ def test_crack_lowers_stiffness(ratio):
 
 
 def test_cracked_element_in_a_mesh_uses_the_cracked_stiffness():
-    mesh = structure_by_name("section_5_1_cracked_frame_1_bay").mesh()
+    mesh = mesh_structure(structure_by_name("section_5_1_cracked_frame_1_bay"))
     (e,) = mesh.cracks
     K_e, M_e = element_matrices(mesh, e)
-    intact = structure_by_name("section_5_1_frame_1_bay").mesh()
+    intact = mesh_structure(structure_by_name("section_5_1_frame_1_bay"))
     K_0, M_0 = element_matrices(intact, e)
     assert np.array_equal(M_e, M_0)  # a crack leaves the mass unchanged (§3.4)
     assert np.linalg.eigvalsh(K_0 - K_e).min() > -1e-10 * np.abs(K_0).max()

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from fe_frame.fem.assembly import assemble
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import solve_modes
 from fe_frame.structure.frames import Crack, PlaneFrame
 from fe_frame.structure.library import (
@@ -31,7 +32,7 @@ ANSYS_TOL = 3e-3  # 0.3 %: BEAM54 vs the thesis's code differs by up to 0.29 %
 
 def freqs(name_or_structure, n: int) -> np.ndarray:
     s = structure_by_name(name_or_structure) if isinstance(name_or_structure, str) else name_or_structure
-    return solve_modes(assemble(s.mesh()), n).frequencies_hz
+    return solve_modes(assemble(mesh_structure(s)), n).frequencies_hz
 
 
 def rel(ours, ref) -> np.ndarray:
@@ -167,7 +168,7 @@ def test_section_5_1_cracked_frames(bays):
 
 def test_section_5_1_point_11_is_the_top_beam_centre():
     frame = cracked_bay_frame(2)
-    mesh = frame.mesh()
+    mesh = mesh_structure(frame)
     (e,) = mesh.cracks
     assert e == 10 and mesh.cracks[e].xi == pytest.approx(0.5)
     beam = mesh.members[int(mesh.element_member[e])]

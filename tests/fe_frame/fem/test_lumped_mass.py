@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from fe_frame.fem.assembly import assemble
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import solve_modes
 from fe_frame.structure.frames import Cantilever, SimplySupportedBeam
 from fe_frame.structure.library import structure_by_name
@@ -34,8 +35,8 @@ EXACT_CANTILEVER_1 = 1.875104068711961**2 * C / L**2
 )
 def test_lumped_and_consistent_converge_to_the_same_frequency(make, exact, order_range):
     counts = np.array([4, 8, 16, 32])
-    lumped = np.array([solve_modes(assemble(make(n).mesh(), mass="lumped"), 1).omega[0] for n in counts])
-    consistent = np.array([solve_modes(assemble(make(n).mesh()), 1).omega[0] for n in counts])
+    lumped = np.array([solve_modes(assemble(mesh_structure(make(n)), mass="lumped"), 1).omega[0] for n in counts])
+    consistent = np.array([solve_modes(assemble(mesh_structure(make(n))), 1).omega[0] for n in counts])
     err_l = np.abs(lumped / exact - 1)
     err_c = np.abs(consistent / exact - 1)
     assert np.all(lumped < exact) and np.all(consistent > exact)  # bounds from both sides
@@ -49,7 +50,7 @@ def test_lumped_and_consistent_converge_to_the_same_frequency(make, exact, order
 
 def test_lumped_mass_on_a_frame_dense_and_sparse_agree():
     frame = replace(structure_by_name("table_4_2_viaduct_3_bay"), element_size=1.0)
-    system = assemble(frame.mesh(), mass="lumped")
+    system = assemble(mesh_structure(frame), mass="lumped")
     dense = solve_modes(system, 6, method="dense")
     sparse = solve_modes(system, 6, method="sparse")
     assert np.allclose(dense.omega, sparse.omega, rtol=1e-9)
@@ -58,12 +59,12 @@ def test_lumped_mass_on_a_frame_dense_and_sparse_agree():
     rot = system.dofs.free % 3 == 2
     assert np.abs(dense.shapes[rot]).max() > 0
     # With 1 m elements the lumped frame is within 0.1 % of the consistent one (Table 4.3 modes).
-    consistent = solve_modes(assemble(frame.mesh()), 6)
+    consistent = solve_modes(assemble(mesh_structure(frame)), 6)
     assert np.abs(dense.omega / consistent.omega - 1).max() < 1e-3
 
 
 def test_lumped_mass_mode_count_is_limited_to_massive_dofs():
-    system = assemble(SimplySupportedBeam(L, SEC, L / 4).mesh(), mass="lumped")
+    system = assemble(mesh_structure(SimplySupportedBeam(L, SEC, L / 4)), mass="lumped")
     n_mass = int(np.count_nonzero(system.dofs.free % 3 != 2))
     solve_modes(system, n_mass)
     with pytest.raises(ValueError, match=r"n_modes.*carry mass.*got 13"):

@@ -10,6 +10,7 @@ import pytest
 
 from fe_frame.fem.assembly import assemble
 from fe_frame.fem.deck import DeckPath
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.static import deck_load_vector, static_deflection
 from fe_frame.structure.frames import Cantilever, SimplySupportedBeam
 from fe_frame.structure.library import structure_by_name
@@ -22,7 +23,7 @@ P = 60822.0  # N, the thesis's moving force (Table 2.3)
 
 
 def solve(structure, loads):
-    mesh = structure.mesh()
+    mesh = mesh_structure(structure)
     system = assemble(mesh)
     deck = DeckPath.from_mesh(mesh, system.dofs)
     return deck, static_deflection(system, deck, loads)
@@ -60,7 +61,7 @@ def test_cantilever_tip_deflection_and_rotation(n_elements):
 
 def test_superposition_and_reciprocity_on_a_frame():
     # Maxwell–Betti: the deflection at x2 under a load at x1 equals that at x1 under a load at x2.
-    mesh = structure_by_name("table_4_2_viaduct_3_bay").mesh()
+    mesh = mesh_structure(structure_by_name("table_4_2_viaduct_3_bay"))
     system = assemble(mesh)
     deck = DeckPath.from_mesh(mesh, system.dofs)
     x1, x2 = 12.3, 71.0

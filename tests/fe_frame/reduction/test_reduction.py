@@ -9,6 +9,7 @@ import scipy.linalg as sla
 from fe_frame.fem.assembly import assemble
 from fe_frame.fem.damping import Modal, Rayleigh, damping_model, rayleigh_coefficients
 from fe_frame.fem.deck import DeckPath
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import participation, solve_modes
 from fe_frame.reduction.reduced_model import craig_bampton, deck_boundary_dofs, modal_reduction, select_modes
 from fe_frame.structure.library import structure_by_name
@@ -18,7 +19,7 @@ N_CHECK = 6  # low modes compared with the full model
 
 @pytest.fixture(scope="module")
 def viaduct():
-    mesh = structure_by_name("table_4_2_viaduct_3_bay").mesh()
+    mesh = mesh_structure(structure_by_name("table_4_2_viaduct_3_bay"))
     system = assemble(mesh)
     modes = solve_modes(system, 12)
     deck = DeckPath.from_mesh(mesh, system.dofs)
@@ -52,7 +53,7 @@ def test_craig_bampton_reproduces_low_frequencies(viaduct):
 def test_craig_bampton_sparse_interior_path():
     # 0.25 m elements on 3 bays: > 1500 interior DOFs, so the fixed-interface modes come from ARPACK.
     frame = replace(structure_by_name("table_4_2_viaduct_3_bay"), element_size=0.25)
-    mesh = frame.mesh()
+    mesh = mesh_structure(frame)
     system = assemble(mesh)
     assert system.dofs.n_free > 1500
     modes = solve_modes(system, N_CHECK, method="sparse")

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from fe_frame.fem.damping import Rayleigh
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass
 from scenarios.cli.run import BUILTIN_DIR, builtin_names
@@ -106,7 +107,7 @@ def test_missing_tables() -> None:
 @pytest.mark.parametrize("name", builtin_names())
 def test_builtin_scenarios_load(name: str) -> None:
     sc = load_scenario(BUILTIN_DIR / f"{name}.toml")
-    mesh = sc.structure.mesh()
+    mesh = mesh_structure(sc.structure)
     assert sc.outputs, "a built-in scenario should record something"
     from fe_frame.fem.assembly import assemble
     from fe_frame.fem.deck import DeckPath
@@ -132,7 +133,7 @@ def test_axle_reaching_the_deck_start_counts_whatever_the_rounding() -> None:
     from fe_frame.fem.deck import DeckPath
     from fe_frame.structure.library import structure_by_name
 
-    mesh = structure_by_name("table_2_1_frame_1_bay").mesh()
+    mesh = mesh_structure(structure_by_name("table_2_1_frame_1_bay"))
     deck = DeckPath.from_mesh(mesh, assemble(mesh).dofs)
     # x0 + V·t may land a hair below 0 or above the end: still on the deck
     assert deck.on_deck(np.array([-1e-14, deck.length + 1e-14])).all()

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from fe_frame.fem.assembly import assemble
+from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import solve_modes
 from fe_frame.structure.frames import Cantilever, PlaneFrame, SimplySupportedBeam
 from fe_frame.structure.library import NAMES, structure_by_name
@@ -28,7 +29,7 @@ depth_ratio = 0.4
 
 
 def f(structure, n=4):
-    return solve_modes(assemble(structure.mesh()), n).frequencies_hz
+    return solve_modes(assemble(mesh_structure(structure)), n).frequencies_hz
 
 
 def test_explicit_frame_equals_the_library_frame():
@@ -44,7 +45,7 @@ def test_named_structure_with_extra_crack_and_element_size(tmp_path):
     assert desc.label == "section_5_1_frame_1_bay"
     assert np.allclose(f(desc.structure), f(structure_by_name("section_5_1_cracked_frame_1_bay")), rtol=1e-12)
     finer = parse_structure('name = "table_4_2_viaduct_1_bay"\nelement_size = 2.5\n').structure
-    assert finer.mesh().n_elements == 36
+    assert mesh_structure(finer).n_elements == 36
 
 
 def test_counts_and_lengths_shorthand_rho_and_split_sections():

@@ -1,0 +1,46 @@
+"""One passage on a named back end: the entry point the CLI, the sweep engine and the studies share.
+
+Back ends (`BACKENDS`):
+
+* ``"reference"``: direct Newmark / Wilson-θ integration of the full coupled FE system
+  (`fe_frame.solver.reference.run_reference`);
+* ``"exudyn"``: the Exudyn modal co-simulation (`exudyn_models.backend.run_exudyn`), on the
+  reduced structure of the automatic mode selection unless the scenario fixes the modes.
+"""
+
+from __future__ import annotations
+
+from fe_frame.fem.model import StructureModel
+from fe_frame.results import Result
+from fe_frame.scenario import Scenario
+
+#: Back-end names, the default first.
+BACKENDS: tuple[str, ...] = ("reference", "exudyn")
+
+
+def check_backend(backend: str, *, field: str = "backend") -> str:
+    """Return ``backend`` if it names a back end, else raise ValueError naming ``field`` and the value."""
+    if backend not in BACKENDS:
+        raise ValueError(f"{field} must be one of {', '.join(map(repr, BACKENDS))}, got {backend!r}")
+    return backend
+
+
+def simulate(scenario: Scenario, backend: str = "reference", *, model: StructureModel | None = None) -> Result:
+    """Run ``scenario`` on ``backend``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    backend : str
+        One of `BACKENDS`.
+    model : StructureModel, optional
+        The scenario's structure already built (a sweep worker's cache); built here if omitted.
+    """
+    check_backend(backend)
+    if backend == "reference":
+        from fe_frame.solver.reference import run_reference
+
+        return run_reference(scenario, model=model)
+    from exudyn_models.backend import run_exudyn  # Exudyn is imported only when it runs
+
+    return run_exudyn(scenario, model=model)
