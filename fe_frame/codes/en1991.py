@@ -36,11 +36,13 @@ from enum import StrEnum
 import numpy as np
 
 from fe_frame._checks import non_negative, positive, positive_int
+from fe_frame.codes.en1990 import DECK_MODE_SHARE, acceleration_cutoff_hz, deck_mode_indices
 from fe_frame.fem.damping import Modal
 from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.post.filters import lowpass
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 
@@ -70,20 +72,8 @@ TABLE_6_6 = {
 ADDITIONAL_DAMPING_MAX_SPAN = 30.0
 #: EN 1990 A2.4.4.2.1(4)P, recommended values: γ_bt and γ_df [m/s²].
 DECK_ACCELERATION_LIMIT = {TrackForm.BALLASTED: 3.5, TrackForm.DIRECT_FASTENING: 5.0}
-#: EN 1990 Table A2.9: vertical car-body acceleration b_v [m/s²] per level of comfort.
-COMFORT_LEVELS = (("very good", 1.0), ("good", 1.3), ("acceptable", 2.0))
 #: EN 1991-2 §6.4.6.2(1): maximum design speed = 1.2 × maximum line speed.
 DESIGN_SPEED_FACTOR = 1.2
-#: EN 1990 A2.4.4.2.1(4)P: modes up to max(30 Hz, 1.5 f1, f3).
-CUTOFF_FLOOR_HZ = 30.0
-CUTOFF_F1_FACTOR = 1.5
-
-#: A mode counts as a deck mode (for f₁, f₃) when at least this share of its translational
-#: kinetic energy is vertical deck motion: sway and axial modes that do not move the deck
-#: vertically are not the "modes of the member" the cut-off refers to.
-DECK_MODE_SHARE = 0.1
-
-
 def bridge_type(value: str | BridgeType) -> BridgeType:
     """Parse a bridge type ("steel-composite", "prestressed-concrete", "reinforced-concrete")."""
     try:
@@ -146,66 +136,6 @@ def design_speeds(line_speed_kmh: float, *, start_kmh: float, step_kmh: float) -
     return v
 
 
-def cutoff_frequency(f1_hz: float, f3_hz: float) -> float:
-    """max(30 Hz, 1.5·f₁, f₃) [Hz] (EN 1990 A2.4.4.2.1(4)P)."""
-    positive("f1_hz", f1_hz)
-    positive("f3_hz", f3_hz)
-    return max(CUTOFF_FLOOR_HZ, CUTOFF_F1_FACTOR * f1_hz, f3_hz)
-
-
-def lowpass(history: np.ndarray, dt: float, f_cut: float, *, transition: float = 0.1) -> np.ndarray:
-    """Zero-phase low-pass of histories sampled at ``dt`` [s]: gain 1 up to ``f_cut`` [Hz].
-
-    The gain falls as a raised cosine from 1 at f_cut to 0 at (1 + ``transition``)·f_cut, so
-    a mode right at the cut-off (f₃ of a simple beam often is) keeps its full amplitude.
-    The record is extended point-symmetrically at both ends before the FFT.
-
-    Parameters
-    ----------
-    history : ndarray, shape (..., n_t)
-        Signals along the last axis.
-    dt : float
-        Sampling step [s].
-    f_cut : float
-        Cut-off frequency [Hz].
-    transition : float
-        Relative width of the roll-off [-].
-
-    Returns
-    -------
-    ndarray, shape (..., n_t)
-    """
-    positive("dt", dt)
-    positive("f_cut", f_cut)
-    non_negative("transition", transition)
-    y = np.asarray(history, dtype=float)
-    n = y.shape[-1]
-    if n < 3:
-        return y.copy()
-    # Point-symmetric ("odd") extension about both end values keeps r and r' continuous, so
-    # the record's ends do not ring (an even mirror leaves a kink, a periodic wrap a jump).
-    first, last = y[..., :1], y[..., -1:]
-    ext = np.concatenate([2 * first - y[..., :0:-1], y, 2 * last - y[..., -2::-1]], axis=-1)
-    f = np.fft.rfftfreq(ext.shape[-1], dt)
-    f_stop = (1.0 + transition) * f_cut
-    gain = np.where(f <= f_cut, 1.0, 0.0)
-    if transition > 0:
-        ramp = (f > f_cut) & (f < f_stop)
-        gain[ramp] = 0.5 * (1 + np.cos(np.pi * (f[ramp] - f_cut) / (f_stop - f_cut)))
-    out = np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, n=ext.shape[-1], axis=-1)
-    return out[..., n - 1 : 2 * n - 1]
-
-
-def comfort_level(acceleration: float) -> str:
-    """EN 1990 Table A2.9 level for a peak car-body acceleration [m/s²]: "very good", "good",
-    "acceptable" or "not acceptable"."""
-    a = non_negative("acceleration", acceleration)
-    for name, limit in COMFORT_LEVELS:
-        if a <= limit:
-            return name
-    return "not acceptable"
-
-
 def spans(structure: Structure) -> tuple[float, ...]:
     """Span lengths along the deck [m]: the bays of a frame, else the beam's length."""
     if hasattr(structure, "bay_lengths"):
@@ -254,10 +184,10 @@ def modal_basis(structure: Structure) -> ModalBasis:
     while True:
         modes: Modes = solve_modes(system, n)
         share = participation(mesh, system, modes).deck_vertical
-        deck = np.flatnonzero(share >= DECK_MODE_SHARE)
+        deck = deck_mode_indices(share)
         f = modes.frequencies_hz
         if deck.size >= 3:
-            f_cut = cutoff_frequency(f[deck[0]], f[deck[2]])
+            f_cut = acceleration_cutoff_hz(f[deck[0]], f[deck[2]])
             if f[-1] > f_cut or n == n_max:
                 break
         elif n == n_max:

@@ -24,88 +24,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, fields
 
 import numpy as np
-import scipy.signal as sig
 
-from fe_frame.fem.modal import Modes, Participation
+from fe_frame.post.filters import lowpass
 from fe_frame.results import Result
 
-#: EN 1990 A2.4.4.2.1(4)P: deck accelerations count up to the greatest of 30 Hz, 1.5·f₁ and f₃.
-EN_MIN_FILTER_HZ = 30.0
-
-#: Butterworth order of the acceleration filter. It is applied forward and backward (zero
-#: phase), so its amplitude gain is |H|² = 1/(1 + (f/f_c)^(2·order)), see `filter_gain`.
-FILTER_ORDER = 4
-
-#: A mode counts as a deck mode for f₁, f₃ of EN 1990 when at least this share of its
-#: kinetic energy is vertical deck motion (the sway and column modes of a frame are < 0.06
-#: on every thesis frame, the deck modes > 0.1).
-DECK_MODE_SHARE = 0.1
-
 METRICS = ("deck_deflection", "deck_acceleration", "car_body_acceleration", "contact_force")
-
-
-def deck_mode_indices(participation: Participation, *, min_share: float = DECK_MODE_SHARE) -> np.ndarray:
-    """0-based indices of the modes whose deck-vertical energy share is ≥ ``min_share``."""
-    return np.flatnonzero(np.asarray(participation.deck_vertical) >= min_share)
-
-
-def en1991_filter_hz(modes: Modes, participation: Participation) -> float:
-    """f_EN = max(30 Hz, 1.5·f₁, f₃) [Hz] with f₁, f₃ the first and third deck modes.
-
-    EN 1990 names the modes "of the member being considered"; here the member is the
-    deck, so f₁ and f₃ are taken among the modes with a deck share ≥ `DECK_MODE_SHARE`
-    (the first *structural* mode of a frame is a sway mode the deck hardly feels).
-    If fewer than three deck modes were computed the highest computed one stands in for f₃.
-    """
-    deck = deck_mode_indices(participation)
-    if deck.size == 0:
-        raise ValueError(
-            f"no computed mode has a deck-vertical share >= {DECK_MODE_SHARE}; compute more modes "
-            f"(have {modes.n_modes}, up to {modes.frequencies_hz[-1]:.4g} Hz)"
-        )
-    f = modes.frequencies_hz
-    f1 = float(f[deck[0]])
-    f3 = float(f[deck[min(2, deck.size - 1)]])
-    return max(EN_MIN_FILTER_HZ, 1.5 * f1, f3)
-
-
-def filter_gain(f_hz: np.ndarray | float, cutoff_hz: float, order: int = FILTER_ORDER) -> np.ndarray:
-    """Amplitude gain of the zero-phase (forward–backward) Butterworth low-pass, 1/(1 + (f/f_c)^(2·order))."""
-    return 1.0 / (1.0 + (np.asarray(f_hz, dtype=float) / cutoff_hz) ** (2 * order))
-
-
-def filter_leakage_factor(tolerance: float, order: int = FILTER_ORDER) -> float:
-    """f/f_c above which the zero-phase filter passes less than ``tolerance`` of an amplitude [-].
-
-    With order 4 and tolerance 0.005 this is 199^(1/8) = 1.94: modes above 1.94·f_EN can
-    change a filtered peak by at most 0.5 % of their own (unfiltered) contribution.
-    """
-    if not 0.0 < tolerance < 1.0:
-        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
-    return float((1.0 / tolerance - 1.0) ** (1.0 / (2 * order)))
-
-
-def lowpass(history: np.ndarray, dt: float, cutoff_hz: float | None, order: int = FILTER_ORDER) -> np.ndarray:
-    """Zero-phase Butterworth low-pass of histories that start at rest (last axis is time, step ``dt`` [s]).
-
-    Before the first sample the structure was at rest, so the record is extended by zeros
-    there; after the last it is mirrored (the record's end is arbitrary). Both extensions
-    span one period of the cut-off. ``cutoff_hz`` None, or at or above the Nyquist
-    frequency 1/(2 dt), returns the input: such a run holds nothing above it to remove.
-    The last `edge_time` of the result is still touched by the mirror; `passage_metrics`
-    leaves it out of the peaks.
-    """
-    h = np.asarray(history, dtype=float)
-    if cutoff_hz is None or cutoff_hz >= 0.5 / dt or h.size == 0:
-        return h
-    sos = sig.butter(order, cutoff_hz, fs=1.0 / dt, output="sos")
-    pad = min(int(np.ceil(1.0 / (cutoff_hz * dt))), h.shape[-1] - 1)
-    # scipy's default odd padding pins the filtered ends to the raw end samples, and both
-    # ends are shocks here (t = 0: a wheel load appears; the end: undamped ringing).
-    lead = np.zeros(h.shape[:-1] + (pad,))
-    tail = h[..., -2 : -pad - 2 : -1]
-    ext = np.concatenate([lead, h, tail], axis=-1)
-    return sig.sosfiltfilt(sos, ext, axis=-1, padtype=None)[..., pad : pad + h.shape[-1]]
 
 
 def edge_time(cutoff_hz: float | None) -> float:
@@ -162,7 +85,7 @@ def passage_metrics(
     static_loads : ndarray, shape (n_w,)
         Static wheel loads W [N] (`TrainMatrices.static_loads`), removed from the contact forces.
     filter_hz : float or None
-        Low-pass cut-off for deck acceleration and contact force [Hz] (`en1991_filter_hz`).
+        Low-pass cut-off for deck acceleration and contact force [Hz] (`fe_frame.codes.en1990.deck_cutoff_hz`).
     deck_points : sequence of str, optional
         Names of the result's vertical deck points; all points if None.
     """

@@ -11,9 +11,10 @@ The rule
        f_cut = max(κ·f_EN, 1.5·f_dom, 1.5·V/a_min, 1.5·V/l_e)
 
    - f_EN = max(30 Hz, 1.5·f₁, f₃) of the deck (EN 1990 A2.4.4.2.1(4)P), the band in which
-     deck accelerations count; κ = (1/tol − 1)^(1/8) (1.94 for tol = 0.5 %) is where the
-     zero-phase order-4 filter of `fe_frame.reduction.error` passes less than the
-     tolerance, so the free vibration of a mode above κ·f_EN moves a filtered peak by less
+     deck accelerations count; κ = 1 + 0.1·arccos(2·tol − 1)/π (1.0955 for tol = 0.5 %) is
+     where the EN filter `fe_frame.post.filters.lowpass` (gain 1 up to f_EN, raised-cosine
+     roll-off to 0 at 1.1·f_EN) passes less than the tolerance, so the free vibration of a
+     mode above κ·f_EN moves a filtered peak by less
      than that share of its own size (its quasi-static response is step 2's business);
    - f_dom, the mode carrying most of the static deck deflection under the train (the
      resonating deck mode of thesis §2.4/§4: mode 2 of the 1-storey frame, N + 1 of the
@@ -72,10 +73,11 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
+from fe_frame.codes.en1990 import deck_cutoff_hz
 from fe_frame.fem.modal import Modes, participation, solve_modes
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.static import deck_load_vector
-from fe_frame.reduction.error import en1991_filter_hz, filter_gain, filter_leakage_factor
+from fe_frame.post.filters import filter_gain, leakage_factor
 from fe_frame.reduction.reduced_model import ReducedModel, craig_bampton, deck_boundary_dofs, modal_reduction
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
@@ -254,7 +256,7 @@ def modes_up_to(model: StructureModel, f_hz: float) -> Modes:
 
 def _band(model: StructureModel, scenario: Scenario, modes: Modes, cases: StaticLoadCases, tolerance: float) -> Band:
     part = participation(model.mesh, model.system, modes)
-    f_en = en1991_filter_hz(modes, part)
+    f_en = deck_cutoff_hz(modes.frequencies_hz, part.deck_vertical)
     shapes, amps = cases.modal_contributions(modes)
     contrib = np.max(np.abs(shapes), axis=0) * np.max(np.abs(amps), axis=1)
     k_dom = int(np.argmax(contrib))
@@ -265,7 +267,7 @@ def _band(model: StructureModel, scenario: Scenario, modes: Modes, cases: Static
     f_axle = float(scenario.speed / gaps.min()) if gaps.size else 0.0
     f_elem = float(scenario.speed / model.min_deck_element())
     cut = max(
-        filter_leakage_factor(tolerance) * f_en,
+        leakage_factor(tolerance) * f_en,
         EXCITATION_MARGIN * float(f[k_dom]),
         EXCITATION_MARGIN * f_axle,
         EXCITATION_MARGIN * f_elem,
@@ -405,7 +407,7 @@ def _select_modal(
     leak = _leakage(modes, keep, band)
     rule = (
         f"modal: the {n_band} modes <= {min(band.cutoff_hz, f_max):.3g} Hz; f_cut = {band.cutoff_hz:.3g} Hz = "
-        f"max(1.94*f_EN, 1.5*f_dom, 1.5*V/a, "
+        f"max({leakage_factor(tolerance):.4g}*f_EN, 1.5*f_dom, 1.5*V/a, "
         f"1.5*V/l_e) with f_EN = {band.filter_hz:.3g}, f_dom = {band.dominant_hz:.3g} (mode {band.dominant_mode}), "
         f"V/a = {band.axle_hz:.3g}, V/l_e = {band.element_hz:.3g} Hz; + {len(added)} modes by static deck "
         f"contribution" + (f" ({', '.join(str(j + 1) for j in sorted(added))})" if added else "")

@@ -231,6 +231,10 @@ class BogieCoach:
 
 Vehicle = MovingForce | SprungMass | TwoAxleCar | BogieCoach
 
+#: The vehicle classes by the name a train or scenario file gives as ``type``.
+VEHICLE_TYPES: dict[str, type] = {"BogieCoach": BogieCoach, "TwoAxleCar": TwoAxleCar, "SprungMass": SprungMass,
+                                  "MovingForce": MovingForce}
+
 
 @dataclass(frozen=True)
 class VehicleMatrices:

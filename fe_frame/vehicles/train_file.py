@@ -35,11 +35,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
+from fe_frame.vehicles.models import VEHICLE_TYPES
 from fe_frame.vehicles.train import Train
-
-VEHICLE_TYPES = {"BogieCoach": BogieCoach, "TwoAxleCar": TwoAxleCar, "SprungMass": SprungMass,
-                 "MovingForce": MovingForce}
 
 
 def load_train(path: str | Path) -> tuple[str, Train]:

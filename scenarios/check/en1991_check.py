@@ -18,14 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fe_frame.codes.en1991 import (
-    COMFORT_LEVELS,
-    DESIGN_SPEED_FACTOR,
-    CheckResult,
-    CheckSettings,
-    comfort_level,
-    run_check,
-)
+from fe_frame.codes.en1990 import COMFORT_LEVELS, comfort_level
+from fe_frame.codes.en1991 import DESIGN_SPEED_FACTOR, CheckResult, CheckSettings, run_check
 from fe_frame.codes.hslm import HSLM_A
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import Train
@@ -230,7 +224,7 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
             f"| {name} | {result.peak_acceleration[r, ja]:.2f}{flag} | {v[ja]:g} | "
             f"{result.static_displacement[r].max() * 1e3:.2f} | {dyn[r, jd]:.3f} | {v[jd]:g} | {comfort} |"
         )
-    levels = ", ".join(f"{n} ≤ {a:g}" for n, a in COMFORT_LEVELS)
+    levels = ", ".join(f"{n} ≤ {a:g}" for a, n in COMFORT_LEVELS)
     lines += [
         "",
         f"Car-body comfort (vehicle-model trains only): max vertical acceleration over body centres and bogie "

@@ -55,12 +55,10 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.scenario import Scenario
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import train_by_names, vehicle_by_name
-from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
+from fe_frame.vehicles.models import VEHICLE_TYPES
 from fe_frame.vehicles.train import Train
 from scenarios.files.structure_file import structure_from_mapping
 
-VEHICLE_TYPES = {"BogieCoach": BogieCoach, "TwoAxleCar": TwoAxleCar, "SprungMass": SprungMass,
-                 "MovingForce": MovingForce}
 _TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs"}
 _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}

@@ -18,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from scenarios.sweep.post import COMFORT_LEVELS  # noqa: E402
+from fe_frame.codes.en1990 import COMFORT_LEVELS  # noqa: E402
 
 #: Axis labels with units.
 LABELS = {

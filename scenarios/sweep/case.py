@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from fe_frame.codes.en1990 import worst_comfort
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
@@ -33,7 +34,7 @@ from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 from scenarios.files.sweep_file import Case, SweepFile, SweepOptions
 from scenarios.simulate import simulate
-from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode, worst_comfort
+from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode
 from scenarios.sweep.superposition import single_force_scenario, superpose
 
 #: Cached structure models per worker process; a sweep over crack positions holds one per position.

@@ -19,42 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fe_frame.codes.en1990 import comfort_level
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.postprocess import cancellation_speeds, critical_speeds, static_response
-
-#: EN 1990 A2 (Table A2.9) comfort levels: (upper limit of the peak car-body vertical
-#: acceleration [m/s²], level), the levels the thesis quotes in §5.1.3.
-COMFORT_LEVELS: tuple[tuple[float, str], ...] = ((1.0, "very good"), (1.3, "good"), (2.0, "acceptable"))
-
-#: Level of a car body whose peak vertical acceleration exceeds 2.0 m/s².
-NOT_ACCEPTABLE = "not acceptable"
-
-_ORDER = [lvl for _, lvl in COMFORT_LEVELS] + [NOT_ACCEPTABLE]
-
-
-def comfort_class(peak_acceleration: float) -> str:
-    """EN 1990 A2 comfort level of a car body with peak vertical acceleration ``peak_acceleration`` [m/s²].
-
-    A value on a limit belongs to the better level (the code's limits are "≤ b_v").
-    """
-    a = abs(float(peak_acceleration))
-    if not np.isfinite(a):
-        raise ValueError(f"peak_acceleration must be finite, got {peak_acceleration!r}")
-    for limit, level in COMFORT_LEVELS:
-        if a <= limit:
-            return level
-    return NOT_ACCEPTABLE
-
-
-def worst_comfort(levels: list[str]) -> str:
-    """The worst of several comfort levels (e.g. over the cars of a train)."""
-    if not levels:
-        raise ValueError("worst_comfort needs at least one level, got none")
-    for lvl in levels:
-        if lvl not in _ORDER:
-            raise ValueError(f"comfort level {lvl!r} is unknown; known: {_ORDER}")
-    return max(levels, key=_ORDER.index)
 
 
 def car_body_comfort(peaks: dict[str, float]) -> dict[str, tuple[float, str]]:
@@ -66,7 +34,7 @@ def car_body_comfort(peaks: dict[str, float]) -> dict[str, tuple[float, str]]:
     out: dict[str, tuple[float, str]] = {}
     for key, value in peaks.items():
         if key.endswith(".body.y.acceleration"):
-            out[key[: -len(".y.acceleration")]] = (value, comfort_class(value))
+            out[key[: -len(".y.acceleration")]] = (value, comfort_level(value))
     return out
 
 

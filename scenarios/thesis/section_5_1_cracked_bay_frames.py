@@ -28,10 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
+from fe_frame.codes.en1990 import COMFORT_LEVELS, comfort_level
 from fe_frame.structure.library import cracked_bay_frame
 from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
-from scenarios.sweep.post import COMFORT_LEVELS, comfort_class
 from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, StudyResult, SweepTiming, compare
 from scenarios.thesis.sweeps import (
     StudySettings,
@@ -282,7 +282,7 @@ def _histories(r: CriticalRow, settings: StudySettings) -> tuple[StudySweep, lis
         a5 = row["car5.body.y.acceleration"]
         a_worst = row["comfort.a_max_m_s2"]
         findings.append(f"{r.bays}-bay at {which} = {v:.0f} m/s: 5th sprung mass peak acceleration {a5:.2f} m/s² "
-                        f"('{comfort_class(a5)}'); worst sprung mass {a_worst:.2f} m/s² ('{comfort_class(a_worst)}')"
+                        f"('{comfort_level(a5)}'); worst sprung mass {a_worst:.2f} m/s² ('{comfort_level(a_worst)}')"
                         + (". Thesis (Figs 5.8c, 5.11c): below 1 m/s² ('very good') at Vc1, above 2 m/s² (not "
                            "acceptable) at Vc2" if r.bays == 1 and j == len(speeds) - 1 else ""))
     return sw, figs, findings

@@ -21,15 +21,13 @@ from fe_frame.codes.en1991 import (
     CheckSettings,
     TrackForm,
     additional_damping,
-    comfort_level,
-    cutoff_frequency,
     design_damping_ratio,
     design_speeds,
     lower_damping_limit,
-    lowpass,
     run_check,
 )
 from fe_frame.codes.hslm import HSLM_A
+from fe_frame.post.filters import lowpass
 from fe_frame.structure.frames import SimplySupportedBeam
 from fe_frame.structure.section import Section
 
@@ -76,32 +74,13 @@ def test_design_speeds_end_at_1_2_line_speed() -> None:
         design_speeds(300.0, start_kmh=400.0, step_kmh=5.0)
 
 
-def test_cutoff_limits_and_comfort() -> None:
-    assert cutoff_frequency(4.0, 36.0) == 36.0  # f3 governs
-    assert cutoff_frequency(25.0, 28.0) == 37.5  # 1.5 f1 governs
-    assert cutoff_frequency(2.0, 9.0) == 30.0  # the 30 Hz floor
+def test_acceleration_limits_and_bad_settings() -> None:
     assert CheckSettings(300, "prestressed-concrete", "ballasted").acceleration_limit == 3.5
     assert CheckSettings(300, "prestressed-concrete", TrackForm.DIRECT_FASTENING).acceleration_limit == 5.0
-    assert [comfort_level(a) for a in (0.9, 1.2, 1.9, 2.1)] == ["very good", "good", "acceptable", "not acceptable"]
     with pytest.raises(ValueError, match="bridge type must be one of"):
         CheckSettings(300, "timber", "ballasted")
     with pytest.raises(ValueError, match="track form"):
         CheckSettings(300, "steel-composite", "slab")
-
-
-def test_lowpass_keeps_the_band_and_removes_above() -> None:
-    dt = 1e-3
-    t = np.arange(0, 4.0, dt)
-    low = np.sin(2 * np.pi * 29.0 * t)  # just below a 30 Hz cut-off
-    high = 0.5 * np.sin(2 * np.pi * 45.0 * t)  # above the 33 Hz end of the roll-off
-    out = lowpass(low + high, dt, 30.0)
-    # Away from the record's ends (0.25 s ≈ the 1/(3 Hz) decay time of the filter's impulse
-    # response, set by its 3 Hz roll-off), the kept sine comes through within 1 % of its
-    # amplitude and the removed one is gone; at the very ends the extension's jump in r''
-    # leaves an error (measured: 14 % in the last sample).
-    inner = slice(250, -250)
-    assert np.max(np.abs(out[inner] - low[inner])) < 0.01
-    assert np.max(np.abs(lowpass(high, dt, 30.0)[inner])) < 0.005
 
 
 # --- HSLM envelope of a simply supported beam against the closed form -------------------------

@@ -5,16 +5,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fe_frame.fem.modal import participation, solve_modes
+from fe_frame.fem.modal import solve_modes
 from fe_frame.fem.model import StructureModel
-from fe_frame.reduction.error import (
-    en1991_filter_hz,
-    filter_gain,
-    filter_leakage_factor,
-    lowpass,
-    passage_metrics,
-    relative_errors,
-)
+from fe_frame.post.filters import leakage_factor
+from fe_frame.reduction.error import passage_metrics, relative_errors
 from fe_frame.reduction.mode_selection import (
     DEFAULT_METHOD,
     STEPS_PER_PERIOD,
@@ -31,45 +25,6 @@ from fe_frame.vehicles.train import Train
 from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, prepare
 
 TARGET = 0.005  # issue 7: every metric within 0.5 % of the full-FE reference
-
-
-# --- the filter -------------------------------------------------------------------------
-
-
-def test_filter_leakage_factor_is_where_the_gain_meets_the_tolerance():
-    k = filter_leakage_factor(0.005)
-    assert k == pytest.approx(199 ** (1 / 8), rel=1e-12)
-    assert filter_gain(k * 30.0, 30.0) == pytest.approx(0.005, rel=1e-12)
-    assert filter_gain(30.0, 30.0) == pytest.approx(0.5, rel=1e-12)  # Butterworth: |H|² = 1/2 at the cut-off
-    with pytest.raises(ValueError, match="tolerance"):
-        filter_leakage_factor(1.5)
-
-
-def test_lowpass_keeps_the_band_and_removes_what_lies_above():
-    dt = 1e-3
-    t = np.arange(0.0, 2.0, dt)
-    slow = np.sin(2 * np.pi * 3.0 * t)  # starts at rest, like a passage
-    fast = np.sin(2 * np.pi * 240.0 * t)
-    out = lowpass(np.vstack([slow, slow + fast]), dt, 30.0)
-    inner = slice(100, -100)
-    # 3 Hz lies 10× below the cut-off: gain 1 − 1e-8; the mirror tail and the zero lead
-    # disturb < 1e-3 outside the first and last 0.1 s (measured 4e-5).
-    assert np.abs(out[0, inner] - slow[inner]).max() < 1e-3
-    # 240 Hz = 8 f_c: gain 1/(1 + 8^8) = 6e-8 in steady state; the sine's abrupt start rings
-    # the filter, < 1e-4 after 0.1 s (measured 1.6e-5).
-    assert np.abs(out[1, inner] - out[0, inner]).max() < 1e-4
-    assert lowpass(slow, dt, 600.0) is not None and np.array_equal(lowpass(slow, dt, 600.0), slow)  # above Nyquist
-
-
-def test_en1991_filter_frequency_of_a_simple_beam_is_its_third_mode():
-    # Simply supported 25 m beam (Table 3.1): f_k = k² f_1, f_1 = 4.78 Hz, so
-    # max(30, 1.5 f_1, f_3) = f_3 = 9 f_1 = 43 Hz (10 Hermite elements: f_3 within 0.01 %).
-    beam = structure_by_name("neves_beam")
-    model = StructureModel.build(beam, None, n_modes=12)
-    sec = beam.section
-    f1 = np.pi / (2 * beam.length**2) * np.sqrt(sec.E * sec.I / sec.mass_per_length)
-    f_en = en1991_filter_hz(model.modes, participation(model.mesh, model.system, model.modes))
-    assert f_en == pytest.approx(9 * f1, rel=1e-3)
 
 
 # --- static residual and static correction ----------------------------------------------
@@ -121,7 +76,7 @@ def test_select_keeps_the_band_and_meets_its_own_estimate(viaduct):
     # Every computed mode up to the cut-off is in (step 1), sway modes included.
     assert np.all(np.isin(np.flatnonzero(model.modes.frequencies_hz <= s.band.cutoff_hz) + 1, s.mode_numbers))
     assert f.max() == pytest.approx(s.max_frequency_hz)
-    assert s.band.cutoff_hz == pytest.approx(max(filter_leakage_factor(TARGET) * s.band.filter_hz,
+    assert s.band.cutoff_hz == pytest.approx(max(leakage_factor(TARGET) * s.band.filter_hz,
                                                  1.5 * s.band.dominant_hz, 1.5 * s.band.axle_hz,
                                                  1.5 * s.band.element_hz))
     assert s.static_residual <= TARGET and s.estimated_error <= TARGET

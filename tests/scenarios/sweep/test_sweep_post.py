@@ -12,16 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fe_frame.codes.en1990 import NOT_ACCEPTABLE, comfort_level, worst_comfort
 from fe_frame.post.postprocess import free_vibration_spectrum
-from scenarios.sweep.post import (
-    NOT_ACCEPTABLE,
-    car_body_comfort,
-    comfort_class,
-    compare_speeds,
-    local_extrema,
-    match_mode,
-    worst_comfort,
-)
+from scenarios.sweep.post import car_body_comfort, compare_speeds, local_extrema, match_mode
 
 
 @pytest.mark.parametrize(("a", "level"), [
@@ -29,7 +22,7 @@ from scenarios.sweep.post import (
     (1.31, "acceptable"), (2.0, "acceptable"), (2.01, NOT_ACCEPTABLE),
 ])
 def test_comfort_levels_of_en_1990(a: float, level: str) -> None:
-    assert comfort_class(a) == level
+    assert comfort_level(a) == level
 
 
 def test_comfort_of_every_car_body_and_the_worst() -> None:
@@ -41,7 +34,7 @@ def test_comfort_of_every_car_body_and_the_worst() -> None:
     with pytest.raises(ValueError, match="comfort level 'meh' is unknown"):
         worst_comfort(["good", "meh"])
     with pytest.raises(ValueError, match="finite"):
-        comfort_class(float("nan"))
+        comfort_level(float("nan"))
 
 
 def test_the_fft_peak_of_a_known_free_vibration_is_matched_to_its_mode() -> None:

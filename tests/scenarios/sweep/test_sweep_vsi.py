@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fe_frame.codes.en1990 import comfort_level
 from fe_frame.fem.model import StructureModel
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
@@ -16,7 +17,6 @@ from fe_frame.vehicles.train import Train
 from scenarios.files.sweep_file import parse_sweep
 from scenarios.plotting.animation import member_histories, with_shape_points
 from scenarios.sweep.engine import run_sweep
-from scenarios.sweep.post import comfort_class
 from scenarios.sweep.table import collect, read_table
 
 SWEEP = """
@@ -53,7 +53,7 @@ def test_speed_by_crack_location_sweep_with_comfort(tmp_path: Path) -> None:
     for k in (1, 2, 3):
         levels = cols[f"car{k}.body.comfort"]
         accel = cols[f"car{k}.body.y.acceleration"]
-        assert all(lvl == comfort_class(a) for lvl, a in zip(levels, accel))
+        assert all(lvl == comfort_level(a) for lvl, a in zip(levels, accel))
     np.testing.assert_allclose(cols["comfort.a_max_m_s2"],
                                np.max([cols[f"car{k}.body.y.acceleration"] for k in (1, 2, 3)], axis=0))
     # The crack at the top-beam centre (point 11) softens the deck mode more than one in a column.
