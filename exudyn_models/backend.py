@@ -33,8 +33,9 @@ from exudyn_models.vehicles import add_train
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
-from fe_frame.scenario import Scenario, check_time_step
+from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.reference import SimulationError
+from fe_frame.solver.time_grid import step_count
 
 #: Normal modes kept when neither the scenario nor the caller says how many.
 DEFAULT_N_MODES = 20
@@ -46,14 +47,6 @@ SPECTRAL_RADIUS = 0.9
 #: constraint rows, which a sparse factorisation handles in O(r·n_c²) instead of the dense
 #: O((r + n_c + n_z)³); measured 5–10 % faster than EXUdense at r = 10, 1.3× at r = 100.
 LINEAR_SOLVER = exu.LinearSolverType.EigenSparse
-
-
-def n_steps(t_end: float, dt: float) -> int:
-    """Number of steps of a run to ``t_end`` [s] with step ``dt`` [s], as the reference integrators count."""
-    n = int(round(t_end / dt))
-    if abs(n * dt - t_end) > 1e-9 * max(1.0, t_end):
-        n = int(np.ceil(t_end / dt - 1e-9))
-    return n
 
 
 def check_reduced(reduced: ReducedModel, name: str) -> None:
@@ -220,14 +213,9 @@ class ExudynSweep:
         if record_every < 1 or int(record_every) != record_every:
             raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
         check_time_step(sc.dt, float(self.reduced.omega.max()) / (2 * np.pi), "the highest mode kept")
-        h_min = self.model.min_deck_element()
-        if sc.speed * sc.dt > h_min * (1 + 1e-9):
-            raise ValueError(
-                f"Scenario {sc.name!r}: dt = {sc.dt} s lets an axle at V = {sc.speed} m/s cross more than one "
-                f"deck element ({h_min:.4g} m) per step; use dt <= {h_min / sc.speed:.3g} s"
-            )
+        check_element_crossing(sc, self.model.min_deck_element())
         t_end = sc.duration(self.model.deck.length)
-        n = n_steps(t_end, sc.dt)
+        n = step_count(t_end, sc.dt)
         mbs = self.mbs
         self.contact.configure(sc.speed, sc.x_lead0, sc.dt, n)
         if not self._assembled:

@@ -125,6 +125,22 @@ class Scenario:
         return self.t_end if self.t_end is not None else self.leave_time(deck_length) + self.free_vibration
 
 
+def max_step_for_elements(speed: float, min_element: float) -> float:
+    """The largest dt [s] with which an axle at ``speed`` [m/s] crosses at most one deck element
+    of length ``min_element`` [m] per step (the deck interpolation of both back ends assumes it)."""
+    return min_element / speed
+
+
+def check_element_crossing(scenario: Scenario, min_element: float) -> None:
+    """Refuse a step that lets an axle cross more than one deck element (shortest ``min_element`` [m])."""
+    dt_max = max_step_for_elements(scenario.speed, min_element)
+    if scenario.dt > dt_max * (1 + 1e-9):
+        raise ValueError(
+            f"Scenario {scenario.name!r}: dt = {scenario.dt} s lets an axle at V = {scenario.speed} m/s cross more "
+            f"than one deck element ({min_element:.4g} m) per step; use dt <= {dt_max:.3g} s"
+        )
+
+
 def check_time_step(dt: float, f_max_hz: float, what: str) -> None:
     """Refuse a step giving fewer than 10 steps per period of ``f_max_hz`` (what the run must resolve)."""
     if dt > 1.0 / (10.0 * f_max_hz):

@@ -17,6 +17,7 @@ from typing import ClassVar, Protocol
 import numpy as np
 
 from fe_frame._checks import positive
+from fe_frame.solver.time_grid import step_count
 
 
 class SecondOrderSystem(Protocol):
@@ -42,9 +43,7 @@ class _ImplicitSolver:
         self.system = system
         self.t0 = float(t0)
         self.dt = float(dt)
-        self.n_total = int(round((t_bound - t0) / dt))
-        if abs(self.n_total * dt - (t_bound - t0)) > 1e-9 * max(1.0, t_bound):
-            self.n_total = int(np.ceil((t_bound - t0) / dt - 1e-9))
+        self.n_total = step_count(t_bound - t0, dt)
         self.t_bound = self.t0 + self.n_total * self.dt
         self.X = np.array(X0, dtype=float)
         self.Xd = np.array(Xd0, dtype=float)

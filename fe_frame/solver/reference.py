@@ -9,7 +9,7 @@ import numpy as np
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
-from fe_frame.scenario import Scenario, check_time_step
+from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.integrators import INTEGRATORS
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
@@ -42,13 +42,7 @@ def run_reference(
     t_wall = time.perf_counter()
     if model is None:
         model = StructureModel.build(scenario.structure, scenario.damping)
-    if scenario.speed * scenario.dt > model.min_deck_element() * (1 + 1e-9):
-        raise ValueError(
-            f"Scenario {scenario.name!r}: dt = {scenario.dt} s lets an axle at V = {scenario.speed} m/s cross "
-            f"more than "
-            f"one deck element ({model.min_deck_element():.4g} m) per step; use dt <= "
-            f"{model.min_deck_element() / scenario.speed:.3g} s"
-        )
+    check_element_crossing(scenario, model.min_deck_element())
     if reduced is not None:
         check_time_step(scenario.dt, float(reduced.omega.max()) / (2 * np.pi), "the highest mode kept")
         op = ReducedStructure(reduced)

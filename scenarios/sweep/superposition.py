@@ -23,6 +23,7 @@ import numpy as np
 
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
+from fe_frame.solver.time_grid import sample_times
 from fe_frame.vehicles.models import MovingForce
 from fe_frame.vehicles.train import Train, train_matrices
 
@@ -34,12 +35,7 @@ def is_moving_force_train(train: Train) -> bool:
 
 def time_grid(scenario: Scenario, deck_length: float) -> np.ndarray:
     """The sample times t_n = n·dt [s] of a direct run of ``scenario`` (the integrators' rule), shape (n_t,)."""
-    t_bound = scenario.duration(deck_length)
-    dt = scenario.dt
-    n = int(round(t_bound / dt))
-    if abs(n * dt - t_bound) > 1e-9 * max(1.0, t_bound):
-        n = int(np.ceil(t_bound / dt - 1e-9))
-    return np.arange(n + 1) * dt
+    return sample_times(scenario.duration(deck_length), scenario.dt)
 
 
 def single_force_scenario(series: list[Scenario], deck_length: float) -> Scenario:

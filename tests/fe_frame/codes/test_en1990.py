@@ -42,7 +42,7 @@ def test_deck_modes_skip_the_sway_modes_and_too_few_are_refused():
 
 
 @pytest.mark.parametrize(("a", "level"), [
-    (0.0, "very good"), (1.0, "very good"), (1.01, "good"), (1.3, "good"),
+    (0.0, "very good"), (1.0, "very good"), (1.0001, "good"), (1.3, "good"),
     (1.31, "acceptable"), (2.0, "acceptable"), (2.01, NOT_ACCEPTABLE), (-1.2, "good"),
 ])
 def test_comfort_levels_of_table_a2_9(a: float, level: str) -> None:

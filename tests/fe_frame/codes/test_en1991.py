@@ -15,17 +15,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fe_frame.codes import en1991
 from fe_frame.codes.en1991 import (
     BridgeType,
-    CheckSettings,
     TrackForm,
     additional_damping,
     design_damping_ratio,
     design_speeds,
     lower_damping_limit,
-    run_check,
 )
+from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
+from fe_frame.codes.en1991_sweep import run_check
 from fe_frame.codes.hslm import HSLM_A
 from fe_frame.post.filters import lowpass
 from fe_frame.structure.frames import SimplySupportedBeam
@@ -136,7 +135,7 @@ def closed_form_acceleration(
     return acc
 
 
-def _closed_form_peaks(result: en1991.CheckResult, name: str, n_modes: int) -> tuple[list[float], list[float]]:
+def _closed_form_peaks(result: CheckResult, name: str, n_modes: int) -> tuple[list[float], list[float]]:
     ut = HSLM_A[name]
     s, P = ut.axle_positions(), ut.axle_loads()
     raw, filt = [], []
@@ -150,7 +149,7 @@ def _closed_form_peaks(result: en1991.CheckResult, name: str, n_modes: int) -> t
     return raw, filt
 
 
-def _check_envelope(names: tuple[str, ...], settings: CheckSettings, rtol: float) -> en1991.CheckResult:
+def _check_envelope(names: tuple[str, ...], settings: CheckSettings, rtol: float) -> CheckResult:
     trains = {n: HSLM_A[n].train() for n in names}
     result = run_check(BEAM, trains, settings, workers=2)
     # modes kept: bending 1, 2, 3 (4, 16, 36 Hz ≤ cut-off 36 Hz); the axial mode (52 Hz) is above.

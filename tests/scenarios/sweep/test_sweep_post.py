@@ -12,17 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fe_frame.codes.en1990 import NOT_ACCEPTABLE, comfort_level, worst_comfort
+from fe_frame.codes.en1990 import worst_comfort
 from fe_frame.post.postprocess import free_vibration_spectrum
 from scenarios.sweep.post import car_body_comfort, compare_speeds, local_extrema, match_mode
-
-
-@pytest.mark.parametrize(("a", "level"), [
-    (0.0, "very good"), (1.0, "very good"), (1.0001, "good"), (-1.2, "good"), (1.3, "good"),
-    (1.31, "acceptable"), (2.0, "acceptable"), (2.01, NOT_ACCEPTABLE),
-])
-def test_comfort_levels_of_en_1990(a: float, level: str) -> None:
-    assert comfort_level(a) == level
 
 
 def test_comfort_of_every_car_body_and_the_worst() -> None:
@@ -31,10 +23,6 @@ def test_comfort_of_every_car_body_and_the_worst() -> None:
     c = car_body_comfort(peaks)
     assert c == {"car1.body": (0.4, "very good"), "car2.body": (1.5, "acceptable")}  # bogies are not car bodies
     assert worst_comfort([lvl for _, lvl in c.values()]) == "acceptable"
-    with pytest.raises(ValueError, match="comfort level 'meh' is unknown"):
-        worst_comfort(["good", "meh"])
-    with pytest.raises(ValueError, match="finite"):
-        comfort_level(float("nan"))
 
 
 def test_the_fft_peak_of_a_known_free_vibration_is_matched_to_its_mode() -> None:

@@ -1,0 +1,327 @@
+"""EN 1991-2 dynamic check: the structure's modes up to f_EN, the static reference, and the speed sweep.
+
+Rules (every number carries its clause):
+
+* speeds from a start to the maximum design speed 1.2 × maximum line speed in fixed
+  steps (EN 1991-2 §6.4.6.2(1));
+* structural damping: the lower limits ζ of EN 1991-2 Table 6.6 by bridge type and span
+  L, plus the additional damping Δζ of eq. (6.13) (§6.4.6.3.1(3), Figure 6.15) that
+  accounts for vehicle–bridge mass interaction on spans below 30 m;
+* peak deck acceleration against γ_bt = 3.5 m/s² (ballasted track) and γ_df = 5 m/s²
+  (direct fastening), considering modes up to max(30 Hz, 1.5·f₁, f₃) (EN 1990
+  A2.4.4.2.1(4)P): the structure is reduced to its modes up to that cut-off and the
+  accelerations are low-pass filtered at it;
+* the dynamic factor y_dyn/y_stat and the dynamic enhancement φ'_dyn = y_dyn/y_stat − 1
+  (EN 1991-2 §6.4.6.5), y_stat the largest static response to the same train;
+* car-body vertical acceleration against the comfort levels of EN 1990 Table A2.9
+  (1.0 / 1.3 / 2.0 m/s² for very good / good / acceptable).
+
+The sweep (`run_check`) runs on the reference back end (`fe_frame.solver.reference.run_reference`)
+on the normal-mode model of the structure, records the deck at seven points per span and
+keeps peaks only. Trains of vehicle models run one passage per speed; all moving-force
+trains at one speed come from a single unit-force passage by superposition (the structure
+is linear and time invariant under massless forces), which makes the ten HSLM trains cost
+one run per speed. It knows nothing of HSLM: give it any trains
+(``fe_frame.codes.hslm.hslm_trains()`` for the ten Universal Trains).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Mapping
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from fe_frame._checks import positive, positive_int
+from fe_frame.codes.en1990 import DECK_MODE_SHARE, acceleration_cutoff_hz, deck_mode_indices
+from fe_frame.codes.en1991 import design_damping_ratio, spans
+from fe_frame.codes.en1991_settings import CheckResult, CheckSettings, ModalBasis
+from fe_frame.fem.damping import Modal
+from fe_frame.fem.mesh import mesh_structure
+from fe_frame.fem.modal import participation
+from fe_frame.fem.model import StructureModel
+from fe_frame.fem.points import OutputPoint
+from fe_frame.post.filters import lowpass
+from fe_frame.post.postprocess import max_static_response
+from fe_frame.scenario import max_step_for_elements
+from fe_frame.structure.frames import Structure
+from fe_frame.vehicles.train import Train, train_matrices
+
+# --- modal basis up to the cut-off --------------------------------------------------------
+
+
+def modal_basis(structure: Structure) -> ModalBasis:
+    """Compute enough modes of ``structure`` to reach the EN cut-off and decide which to keep."""
+    mesh = mesh_structure(structure)
+    from fe_frame.fem.assembly import assemble
+    from fe_frame.fem.modal import Modes, solve_modes
+
+    system = assemble(mesh)
+    n_max = int(system.dofs.n_free - np.count_nonzero(np.asarray(abs(system.M).sum(axis=1)).ravel() == 0))
+    n = min(40, n_max)
+    while True:
+        modes: Modes = solve_modes(system, n)
+        share = participation(mesh, system, modes).deck_vertical
+        deck = deck_mode_indices(share)
+        f = modes.frequencies_hz
+        if deck.size >= 3:
+            f_cut = acceleration_cutoff_hz(f[deck[0]], f[deck[2]])
+            if f[-1] > f_cut or n == n_max:
+                break
+        elif n == n_max:
+            raise ValueError(f"the structure has {deck.size} deck modes (vertical deck share >= {DECK_MODE_SHARE}); "
+                             "an EN 1991-2 check needs at least 3 (refine the mesh)")
+        n = min(2 * n, n_max)
+    keep = int(np.count_nonzero(f <= f_cut))
+    return ModalBasis(f, share, float(f[deck[0]]), float(f[deck[2]]), float(f_cut), keep)
+
+
+# --- static reference ---------------------------------------------------------------------
+
+
+def static_maximum(model: StructureModel, train: Train, point: OutputPoint, *, step: float = 0.05) -> float:
+    """Largest |static response| [m] at ``point`` as ``train``'s static axle loads cross the deck
+    (`fe_frame.post.postprocess.max_static_response` with the front end placed every ``step`` [m])."""
+    return abs(max_static_response(model, train, point, resolution=positive("step", step)).value)
+
+
+def deck_points(structure: Structure, per_span: int) -> tuple[np.ndarray, np.ndarray]:
+    """(x of the recording points, x of the midspans) along the deck [m]."""
+    edges = np.concatenate([[0.0], np.cumsum(spans(structure))])
+    frac = np.arange(1, per_span + 1) / (per_span + 1)
+    pts = np.concatenate([a + frac * (b - a) for a, b in zip(edges[:-1], edges[1:])])
+    mids = 0.5 * (edges[:-1] + edges[1:])
+    return np.unique(np.concatenate([pts, mids])), mids
+
+
+def _is_moving_forces(train: Train) -> bool:
+    return all(v.layout().axle_loads for v in train.vehicles)
+
+
+def _body_points(train: Train) -> list[tuple[str, str | None, float]]:
+    """(y DOF, θ DOF or None, lever s_c − s [m]) for each car body's centre and secondary-spring points."""
+    out = []
+    for i, v in enumerate(train.vehicles):
+        lay = v.layout()
+        for b in lay.bodies:
+            if b.is_wheel or b.name != "body":
+                continue
+            y = f"car{i + 1}.body.y"
+            th = f"car{i + 1}.body.theta" if b.inertia is not None else None
+            out.append((y, th, 0.0))
+            if th is not None:
+                out += [(y, th, b.s - sd.s) for sd in lay.springs if sd.upper == "body"]
+    return out
+
+
+# One model per worker process: built once by the pool initializer, used by every run.
+_WORKER: dict = {}
+
+
+def _init_worker(
+    structure: Structure, n_keep: int, zetas: tuple[float, float], points: tuple[OutputPoint, ...]
+) -> None:
+    _WORKER.clear()
+    for zeta in sorted(set(zetas)):
+        model = StructureModel.build(structure, Modal(zeta, n_keep), n_modes=n_keep)
+        _WORKER[zeta] = (model, model.reduced(n_keep))
+    _WORKER["points"] = points
+
+
+def _peaks(acc: np.ndarray, disp: np.ndarray, dt: float, f_cut: float) -> tuple[float, float, int, np.ndarray]:
+    """(filtered peak |a|, raw peak |a|, index of the point of the filtered peak, peak |u| per midspan)."""
+    filt = np.abs(lowpass(acc, dt, f_cut))
+    k = int(np.unravel_index(np.argmax(filt), filt.shape)[0])
+    return float(filt.max()), float(np.abs(acc).max()), k, np.max(np.abs(disp), axis=1)
+
+
+def _scenario(train: Train, speed: float, dt: float, zeta: float, free_vib: float, irregularity, name: str):  # noqa: ANN001, ANN202
+    from fe_frame.scenario import Scenario
+
+    model, reduced = _WORKER[zeta]
+    return Scenario(structure=model.structure, train=train, speed=speed, dt=dt, damping=Modal(zeta, reduced.n),
+                    free_vibration=free_vib, outputs=_WORKER["points"], irregularity=irregularity,
+                    name=f"{name} at {speed * 3.6:.1f} km/h")
+
+
+def _run_vehicles(args: tuple) -> list[tuple]:
+    """One passage of a vehicle-model train: [(i_train, i_speed, peaks..., body peak)]."""
+    from fe_frame.solver.reference import run_reference
+
+    i, j, name, train, speed, dt, zeta, free_vib, f_cut, n_acc, irregularity = args
+    model, reduced = _WORKER[zeta]
+    res = run_reference(_scenario(train, speed, dt, zeta, free_vib, irregularity, name), model=model, reduced=reduced)
+    vals = []
+    for y, th, lever in _body_points(train):
+        a = res.vehicle(y, "acceleration")
+        if th is not None and lever != 0.0:
+            a = a + lever * res.vehicle(th, "acceleration")
+        vals.append(np.max(np.abs(a)))
+    body = float(max(vals)) if vals else np.nan
+    return [(i, j, *_peaks(res.acceleration[:n_acc], res.displacement[n_acc:], dt, f_cut), body)]
+
+
+def _shifted_sum(y: np.ndarray, dy: np.ndarray | None, tau: np.ndarray, P: np.ndarray, dt: float, n: int) -> np.ndarray:
+    """Σ_i P_i·y(t − τ_i) on the grid t_k = k·dt, k < n, from samples y (p, N) of the unit response
+    (zero before 0): cubic Hermite between samples when dy (y's time derivative) is given, else
+    the cubic through the four nearest samples (the sample before t = 0 being 0)."""
+    out = np.zeros((y.shape[0], n))
+    N = y.shape[1]
+    y_pad = np.concatenate([np.zeros((y.shape[0], 1)), y, y[:, -1:]], axis=1) if dy is None else y
+    for P_i, t_i in zip(P, tau, strict=True):
+        first = int(np.ceil(t_i / dt - 1e-9))
+        if first >= n:
+            continue
+        u = (np.arange(first, n) * dt - t_i) / dt  # unit-run time in steps, >= 0
+        m = np.minimum(u.astype(int), N - 2)
+        th = u - m
+        if dy is None:
+            # Lagrange weights of samples m−1, m, m+1, m+2 (y_pad is y shifted by one sample).
+            w0 = -th * (th - 1) * (th - 2) / 6
+            w1 = (th + 1) * (th - 1) * (th - 2) / 2
+            w2 = -(th + 1) * th * (th - 2) / 2
+            w3 = (th + 1) * th * (th - 1) / 6
+            out[:, first:] += P_i * (w0 * y_pad[:, m] + w1 * y_pad[:, m + 1] + w2 * y_pad[:, m + 2]
+                                     + w3 * y_pad[:, m + 3])
+        else:
+            h00, h10 = 2 * th**3 - 3 * th**2 + 1, th**3 - 2 * th**2 + th
+            h01, h11 = -2 * th**3 + 3 * th**2, th**3 - th**2
+            out[:, first:] += P_i * (h00 * y[:, m] + h10 * dt * dy[:, m] + h01 * y[:, m + 1] + h11 * dt * dy[:, m + 1])
+    return out
+
+
+def _run_moving_forces(args: tuple) -> list[tuple]:
+    """All moving-force trains at one speed from one unit-force run (superposition).
+
+    A moving force carries no mass, so the structure stays linear and time invariant: a
+    force P_i entering τ_i = s_i/V after the first adds P_i·h(t − τ_i), h the response to a
+    unit force entering at t = 0. Between samples of h the displacement is interpolated by
+    cubic Hermite (its derivative, the velocity, is recorded) and the acceleration by the
+    cubic through four samples; both errors are O(Δt⁴), below the integrator's O(Δt²).
+    """
+    from fe_frame.solver.reference import run_reference
+
+    j, axles, speed, dt, zeta, free_vib, f_cut, n_acc, deck_length = args
+    model, reduced = _WORKER[zeta]
+    reach = max(float(s.max()) for _, _, s, _ in axles)
+    unit = Train.moving_forces([1.0], positions=[0.0])
+    res = run_reference(_scenario(unit, speed, dt, zeta, free_vib + reach / speed, None, "unit force"),
+                        model=model, reduced=reduced)
+    out = []
+    for i, _name, s, P in axles:
+        t_end = (deck_length + float(s.max())) / speed + free_vib
+        n = min(int(np.floor(t_end / dt + 1e-9)) + 1, res.t.size)
+        tau = s / speed
+        acc = _shifted_sum(res.acceleration[:n_acc], None, tau, P, dt, n)
+        disp = _shifted_sum(res.displacement[n_acc:], res.velocity[n_acc:], tau, P, dt, n)
+        out.append((i, j, *_peaks(acc, disp, dt, f_cut), np.nan))
+    return out
+
+
+def required_profile_range(
+    structure: Structure, trains: Mapping[str, Train], settings: CheckSettings
+) -> tuple[float, float]:
+    """[x_min, x_max] [m] that every wheel of every run of `run_check` crosses (entry at x = 0)."""
+    deck = float(sum(spans(structure)))
+    reach = max(float(np.ptp(train_matrices(t).wheel_s)) for t in trains.values())
+    v_max = float(settings.speeds_kmh.max()) / 3.6
+    return -reach - 1.0, deck + reach + v_max * settings.free_vibration + 1.0
+
+
+def run_check(
+    structure: Structure,
+    trains: Mapping[str, Train],
+    settings: CheckSettings,
+    *,
+    workers: int = 1,
+    progress: Callable[[int, int], None] | None = None,
+    irregularity: Callable | None = None,
+) -> CheckResult:
+    """Run every train at every speed of ``settings`` over ``structure`` and collect the EN 1991-2 peaks.
+
+    Parameters
+    ----------
+    structure : PlaneFrame, SimplySupportedBeam or Cantilever
+    trains : mapping of name -> Train
+        Moving-force trains get ζ + Δζ, trains of vehicle models ζ (Table 6.6 only).
+    settings : CheckSettings
+    workers : int
+        Processes running passages in parallel (1: in this process).
+    progress : callable(done, total), optional
+        Called after each passage.
+    irregularity : callable r(x, derivative), optional
+        Rail profile for every run (it must cover every wheel's path: `required_profile_range`);
+        it moves the vehicles of vehicle-model trains and leaves moving forces unchanged.
+
+    Returns
+    -------
+    CheckResult
+    """
+    positive_int("workers", workers)
+    if not trains:
+        raise ValueError("run_check needs at least one train, got none")
+    basis = modal_basis(structure)
+    span = settings.span if settings.span is not None else max(spans(structure))
+    if settings.damping_ratio is not None:
+        z_mf = z_veh = float(settings.damping_ratio)
+    else:
+        z_mf = design_damping_ratio(span, settings.bridge_type)
+        z_veh = design_damping_ratio(span, settings.bridge_type, vehicle_interaction=False)
+    x_acc, mids = deck_points(structure, settings.points_per_span)
+    points = tuple(OutputPoint(f"a{k}", deck_x=float(x)) for k, x in enumerate(x_acc))
+    points += tuple(OutputPoint(f"mid{k}", deck_x=float(x)) for k, x in enumerate(mids))
+    speeds = settings.speeds_kmh
+    f_top = float(basis.frequencies_hz[basis.n_keep - 1])
+    names = tuple(trains)
+    is_mf = np.array([_is_moving_forces(trains[n]) for n in names])
+
+    _init_worker(structure, basis.n_keep, (z_mf, z_veh), points)
+    model = _WORKER[z_mf][0]
+    dt = 1.0 / (settings.steps_per_period * f_top)
+    # An axle must not cross more than one deck element per step (reference back end).
+    dt = min(dt, max_step_for_elements(speeds.max() / 3.6, model.min_deck_element()))
+    static = np.array([[static_maximum(model, trains[n], OutputPoint("m", deck_x=float(x))) for x in mids]
+                       for n in names])
+
+    mf_axles = []
+    for i, n in enumerate(names):
+        if is_mf[i]:
+            tm = train_matrices(trains[n])
+            order = np.argsort(tm.wheel_s)
+            mf_axles.append((i, n, tm.wheel_s[order] - tm.wheel_s.min(), tm.static_loads[order]))
+    tasks: list[tuple[Callable, tuple]] = []
+    if mf_axles:
+        tasks += [(_run_moving_forces, (j, mf_axles, float(v) / 3.6, dt, z_mf, settings.free_vibration,
+                                        basis.cutoff_hz, x_acc.size, model.deck.length))
+                  for j, v in enumerate(speeds)]
+    tasks += [(_run_vehicles, (i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration,
+                               basis.cutoff_hz, x_acc.size, irregularity))
+              for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]
+    shape = (len(names), speeds.size)
+    a_f, a_raw, a_x, body = np.zeros(shape), np.zeros(shape), np.zeros(shape), np.full(shape, np.nan)
+    disp = np.zeros(shape + (mids.size,))
+
+    def collect(outs: list[tuple], done: int) -> None:
+        for i, j, af, ar, k, d, b in outs:
+            a_f[i, j], a_raw[i, j], a_x[i, j], disp[i, j], body[i, j] = af, ar, x_acc[k], d, b
+        if progress is not None:
+            progress(done, len(tasks))
+
+    if workers == 1:
+        for done, (fn, a) in enumerate(tasks, start=1):
+            collect(fn(a), done)
+    else:
+        with ProcessPoolExecutor(max_workers=min(workers, os.cpu_count() or 1, len(tasks)), initializer=_init_worker,
+                                 initargs=(structure, basis.n_keep, (z_mf, z_veh), points)) as pool:
+            futures = [pool.submit(fn, a) for fn, a in tasks]
+            for done, fut in enumerate(futures, start=1):
+                collect(fut.result(), done)
+    return CheckResult(
+        settings=settings, basis=basis, span=float(span), damping_moving_forces=float(z_mf),
+        damping_vehicles=float(z_veh), dt=float(dt), speeds_kmh=speeds, train_names=names, moving_forces=is_mf,
+        deck_x=x_acc, midspans=mids, peak_acceleration=a_f, peak_acceleration_unfiltered=a_raw,
+        peak_acceleration_x=a_x, peak_displacement=disp, static_displacement=static, car_body_acceleration=body,
+        metadata={"backend": "reference (normal modes up to the cut-off); moving forces by superposition",
+                  "workers": int(workers), "n_runs": len(tasks)},
+    )
