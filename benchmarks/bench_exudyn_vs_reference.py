@@ -30,17 +30,20 @@ import time
 
 import numpy as np
 
-from exudyn_models.backend import ExudynSweep
-from fe_frame.fem.damping import Rayleigh
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
-from fe_frame.results import Result
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.frames import PlaneFrame
-from fe_frame.structure.library import VIADUCT_SECTION, structure_by_name
-from fe_frame.vehicles.library import vehicle_by_name
-from fe_frame.vehicles.train import Train
+from exudyn_models import ExudynSweep
+from fe_frame import (
+    OutputPoint,
+    PlaneFrame,
+    Rayleigh,
+    Result,
+    Scenario,
+    StructureModel,
+    Train,
+    run_reference,
+    structure_by_name,
+    vehicle_by_name,
+)
+from fe_frame.structure.library import VIADUCT_SECTION
 
 SPEED = 50.0  # m/s
 DAMPING = Rayleigh(0.02)

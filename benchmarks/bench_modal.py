@@ -18,10 +18,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from fe_frame import PlaneFrame, mesh_structure, solve_modes
 from fe_frame.fem.assembly import assemble
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.fem.modal import solve_modes
-from fe_frame.structure.frames import PlaneFrame
 from fe_frame.structure.library import VIADUCT_SECTION
 
 BAYS, STOREYS, MEMBER = 10, 5, 25.0

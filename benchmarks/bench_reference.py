@@ -16,15 +16,17 @@ import time
 
 import numpy as np
 
-from fe_frame.fem.damping import Rayleigh
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.frames import PlaneFrame
-from fe_frame.structure.section import Section
-from fe_frame.vehicles.models import BogieCoach
-from fe_frame.vehicles.train import Train
+from fe_frame import (
+    BogieCoach,
+    OutputPoint,
+    PlaneFrame,
+    Rayleigh,
+    Scenario,
+    Section,
+    StructureModel,
+    Train,
+    run_reference,
+)
 
 SECTION = Section(E=2.87e9, A=8.7, I=2.9, mass_per_length=1.2e4)
 COACH = BogieCoach(mv=4.175e4, mw=1.78e3, Jv=2.08e6, d1=8.75, d2=8.75, Ld=3.0, kp=1.18e6, cp=3.92e4,

@@ -24,8 +24,7 @@ import time
 import tracemalloc
 from pathlib import Path
 
-from scenarios.files.sweep_file import parse_sweep
-from scenarios.sweep.engine import run_sweep
+from scenarios import parse_sweep, run_sweep
 
 BEAM = """
 name = "{name}"

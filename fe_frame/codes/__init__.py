@@ -1,1 +1,3 @@
-"""TODO docstring."""
+"""Engineering codes apart from the FE: EN 1990 Annex A2 (acceleration band, comfort), EN 1991-2
+(damping, speeds, limits, the dynamic check) and the HSLM-A trains.
+"""

@@ -1,1 +1,3 @@
-"""TODO docstring."""
+"""The finite-element model: mesh, beam and cracked elements, sparse K and M, modes, damping, static
+response, the deck path and response points, and `StructureModel` that builds them once.
+"""

@@ -1,1 +1,3 @@
-"""TODO docstring."""
+"""Reduced structures: truncated normal modes, static correction and Craig–Bampton (`ReducedModel`),
+the automatic mode selection, and the passage metrics a reduction is judged on.
+"""

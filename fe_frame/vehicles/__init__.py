@@ -1,1 +1,3 @@
-"""TODO docstring."""
+"""Vehicles (moving force, sprung mass, 4-DOF car, 10-DOF coach) as planar multibody layouts, trains of
+them, the thesis's and real trains by name, and train files.
+"""

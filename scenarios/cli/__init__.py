@@ -1,1 +1,3 @@
-"""TODO docstring."""
+"""The ``vsi`` command line: `main` dispatches to one module per subcommand (modes, run, sweep, plot,
+check, study, report).
+"""

@@ -34,17 +34,24 @@ import dataclasses
 import numpy as np
 import pytest
 
-from exudyn_models.backend import ExudynSweep, run_exudyn
-from fe_frame.fem.damping import Modal, Rayleigh
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
-from fe_frame.reduction.reduced_model import craig_bampton, deck_boundary_dofs
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import SimulationError, run_reference
-from fe_frame.structure.library import structure_by_name
-from fe_frame.track.irregularity import CallableProfile, Sinusoid
-from fe_frame.vehicles.library import vehicle_by_name
-from fe_frame.vehicles.train import Train, train_matrices
+from exudyn_models import ExudynSweep, run_exudyn
+from fe_frame import (
+    Modal,
+    OutputPoint,
+    Rayleigh,
+    Scenario,
+    SimulationError,
+    Sinusoid,
+    StructureModel,
+    Train,
+    craig_bampton,
+    run_reference,
+    structure_by_name,
+    vehicle_by_name,
+)
+from fe_frame.reduction.reduced_model import deck_boundary_dofs
+from fe_frame.track.irregularity import CallableProfile
+from fe_frame.vehicles.train import train_matrices
 
 #: Agreement required of every metric, as a fraction of the reference's peak (the issue's 0.5 %).
 TOLERANCE = 0.005

@@ -3,17 +3,8 @@
 import numpy as np
 import pytest
 
-from fe_frame.codes.en1990 import (
-    NOT_ACCEPTABLE,
-    acceleration_cutoff_hz,
-    comfort_level,
-    deck_cutoff_hz,
-    deck_f1_f3,
-    worst_comfort,
-)
-from fe_frame.fem.modal import participation
-from fe_frame.fem.model import StructureModel
-from fe_frame.structure.library import structure_by_name
+from fe_frame import StructureModel, acceleration_cutoff_hz, comfort_level, participation, structure_by_name
+from fe_frame.codes.en1990 import NOT_ACCEPTABLE, deck_cutoff_hz, deck_f1_f3, worst_comfort
 
 
 def test_acceleration_band_takes_the_largest_of_its_three_terms():

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from fe_frame import HSLM_A, CheckResult, CheckSettings, Section, SimplySupportedBeam, lowpass, run_check
 from fe_frame.codes.en1991 import (
     BridgeType,
     TrackForm,
@@ -23,12 +24,6 @@ from fe_frame.codes.en1991 import (
     design_speeds,
     lower_damping_limit,
 )
-from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
-from fe_frame.codes.en1991_sweep import run_check
-from fe_frame.codes.hslm import HSLM_A
-from fe_frame.post.filters import lowpass
-from fe_frame.structure.frames import SimplySupportedBeam
-from fe_frame.structure.section import Section
 
 # --- the code's rules ------------------------------------------------------------------------
 

@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fe_frame.codes.hslm import HSLM_A, TABLE_6_3, UniversalTrain, hslm_a, hslm_trains
+from fe_frame import HSLM_A, hslm_trains, load_train, real_trains
+from fe_frame.codes.hslm import TABLE_6_3, UniversalTrain, hslm_a
 from fe_frame.vehicles.models import GRAVITY
 from fe_frame.vehicles.real_trains import (
     ICE3_CAR,
@@ -21,11 +22,10 @@ from fe_frame.vehicles.real_trains import (
     axle_load_train,
     ice3_train,
     manchester_train,
-    real_trains,
     static_axle_loads,
 )
 from fe_frame.vehicles.train import train_matrices
-from fe_frame.vehicles.train_file import load_train, read_axle_csv, train_from_mapping
+from fe_frame.vehicles.train_file import read_axle_csv, train_from_mapping
 
 #: BeamDyn trainloads.js HSLMA_TABLE: [N, D, dBA, P (kN)] for A1 … A10.
 BEAMDYN_TABLE = [

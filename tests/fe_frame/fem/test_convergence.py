@@ -10,11 +10,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from fe_frame import Cantilever, Section, SimplySupportedBeam, mesh_structure, participation, solve_modes
 from fe_frame.fem.assembly import assemble
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.fem.modal import participation, solve_modes
-from fe_frame.structure.frames import Cantilever, SimplySupportedBeam
-from fe_frame.structure.section import Section
 
 # A slender steel strip: axial modes lie far above the bending modes we compare.
 SEC = Section.rectangular(E=210e9, rho=7800.0, b=0.05, h=0.01)

@@ -5,12 +5,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from fe_frame import Section, mesh_structure, structure_by_name
 from fe_frame.fem.assembly import assemble, element_matrices
 from fe_frame.fem.cracked import cracked_local_stiffness
 from fe_frame.fem.elements import local_mass, local_stiffness, rotation, to_global
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.structure.library import structure_by_name
-from fe_frame.structure.section import Section
 
 # A deep rectangular section (b × h = 0.3 × 0.6 m, concrete-like), one 2.5 m element.
 SEC = Section.rectangular(E=30e9, rho=2500.0, b=0.3, h=0.6)

@@ -11,20 +11,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from fe_frame import Crack, PlaneFrame, Section, crack_at_point, mesh_structure, solve_modes, structure_by_name
 from fe_frame.fem.assembly import assemble
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.fem.modal import solve_modes
-from fe_frame.structure.frames import Crack, PlaneFrame
 from fe_frame.structure.library import (
     IMPLIED_B_H,
     VIADUCT_MEMBER_STATED,
-    crack_at_point,
     cracked_bay_frame,
     cracked_cantilever,
-    structure_by_name,
     viaduct_frame,
 )
-from fe_frame.structure.section import Section
 
 PRESENT_TOL = 5e-4  # 0.05 %: the thesis's own code, printed to 4-5 digits
 ANSYS_TOL = 3e-3  # 0.3 %: BEAM54 vs the thesis's code differs by up to 0.29 %

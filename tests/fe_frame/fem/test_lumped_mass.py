@@ -12,12 +12,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from fe_frame import Cantilever, Section, SimplySupportedBeam, mesh_structure, solve_modes, structure_by_name
 from fe_frame.fem.assembly import assemble
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.fem.modal import solve_modes
-from fe_frame.structure.frames import Cantilever, SimplySupportedBeam
-from fe_frame.structure.library import structure_by_name
-from fe_frame.structure.section import Section
 
 SEC = Section.rectangular(E=210e9, rho=7800.0, b=0.05, h=0.01)
 L = 2.0

@@ -8,13 +8,10 @@ loads), so the tolerance is round-off: 1e-9 relative.
 import numpy as np
 import pytest
 
+from fe_frame import Cantilever, Section, SimplySupportedBeam, mesh_structure, structure_by_name
 from fe_frame.fem.assembly import assemble
 from fe_frame.fem.deck import DeckPath
-from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.static import deck_load_vector, static_deflection
-from fe_frame.structure.frames import Cantilever, SimplySupportedBeam
-from fe_frame.structure.library import structure_by_name
-from fe_frame.structure.section import Section
 
 SEC = Section(E=2.87e9, A=8.7, I=2.9, mass_per_length=2303.0)
 EI = SEC.E * SEC.I

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from fe_frame.post.filters import TRANSITION, filter_gain, leakage_factor, lowpass
+from fe_frame import lowpass
+from fe_frame.post.filters import TRANSITION, filter_gain, leakage_factor
 
 
 def test_gain_is_one_in_the_band_a_raised_cosine_above_and_zero_past_the_roll_off():

@@ -5,18 +5,25 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
-from fe_frame.post.postprocess import (
-    amplitude_spectrum,
-    bogie_coach_axle_loads,
+from fe_frame import (
+    BogieCoach,
+    MovingForce,
+    OutputPoint,
+    Result,
+    SimplySupportedBeam,
+    StructureModel,
+    Train,
     cancellation_speeds,
     critical_speeds,
     dynamic_magnification_factor,
     free_vibration_spectrum,
     impact_factor,
-    influence_line,
     max_static_response,
+)
+from fe_frame.post.postprocess import (
+    amplitude_spectrum,
+    bogie_coach_axle_loads,
+    influence_line,
     mean_dmf,
     result_dmf,
     speed_from_parameter,
@@ -25,11 +32,8 @@ from fe_frame.post.postprocess import (
     suppression_spacings,
     train_axle_loads,
 )
-from fe_frame.results import Result
-from fe_frame.structure.frames import SimplySupportedBeam
 from fe_frame.structure.library import NEVES_SECTION, small_frame
-from fe_frame.vehicles.models import GRAVITY, BogieCoach, MovingForce
-from fe_frame.vehicles.train import Train
+from fe_frame.vehicles.models import GRAVITY
 from scenarios.data import thesis_numbers
 
 THESIS = thesis_numbers()

@@ -5,13 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fe_frame.fem.damping import Rayleigh
-from fe_frame.fem.points import OutputPoint
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.library import structure_by_name
-from fe_frame.vehicles.library import vehicle_by_name
-from fe_frame.vehicles.train import Train
+from fe_frame import OutputPoint, Rayleigh, Scenario, Train, run_reference, structure_by_name, vehicle_by_name
 
 backend = pytest.importorskip("exudyn_models.backend")
 

@@ -5,8 +5,16 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fe_frame.fem.modal import solve_modes
-from fe_frame.fem.model import StructureModel
+from fe_frame import (
+    Scenario,
+    StructureModel,
+    Train,
+    modal_reduction,
+    run_reference,
+    solve_modes,
+    structure_by_name,
+    vehicle_by_name,
+)
 from fe_frame.post.filters import leakage_factor
 from fe_frame.reduction.error import passage_metrics, relative_errors
 from fe_frame.reduction.mode_selection import (
@@ -16,12 +24,6 @@ from fe_frame.reduction.mode_selection import (
     select,
     static_correction,
 )
-from fe_frame.reduction.reduced_model import modal_reduction
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.library import structure_by_name
-from fe_frame.vehicles.library import vehicle_by_name
-from fe_frame.vehicles.train import Train
 from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, prepare
 
 TARGET = 0.005  # issue 7: every metric within 0.5 % of the full-FE reference

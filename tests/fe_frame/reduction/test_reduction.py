@@ -6,13 +6,20 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
+from fe_frame import (
+    Modal,
+    Rayleigh,
+    craig_bampton,
+    mesh_structure,
+    modal_reduction,
+    participation,
+    solve_modes,
+    structure_by_name,
+)
 from fe_frame.fem.assembly import assemble
-from fe_frame.fem.damping import Modal, Rayleigh, damping_model, rayleigh_coefficients
+from fe_frame.fem.damping import damping_model, rayleigh_coefficients
 from fe_frame.fem.deck import DeckPath
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.fem.modal import participation, solve_modes
-from fe_frame.reduction.reduced_model import craig_bampton, deck_boundary_dofs, modal_reduction, select_modes
-from fe_frame.structure.library import structure_by_name
+from fe_frame.reduction.reduced_model import deck_boundary_dofs, select_modes
 
 N_CHECK = 6  # low modes compared with the full model
 

@@ -6,14 +6,21 @@ import re
 
 import pytest
 
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.frames import Crack, PlaneFrame, SimplySupportedBeam
+from fe_frame import (
+    BogieCoach,
+    Crack,
+    MovingForce,
+    OutputPoint,
+    PlaneFrame,
+    Scenario,
+    SimplySupportedBeam,
+    SprungMass,
+    StructureModel,
+    Train,
+    TwoAxleCar,
+    run_reference,
+)
 from fe_frame.structure.library import NEVES_SECTION, small_frame
-from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
-from fe_frame.vehicles.train import Train
 
 BEAM = SimplySupportedBeam(25.0, NEVES_SECTION, 1.0)
 FORCE = Train.of(MovingForce(60822.0), 1)

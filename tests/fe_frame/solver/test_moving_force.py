@@ -17,16 +17,19 @@ import pytest
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from fe_frame.fem.damping import Modal, Rayleigh
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
+from fe_frame import (
+    Modal,
+    MovingForce,
+    OutputPoint,
+    Rayleigh,
+    Scenario,
+    SimplySupportedBeam,
+    StructureModel,
+    Train,
+    run_reference,
+)
 from fe_frame.fem.static import deck_load_vector
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.frames import SimplySupportedBeam
 from fe_frame.structure.library import NEVES_SECTION
-from fe_frame.vehicles.models import MovingForce
-from fe_frame.vehicles.train import Train
 
 L = 25.0
 P = 60822.0

@@ -17,21 +17,31 @@ import numpy as np
 import pytest
 from scipy.signal import find_peaks
 
-from fe_frame.fem.damping import Modal, Rayleigh
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
+from fe_frame import (
+    BogieCoach,
+    Cantilever,
+    Modal,
+    MovingForce,
+    OutputPoint,
+    Rayleigh,
+    Scenario,
+    SimplySupportedBeam,
+    Sinusoid,
+    SprungMass,
+    StructureModel,
+    Train,
+    TwoAxleCar,
+    max_static_response,
+    run_reference,
+)
 from fe_frame.fem.static import deck_load_vector
-from fe_frame.post.postprocess import bogie_coach_axle_loads, influence_line, max_static_response
-from fe_frame.scenario import Scenario
+from fe_frame.post.postprocess import bogie_coach_axle_loads, influence_line
 from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.integrators import INTEGRATORS
-from fe_frame.solver.reference import run_reference
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
-from fe_frame.structure.frames import Cantilever, SimplySupportedBeam
 from fe_frame.structure.library import NEVES_SECTION, small_frame
-from fe_frame.track.irregularity import Sinusoid
-from fe_frame.vehicles.models import GRAVITY, BogieCoach, MovingForce, SprungMass, TwoAxleCar
-from fe_frame.vehicles.train import Train, TrainMatrices, train_matrices
+from fe_frame.vehicles.models import GRAVITY
+from fe_frame.vehicles.train import TrainMatrices, train_matrices
 
 L = 25.0
 MID = (OutputPoint("mid", deck_x=L / 2),)

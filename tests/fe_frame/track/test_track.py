@@ -9,23 +9,16 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
+from fe_frame import DippedJoint, Ramp, Scenario, Section, SimplySupportedBeam, Step, random_profile, spectrum_by_name
 from fe_frame.codes.hslm import hslm_a
-from fe_frame.scenario import Scenario
-from fe_frame.structure.frames import SimplySupportedBeam
-from fe_frame.structure.section import Section
 from fe_frame.track.irregularity import SampledProfile
 from fe_frame.track.profiles import (
-    DippedJoint,
     FRASpectrum,
     GermanSpectrum,
     ISO8608Spectrum,
     ProfileSum,
-    Ramp,
-    Step,
     band_variance,
-    random_profile,
     random_profile_for,
-    spectrum_by_name,
     wheel_path,
 )
 

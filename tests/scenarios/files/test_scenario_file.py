@@ -5,12 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fe_frame.fem.damping import Rayleigh
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.track.irregularity import Sinusoid
-from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass
-from scenarios.cli.run import BUILTIN_DIR, builtin_names
-from scenarios.files.scenario_file import load_scenario, parse_scenario
+from fe_frame import BogieCoach, MovingForce, Rayleigh, Sinusoid, SprungMass, mesh_structure
+from scenarios import BUILTIN_DIR, load_scenario, parse_scenario
+from scenarios.cli.run import builtin_names
 
 BASE = """
 name = "t"

@@ -3,12 +3,11 @@
 import numpy as np
 import pytest
 
+from fe_frame import Cantilever, PlaneFrame, SimplySupportedBeam, mesh_structure, solve_modes, structure_by_name
 from fe_frame.fem.assembly import assemble
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.fem.modal import solve_modes
-from fe_frame.structure.frames import Cantilever, PlaneFrame, SimplySupportedBeam
-from fe_frame.structure.library import NAMES, structure_by_name
-from scenarios.files.structure_file import load_structure, parse_structure
+from fe_frame.structure.library import NAMES
+from scenarios import load_structure
+from scenarios.files.structure_file import parse_structure
 
 FRAME = """
 kind = "frame"

@@ -4,13 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from fe_frame.structure.library import crack_at_point
-from fe_frame.vehicles.library import train_by_names, vehicle_by_name
-from fe_frame.vehicles.models import MovingForce, SprungMass
-from fe_frame.vehicles.train import Train, train_matrices
-from scenarios.data import SWEEPS_DIR
-from scenarios.files.scenario_file import parse_scenario
-from scenarios.files.sweep_file import parse_sweep, retrain
+from fe_frame import MovingForce, SprungMass, Train, crack_at_point, train_by_names, vehicle_by_name
+from fe_frame.vehicles.train import train_matrices
+from scenarios import SWEEPS_DIR, parse_scenario, parse_sweep
+from scenarios.files.sweep_file import retrain
 
 BASE = """
 name = "s"

@@ -6,11 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from fe_frame.fem.model import StructureModel
+from fe_frame import Scenario, StructureModel, Train, structure_by_name
 from fe_frame.reduction.mode_selection import StaticLoadCases, select
-from fe_frame.scenario import Scenario
-from fe_frame.structure.library import structure_by_name
-from fe_frame.vehicles.train import Train
 from scenarios.reduction.study import CASES, QUICK_KEYS, build_train, case_by_key, main, run
 
 PNG = b"\x89PNG\r\n\x1a\n"

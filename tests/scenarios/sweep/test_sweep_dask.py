@@ -7,8 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from scenarios.files.sweep_file import parse_sweep
-from scenarios.sweep.engine import run_sweep
+from scenarios import parse_sweep, run_sweep
 
 distributed = pytest.importorskip("distributed")
 

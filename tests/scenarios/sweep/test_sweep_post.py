@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fe_frame import free_vibration_spectrum
 from fe_frame.codes.en1990 import worst_comfort
-from fe_frame.post.postprocess import free_vibration_spectrum
 from scenarios.sweep.post import car_body_comfort, compare_speeds, local_extrema, match_mode
 
 

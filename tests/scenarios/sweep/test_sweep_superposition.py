@@ -12,13 +12,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.library import structure_by_name
-from fe_frame.vehicles.library import vehicle_by_name
-from fe_frame.vehicles.train import Train
+from fe_frame import OutputPoint, Scenario, StructureModel, Train, run_reference, structure_by_name, vehicle_by_name
 from scenarios.sweep.superposition import single_force_scenario, superpose, time_grid
 
 FRAME = structure_by_name("table_2_1_frame_1_bay")

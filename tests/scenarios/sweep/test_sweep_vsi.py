@@ -7,17 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fe_frame.codes.en1990 import comfort_level
-from fe_frame.fem.model import StructureModel
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.library import structure_by_name
-from fe_frame.vehicles.library import vehicle_by_name
-from fe_frame.vehicles.train import Train
-from scenarios.files.sweep_file import parse_sweep
+from fe_frame import Scenario, StructureModel, Train, comfort_level, run_reference, structure_by_name, vehicle_by_name
+from scenarios import parse_sweep, read_table, run_sweep
 from scenarios.plotting.animation import member_histories, with_shape_points
-from scenarios.sweep.engine import run_sweep
-from scenarios.sweep.table import collect, read_table
+from scenarios.sweep.table import collect
 
 SWEEP = """
 name = "oscillators_5_1"

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fe_frame.post.postprocess import cancellation_speeds
+from fe_frame import cancellation_speeds
 from fe_frame.structure.library import small_frame, storey_frame
 from scenarios.cli.main import main
 from scenarios.cli.study import STUDIES, run_study

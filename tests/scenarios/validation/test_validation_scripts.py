@@ -11,8 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
+from fe_frame import OutputPoint, StructureModel
 from fe_frame.post.postprocess import static_response
 from fe_frame.structure.library import LOU_SECTION, YANG_SECTION, small_frame
 from fe_frame.vehicles.models import GRAVITY
