@@ -276,3 +276,40 @@ def test_vsi_study_lists_and_refuses_unknown_names(capsys: pytest.CaptureFixture
     assert "study '9.9' is unknown" in capsys.readouterr().err
     assert main(["report", "thesis", "--studies", "7", "--out", "/nonexistent"]) == 2
     assert "--studies '7' is unknown" in capsys.readouterr().err
+
+
+# --- the numbers, pinned -------------------------------------------------------------------------
+
+#: Every quick study's numbers, comparisons, findings, figure captions and sweeps on the reference
+#: back end, as written by the code before the study modules were reorganised (issue 13): a
+#: refactoring must leave them as they are.
+PINNED = Path(__file__).with_name("data") / "quick_reference_numbers.json"
+
+
+def _assert_same(ours, pinned, where: str) -> None:  # noqa: ANN001
+    if isinstance(pinned, dict):
+        assert isinstance(ours, dict) and sorted(ours) == sorted(pinned), where
+        for k in pinned:
+            _assert_same(ours[k], pinned[k], f"{where}/{k}")
+    elif isinstance(pinned, list):
+        assert isinstance(ours, (list, tuple)) and len(ours) == len(pinned), where
+        for i, (a, b) in enumerate(zip(ours, pinned)):
+            _assert_same(a, b, f"{where}[{i}]")
+    elif isinstance(pinned, float) and not isinstance(ours, str):
+        # 1e-9: the same machine and libraries give the same bits; this leaves room for BLAS order only
+        assert (math.isnan(pinned) and math.isnan(ours)) or ours == pytest.approx(pinned, rel=1e-9, abs=1e-12), where
+    else:
+        assert ours == pinned, where
+
+
+@pytest.mark.parametrize("name", ["2.3", "2.4", "4", "5.1", "5.2"])
+def test_quick_study_numbers_are_pinned(study, name: str) -> None:  # noqa: ANN001
+    from scenarios.thesis.report import result_json
+
+    pinned = json.loads(PINNED.read_text(encoding="utf-8"))[name]
+    data = json.loads(json.dumps(result_json(study(name)), default=str))
+    ours = {"numbers": data["numbers"],
+            "comparisons": [[c["key"], c["label"], c["ours"], c["status"]] for c in data["comparisons"]],
+            "findings": data["findings"], "figures": [f["caption"] for f in data["figures"]],
+            "sweeps": [[s["name"], s["n_cases"]] for s in data["sweeps"]]}
+    _assert_same(ours, pinned, name)
