@@ -13,6 +13,8 @@ from __future__ import annotations
 import argparse
 
 from scenarios.simulate import BACKENDS
+from scenarios.thesis.report import run_report
+from scenarios.thesis.studies import STUDIES
 
 HELP = "run every thesis study and write the report of our numbers beside the thesis's"
 
@@ -35,9 +37,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Carry out ``vsi report``; returns the exit code."""
-    from scenarios.cli.study import STUDIES
-    from scenarios.thesis.report import run_report
-
     for name in args.studies or ():
         if name not in STUDIES:
             raise ValueError(f"--studies {name!r} is unknown; studies: {', '.join(STUDIES)}")

@@ -146,7 +146,7 @@ class StudyResult:
     Attributes
     ----------
     key : str
-        Study name (`scenarios.cli.study.STUDIES`), e.g. "2.3".
+        Study name (`scenarios.thesis.studies.STUDIES`), e.g. "2.3".
     title : str
     backend : str
     comparisons : list of Comparison

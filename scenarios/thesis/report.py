@@ -1,24 +1,22 @@
 """The thesis report: every study run through the sweep engine, every thesis response number beside ours.
 
-`run_report` runs the studies of `scenarios.cli.study.STUDIES` in order (each into
+`run_report` runs the studies of `scenarios.thesis.studies.STUDIES` in order (each into
 ``OUT/studies/<name>``; their sweeps resume if already stored) and writes
 ``OUT/thesis_report.md``: the run's back end, machine and measured time with the slow
 parts named; one table with every number of ``responses`` in the thesis's reference
 (`scenarios.thesis.compare.THESIS_RESPONSES`) beside ours, the difference and whether it
 agrees; the explanation of every disagreement; each study's figures, findings and
 assumptions; and the assumptions common to all of them. ``OUT/thesis_report.json``
-holds the same numbers.
+holds the same numbers. One study's own files are `scenarios.thesis.study_files`'s.
 """
 
 from __future__ import annotations
 
 import json
-import math
 import os
 import platform
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -26,10 +24,18 @@ from scenarios.thesis.compare import (
     RELATIVE_TOLERANCE,
     SPEED_TOLERANCE_M_S,
     THESIS_RESPONSES,
-    Comparison,
     StudyResult,
     numeric_leaves,
     uncovered,
+)
+from scenarios.thesis.studies import STUDIES, run_study
+from scenarios.thesis.study_files import (
+    TABLE_HEAD,
+    comparison_row,
+    format_number,
+    json_default,
+    result_json,
+    study_section,
 )
 
 #: Findings about the thesis's parameters that hold for every study (fe_frame.structure.library's notes).
@@ -61,100 +67,6 @@ COMMON_ASSUMPTIONS: tuple[str, ...] = (
     "thesis only illustrates are coarser (each study says where). Moving-force series come from one single-force "
     "run per speed by superposition (`scenarios.sweep.superposition`).",
 )
-
-
-def _fmt(v: float, unit: str = "") -> str:
-    """A number for the tables: speeds to 0.01 m/s without trailing zeros, others to 4 significant digits."""
-    if not math.isfinite(v):
-        return "—"
-    if abs(v) < 5e-13:
-        v = 0.0  # no "-0" for a difference that rounds away
-    if unit == "m/s":
-        text = f"{v:.2f}".rstrip("0").rstrip(".")
-    else:
-        text = f"{v:.4g}"
-    return "0" if text in ("-0", "-0.0") else text
-
-
-def comparison_row(c: Comparison) -> str:
-    """One Markdown table row: key, what, thesis, ours, difference, relative difference, status."""
-    if c.kind == "input":
-        diff, rel = "", ""
-    else:
-        diff = _fmt(c.difference, c.unit) if math.isfinite(c.ours) else "—"
-        rel = f"{c.relative_difference:+.1%}" if math.isfinite(c.relative_difference) and math.isfinite(c.ours) \
-            else "—"
-    status = {"agrees": "agrees", "differs": "**differs**", "input": "input", "not determined": "**not determined**"}
-    return (f"| `{c.key}` | {c.label} | {_fmt(c.thesis, c.unit)} | {_fmt(c.ours, c.unit)} | {diff} | {rel} | "
-            f"{c.unit} | {status[c.status]} |")
-
-
-TABLE_HEAD = ("| thesis key | quantity | thesis | ours | ours − thesis | rel. | unit | |\n"
-              "| --- | --- | ---: | ---: | ---: | ---: | --- | --- |")
-
-
-def study_section(result: StudyResult, base: Path, *, level: int = 2) -> str:
-    """Markdown of one study: table, disagreements explained, findings, figures, assumptions, timing.
-
-    Figure links are relative to ``base`` (the folder of the Markdown file).
-    """
-    h = "#" * level
-    lines = [f"{h} {result.title}", "",
-             f"Back end: **{result.backend}**; run time {result.wall_time_s:.1f} s.", "", TABLE_HEAD]
-    lines += [comparison_row(c) for c in result.comparisons]
-    lines.append("")
-    notes = [c for c in result.comparisons if c.note and c.kind != "input"]
-    if notes:
-        lines += [f"{h}# How each number was obtained, and why we differ where we do", ""]
-        for c in notes:
-            flag = "**differs** — " if c.status in ("differs", "not determined") else ""
-            lines.append(f"- {flag}*{c.label}* (`{c.key}`): {c.note}.")
-        lines.append("")
-    if result.findings:
-        lines += [f"{h}# Findings", ""] + [f"- {f}" for f in result.findings] + [""]
-    if result.figures:
-        lines += [f"{h}# Figures", ""]
-        for fig in result.figures:
-            rel = os.path.relpath(fig.path, base)
-            lines += [f"**{fig.caption}**", "", f"![{fig.caption}]({rel})", ""]
-    if result.assumptions:
-        lines += [f"{h}# Assumptions", ""] + [f"- {a}" for a in result.assumptions] + [""]
-    if result.sweeps:
-        lines += [f"{h}# Sweeps", "", "| sweep | cases | run now | wall time [s] |", "| --- | ---: | ---: | ---: |"]
-        lines += [f"| {s.name} | {s.n_cases} | {s.n_run} | {s.wall_time_s:.1f} |" for s in result.sweeps]
-        lines.append("")
-    return "\n".join(lines)
-
-
-def result_json(result: StudyResult) -> dict[str, Any]:
-    """``result`` as JSON-ready data (comparisons with their status and differences)."""
-    comps = []
-    for c in result.comparisons:
-        d = asdict(c)
-        d.update(status=c.status, difference=c.difference, relative_difference=c.relative_difference)
-        comps.append(d)
-    return {"key": result.key, "title": result.title, "backend": result.backend, "wall_time_s": result.wall_time_s,
-            "comparisons": comps, "figures": [{"path": str(f.path), "caption": f.caption} for f in result.figures],
-            "findings": result.findings, "assumptions": result.assumptions,
-            "sweeps": [asdict(s) for s in result.sweeps], "numbers": result.numbers}
-
-
-def _json_default(x: Any) -> Any:
-    if hasattr(x, "item"):
-        return x.item()
-    if isinstance(x, Path):
-        return str(x)
-    raise TypeError(f"cannot write {type(x).__name__} as JSON")
-
-
-def write_study(result: StudyResult, out: Path) -> Path:
-    """Write ``out/study.md`` and ``out/result.json`` for one study; returns the Markdown path."""
-    out.mkdir(parents=True, exist_ok=True)
-    md = out / "study.md"
-    md.write_text(study_section(result, out, level=1) + "\n", encoding="utf-8")
-    (out / "result.json").write_text(json.dumps(result_json(result), indent=1, default=_json_default),
-                                     encoding="utf-8")
-    return md
 
 
 def _machine() -> str:
@@ -203,8 +115,8 @@ def report_markdown(results: Sequence[StudyResult], out: Path, *, backend: str, 
         lines += ["Every compared number agrees within the tolerances above.", ""]
     for c in differ:
         unit = f" {c.unit}" if c.unit not in ("", "-") else ""
-        lines.append(f"- *{c.label}* (`{c.key}`): thesis {_fmt(c.thesis, c.unit)}, ours {_fmt(c.ours, c.unit)}{unit}. "
-                     f"{c.note}.")
+        lines.append(f"- *{c.label}* (`{c.key}`): thesis {format_number(c.thesis, c.unit)}, "
+                     f"ours {format_number(c.ours, c.unit)}{unit}. {c.note}.")
     lines += ["", "## Assumptions common to every study", ""] + [f"- {a}" for a in COMMON_ASSUMPTIONS] + [""]
     for r in results:
         lines += [study_section(r, out, level=2), ""]
@@ -216,15 +128,13 @@ def report_markdown(results: Sequence[StudyResult], out: Path, *, backend: str, 
 
 def run_report(out: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
                progress: bool = False, studies: Sequence[str] | None = None) -> Path:
-    """Run the studies (default: all of `scenarios.cli.study.STUDIES`) and write ``thesis_report.md``.
+    """Run the studies (default: all of `scenarios.thesis.studies.STUDIES`) and write ``thesis_report.md``.
 
     Returns
     -------
     Path
         ``out/thesis_report.md``.
     """
-    from scenarios.cli.study import STUDIES, run_study
-
     out = Path(out)
     t0 = time.perf_counter()
     results = []
@@ -237,5 +147,5 @@ def run_report(out: str | Path, *, backend: str = "exudyn", quick: bool = False,
     data = {"backend": backend, "quick": quick, "wall_time_s": wall, "machine": _machine(),
             "studies": [result_json(r) for r in results],
             "uncovered": uncovered([c for r in results for c in r.comparisons])}
-    (out / "thesis_report.json").write_text(json.dumps(data, indent=1, default=_json_default), encoding="utf-8")
+    (out / "thesis_report.json").write_text(json.dumps(data, indent=1, default=json_default), encoding="utf-8")
     return md

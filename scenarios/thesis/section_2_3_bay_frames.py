@@ -30,7 +30,6 @@ the measured speed is the minimum of the single-force free vibration of mode 2 n
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,6 +48,7 @@ from scenarios.thesis.sweeps import (
     modes_for_time_step,
     run_study_sweep,
 )
+from scenarios.thesis.template import study_command, study_runner
 
 KEY = "2.3"
 TITLE = "§2.3 Multi-bay frames under moving forces (Figs 2.8–2.22)"
@@ -709,33 +709,14 @@ def _history_figures(r: SeriesResult, sw: StudySweep, fig_dir: Path) -> tuple[li
 # --- the study ---------------------------------------------------------------------------------
 
 
-def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-        progress: bool = False) -> StudyResult:
-    """Run the §2.3 study into ``out_dir`` and return its numbers beside the thesis's.
+def _study(settings: StudySettings, result: StudyResult) -> None:
+    """The §2.3 study's sweeps, numbers and figures into ``result``.
 
-    Parameters
-    ----------
-    out_dir : str or Path
-        Study folder (sweeps under ``sweeps/``, PNGs under ``figures/``).
-    backend : {"exudyn", "reference"}
-        Back end of every case.
-    quick : bool
-        Coarse grids (1–2 bays, L1 = 1 m, a few speeds; smoke tests).
-    workers : int
-        Local worker processes of the sweep engine.
-    progress : bool
-        Show progress bars.
-
-    Returns
-    -------
-    StudyResult
+    Quick grids: coarse grids (1–2 bays, L1 = 1 m, a few speeds; smoke tests).
     """
-    t0 = time.perf_counter()
-    settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
-    grid = QUICK if quick else FULL
+    grid = QUICK if settings.quick else FULL
     fig_dir = settings.figures
     sweeps: list[StudySweep] = []
-    result = StudyResult(KEY, TITLE, backend)
 
     curves = {}
     for n, L1 in grid.if_frames:
@@ -773,7 +754,6 @@ def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, wo
     result.assumptions.extend(_assumptions(grid))
     result.findings.insert(0, _impact_finding(curves))
     result.sweeps.extend(SweepTiming(s.name, s.n_cases, s.n_run, s.wall_time_s) for s in sweeps)
-    return _finish(result, t0)
 
 
 def _impact_finding(curves: dict[tuple[int, float], ImpactCurves]) -> str:
@@ -819,17 +799,8 @@ def _assumptions(grid: Grid) -> list[str]:
     ]
 
 
-def _finish(result: StudyResult, t0: float) -> StudyResult:
-    from dataclasses import replace
-
-    return replace(result, wall_time_s=time.perf_counter() - t0)
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m scenarios.thesis.section_2_3_bay_frames``."""
-    from scenarios.cli.study import study_main
-
-    return study_main(KEY, argv)
+run = study_runner(KEY, TITLE, _study)
+main = study_command(KEY)
 
 
 if __name__ == "__main__":

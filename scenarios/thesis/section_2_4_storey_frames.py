@@ -19,8 +19,7 @@
 from __future__ import annotations
 
 import math
-import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +38,7 @@ from scenarios.thesis.sweeps import (
     run_study_sweep,
     static_truncation,
 )
+from scenarios.thesis.template import study_command, study_runner
 
 KEY = "2.4"
 TITLE = "§2.4 Multi-storey frames under moving forces (Figs 2.26–2.34)"
@@ -317,30 +317,15 @@ def _point_histories(points: dict[int, list[PeakPoint]], f_hz: dict[int, np.ndar
     return sweeps, figs, findings
 
 
-def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-        progress: bool = False) -> StudyResult:
-    """Run the §2.4 study into ``out_dir`` and return its numbers beside the thesis's.
+def _study(settings: StudySettings, result: StudyResult) -> None:
+    """The §2.4 study's sweeps, numbers and figures into ``result``.
 
-    Parameters
-    ----------
-    out_dir : str or Path
-        Study folder (sweeps under ``sweeps/``, PNGs under ``figures/``).
-    backend : {"exudyn", "reference"}
-    quick : bool
-        Coarse grids (1 storey, Lf/L = 0.5 and 0.7, V = 50 … 75 m/s every 5 m/s, no validation run; smoke tests).
-    workers : int
-    progress : bool
-
-    Returns
-    -------
-    StudyResult
+    Quick grids: coarse grids (1 storey, Lf/L = 0.5 and 0.7, V = 50 … 75 m/s every 5 m/s, no validation run;
+    smoke tests).
     """
-    t0 = time.perf_counter()
-    settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
-    grid = QUICK if quick else FULL
-    result = StudyResult(KEY, TITLE, backend)
+    grid = QUICK if settings.quick else FULL
     sweeps: list[StudySweep] = []
-    if not quick:
+    if not settings.quick:
         sw, fig = _validation(settings)
         sweeps.append(sw)
         result.figures.append(fig)
@@ -353,7 +338,7 @@ def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, wo
         sweeps.append(sw)
         points[n] = peak_points(sw, n, f_hz[n])
         result.figures.append(_surface(sw, n, points[n], f_hz[n], settings.figures))
-        if not quick:
+        if not settings.quick:
             rows = sorted({r for _, r in THESIS_RESPONSES["section_2_4_storey_frames_peak_points_V_Lratio"]
                            [f"{n}_storey"]})
             rows = [float(min(grid.ratios, key=lambda g, r=r: abs(g - r))) for r in rows]
@@ -386,14 +371,10 @@ def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, wo
         + "; the reference back end integrates the full FE model.",
     ])
     result.sweeps.extend(SweepTiming(s.name, s.n_cases, s.n_run, s.wall_time_s) for s in sweeps)
-    return replace(result, wall_time_s=time.perf_counter() - t0)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m scenarios.thesis.section_2_4_storey_frames``."""
-    from scenarios.cli.study import study_main
-
-    return study_main(KEY, argv)
+run = study_runner(KEY, TITLE, _study)
+main = study_command(KEY)
 
 
 if __name__ == "__main__":

@@ -23,8 +23,7 @@ run with ten vehicles at our critical speeds.
 from __future__ import annotations
 
 import math
-import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -44,6 +43,7 @@ from scenarios.thesis.sweeps import (
     run_study_sweep,
     static_truncation,
 )
+from scenarios.thesis.template import study_command, study_runner
 
 KEY = "4"
 TITLE = "§4.1–4.2 Modes of 1–3-bay frames excited by trains of 4-DOF cars and 10-DOF coaches (Figs 4.3–4.12)"
@@ -289,28 +289,12 @@ def _history_sweep(train: TrainCase, bays: int, crits: list[CriticalSpeed], sett
                             f"critical speeds (thesis Fig. {fig_no})"), findings
 
 
-def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-        progress: bool = False) -> StudyResult:
-    """Run the §4 study into ``out_dir`` and return its numbers beside the thesis's.
+def _study(settings: StudySettings, result: StudyResult) -> None:
+    """The §4 study's sweeps, numbers and figures into ``result``.
 
-    Parameters
-    ----------
-    out_dir : str or Path
-        Study folder (sweeps under ``sweeps/``, PNGs under ``figures/``).
-    backend : {"exudyn", "reference"}
-    quick : bool
-        Coarse grid (coaches on the 1-bay frame, V = 39 … 49 m/s every 2 m/s; smoke tests).
-    workers : int
-    progress : bool
-
-    Returns
-    -------
-    StudyResult
+    Quick grids: coarse grid (coaches on the 1-bay frame, V = 39 … 49 m/s every 2 m/s; smoke tests).
     """
-    t0 = time.perf_counter()
-    settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
-    grid = QUICK if quick else FULL
-    result = StudyResult(KEY, TITLE, backend)
+    grid = QUICK if settings.quick else FULL
     sweeps: list[StudySweep] = []
     maps: dict[tuple[str, int], SpeedMaps] = {}
     for train, n in grid.runs:
@@ -328,7 +312,7 @@ def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, wo
             f"{n}-bay, {'4-DOF cars' if tag == '4dof' else 'coaches'}, vertical map at p2: "
             + ", ".join(f"mode {c.mode} peaks at {c.v:.0f} m/s" for c in vertical if math.isfinite(c.v)) + ".")
     for (tag, n), crits in found.items():
-        if quick:
+        if settings.quick:
             crits = crits[1:2]  # one history: the mode-2 critical speed
         sw, fig, finds = _history_sweep(CAR if tag == "4dof" else COACH, n, crits, settings)
         sweeps.append(sw)
@@ -358,14 +342,10 @@ def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, wo
         "Time histories (ten vehicles) at our critical speeds, not the thesis's.",
     ])
     result.sweeps.extend(SweepTiming(s.name, s.n_cases, s.n_run, s.wall_time_s) for s in sweeps)
-    return replace(result, wall_time_s=time.perf_counter() - t0)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m scenarios.thesis.section_4_train_modes``."""
-    from scenarios.cli.study import study_main
-
-    return study_main(KEY, argv)
+run = study_runner(KEY, TITLE, _study)
+main = study_command(KEY)
 
 
 if __name__ == "__main__":

@@ -22,8 +22,7 @@ frames of 35 m members (5 m elements, crack a/h = 0.4 at an element centre):
 from __future__ import annotations
 
 import math
-import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +41,7 @@ from scenarios.thesis.sweeps import (
     run_study_sweep,
     static_truncation,
 )
+from scenarios.thesis.template import study_command, study_runner
 
 KEY = "5.1"
 TITLE = "§5.1 Cracked 1–3-bay frames under ten moving oscillators (Figs 5.3–5.18)"
@@ -288,28 +288,12 @@ def _histories(r: CriticalRow, settings: StudySettings) -> tuple[StudySweep, lis
     return sw, figs, findings
 
 
-def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-        progress: bool = False) -> StudyResult:
-    """Run the §5.1 study into ``out_dir`` and return its numbers beside the thesis's.
+def _study(settings: StudySettings, result: StudyResult) -> None:
+    """The §5.1 study's sweeps, numbers and figures into ``result``.
 
-    Parameters
-    ----------
-    out_dir : str or Path
-        Study folder (sweeps under ``sweeps/``, PNGs under ``figures/``).
-    backend : {"exudyn", "reference"}
-    quick : bool
-        Coarse grid (1-bay frame, ±3 m/s around both critical speeds, no surfaces; smoke tests).
-    workers : int
-    progress : bool
-
-    Returns
-    -------
-    StudyResult
+    Quick grids: coarse grid (1-bay frame, ±3 m/s around both critical speeds, no surfaces; smoke tests).
     """
-    t0 = time.perf_counter()
-    settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
-    grid = QUICK if quick else FULL
-    result = StudyResult(KEY, TITLE, backend)
+    grid = QUICK if settings.quick else FULL
     sweeps: list[StudySweep] = []
     rows: dict[int, CriticalRow] = {}
     for n in grid.bays:
@@ -364,14 +348,10 @@ def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, wo
                     "deflection at point 11)" for n in grid.bays) + "; the reference integrates the full FE model.",
     ])
     result.sweeps.extend(SweepTiming(s.name, s.n_cases, s.n_run, s.wall_time_s) for s in sweeps)
-    return replace(result, wall_time_s=time.perf_counter() - t0)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m scenarios.thesis.section_5_1_cracked_bay_frames``."""
-    from scenarios.cli.study import study_main
-
-    return study_main(KEY, argv)
+run = study_runner(KEY, TITLE, _study)
+main = study_command(KEY)
 
 
 if __name__ == "__main__":

@@ -27,8 +27,7 @@ the thesis finds its DMF maxima (58, 50, 48 m/s).
 from __future__ import annotations
 
 import math
-import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -49,6 +48,7 @@ from scenarios.thesis.sweeps import (
     run_study_sweep,
     static_truncation,
 )
+from scenarios.thesis.template import study_command, study_runner
 
 KEY = "5.2"
 TITLE = "§5.2 Cracked 1–3-storey frames under five coaches (Figs 5.22–5.25)"
@@ -320,28 +320,12 @@ def _histories(r: CentreRow, settings: StudySettings) -> tuple[StudySweep, Figur
                             "DMF and of the largest body displacement (thesis Figs 5.22b, 5.23b)"), finding
 
 
-def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-        progress: bool = False) -> StudyResult:
-    """Run the §5.2 study into ``out_dir`` and return its numbers beside the thesis's.
+def _study(settings: StudySettings, result: StudyResult) -> None:
+    """The §5.2 study's sweeps, numbers and figures into ``result``.
 
-    Parameters
-    ----------
-    out_dir : str or Path
-        Study folder (sweeps under ``sweeps/``, PNGs under ``figures/``).
-    backend : {"exudyn", "reference"}
-    quick : bool
-        Coarse grid (1 storey, V = 52 … 64 m/s every 2 m/s, no crack-location map; smoke tests).
-    workers : int
-    progress : bool
-
-    Returns
-    -------
-    StudyResult
+    Quick grids: coarse grid (1 storey, V = 52 … 64 m/s every 2 m/s, no crack-location map; smoke tests).
     """
-    t0 = time.perf_counter()
-    settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
-    grid = QUICK if quick else FULL
-    result = StudyResult(KEY, TITLE, backend)
+    grid = QUICK if settings.quick else FULL
     sweeps: list[StudySweep] = []
     rows: dict[int, CentreRow] = {}
     surfaces: dict[int, tuple] = {}
@@ -402,14 +386,10 @@ def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, wo
         + "; the reference integrates the full FE model.",
     ])
     result.sweeps.extend(SweepTiming(s.name, s.n_cases, s.n_run, s.wall_time_s) for s in sweeps)
-    return replace(result, wall_time_s=time.perf_counter() - t0)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m scenarios.thesis.section_5_2_cracked_storey_frames``."""
-    from scenarios.cli.study import study_main
-
-    return study_main(KEY, argv)
+run = study_runner(KEY, TITLE, _study)
+main = study_command(KEY)
 
 
 if __name__ == "__main__":

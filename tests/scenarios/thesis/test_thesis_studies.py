@@ -22,7 +22,7 @@ import pytest
 from fe_frame.post.postprocess import cancellation_speeds
 from fe_frame.structure.library import small_frame, storey_frame
 from scenarios.cli.main import main
-from scenarios.cli.study import STUDIES, run_study
+from scenarios.thesis.studies import STUDIES, run_study
 from scenarios.thesis.compare import (
     RELATIVE_TOLERANCE,
     SPEED_TOLERANCE_M_S,
@@ -304,7 +304,7 @@ def _assert_same(ours, pinned, where: str) -> None:  # noqa: ANN001
 
 @pytest.mark.parametrize("name", ["2.3", "2.4", "4", "5.1", "5.2"])
 def test_quick_study_numbers_are_pinned(study, name: str) -> None:  # noqa: ANN001
-    from scenarios.thesis.report import result_json
+    from scenarios.thesis.study_files import result_json
 
     pinned = json.loads(PINNED.read_text(encoding="utf-8"))[name]
     data = json.loads(json.dumps(result_json(study(name)), default=str))
