@@ -38,7 +38,7 @@ from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
 from scenarios.sweep.post import match_mode
 from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, StudyResult, SweepTiming, compare
-from scenarios.thesis.section_2_3_bay_frames import plateau
+from scenarios.thesis.curve_readings import plateau
 from scenarios.thesis.sweeps import (
     StudySettings,
     StudySweep,

@@ -22,7 +22,8 @@ import pytest
 from fe_frame.post.postprocess import cancellation_speeds
 from fe_frame.structure.library import small_frame, storey_frame
 from scenarios.cli.main import main
-from scenarios.thesis.studies import STUDIES, run_study
+from scenarios.thesis.bay_frames_force_series import chain_cancellation_sv
+from scenarios.thesis.bay_frames_impact_factor import small_effect_limit
 from scenarios.thesis.compare import (
     RELATIVE_TOLERANCE,
     SPEED_TOLERANCE_M_S,
@@ -32,13 +33,8 @@ from scenarios.thesis.compare import (
     thesis_number,
     uncovered,
 )
-from scenarios.thesis.section_2_3_bay_frames import (
-    chain_cancellation_sv,
-    plateau,
-    small_effect_limit,
-    window_peak,
-    windowed_extremum,
-)
+from scenarios.thesis.curve_readings import plateau, window_peak, windowed_extremum
+from scenarios.thesis.studies import STUDIES, run_study
 from scenarios.thesis.sweeps import mode_frequencies_hz, modes_for_time_step, static_truncation, toml_text
 
 BACKEND = "reference"
