@@ -15,7 +15,6 @@ DMF whose static reference comes from the full FE model.
 
 from __future__ import annotations
 
-import ctypes
 import math
 import time
 from collections.abc import Mapping
@@ -31,12 +30,9 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.post.postprocess import influence_line
 from fe_frame.structure.frames import Structure
 from scenarios.simulate import check_backend
+from scenarios.sweep.blas_threads import limit_blas_threads
 
 Backend = Literal["exudyn", "reference"]
-
-#: OpenBLAS entry points that set its thread count (scipy-openblas 64- and 32-bit builds, plain OpenBLAS).
-_BLAS_THREAD_SETTERS = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
-                        "openblas_set_num_threads64_", "openblas_set_num_threads")
 
 #: Modes computed when counting those below a cut-off; frames of the thesis have their
 #: 1/(10·dt) cut-off well inside this many.
@@ -160,35 +156,6 @@ def _value(v: Any, where: str) -> str:
     raise ValueError(f"{where}: cannot write {type(v).__name__} {v!r} as TOML")
 
 
-def limit_blas_threads(n: int = 1) -> list[str]:
-    """Set every OpenBLAS loaded in this process to ``n`` threads; returns the libraries set.
-
-    The sweep engine's worker processes are the parallelism. With OpenBLAS's default of
-    one thread per core in each of them, the small dense eigenproblems every case solves
-    (a 117-DOF frame: 2 ms single-threaded) took 30 times longer on 2 cores, and the
-    per-case set-up dominated the moving-force sweeps. Workers are forked from this process
-    and inherit the setting. Where the libraries cannot be found (not Linux, another BLAS)
-    nothing is changed.
-    """
-    try:
-        with open("/proc/self/maps", encoding="utf-8") as fh:
-            paths = sorted({ln.split()[-1] for ln in fh if "openblas" in ln.lower() and ln.split()[-1].startswith("/")})
-    except OSError:
-        return []
-    done = []
-    for path in paths:
-        try:
-            lib = ctypes.CDLL(path)
-        except OSError:
-            continue
-        for name in _BLAS_THREAD_SETTERS:
-            if hasattr(lib, name):
-                getattr(lib, name)(int(n))
-                done.append(path)
-                break
-    return done
-
-
 def run_study_sweep(name: str, data: Mapping[str, Any], settings: StudySettings) -> StudySweep:
     """Run the sweep described by ``data`` (a sweep file as a mapping) on the study's back end.
 
@@ -218,7 +185,7 @@ def run_study_sweep(name: str, data: Mapping[str, Any], settings: StudySettings)
     sweep = parse_sweep(text, source=f"sweep {name}", default_name=name)
     sweep = sweep.with_constant("backend", settings.backend)
     out = settings.out_dir / "sweeps" / name
-    limit_blas_threads(1)
+    limit_blas_threads(1)  # the engine's forked workers inherit it
     t0 = time.perf_counter()
     summary = run_sweep(sweep, out, workers=min(settings.workers, sweep.n_cases), progress=settings.progress)
     wall = time.perf_counter() - t0
