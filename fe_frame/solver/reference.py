@@ -26,6 +26,7 @@ def run_reference(
     model: StructureModel | None = None,
     reduced: ReducedModel | None = None,
     record_every: int = 1,
+    keep_coordinates: bool = False,
 ) -> Result:
     """Integrate ``scenario`` on the full FE model (or on ``reduced``, if given).
 
@@ -38,6 +39,12 @@ def run_reference(
         Integrate this reduced structure instead of the full FE model (same equations).
     record_every : int
         Keep every k-th step in the histories (peaks are still taken from what is kept).
+    keep_coordinates : bool
+        Also return the structure's own coordinates at the kept steps: the reduced
+        coordinates q (modal, or the reduced basis's) of ``reduced``, or the free DOFs u of
+        the full model, as ``metadata["coordinates"]`` and their accelerations as
+        ``metadata["coordinate_accelerations"]``, shape (n_structure_dofs, n_t) each [m, rad
+        or the basis's units; per s²]. For modal contributions, which points cannot give.
     """
     t_wall = time.perf_counter()
     if model is None:
@@ -71,6 +78,7 @@ def run_reference(
     hist = {k: np.empty((R.shape[0], n_keep)) for k in ("d", "v", "a")}
     vz = {k: np.empty((tm.n_z, n_keep)) for k in ("d", "v", "a")}
     cf = np.empty((tm.n_w, n_keep))
+    coords = {k: np.empty((ns, n_keep)) for k in ("d", "a")} if keep_coordinates else None
     wx = np.empty((tm.n_w, n_keep))
 
     def record(j: int) -> None:
@@ -83,6 +91,8 @@ def run_reference(
         y, yd, ydd = system.wheel_motion(kin, u, v, a)
         cf[:, j] = system.contact_forces(kin, y, yd, ydd, X[ns:], Xd[ns:])
         wx[:, j] = kin.x
+        if coords is not None:
+            coords["d"][:, j], coords["a"][:, j] = u, a
 
     record(0)
     j = 1
@@ -94,6 +104,8 @@ def run_reference(
             record(j)
             j += 1
     keep = slice(0, j)
+    extra = {} if coords is None else {"coordinates": coords["d"][:, keep],
+                                       "coordinate_accelerations": coords["a"][:, keep]}
     return Result(
         t=t_hist[keep],
         point_names=tuple(p.name for p in scenario.outputs),
@@ -107,6 +119,6 @@ def run_reference(
             "integrator": scenario.integrator, "scenario": scenario.name, "dt_s": scenario.dt,
             "speed_m_s": scenario.speed, "n_structure_dofs": ns, "n_vehicle_dofs": tm.n_z, "n_wheels": tm.n_w,
             "n_steps": solver.n_steps, "n_column_solves": system.n_column_solves,
-            "wall_time_s": time.perf_counter() - t_wall,
+            "wall_time_s": time.perf_counter() - t_wall, **extra,
         },
     )

@@ -11,7 +11,8 @@ from fe_frame.reduction.mode_selection import StaticLoadCases, select
 from fe_frame.scenario import Scenario
 from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.train import Train
-from scenarios.reduction.study import CASES, QUICK_KEYS, build_train, case_by_key, main, run
+from scenarios.reduction.cases import build_train
+from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, main, run
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -102,3 +103,38 @@ def test_cli_lists_the_cases(capsys):
     assert main(["--list"]) == 0
     listing = capsys.readouterr().out
     assert all(c.key in listing for c in CASES)
+
+
+#: The quick study's cases (cases.json without its CPU times) as written before the study was
+#: reorganised (issue 13): errors, selections, modal contributions must stay as they are.
+PINNED = __import__("pathlib").Path(__file__).with_name("data") / "quick_cases.json"
+TIMING = {"cpu_time_s", "time_ratio", "prepare_time_s", "wall_time_s"}
+
+
+def _without_timing(x):
+    if isinstance(x, dict):
+        return {k: _without_timing(v) for k, v in x.items() if k not in TIMING}
+    if isinstance(x, list):
+        return [_without_timing(v) for v in x]
+    return x
+
+
+def _assert_same(ours, pinned, where):
+    if isinstance(pinned, dict):
+        assert sorted(ours) == sorted(pinned), where
+        for k in pinned:
+            _assert_same(ours[k], pinned[k], f"{where}/{k}")
+    elif isinstance(pinned, list):
+        assert len(ours) == len(pinned), where
+        for i, (a, b) in enumerate(zip(ours, pinned)):
+            _assert_same(a, b, f"{where}[{i}]")
+    elif isinstance(pinned, float):
+        assert (np.isnan(pinned) and np.isnan(ours)) or ours == pytest.approx(pinned, rel=1e-9, abs=1e-15), where
+    else:
+        assert ours == pinned, where
+
+
+def test_quick_study_numbers_are_pinned(quick):
+    _, out = quick
+    ours = _without_timing(json.loads((out / "cases.json").read_text()))
+    _assert_same(ours, json.loads(PINNED.read_text()), "cases")

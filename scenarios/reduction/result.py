@@ -1,0 +1,21 @@
+"""The reduction study's result (`StudyResult`) and its vocabulary: the error target and the variant families."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+#: The target of issue 7 on every metric [-].
+TARGET = 0.005
+
+#: Families of reduced structures, in the order of the tables and figures.
+FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "static-correction", "rule")
+
+
+@dataclass
+class StudyResult:
+    """All cases of one study run, and the files written."""
+
+    cases: list[dict]
+    files: dict[str, Path] = field(default_factory=dict)
+    wall_time_s: float = 0.0
