@@ -49,7 +49,8 @@ from fe_frame.structure.library import NAMES as STRUCTURE_NAMES
 from fe_frame.structure.library import crack_at_point, structure_by_name
 from fe_frame.structure.section import Section
 from fe_frame.track.irregularity import Sinusoid
-from fe_frame.track.profiles import DippedJoint, Ramp, Step, random_profile, spectrum_by_name
+from fe_frame.track.profiles import DippedJoint, Ramp, Step, random_profile
+from fe_frame.track.spectra import spectrum_by_name
 from fe_frame.vehicles.library import VEHICLE_NAMES, train_by_names, vehicle_by_name
 from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
 from fe_frame.vehicles.real_trains import real_trains

@@ -141,10 +141,16 @@ def check_element_crossing(scenario: Scenario, min_element: float) -> None:
         )
 
 
+#: A run resolves a mode with at least this many steps per period (both back ends refuse fewer).
+STEPS_PER_PERIOD = 10
+
+
 def check_time_step(dt: float, f_max_hz: float, what: str) -> None:
-    """Refuse a step giving fewer than 10 steps per period of ``f_max_hz`` (what the run must resolve)."""
-    if dt > 1.0 / (10.0 * f_max_hz):
+    """Refuse a step giving fewer than `STEPS_PER_PERIOD` steps per period of ``f_max_hz`` (what the run
+    must resolve)."""
+    dt_max = 1.0 / (STEPS_PER_PERIOD * f_max_hz)
+    if dt > dt_max:
         raise ValueError(
             f"time step dt = {dt} s is too large for {what} = {f_max_hz:.4g} Hz: "
-            f"it needs dt <= {1.0 / (10.0 * f_max_hz):.3g} s (10 steps per period)"
+            f"it needs dt <= {dt_max:.3g} s ({STEPS_PER_PERIOD} steps per period)"
         )

@@ -66,23 +66,20 @@ accelerations and contact forces, which the full model itself does not converge 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse.linalg as spla
 
 from fe_frame.codes.en1990 import deck_cutoff_hz
 from fe_frame.fem.modal import Modes, participation, solve_modes
 from fe_frame.fem.model import StructureModel
-from fe_frame.fem.static import deck_load_vector
 from fe_frame.post.filters import filter_gain, leakage_factor
 from fe_frame.reduction.reduced_model import ReducedModel, craig_bampton, deck_boundary_dofs, modal_reduction
-from fe_frame.scenario import Scenario
+from fe_frame.reduction.selection_result import Band, Method, ModeSelection
+from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
+from fe_frame.scenario import STEPS_PER_PERIOD, Scenario
 from fe_frame.vehicles.train import train_matrices
 
-Method = Literal["modal", "static-correction", "craig-bampton"]
 METHODS: tuple[str, ...] = ("modal", "static-correction", "craig-bampton")
 
 #: The method `select` uses unless told otherwise (see the module notes for why).
@@ -95,151 +92,9 @@ DEFAULT_TOLERANCE = 0.005
 #: (dynamic amplification 1/(1 − (f_exc/f)²) ≤ 1.8 there; its excess is in ε_s's margin).
 EXCITATION_MARGIN = 1.5
 
-#: The reduced integrator needs this many steps per period of the highest kept mode
-#: (same rule as `fe_frame.scenario.check_time_step`).
-STEPS_PER_PERIOD = 10
-
 #: Modes are first computed up to twice this [Hz] to find the deck modes that fix f_EN
 #: (EN's floor is 30 Hz); `modes_up_to` extends them as the band requires.
 EN_BAND_GUESS_HZ = 30.0
-
-
-@dataclass(frozen=True)
-class Band:
-    """The frequencies the rule looked at [Hz].
-
-    Attributes
-    ----------
-    filter_hz : float
-        f_EN = max(30, 1.5·f₁, f₃) of the deck.
-    dominant_hz : float
-        The mode with the largest static deck contribution under the train.
-    dominant_mode : int
-        Its 1-based number.
-    axle_hz : float
-        V / shortest axle spacing (0 for a single axle).
-    element_hz : float
-        V / shortest deck element.
-    cutoff_hz : float
-        f_cut of step 1.
-    time_step_hz : float
-        1/(10·dt): the highest frequency the scenario's step resolves.
-    """
-
-    filter_hz: float
-    dominant_hz: float
-    dominant_mode: int
-    axle_hz: float
-    element_hz: float
-    cutoff_hz: float
-    time_step_hz: float
-
-
-@dataclass(frozen=True)
-class ModeSelection:
-    """A reduced structure chosen for a scenario.
-
-    Attributes
-    ----------
-    reduced_model : ReducedModel
-    n_modes : int
-        Number of reduced coordinates r (normal modes, plus static vectors or boundary DOFs).
-    rule : str
-        What was kept and why, in one line.
-    estimated_error : float
-        max(static residual, filter leakage) [-]; see the module notes.
-    method : {"modal", "static-correction", "craig-bampton"}
-    mode_numbers : ndarray of int
-        1-based numbers of the normal modes in the basis (fixed-interface modes for CB).
-    n_extra : int
-        Static residual vectors ("static-correction") or boundary DOFs ("craig-bampton"); 0 for "modal".
-    band : Band
-    static_residual : float
-        ε_s [-].
-    filter_leakage : float
-        Filter gain at the lowest normal mode left out [-] (0 if none is left out).
-    limited_by_time_step : bool
-        True if the scenario's dt kept the rule from reaching its band or tolerance.
-    """
-
-    reduced_model: ReducedModel
-    n_modes: int
-    rule: str
-    estimated_error: float
-    method: str
-    mode_numbers: np.ndarray
-    n_extra: int
-    band: Band
-    static_residual: float
-    filter_leakage: float
-    limited_by_time_step: bool
-
-    @property
-    def max_frequency_hz(self) -> float:
-        """Highest frequency of the reduced model [Hz]."""
-        return float(self.reduced_model.omega.max() / (2 * np.pi))
-
-    @property
-    def max_time_step(self) -> float:
-        """Largest dt the reduced model admits, 1/(10·`max_frequency_hz`) [s]."""
-        return 1.0 / (STEPS_PER_PERIOD * self.max_frequency_hz)
-
-
-class StaticLoadCases:
-    """The train's static axle loads at positions along the passage, and their full-FE deck deflection.
-
-    Parameters
-    ----------
-    model : StructureModel
-    scenario : Scenario
-    positions_per_element : int
-        Train positions per deck element length (2: every half element).
-    """
-
-    def __init__(self, model: StructureModel, scenario: Scenario, *, positions_per_element: int = 2) -> None:
-        if int(positions_per_element) != positions_per_element or positions_per_element < 1:
-            raise ValueError(f"positions_per_element must be an integer >= 1, got {positions_per_element!r}")
-        deck = model.deck
-        tm = train_matrices(scenario.train)
-        s = tm.wheel_s - tm.wheel_s.min()
-        W = tm.static_loads
-        step = model.min_deck_element() / positions_per_element
-        leads = np.arange(0.0, deck.length + s.max() + step, step)
-        cols = []
-        for lead in leads:
-            x = lead - s
-            on = deck.on_deck(x)
-            if np.any(on) and np.any(W[on] != 0):
-                cols.append(deck_load_vector(deck, model.system.dofs.n_free, list(zip(x[on], W[on]))))
-        if not cols:
-            raise ValueError(f"scenario {scenario.name!r}: the train puts no static load on the deck")
-        #: (n_free, n_cases) consistent load vectors [N]
-        self.F = np.column_stack(cols)
-        # Deck nodes and element centres: the static peaks lie at one or the other.
-        xs = np.union1d(deck.x_start, 0.5 * (deck.x_start[:-1] + deck.x_start[1:]))
-        #: (n_x,) evaluation points along the deck [m]
-        self.x = xs
-        lu = spla.splu(model.system.K.tocsc())
-        #: (n_free, n_cases) full static displacements [m]
-        self.u = lu.solve(np.asfortranarray(self.F))
-        #: (n_x, n_cases) full static deck deflections [m]
-        self.w = deck.deflection(self.u, xs)
-        self.scale = float(np.max(np.abs(self.w)))
-        if self.scale == 0.0:
-            raise ValueError(f"scenario {scenario.name!r}: the static deck deflection is zero everywhere")
-        self._deck = deck
-
-    def residual(self, reduced: ReducedModel) -> float:
-        """ε_s of ``reduced``: max |w_full − w_reduced| / max |w_full| over deck points and cases [-]."""
-        q = sla.solve(reduced.K, reduced.basis.T @ self.F, assume_a="sym")
-        w_r = reduced.deck_rows(self.x)[0] @ q
-        return float(np.max(np.abs(self.w - w_r)) / self.scale)
-
-    def modal_contributions(self, modes: Modes) -> tuple[np.ndarray, np.ndarray]:
-        """Deck deflections of each mode's static share: (n_x, n_modes) shapes and (n_modes, n_cases) amplitudes."""
-        shapes = self._deck.deflection(modes.shapes, self.x)  # (n_x, n_modes)
-        amps = (modes.shapes.T @ self.F) / modes.omega[:, None] ** 2  # (n_modes, n_cases)
-        return shapes, amps
 
 
 def modes_up_to(model: StructureModel, f_hz: float) -> Modes:
@@ -443,56 +298,6 @@ def _select_static_correction(
     return ModeSelection(
         red, red.n, rule, max(eps, leak), "static-correction", keep + 1, red.n - base.n, band, eps, leak,
         f_max < np.inf and (eps > tolerance or band.cutoff_hz > f_max),
-    )
-
-
-def static_correction(
-    model: StructureModel, base: ReducedModel, cases: StaticLoadCases, n_vectors: int, *,
-    max_frequency_hz: float = np.inf,
-) -> ReducedModel:
-    """``base`` (normal modes) plus its ``n_vectors`` leading static residual vectors.
-
-    The residual R = K⁻¹F − Φ Ω⁻² Φᵀ F of the load cases is what the modes miss of the
-    static deflection; its leading left singular vectors are M-orthonormalised against the
-    modes and among themselves and diagonalised (Ritz vectors), so M = I and K = diag(ω²).
-    Ritz vectors above ``max_frequency_hz`` [Hz] are dropped.
-    """
-    if int(n_vectors) != n_vectors or n_vectors < 0:
-        raise ValueError(f"n_vectors must be an integer >= 0, got {n_vectors!r}")
-    if n_vectors == 0:
-        return base
-    phi = base.basis
-    R = cases.u - phi @ ((phi.T @ cases.F) / base.omega[:, None] ** 2)
-    U, s, _ = np.linalg.svd(R, full_matrices=False)
-    U = U[:, : min(int(n_vectors), int(np.count_nonzero(s > s[0] * 1e-12)))]
-    return _augment(model, base, _m_orthonormal(U, phi, model.system.M), max_frequency_hz)
-
-
-def _m_orthonormal(V: np.ndarray, phi: np.ndarray, M) -> np.ndarray:  # noqa: ANN001
-    """Columns of V made M-orthogonal to φ (twice, for round-off) and M-orthonormal among themselves."""
-    for _ in range(2):
-        V = V - phi @ (phi.T @ (M @ V))
-    G = V.T @ (M @ V)
-    lam, Q = np.linalg.eigh(0.5 * (G + G.T))
-    ok = lam > lam.max() * 1e-12
-    return V @ (Q[:, ok] / np.sqrt(lam[ok]))
-
-
-def _augment(model: StructureModel, base: ReducedModel, psi: np.ndarray, f_max: float) -> ReducedModel:
-    """Normal modes + M-orthonormal static vectors ψ, the ψ block diagonalised (Ritz vectors).
-
-    Ritz vectors above ``f_max`` [Hz] are dropped (a capped time step cannot carry them).
-    """
-    Kpp = psi.T @ (model.system.K @ psi)
-    lam, Q = np.linalg.eigh(0.5 * (Kpp + Kpp.T))
-    om_r = np.sqrt(np.maximum(lam, 0.0))
-    ok = om_r / (2 * np.pi) <= f_max
-    T = np.hstack([base.basis, psi @ Q[:, ok]])
-    om = np.concatenate([base.omega, om_r[ok]])
-    D = T.T @ model.damping.matvec(model.system.M, model.system.K, T)
-    return ReducedModel(
-        M=np.eye(T.shape[1]), K=np.diag(om**2), D=0.5 * (D + D.T), basis=T, dofs=base.dofs, deck=base.deck,
-        kind="static-correction", omega=om, mode_numbers=base.mode_numbers,
     )
 
 

@@ -117,7 +117,8 @@ def run(args: argparse.Namespace) -> int:
     extra = _extra_trains(args.train)
     irregularity = None
     if args.irregularity:
-        from fe_frame.track.profiles import random_profile, spectrum_by_name
+        from fe_frame.track.profiles import random_profile
+        from fe_frame.track.spectra import spectrum_by_name
 
         spectrum = spectrum_by_name(args.irregularity)
         lo, hi = required_profile_range(scenario.structure, select_trains(scenario, args.trains, extra), settings)

@@ -30,7 +30,8 @@ from pathlib import Path
 from typing import Any
 
 from fe_frame.vehicles.models import MovingForce
-from scenarios.files.sweep_file import STRUCTURE_AXES, TRAIN_ONLY, Case, SweepFile
+from scenarios.files.sweep_file import Case, SweepFile
+from scenarios.files.sweep_params import STRUCTURE_AXES, TRAIN_ONLY
 from scenarios.sweep import case as sweep_case
 from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.store import ERROR, atomic_write, case_file, software_version, stored_status, write_case

@@ -17,13 +17,8 @@ from fe_frame import (
 )
 from fe_frame.post.filters import leakage_factor
 from fe_frame.reduction.error import passage_metrics, relative_errors
-from fe_frame.reduction.mode_selection import (
-    DEFAULT_METHOD,
-    STEPS_PER_PERIOD,
-    StaticLoadCases,
-    select,
-    static_correction,
-)
+from fe_frame.reduction.mode_selection import DEFAULT_METHOD, STEPS_PER_PERIOD, select
+from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, prepare
 
 TARGET = 0.005  # issue 7: every metric within 0.5 % of the full-FE reference

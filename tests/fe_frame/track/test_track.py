@@ -12,15 +12,8 @@ from scipy.signal import welch
 from fe_frame import DippedJoint, Ramp, Scenario, Section, SimplySupportedBeam, Step, random_profile, spectrum_by_name
 from fe_frame.codes.hslm import hslm_a
 from fe_frame.track.irregularity import SampledProfile
-from fe_frame.track.profiles import (
-    FRASpectrum,
-    GermanSpectrum,
-    ISO8608Spectrum,
-    ProfileSum,
-    band_variance,
-    random_profile_for,
-    wheel_path,
-)
+from fe_frame.track.profiles import ProfileSum, random_profile_for, wheel_path
+from fe_frame.track.spectra import FRASpectrum, GermanSpectrum, ISO8608Spectrum, band_variance
 
 SPECTRA = [FRASpectrum(1), FRASpectrum(6), GermanSpectrum("low"), GermanSpectrum("high"),
            ISO8608Spectrum("A"), ISO8608Spectrum("D")]

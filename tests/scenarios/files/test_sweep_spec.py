@@ -7,7 +7,7 @@ import pytest
 from fe_frame import MovingForce, SprungMass, Train, crack_at_point, train_by_names, vehicle_by_name
 from fe_frame.vehicles.train import train_matrices
 from scenarios import SWEEPS_DIR, parse_scenario, parse_sweep
-from scenarios.files.sweep_file import retrain
+from scenarios.files.sweep_params import retrain
 
 BASE = """
 name = "s"

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from fe_frame import Scenario, StructureModel, Train, structure_by_name
-from fe_frame.reduction.mode_selection import StaticLoadCases, select
+from fe_frame.reduction.mode_selection import select
+from fe_frame.reduction.static_vectors import StaticLoadCases
 from scenarios.reduction.cases import build_train
 from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, main, run
 

@@ -1,0 +1,186 @@
+"""How a sweep case's parameters change the base scenario: speed, train (cars, spacing), structure
+(bays, storeys, the crack's place and depth), damping and run settings.
+
+`apply_params` is what `scenarios.files.sweep_file.SweepFile.case_scenario` calls for every case.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from fe_frame.fem.mesh import mesh_structure
+from fe_frame.scenario import Scenario
+from fe_frame.structure.frames import Crack, PlaneFrame, Structure
+from fe_frame.structure.library import crack_at_point
+from fe_frame.vehicles.models import MovingForce, SprungMass
+from fe_frame.vehicles.train import Train
+from scenarios.simulate import BACKENDS
+
+#: Sweepable parameters: name -> (value type, description with unit).
+PARAMETERS: dict[str, tuple[type, str]] = {
+    "speed": (float, "train speed V [m/s]"),
+    "spacing": (float, "Lf: distance between the front ends of consecutive vehicles / forces [m]"),
+    "cars": (int, "number of vehicles (or moving forces) in the train"),
+    "crack_point": (int, "thesis point number of the cracked element centre"),
+    "crack_deck_x": (float, "crack position along the deck from its left end [m]"),
+    "crack_member": (int, "0-based member index of the crack"),
+    "crack_position": (float, "crack distance from its member's start node [m]"),
+    "crack_depth": (float, "crack depth ratio a/h [-]"),
+    "bays": (int, "number of bays (each as long as the first)"),
+    "storeys": (int, "number of storeys (each as high as the first)"),
+    "backend": (str, "back end: reference or exudyn"),
+    "n_modes": (int, "modes kept by reduced back ends"),
+    "dt": (float, "time step [s]"),
+    "free_vibration": (float, "free vibration after the last axle leaves [s]"),
+    "integrator": (str, "newmark or wilson"),
+    "zeta": (float, "structural damping ratio [-]"),
+}
+
+_CHOICES = {"backend": BACKENDS, "integrator": ("newmark", "wilson")}
+_CRACK_KEYS = ("crack_point", "crack_deck_x", "crack_member", "crack_position", "crack_depth")
+#: Parameters that only change a moving-force train: cases differing in them share one
+#: single-force run under superposition.
+TRAIN_ONLY = ("spacing", "cars")
+#: Parameters that change the structure (and so its model: mesh, matrices, modes).
+STRUCTURE_AXES = ("bays", "storeys", *_CRACK_KEYS, "zeta")
+
+
+def apply_params(base: Scenario, params: Mapping[str, Any]) -> Scenario:
+    """``base`` with the sweep parameters ``params`` applied (via `dataclasses.replace`).
+
+    Geometry first (bays, storeys), then the crack, the train (cars, spacing) and the
+    run settings; ``backend`` is not part of a scenario and is ignored here.
+    """
+    for k in params:
+        if k not in PARAMETERS:
+            raise ValueError(f"unknown sweep parameter {k!r}; known: {', '.join(PARAMETERS)}")
+    structure = base.structure
+    if "bays" in params or "storeys" in params:
+        structure = _resize(structure, params.get("bays"), params.get("storeys"))
+    if any(k in params for k in _CRACK_KEYS):
+        structure = _move_crack(structure, params)
+    train = base.train
+    if "cars" in params or "spacing" in params:
+        train = retrain(train, cars=params.get("cars"), spacing=params.get("spacing"))
+    damping = base.damping
+    if "zeta" in params:
+        if damping is None:
+            raise ValueError(f"sweep parameter zeta = {params['zeta']!r} needs a [damping] table in the scenario")
+        damping = replace(damping, zeta=float(params["zeta"]))
+    run = {k: params[k] for k in ("speed", "dt", "n_modes", "free_vibration", "integrator") if k in params}
+    label = ",".join(f"{k}={params[k]}" for k in params)
+    return replace(base, structure=structure, train=train, damping=damping,
+                   name=f"{base.name}[{label}]" if label else base.name, **run)
+
+
+def _resize(structure: Structure, bays: int | None, storeys: int | None) -> Structure:
+    if not isinstance(structure, PlaneFrame):
+        raise ValueError(f"sweep parameters bays/storeys need a frame structure, got {type(structure).__name__}")
+    kw: dict[str, Any] = {}
+    if bays is not None:
+        if bays < 1:
+            raise ValueError(f"sweep parameter bays must be >= 1, got {bays!r}")
+        kw["bay_lengths"] = (structure.bay_lengths[0],) * bays
+    if storeys is not None:
+        if storeys < 1:
+            raise ValueError(f"sweep parameter storeys must be >= 1, got {storeys!r}")
+        kw["storey_heights"] = (structure.storey_heights[0],) * storeys
+    return replace(structure, **kw)
+
+
+def _move_crack(structure: Structure, params: Mapping[str, Any]) -> Structure:
+    """Move (or add) the structure's last crack to the location / depth in ``params``."""
+    cracks = tuple(structure.cracks)
+    old = cracks[-1] if cracks else None
+    keep = cracks[:-1] if old is not None else cracks
+    if "crack_depth" in params:
+        depth = float(params["crack_depth"])
+    elif old is not None:
+        depth = old.depth_ratio
+    else:
+        raise ValueError("the structure has no crack to move: give sweep parameter crack_depth (a/h) for the new one")
+    plane = old.plane if old is not None else "strain"
+    located = [k for k in ("crack_point", "crack_deck_x") if k in params]
+    if len(located) > 1 or (located and ("crack_member" in params or "crack_position" in params)):
+        raise ValueError("give one crack location: crack_point, crack_deck_x, or crack_member + crack_position")
+    bare = replace(structure, cracks=keep)
+    if "crack_point" in params:
+        new = crack_at_point(bare, int(params["crack_point"]), depth, plane)
+    elif "crack_deck_x" in params:
+        new = _crack_on_deck(bare, float(params["crack_deck_x"]), depth, plane)
+    elif "crack_member" in params or "crack_position" in params:
+        if old is None and not ("crack_member" in params and "crack_position" in params):
+            raise ValueError("a new crack needs both crack_member and crack_position")
+        member = int(params.get("crack_member", old.member if old else 0))
+        position = float(params.get("crack_position", old.position if old else 0.0))
+        new = Crack(member, position, depth, plane)
+    elif old is not None:
+        new = replace(old, depth_ratio=depth)
+    else:
+        raise ValueError("a new crack needs a location: crack_point, crack_deck_x or crack_member + crack_position")
+    return replace(structure, cracks=keep + (new,))
+
+
+def _crack_on_deck(structure: Structure, x: float, depth: float, plane: str) -> Crack:
+    from fe_frame.fem.assembly import assemble
+    from fe_frame.fem.deck import DeckPath
+
+    mesh = mesh_structure(structure)
+    deck = DeckPath.from_mesh(mesh, assemble(mesh).dofs)
+    if not 0.0 <= x <= deck.length:
+        raise ValueError(f"sweep parameter crack_deck_x = {x!r} m is off the deck (0 .. {deck.length} m)")
+    k, xi = deck.locate(x)
+    e = int(deck.elements[int(k[0])])
+    m = int(mesh.element_member[e])
+    j = mesh.members[m].elements.index(e)
+    return Crack(m, (j + float(xi[0])) * mesh.element_length(e), depth, plane)
+
+
+def _uniform_gap(train: Train) -> float | None:
+    gaps = np.diff(train.offsets)
+    if gaps.size and np.allclose(gaps, gaps[0], rtol=1e-12, atol=1e-12):
+        return float(gaps[0])
+    return None
+
+
+def retrain(train: Train, *, cars: int | None = None, spacing: float | None = None) -> Train:
+    """``train`` with ``cars`` vehicles (its sequence repeated) at front-end spacing ``spacing`` [m].
+
+    Moving forces and sprung masses take the spacing as their length (what `Train.of`
+    then spaces them by); other vehicles keep their length and must fit in ``spacing``.
+    Moving forces at spacing 0 coincide: they become one force carrying their sum.
+    """
+    pattern = train.vehicles
+    n = len(pattern) if cars is None else int(cars)
+    if n < 1:
+        raise ValueError(f"sweep parameter cars must be >= 1, got {cars!r}")
+    vehicles = [pattern[i % len(pattern)] for i in range(n)]
+    if spacing is None:
+        d = _uniform_gap(train)
+        if d is not None or len(pattern) == 1:
+            gap = d if d is not None else pattern[0].layout().length
+            offsets = [i * gap for i in range(n)]
+        else:
+            base_gaps = list(np.diff(train.offsets)) + [pattern[-1].layout().length]
+            offsets = list(np.concatenate([[0.0], np.cumsum([base_gaps[i % len(pattern)] for i in range(n - 1)])]))
+        return Train(tuple(vehicles), tuple(offsets))
+    if spacing < 0:
+        raise ValueError(f"sweep parameter spacing must be >= 0 m, got {spacing!r}")
+    if spacing == 0:
+        if not all(isinstance(v, MovingForce) for v in vehicles):
+            raise ValueError("sweep parameter spacing = 0 is possible for moving forces only (they merge into one)")
+        return Train((MovingForce(float(sum(v.load for v in vehicles)), vehicles[0].length),), (0.0,))
+    out = []
+    for v in vehicles:
+        if isinstance(v, (MovingForce, SprungMass)):
+            out.append(replace(v, length=float(spacing)))
+        else:
+            if v.layout().length > spacing * (1 + 1e-12):
+                raise ValueError(f"sweep parameter spacing = {spacing!r} m is shorter than a "
+                                 f"{type(v).__name__} ({v.layout().length} m long)")
+            out.append(v)
+    return Train(tuple(out), tuple(i * float(spacing) for i in range(n)))
