@@ -23,3 +23,30 @@ def shared_thesis_json() -> dict:
         pytest.skip(f"{SHARED_THESIS_JSON} is absent: this test compares the package's copy of the thesis's numbers "
                     "with the steering repository's file, which lies beside a checkout of the project")
     return json.loads(SHARED_THESIS_JSON.read_text(encoding="utf-8"))
+
+
+#: Tests of the default suite left out of the fast tier (``-m "not slow and not heavy"``): the
+#: studies and end-to-end commands that take seconds each (measured on 2 idle cores: the default
+#: suite 2.3 min, the fast tier ~1 min). Node-id prefixes, relative to the repository root.
+HEAVY = (
+    "tests/scenarios/reduction/test_reduction_study.py",
+    "tests/scenarios/thesis/test_thesis_studies.py",
+    "tests/scenarios/validation/test_validation_scripts.py",
+    "tests/scenarios/cli/test_cli_modes.py::test_frequency_tables_command_line_with_plots",
+    "tests/scenarios/cli/test_cli_check.py",
+    "tests/scenarios/cli/test_cli_sweep.py::test_vsi_plot_draws_the_maps_and_one_case",
+    "tests/scenarios/sweep/test_sweep_post.py::test_a_speed_sweep_finds_resonance",
+    "tests/scenarios/sweep/test_sweep_dask.py",
+    "tests/fe_frame/codes/test_en1991.py",
+    "tests/fe_frame/reduction/test_mode_selection.py::test_default_rule_meets_half_a_percent",
+    "tests/fe_frame/reduction/test_default_mode_selection.py",
+    "tests/exudyn_models/test_exudyn_crosscheck.py::test_exudyn_matches_reference",
+    "tests/exudyn_models/test_exudyn_crosscheck.py::test_reduced_matches_full_fe",
+)
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    heavy = pytest.mark.heavy
+    for item in items:
+        if item.nodeid.startswith(HEAVY):
+            item.add_marker(heavy)
