@@ -47,6 +47,7 @@ from fe_frame.fem.modal import participation
 from fe_frame.reduction.error import PassageMetrics, passage_metrics, relative_errors, worst_error
 from fe_frame.results import Result
 from fe_frame.solver.reference import run_reference
+from fe_frame.solver.time_grid import step_count
 from fe_frame.vehicles.train import train_matrices
 from scenarios.reduction.cases import CASES, QUICK_KEYS, StudyCase, case_by_key
 from scenarios.reduction.report import write_report
@@ -123,7 +124,7 @@ def run_case(case: StudyCase, *, quick: bool = False, exudyn: bool = False) -> d
     band = p.selections["modal"].band
     return {
         "case": {**case.__dict__},
-        "speed_m_s": sc.speed, "dt_s": sc.dt, "n_steps": int(round(sc.duration(model.deck.length) / sc.dt)),
+        "speed_m_s": sc.speed, "dt_s": sc.dt, "n_steps": step_count(sc.duration(model.deck.length), sc.dt),
         "n_free": model.system.dofs.n_free, "n_train_dofs": train_matrices(sc.train).n_z,
         "band": band.__dict__, "f_top_hz": p.f_top,
         "frequencies_hz": [float(x) for x in p.modes_all.frequencies_hz[:40]],
