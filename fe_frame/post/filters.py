@@ -11,8 +11,6 @@ both ends (r and r' stay continuous there, so the ends do not ring).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from fe_frame._checks import non_negative, positive
@@ -31,18 +29,6 @@ def filter_gain(f_hz: np.ndarray | float, f_cut: float, *, transition: float = T
         ramp = (f > f_cut) & (f < f_stop)
         gain = np.where(ramp, 0.5 * (1 + np.cos(np.pi * (f - f_cut) / (f_stop - f_cut))), gain)
     return gain
-
-
-def leakage_factor(tolerance: float, *, transition: float = TRANSITION) -> float:
-    """f/f_cut above which `lowpass` passes less than ``tolerance`` of an amplitude [-].
-
-    The inverse of the raised cosine: 1 + transition·arccos(2·tol − 1)/π (1.0955 for
-    tol = 0.5 % and the default transition): a mode above it moves a filtered peak by less
-    than that share of its own amplitude.
-    """
-    if not 0.0 < tolerance < 1.0:
-        raise ValueError(f"tolerance must lie in (0, 1), got {tolerance!r}")
-    return 1.0 + transition * math.acos(2.0 * tolerance - 1.0) / math.pi
 
 
 def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: float = TRANSITION) -> np.ndarray:
@@ -73,10 +59,11 @@ def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: 
     n = y.shape[-1]
     if n < 3:
         return y.copy()
-    # Point-symmetric ("odd") extension about both end values keeps r and r' continuous, so
-    # the record's ends do not ring (an even mirror leaves a kink, a periodic wrap a jump).
-    first, last = y[..., :1], y[..., -1:]
-    ext = np.concatenate([2 * first - y[..., :0:-1], y, 2 * last - y[..., -2::-1]], axis=-1)
+    # Before the first sample the structure was at rest: zeros, not a mirror. After the last
+    # the record's end is arbitrary: an even mirror. A point-symmetric ("odd") extension would
+    # pin the filtered end to the raw last sample, which carries every mode above the cut-off,
+    # and its influence reaches ~1/(transition·f_cut) back into the record.
+    ext = np.concatenate([np.zeros(y.shape[:-1] + (n - 1,)), y, y[..., -2::-1]], axis=-1)
     gain = filter_gain(np.fft.rfftfreq(ext.shape[-1], dt), f_cut, transition=transition)
     out = np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, n=ext.shape[-1], axis=-1)
     return out[..., n - 1 : 2 * n - 1]

@@ -5,13 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fe_frame.post.filters import leakage_factor
+from fe_frame.reduction.mode_selection import BAND_FACTOR
 
 #: The target of issue 7 on every metric [-].
 TARGET = 0.005
 
-#: κ of the selection rule: modes above κ·f_EN pass the EN filter by less than TARGET of their amplitude.
-KAPPA = leakage_factor(TARGET)
+#: κ of the selection rule (every mode up to κ·f_EN is kept).
+KAPPA = BAND_FACTOR
 
 #: Families of reduced structures, in the order of the tables and figures.
 FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "static-correction", "rule")

@@ -8,8 +8,8 @@ the *same* equations on reduced structures (`fe_frame.solver.reference.run_refer
 * ``first-n``: the first n normal modes, n = 1 … N;
 * ``deck-share``: the modes whose deck-vertical energy share is ≥ 0.1;
 * ``cut-off``: every mode up to f_EN = max(30 Hz, 1.5·f₁, f₃) (EN 1990 A2.4.4.2.1(4)P),
-  up to κ·f_EN (1.0955·f_EN: where the EN filter passes 0.5 %), and the thesis's "N + 1
-  modes" for an N-storey frame (§2.4.4);
+  up to κ·f_EN (the selection rule's band, κ = 1.94), and the thesis's "N + 1 modes" for an
+  N-storey frame (§2.4.4);
 * ``craig-bampton``: u_y of 3 or of all deck nodes as boundary + fixed-interface modes
   up to f_EN;
 * ``static-correction``: the f_EN band or the first N + 1 modes, plus static residual

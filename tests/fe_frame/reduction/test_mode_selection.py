@@ -15,9 +15,8 @@ from fe_frame import (
     structure_by_name,
     vehicle_by_name,
 )
-from fe_frame.post.filters import leakage_factor
 from fe_frame.reduction.error import passage_metrics, relative_errors
-from fe_frame.reduction.mode_selection import DEFAULT_METHOD, STEPS_PER_PERIOD, select
+from fe_frame.reduction.mode_selection import BAND_FACTOR, DEFAULT_METHOD, STEPS_PER_PERIOD, select
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, prepare
 
@@ -73,7 +72,7 @@ def test_select_keeps_the_band_and_meets_its_own_estimate(viaduct):
     # Every computed mode up to the cut-off is in (step 1), sway modes included.
     assert np.all(np.isin(np.flatnonzero(model.modes.frequencies_hz <= s.band.cutoff_hz) + 1, s.mode_numbers))
     assert f.max() == pytest.approx(s.max_frequency_hz)
-    assert s.band.cutoff_hz == pytest.approx(max(leakage_factor(TARGET) * s.band.filter_hz,
+    assert s.band.cutoff_hz == pytest.approx(max(BAND_FACTOR * s.band.filter_hz,
                                                  1.5 * s.band.dominant_hz, 1.5 * s.band.axle_hz,
                                                  1.5 * s.band.element_hz))
     assert s.static_residual <= TARGET and s.estimated_error <= TARGET
