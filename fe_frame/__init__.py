@@ -20,6 +20,7 @@ Everything here is pure numpy/scipy: the Exudyn back end is `exudyn_models`, the
 files and command line are `scenarios`.
 """
 
+from fe_frame._version import package_version
 from fe_frame.codes.en1990 import acceleration_cutoff_hz, comfort_level
 from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
 from fe_frame.codes.en1991_sweep import run_check
@@ -57,7 +58,11 @@ from fe_frame.vehicles.real_trains import real_trains
 from fe_frame.vehicles.train import Train
 from fe_frame.vehicles.train_file import load_train
 
+#: Version of the installed frame-vsi distribution (pyproject.toml), e.g. "0.1.0".
+__version__ = package_version()
+
 __all__ = [
+    "__version__",
     "HSLM_A", "STRUCTURE_NAMES", "VEHICLE_NAMES",
     "BogieCoach", "Cantilever", "CheckResult", "CheckSettings", "Crack", "DippedJoint", "Modal", "ModeSelection",
     "Modes", "MovingForce", "OutputPoint", "PlaneFrame", "Ramp", "Rayleigh", "ReducedModel", "Result", "Scenario",

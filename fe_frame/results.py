@@ -98,6 +98,18 @@ class Result:
             cols[f"{name}.contact_force"] = f
         return cols
 
+    def to_dataframe(self):  # noqa: ANN201 (pandas is imported lazily)
+        """Every history as a ``pandas.DataFrame`` column over time ``t`` [s]; units in ``df.attrs["units"]``."""
+        from fe_frame.result_tables import to_dataframe
+
+        return to_dataframe(self)
+
+    def to_xarray(self):  # noqa: ANN201 (xarray is imported lazily)
+        """The histories as an ``xarray.Dataset`` over t and point / vehicle DOF / wheel, units on every variable."""
+        from fe_frame.result_tables import to_xarray
+
+        return to_xarray(self)
+
     def write(self, directory: str | Path) -> Path:
         """Write ``histories.csv`` (one column per channel, SI units) and ``summary.json``."""
         d = Path(directory)

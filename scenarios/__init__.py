@@ -33,6 +33,7 @@ _EXPORTS = {
     "write_report": "scenarios.check.en1991_check",
     "BUILTIN_DIR": "scenarios.data",
     "SWEEPS_DIR": "scenarios.data",
+    "__version__": "fe_frame",
 }
 
 __all__ = sorted(_EXPORTS)
