@@ -17,6 +17,8 @@ from collections.abc import Sequence
 SUBCOMMANDS: dict[str, str] = {
     "modes": "scenarios.cli.modes",
     "run": "scenarios.cli.run",
+    "compare": "scenarios.cli.compare",
+    "vehicles": "scenarios.cli.vehicles",
     "sweep": "scenarios.cli.sweep",
     "plot": "scenarios.cli.plot",
     "check": "scenarios.cli.check",
@@ -31,6 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="vsi",
         description="Train–bridge (vehicle–structure) interaction on plane frames.",
     )
+    from fe_frame._version import package_version
+
+    parser.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, module_path in SUBCOMMANDS.items():
         module = importlib.import_module(module_path)

@@ -9,8 +9,11 @@ peak of every channel, loss-of-contact events, the run's metadata) and DIR/histo
 from __future__ import annotations
 
 import argparse
+import sys
+import textwrap
 
 from fe_frame.scenario import Scenario
+from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
 from scenarios.simulate import BACKENDS, simulate
@@ -36,6 +39,16 @@ def builtin_names() -> list[str]:
     return sorted(p.stem for p in BUILTIN_DIR.glob("*.toml"))
 
 
+def description(path) -> str:  # noqa: ANN001
+    """The leading comment block of a scenario file as one paragraph (what ``--list`` prints, whole sentences)."""
+    lines = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if not line.startswith("#"):
+            break
+        lines.append(line.lstrip("#").strip())
+    return " ".join(x for x in lines if x)
+
+
 def resolve(args: argparse.Namespace) -> Scenario:
     if args.scenario:
         return load_scenario(args.scenario)
@@ -50,15 +63,22 @@ def run(args: argparse.Namespace) -> int:
     """Carry out ``vsi run``; returns the exit code."""
     if args.list:
         for n in builtin_names():
-            first = (BUILTIN_DIR / f"{n}.toml").read_text(encoding="utf-8").splitlines()[0].lstrip("# ")
-            print(f"{n:<32} {first}")
+            text = textwrap.fill(description(BUILTIN_DIR / f"{n}.toml"), 100, initial_indent=f"{n:<32} ",
+                                 subsequent_indent=" " * 33)
+            print(text)
         return 0
     scenario = resolve(args)
+    warning = speed_warning(scenario.speed, field="run.speed")
+    if warning:
+        print(warning, file=sys.stderr)
     result = simulate(scenario, args.backend)
     out = result.write(args.out)
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.get('n_steps')} steps, "
-          f"{result.metadata.get('wall_time_s', float('nan')):.2f} s")
+          f"{result.metadata.get('wall_time_s', float('nan')):.2f} s; {speed_text(scenario.speed)}")
+    note = mode_cap_note(result.metadata)
+    if note:
+        print(textwrap.fill(note, 100, initial_indent="  ", subsequent_indent="    "))
     for name in result.point_names:
         print(f"  {name:<28} max |u| = {peaks[f'{name}.displacement'] * 1e3:9.4f} mm   "
               f"max |a| = {peaks[f'{name}.acceleration']:8.4f} m/s²")

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from scenarios.cli.notes import speed_range_text, speed_warning
 from scenarios.files.sweep_file import load_sweep
 from scenarios.simulate import BACKENDS
 
@@ -48,6 +49,13 @@ def run(args: argparse.Namespace) -> int:
     axes = " × ".join(f"{a.name}[{len(a.values)}]" for a in sweep.axes) or "one case"
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
     print(f"{sweep.scenario.name}: {sweep.n_cases} cases ({axes}) on {where} -> {out}")
+    speed_axis = next((a for a in sweep.axes if a.name == "speed"), None)
+    speeds = ([float(v) for v in speed_axis.values] if speed_axis
+              else [float(sweep.constants.get("speed", sweep.scenario.speed))])
+    print(f"  {speed_range_text(speeds)}")
+    warning = speed_warning(max(speeds), field="sweep.speed" if speed_axis else "run.speed")
+    if warning:
+        print(warning, file=sys.stderr)
     try:
         summary = run_sweep(sweep, out, workers=args.workers, scheduler=args.scheduler,
                             progress=not args.no_progress, retry_failed=args.retry_failed)

@@ -1,0 +1,135 @@
+"""vsi compare: one passage on both back ends, their peaks side by side with the differences.
+
+Runs SCENARIO.toml (or a built-in, as ``vsi run``) on the reference solver (full FE model,
+direct integration) and on the Exudyn modal co-simulation, then prints per output point
+the peak deflection, the peak acceleration and the peak acceleration low-pass filtered at
+f_EN = max(30 Hz, 1.5·f1, f3) (EN 1990 A2.4.4.2.1(4)P; `fe_frame.post.filters.lowpass`), the
+largest car-body acceleration, and the extreme wheel contact forces (also filtered at
+f_EN), each with exudyn − reference in percent of the reference. Unfiltered deck
+accelerations and contact forces depend on the time step and the modes kept (README,
+"Reducing the structure"): judge the filtered ones. ``--json PATH`` writes the table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import textwrap
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fe_frame.codes.en1990 import deck_cutoff_hz
+from fe_frame.fem.modal import participation
+from fe_frame.fem.model import StructureModel
+from fe_frame.post.filters import lowpass
+from fe_frame.reduction.mode_selection import modes_up_to
+from fe_frame.results import Result
+from scenarios.cli.notes import mode_cap_note, speed_text
+from scenarios.cli.run import DEFAULT_SCENARIO, resolve
+
+HELP = "run one passage on both back ends and print their peaks side by side"
+
+
+@dataclass(frozen=True)
+class Row:
+    """One compared quantity: its name, unit and the value of each back end."""
+
+    quantity: str
+    unit: str
+    reference: float
+    exudyn: float
+
+    @property
+    def difference(self) -> float:
+        """(exudyn − reference) / |reference| [-]; NaN if the reference is 0."""
+        return (self.exudyn - self.reference) / abs(self.reference) if self.reference else math.nan
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``vsi compare``."""
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario description")
+    which.add_argument("--builtin", metavar="NAME", help=f"a built-in scenario (default {DEFAULT_SCENARIO})")
+    parser.add_argument("--json", metavar="PATH", help="write the compared peaks as JSON")
+
+
+def en_cutoff_hz(model: StructureModel) -> float:
+    """f_EN [Hz] of the model's deck, computing modes until its third deck mode is found."""
+    f_limit = 60.0
+    while True:
+        modes = modes_up_to(model, f_limit)
+        try:
+            return deck_cutoff_hz(modes.frequencies_hz, participation(model.mesh, model.system, modes).deck_vertical)
+        except ValueError:
+            if modes.n_modes >= model.system.dofs.n_free or f_limit > 1e4:
+                raise
+            f_limit *= 4.0
+
+
+def compare_results(reference: Result, exudyn: Result, f_en_hz: float) -> list[Row]:
+    """The peaks of two runs of one scenario, raw and low-pass filtered at ``f_en_hz`` [Hz]."""
+    rows: list[Row] = []
+
+    def peak(r: Result, h: np.ndarray, filtered: bool) -> float:
+        return float(np.max(np.abs(lowpass(h, float(r.metadata["dt_s"]), f_en_hz) if filtered else h)))
+
+    for name in reference.point_names:
+        rows.append(Row(f"{name} max |deflection|", "mm", 1e3 * peak(reference, reference.point(name), False),
+                        1e3 * peak(exudyn, exudyn.point(name), False)))
+        for filtered in (False, True):
+            label = f"{name} max |acceleration|" + (f" ≤ {f_en_hz:.3g} Hz" if filtered else "")
+            rows.append(Row(label, "m/s²", peak(reference, reference.point(name, "acceleration"), filtered),
+                            peak(exudyn, exudyn.point(name, "acceleration"), filtered)))
+    bodies = [n for n in reference.vehicle_dof_names if n.endswith("body.y")]
+    if bodies:
+        rows.append(Row("car bodies max |acceleration|", "m/s²",
+                        *(max(float(np.max(np.abs(r.vehicle(n, "acceleration")))) for n in bodies)
+                          for r in (reference, exudyn))))
+    for filtered in (False, True):
+        tag = f" ≤ {f_en_hz:.3g} Hz" if filtered else ""
+        forces = [lowpass(r.contact_force, float(r.metadata["dt_s"]), f_en_hz) if filtered else r.contact_force
+                  for r in (reference, exudyn)]
+        rows.append(Row(f"contact force min{tag}", "kN", *(float(f.min()) / 1e3 for f in forces)))
+        rows.append(Row(f"contact force max{tag}", "kN", *(float(f.max()) / 1e3 for f in forces)))
+    return rows
+
+
+def format_table(rows: list[Row]) -> str:
+    """The rows as an aligned text table."""
+    width = max(len(r.quantity) + len(r.unit) + 3 for r in rows)
+    lines = [f"{'quantity':<{width}} {'reference':>11} {'exudyn':>11} {'difference':>11}"]
+    for r in rows:
+        d = "-" if math.isnan(r.difference) else f"{100 * r.difference:+.2f} %"
+        lines.append(f"{f'{r.quantity} [{r.unit}]':<{width}} {r.reference:11.5g} {r.exudyn:11.5g} {d:>11}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Carry out ``vsi compare``; returns the exit code."""
+    from scenarios.simulate import simulate
+    from scenarios.sweep.case import structure_model
+
+    args.list = False  # `resolve` is shared with `vsi run`, which also has --list
+    scenario = resolve(args)
+    model = structure_model(scenario.structure, scenario.damping)
+    runs = {b: simulate(scenario, b, model=model) for b in ("reference", "exudyn")}
+    f_en = en_cutoff_hz(model)
+    rows = compare_results(runs["reference"], runs["exudyn"], f_en)
+    print(f"{scenario.name}: {speed_text(scenario.speed)}, dt = {scenario.dt:g} s; "
+          f"back ends {runs['reference'].metadata.get('backend')} vs {runs['exudyn'].metadata.get('backend')}; "
+          f"f_EN = {f_en:.4g} Hz")
+    note = mode_cap_note(runs["exudyn"].metadata)
+    if note:
+        print(textwrap.fill(note, 100))
+    print(format_table(rows))
+    if args.json:
+        path = Path(args.json)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        record = {"scenario": scenario.name, "speed_m_s": scenario.speed, "f_en_hz": f_en,
+                  "rows": [asdict(r) | {"difference": r.difference} for r in rows]}
+        path.write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8")
+        print(f"json: {path}")
+    return 0

@@ -1,0 +1,152 @@
+"""What the console tells a user: speeds in both units, implausible speeds, the Exudyn mode cap,
+both back ends side by side, whole descriptions, the named trains and the version."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import fe_frame
+from fe_frame.vehicles.library import VEHICLE_NAMES
+from scenarios.cli.compare import compare_results
+from scenarios.cli.main import main
+from scenarios.cli.notes import mode_cap_note, speed_warning
+from scenarios.cli.run import builtin_names, description
+from scenarios.data import BUILTIN_DIR
+
+#: Two 2-axle cars over the 3-bay viaduct at dt = 0.01 s: the Exudyn mode selection wants
+#: modes up to ~33 Hz but dt resolves 10 Hz, so it caps (about 2 s per back end).
+CAPPED = """
+name = "capped"
+[structure]
+name = "table_4_2_viaduct_3_bay"
+[train]
+vehicle = "yang1999_car"
+count = 2
+[run]
+speed = {speed}
+dt = 0.01
+free_vibration = 0.5
+[[outputs]]
+name = "bay1_mid"
+deck_x = 15.0
+"""
+
+
+def _file(tmp_path: Path, speed: float = 50.0) -> Path:
+    f = tmp_path / "capped.toml"
+    f.write_text(CAPPED.format(speed=speed))
+    return f
+
+
+def test_vsi_run_prints_the_speed_in_both_units_and_warns_on_km_h_given_as_m_s(
+        tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    f = _file(tmp_path)
+    assert main(["run", str(f), "--out", str(tmp_path / "o"), "--no-plots"]) == 0
+    cap = capsys.readouterr()
+    assert "V = 50 m/s (180 km/h)" in cap.out
+    assert "speed_kmh" not in cap.err
+    f.write_text(CAPPED.format(speed=300.0))
+    assert main(["run", str(f), "--out", str(tmp_path / "o"), "--no-plots"]) == 0
+    cap = capsys.readouterr()
+    assert "V = 300 m/s (1080 km/h)" in cap.out
+    assert "run.speed = 300 m/s" in cap.err and "did you mean speed_kmh = 300?" in cap.err
+
+
+def test_speed_warning_threshold() -> None:
+    assert speed_warning(150.0) is None
+    assert "speed_kmh = 150.1" in speed_warning(150.1)
+
+
+def test_vsi_run_on_exudyn_prints_the_mode_cap_and_compare_shows_what_it_costs(
+        tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    f = _file(tmp_path)
+    assert main(["run", str(f), "--backend", "exudyn", "--out", str(tmp_path / "x"), "--no-plots"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "kept only the modes up to 1/(10·dt) = 10 Hz (dt = 0.01 s)" in out
+    assert "its rule wanted modes up to 32.9 Hz" in out
+    summary = json.loads((tmp_path / "x" / "summary.json").read_text())
+    assert summary["metadata"]["mode_selection_limited_by_time_step"] is True
+
+    js = tmp_path / "cmp.json"
+    assert main(["compare", str(f), "--json", str(js)]) == 0
+    out = capsys.readouterr().out
+    assert "V = 50 m/s (180 km/h)" in out and "f_EN = 30 Hz" in out and "kept only the modes" in out
+    rows = {r["quantity"]: r for r in json.loads(js.read_text())["rows"]}
+    defl, acc = rows["bay1_mid max |deflection|"], rows["bay1_mid max |acceleration| ≤ 30 Hz"]
+    # The cap at 10 Hz costs the deflection little and the filtered deck acceleration much.
+    assert abs(defl["difference"]) < 0.02 and acc["difference"] < -0.3
+    assert f"{100 * acc['difference']:+.2f} %" in out
+    assert defl["reference"] == pytest.approx(18.88, rel=0.01)  # [mm], as `vsi run` reports
+
+
+def test_a_run_compared_with_itself_differs_by_nothing(tmp_path: Path) -> None:
+    from scenarios.files.scenario_file import load_scenario
+    from scenarios.simulate import simulate
+
+    r = simulate(load_scenario(_file(tmp_path)), "reference")
+    rows = compare_results(r, r, 30.0)
+    assert {row.unit for row in rows} == {"mm", "m/s²", "kN"}
+    assert all(row.difference == 0.0 for row in rows)
+    # Filtering at 30 Hz cannot raise a peak much above the raw one (the filter's gain is <= 1).
+    raw, filt = (next(x for x in rows if x.quantity == q) for q in
+                 ("bay1_mid max |acceleration|", "bay1_mid max |acceleration| ≤ 30 Hz"))
+    assert 0.5 * raw.reference < filt.reference <= 1.05 * raw.reference
+
+
+def test_mode_cap_note_only_when_capped() -> None:
+    assert mode_cap_note({"backend": "reference", "dt_s": 0.01}) is None
+    assert mode_cap_note({"mode_selection_limited_by_time_step": False, "dt_s": 0.01}) is None
+    note = mode_cap_note({"mode_selection_limited_by_time_step": True, "dt_s": 0.002,
+                          "mode_selection_estimated_error": 0.2})
+    assert "= 50 Hz (dt = 0.002 s)" in note and "estimated error 20%" in note
+
+
+def test_vsi_run_list_prints_whole_descriptions(capsys: pytest.CaptureFixture) -> None:
+    assert main(["run", "--list"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    for name in builtin_names():
+        text = description(BUILTIN_DIR / f"{name}.toml")
+        assert text.endswith("."), f"{name}: the description should be whole sentences: {text!r}"
+        assert f"{name} {text}" in out
+
+
+def test_vsi_vehicles_lists_thesis_vehicles_hslm_and_real_trains(capsys: pytest.CaptureFixture) -> None:
+    assert main(["vehicles"]) == 0
+    out = capsys.readouterr().out
+    for name in (*VEHICLE_NAMES, *(f"HSLM-A{k}" for k in range(1, 11)), "ICE3-coaches", "Manchester-8-axle-loads"):
+        assert f"  {name} " in out, name
+    # HSLM-A1: 18 coaches, D = 18 m, d = 2 m, P = 170 kN, 2N + 14 = 50 axles (EN 1991-2 Table 6.3).
+    assert "HSLM-A1          18   18.0    2.0     170     50" in out
+
+
+def test_vsi_version(capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0
+    assert capsys.readouterr().out.strip() == f"vsi {fe_frame.__version__}"
+    assert fe_frame.__version__[0].isdigit()
+
+
+def test_vsi_sweep_header_gives_the_speed_range_in_both_units(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    f = tmp_path / "sw.toml"
+    f.write_text("""
+name = "two_speeds"
+[structure]
+name = "table_2_1_frame_1_bay"
+[train]
+loads = [50.0]
+[run]
+speed = 10.0
+dt = 5e-4
+free_vibration = 0.02
+[[outputs]]
+name = "p1"
+point = 6
+[sweep]
+speed = [40.0, 60.0]
+""")
+    assert main(["sweep", str(f), "--out", str(tmp_path / "o"), "--workers", "1", "--no-progress"]) == 0
+    assert "V = 40 … 60 m/s (144 … 216 km/h, 2 speeds)" in capsys.readouterr().out
