@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         for i in np.flatnonzero(cols["status"] == "error")[:5]:
             params = ", ".join(f"{a.name}={cols[a.name][i]}" for a in sweep.axes)
             print(f"  FAILED {cols['case_id'][i]} ({params}): {cols['error'][i]}")
-    for key in ("csv", "netcdf", "speeds", "mean_dmf"):
+    for key in ("csv", "netcdf", "index", "speeds", "mean_dmf"):
         if key in summary.table:
             print(f"  wrote {summary.table[key]}")
     if "speeds" in summary.table:

@@ -14,6 +14,11 @@ Files written into the sweep folder by `write_table`:
   the speeds of the largest DMF peaks and troughs beside the critical speeds f·Lf/k and
   the cancellation speeds 2fL/(2i − 1) of the dominant free-vibration mode.
 * ``mean_dmf.csv`` (sweeps over speed): the mean DMF over the speeds, eq. 2.19.
+* ``cases/index.csv``: ``case_id``, ``status`` and the axis values of every case, beside
+  the case files ``cases/<case_id>.json`` it explains.
+
+Every variable and coordinate of ``sweep.nc`` carries CF ``long_name`` and (numbers)
+``units`` (`scenarios.sweep.cf_attrs`).
 
 NetCDF rather than Parquet: a product sweep is a grid, and NetCDF keeps it one, with
 labelled axes (``ds["p1.dmf"].sel(spacing=1.0)``), per-case spectra as one more
@@ -35,6 +40,7 @@ import numpy as np
 
 from scenarios.files.sweep_file import SweepFile
 from scenarios.sweep.case import spectrum_f_max
+from scenarios.sweep.cf_attrs import cf_attrs
 from scenarios.sweep.post import compare_speeds
 from scenarios.sweep.store import OK, read_case, software_version
 
@@ -105,6 +111,10 @@ def write_table(sweep: SweepFile, out: str | Path) -> dict[str, Any]:
                              "n_missing": int(np.sum(status == "missing"))}
     paths["csv"] = _write_csv(out / "sweep.csv", cols)
     paths["netcdf"] = _write_netcdf(out / "sweep.nc", sweep, cols, spectra)
+    if (out / "cases").is_dir():
+        # The case files are named by a hash; this index says which axis values each one holds.
+        paths["index"] = _write_csv(out / "cases" / "index.csv",
+                                    {k: cols[k] for k in (*LEAD, *sweep.axis_names)})
     if "speed" in sweep.axis_names:
         paths["speeds"] = _write_rows(out / "speeds.csv", speed_summary(sweep, cols))
         paths["mean_dmf"] = _write_rows(out / "mean_dmf.csv", mean_dmf_summary(sweep, cols))
@@ -161,9 +171,8 @@ def _write_netcdf(path: Path, sweep: SweepFile, cols: dict[str, np.ndarray], spe
         coords["frequency"] = f
         data["spectrum"] = ((*dims, "frequency"), spectra.reshape(*shape, f.size))
     ds = xr.Dataset(data, coords=coords)
-    if spectra is not None:
-        ds["frequency"].attrs["units"] = "Hz"
-        ds["spectrum"].attrs["long_name"] = "free-vibration amplitude spectrum of the FFT point [m]"
+    for name in (*ds.data_vars, *ds.coords):
+        ds[name].attrs.update(cf_attrs(str(name)) if name != "case" else {"long_name": "case number"})
     ds.attrs.update({
         "title": f"sweep {sweep.scenario.name}",
         "scenario_toml": sweep.text,
