@@ -4,7 +4,9 @@ The structure is a TOML description (see scenarios/files/structure_file.py and t
 thesis structure by --name (list them with --list). Without either, the 3-bay viaduct
 frame of Table 4.3 is analysed. Prints per mode the frequency, the shares of the kinetic
 energy in deck-vertical, horizontal and vertical motion, and the dominant kind; draws the
-mode shapes (PNG) and, with --json, writes the same as JSON.
+mode shapes (PNG) and, with --json, writes the same as JSON. The structure's cracks are echoed
+(member, position, a/h, and the element and thesis point they fall in); --numbering draws the
+member indices and point numbers that cracks and outputs refer to.
 """
 
 from __future__ import annotations
@@ -12,6 +14,8 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+
+import numpy as np
 
 from fe_frame.fem.mesh import mesh_structure
 from fe_frame.structure.library import DEFAULT_NAME, NAMES, describe, structure_by_name
@@ -37,6 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", metavar="DIR", default=DEFAULT_OUT,
                         help=f"folder for the mode-shape PNG (default {DEFAULT_OUT})")
     parser.add_argument("--no-plots", action="store_true", help="do not draw the mode shapes")
+    parser.add_argument("--numbering", action="store_true",
+                        help="also draw the member indices and thesis point numbers (DIR/<name>_numbering.png)")
     parser.add_argument("--mass", choices=("consistent", "lumped"), default="consistent",
                         help="element mass matrix (default consistent, as the thesis)")
     parser.add_argument("--method", choices=("auto", "dense", "sparse"), default="auto",
@@ -48,6 +54,19 @@ def _resolve(args: argparse.Namespace) -> StructureDescription:
         return load_structure(args.structure)
     name = args.name or DEFAULT_NAME
     return StructureDescription(name, structure_by_name(name))
+
+
+def crack_records(structure, mesh) -> list[dict]:  # noqa: ANN001
+    """The structure's cracks as written (member, position, a/h, plane), with their element and thesis point."""
+    out = []
+    for c in getattr(structure, "cracks", ()):
+        m = mesh.members[c.member]
+        length = float(np.hypot(m.end[0] - m.start[0], m.end[1] - m.start[1]))
+        n = len(m.elements)
+        element = int(m.elements[min(int(c.position / (length / n)), n - 1)])
+        out.append({"member": c.member, "position_m": c.position, "depth_ratio": c.depth_ratio, "plane": c.plane,
+                    "element": element, "point": element + 1})
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -67,14 +86,29 @@ def run(args: argparse.Namespace) -> int:
     study = analyse(desc.structure, args.n_modes, label=desc.label, mass=args.mass, method=args.method)
     about = describe(desc.label) if desc.label in NAMES else f"from {args.structure}"
     print(f"{desc.label}: {about}")
-    print(f"{mesh.n_elements} elements, {study.system.dofs.n_free} free DOFs, {args.mass} mass\n")
+    print(f"{mesh.n_elements} elements, {study.system.dofs.n_free} free DOFs, {args.mass} mass")
+    cracks = crack_records(desc.structure, mesh)
+    for c in cracks:
+        print(f"crack: member {c['member']} at {c['position_m']:g} m from its start, a/h = {c['depth_ratio']:g} "
+              f"(plane {c['plane']}): element {c['element']}, thesis point {c['point']}")
+    if not cracks:
+        print("no cracks")
+    print()
     print(study.table())
     record = study.record()
+    record["cracks"] = cracks
     if not args.no_plots:
         png = plot_modes(study.mesh, study.system, study.modes, Path(args.out) / f"{desc.label}_modes.png",
                          title=f"{desc.label}: {about}", participation=study.participation)
         record["plot"] = str(png)
         print(f"\nmode shapes: {png}")
+    if args.numbering:
+        from scenarios.plotting.numbering import plot_numbering
+
+        png = plot_numbering(mesh, Path(args.out) / f"{desc.label}_numbering.png",
+                             title=f"{desc.label}: member indices and thesis point numbers")
+        record["numbering_plot"] = str(png)
+        print(f"numbering: {png}")
     if args.json:
         path = Path(args.json)
         path.parent.mkdir(parents=True, exist_ok=True)
