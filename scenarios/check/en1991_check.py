@@ -114,16 +114,17 @@ def _plots(result: CheckResult, out: Path, title: str) -> tuple[Path, Path]:
 
     v = result.speeds_kmh
     limit = result.settings.acceleration_limit
-    cmap = plt.get_cmap("viridis")
+    from scenarios.plotting.styles import line_style
+
     fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
-    n_h = sum(1 for n in result.train_names if n in HSLM_A)
     k = 0
     for i, name in enumerate(result.train_names):
         if name in HSLM_A:
-            ax.plot(v, result.peak_acceleration[i], lw=0.9, color=cmap(k / max(n_h - 1, 1)), label=name)
+            ax.plot(v, result.peak_acceleration[i], lw=1.1, label=name, **line_style(k))
             k += 1
         else:
-            ax.plot(v, result.peak_acceleration[i], lw=1.6, ls="--", label=name)
+            # Other trains in black, long dashes: apart from the ten coloured HSLM lines.
+            ax.plot(v, result.peak_acceleration[i], lw=1.8, color="k", ls=(0, (8, 3)), label=name)
     hslm_rows = tuple(n for n in result.train_names if n in HSLM_A)
     if hslm_rows:
         env, _ = result.envelope(hslm_rows)
@@ -145,7 +146,7 @@ def _plots(result: CheckResult, out: Path, title: str) -> tuple[Path, Path]:
     dyn = result.dynamic_factor
     k = 0
     for i, name in enumerate(result.train_names):
-        style = dict(lw=0.9, color=cmap(k / max(n_h - 1, 1))) if name in HSLM_A else dict(lw=1.6, ls="--")
+        style = dict(lw=1.1, **line_style(k)) if name in HSLM_A else dict(lw=1.8, color="k", ls=(0, (8, 3)))
         k += name in HSLM_A
         ax.plot(v, dyn[i], label=name, **style)
     ax.set_xlabel("speed [km/h]")

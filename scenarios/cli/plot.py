@@ -177,10 +177,13 @@ def _replot_case(d: Path, ds, args: argparse.Namespace, out: Path) -> list[Path]
         raise ValueError(f"--case {case_id!r} is not stored in {d}/cases")
     scenario = sweep.case_scenario(rec["params"])
     backend = sweep.backend_of(rec["params"])
+    label = ", ".join(f"{k} = {v}" for k, v in rec["params"].items())
+    print(f"  case {case_id} ({label}): running it again on {backend} ...", flush=True)
     result = simulate_case(scenario, backend)
     model = structure_model(scenario.structure, scenario.damping)
-    label = ", ".join(f"{k}={v}" for k, v in rec["params"].items())
-    paths = [plot_histories(result, out / f"case_{case_id}_histories.png", title=f"{scenario.name} ({backend})")]
+    # File names keep the hash (unique, as in cases/); titles and cases/index.csv give the axis values.
+    paths = [plot_histories(result, out / f"case_{case_id}_histories.png",
+                            title=f"{scenario.name} ({backend}): {label}")]
     vertical = [p.name for p in scenario.outputs if p.direction == "vertical"] or list(result.point_names[:1])
     if np.count_nonzero(result.t >= result.t_leave) >= 16 and vertical:
         paths.append(plot_spectrum(result, vertical, out / f"case_{case_id}_spectrum.png",
@@ -189,5 +192,5 @@ def _replot_case(d: Path, ds, args: argparse.Namespace, out: Path) -> list[Path]
         from scenarios.plotting.animation import animate_crossing
 
         paths.append(animate_crossing(scenario, out / f"case_{case_id}_crossing.gif", backend=backend,
-                                      frames=args.frames, model=model))
+                                      frames=args.frames, model=model, progress=True))
     return paths

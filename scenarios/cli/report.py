@@ -32,7 +32,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=2, metavar="N", help="local worker processes (default 2)")
     parser.add_argument("--studies", nargs="+", metavar="NAME", default=None,
                         help="run only these studies (default all: see vsi study --list)")
-    parser.add_argument("--progress", action="store_true", help="progress bars of the sweeps")
+    parser.add_argument("--no-progress", dest="progress", action="store_false",
+                        help="no progress bars (default: one over the studies and one per sweep, on stderr)")
+    parser.add_argument("--progress", dest="progress", action="store_true", help=argparse.SUPPRESS)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -72,6 +72,7 @@ def animate_crossing(
     fps: int = 12,
     deflection: float | None = None,
     model: StructureModel | None = None,
+    progress: bool = False,
 ) -> Path:
     """Run ``scenario`` with shape points and write the crossing as a GIF.
 
@@ -91,6 +92,8 @@ def animate_crossing(
         `DEFAULT_DEFLECTION` of the frame's larger extent.
     model : StructureModel, optional
         The scenario's structure model (built if None).
+    progress : bool
+        A progress bar over the frames written (stderr): drawing them is the slow part.
 
     Returns
     -------
@@ -177,6 +180,9 @@ def animate_crossing(
         return [*lines, wheels, *boxes, title]
 
     anim = FuncAnimation(fig, draw, frames=steps.size, blit=False)
-    anim.save(path, writer=PillowWriter(fps=fps))
+    from tqdm import tqdm
+
+    with tqdm(total=steps.size, desc=f"{Path(path).name}", unit="frame", disable=not progress) as bar:
+        anim.save(path, writer=PillowWriter(fps=fps), progress_callback=lambda i, n: bar.update(1))
     plt.close(fig)
     return path

@@ -11,17 +11,18 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from fe_frame.results import Result  # noqa: E402
+from scenarios.plotting.styles import line_style  # noqa: E402
 
 
 def plot_histories(result: Result, path: str | Path, *, title: str = "") -> Path:
-    """Four panels over t/t_f (t_f: the last axle leaves; t/t_f > 1 is free vibration).
+    """Four panels over time t [s], shaded after t_f (the last axle leaves: free vibration).
 
     Deflections [mm] and accelerations [m/s²] of the structure points, car-body bounce
     [mm], and wheel contact forces [kN]. Returns the PNG path.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tt = result.t / result.t_leave if result.t_leave > 0 else result.t
+    tt = result.t
     fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True, constrained_layout=True)
     panels = [
         (axes[0], result.point_names, result.displacement * 1e3, "structure displacement [mm]"),
@@ -34,26 +35,28 @@ def plot_histories(result: Result, path: str | Path, *, title: str = "") -> Path
         shown = list(range(len(names)))
         if len(shown) > 8:  # a long train: first, middle and last car keep the plot readable
             shown = sorted({0, len(names) // 2, len(names) - 1})
-        for i in shown:
-            ax.plot(tt, data[i], lw=1.0, label=names[i])
+        for k, i in enumerate(shown):
+            ax.plot(tt, data[i], lw=1.0, label=names[i], **line_style(k))
         ax.set_ylabel(label)
         if shown:
-            ax.legend(fontsize=8, loc="upper right", ncol=2)
+            ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))  # beside the curves, not on them
     ax = axes[3]
     wheels = list(range(len(result.wheel_names)))
     if len(wheels) > 8:
         wheels = sorted({0, len(wheels) // 2, len(wheels) - 1})
-    for i in wheels:
-        ax.plot(tt, result.contact_force[i] / 1e3, lw=1.0, label=result.wheel_names[i])
+    for k, i in enumerate(wheels):
+        ax.plot(tt, result.contact_force[i] / 1e3, lw=1.0, label=result.wheel_names[i], **line_style(k))
     ax.set_ylabel("contact force [kN]")
     if wheels:
-        ax.legend(fontsize=8, loc="upper right", ncol=2)
-    ax.set_xlabel("t / t_f   (t_f: last axle leaves the deck)")
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.005, 1.0))
+    tf = result.t_leave
+    ax.set_xlabel(f"time t [s]   (shaded after t_f = {tf:.3g} s, when the last axle leaves the deck: "
+                  "free vibration)")
     for a in axes:
         a.grid(alpha=0.3)
-        if result.t_leave > 0 and np.max(tt) > 1:
-            a.axvspan(1.0, float(np.max(tt)), color="0.92", zorder=0)
-    axes[0].set_title(title or "time histories (shaded: free vibration)")
+        if 0 < tf < float(np.max(tt)):
+            a.axvspan(tf, float(np.max(tt)), color="0.92", zorder=0)
+    axes[0].set_title(title or "time histories")
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path

@@ -19,6 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from fe_frame.codes.en1990 import COMFORT_LEVELS  # noqa: E402
+from scenarios.plotting.styles import line_style  # noqa: E402
 
 #: Axis labels with units.
 LABELS = {
@@ -32,6 +33,30 @@ LABELS = {
 
 def _label(name: str) -> str:
     return LABELS.get(name, name)
+
+
+def quantity_label(z: str) -> str:
+    """A table column in words with its unit, e.g. "bay1_mid.dmf" -> "dynamic magnification factor at bay1_mid [-]"."""
+    from scenarios.sweep.cf_attrs import cf_attrs
+
+    attrs = cf_attrs(z)
+    units = attrs.get("units")
+    return f"{attrs['long_name']} [{'-' if units == '1' else units}]" if units else attrs["long_name"]
+
+
+def break_gaps(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``x``, ``y`` with a NaN inserted where x jumps by more than 1.5 × its median step.
+
+    A line drawn straight across an unsampled stretch of an axis (a list of speeds with a
+    hole) would show a response nobody computed; the NaN breaks it there.
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if x.size < 3:
+        return x, y
+    step = np.diff(x)
+    gaps = np.flatnonzero(np.abs(step) > 1.5 * np.median(np.abs(step))) + 1
+    return np.insert(x, gaps, np.nan), np.insert(y, gaps, np.nan)
 
 
 def axes_of(ds: Any) -> list[str]:
@@ -64,8 +89,8 @@ def slice_at_max(ds: Any, z: str, keep: list[str]) -> tuple[Any, str]:
         idx = np.unravel_index(int(np.nanargmax(vals)), vals.shape)
         at = {d: int(idx[da.dims.index(d)]) for d in others}
     sub = da.isel(at)
-    held = ", ".join(f"{d} = {ds[d].values[i]}" for d, i in at.items())
-    return sub, f" ({held})"
+    held = ", ".join(f"{_label(d)} = {ds[d].values[i]}" for d, i in at.items())
+    return sub, f"\n(at the maximum: {held})"
 
 
 def _finish(fig: Any, path: Path) -> Path:
@@ -90,14 +115,14 @@ def plot_curves(ds: Any, z: str, path: str | Path, *, x: str = "speed", max_line
     fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
     xs = _coord(ds, x)
     if line_axis is None:
-        ax.plot(xs, np.asarray(da.values, dtype=float), "-o", ms=3, lw=1.2, label=z)
+        ax.plot(*break_gaps(xs, da.values), "-o", ms=3, lw=1.2, label=quantity_label(z), **line_style(0))
     else:
         vals = _coord(ds, line_axis)
         pick = np.unique(np.linspace(0, vals.size - 1, min(max_lines, vals.size)).round().astype(int))
-        for i in pick:
+        for k, i in enumerate(pick):
             y = np.asarray(da.isel({line_axis: int(i)}).transpose(x).values, dtype=float)
             v = vals[i]
-            ax.plot(xs, y, "-o", ms=2.5, lw=1.1,
+            ax.plot(*break_gaps(xs, y), marker="o", ms=2.5, lw=1.1, **line_style(k),
                     label=f"{_label(line_axis)} = {v:.3g}" if isinstance(v, float) else f"{_label(line_axis)} = {v}")
     styles = iter([("tab:red", "--"), ("tab:green", ":"), ("tab:purple", "-.")])
     for label, xv in (marks or {}).items():
@@ -106,10 +131,10 @@ def plot_curves(ds: Any, z: str, path: str | Path, *, x: str = "speed", max_line
         for j, v in enumerate(shown):
             ax.axvline(v, color=color, ls=ls, lw=1.0, label=label if j == 0 else None)
     ax.set_xlabel(_label(x))
-    ax.set_ylabel(z)
+    ax.set_ylabel(quantity_label(z))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
-    ax.set_title(f"{z} over {_label(x)}{held}")
+    ax.set_title(f"{quantity_label(z)} over {_label(x)}{held}", fontsize=10)
     return _finish(fig, path)
 
 
@@ -135,14 +160,14 @@ def plot_map(ds: Any, z: str, path: str | Path, *, x: str = "speed", y: str = "s
         ax.contour(X, Y, Z, levels=levels, colors="k", linewidths=0.3, alpha=0.5)
     else:
         cs = ax.pcolormesh(X, Y, Z, cmap="viridis", shading="nearest")
-    fig.colorbar(cs, ax=ax, label=z)
+    fig.colorbar(cs, ax=ax, label=quantity_label(z))
     if np.any(np.isfinite(Z)):
         k = np.unravel_index(int(np.nanargmax(Z)), Z.shape)
         ax.plot(X[k], Y[k], "r*", ms=14, label=f"max {Z[k]:.4g} at ({X[k]:.4g}, {Y[k]:.4g})")
         ax.legend(loc="upper right", fontsize=9)
     ax.set_xlabel(_label(x))
     ax.set_ylabel(_label(y))
-    ax.set_title(f"{z}{held}")
+    ax.set_title(f"{quantity_label(z)}{held}", fontsize=10)
     return _finish(fig, path)
 
 
@@ -157,12 +182,12 @@ def plot_surface(ds: Any, z: str, path: str | Path, *, x: str = "speed", y: str 
     # Face colours follow the colour bar only with the limits given (masked cells shift the default).
     surf = ax.plot_surface(X, Y, np.ma.masked_invalid(Z), cmap="viridis", vmin=lo, vmax=hi, linewidth=0,
                            antialiased=True)
-    fig.colorbar(surf, ax=ax, shrink=0.6, label=z)
+    fig.colorbar(surf, ax=ax, shrink=0.6, label=quantity_label(z))
     ax.set_xlabel(_label(x))
     ax.set_ylabel(_label(y))
-    ax.set_zlabel(z)
+    ax.set_zlabel(f"{z} [{quantity_label(z).rpartition('[')[2]}" if "[" in quantity_label(z) else z)  # short
     ax.view_init(elev=28, azim=-125)
-    ax.set_title(f"{z}{held}")
+    ax.set_title(f"{quantity_label(z)}{held}", fontsize=10)
     return _finish(fig, path)
 
 
@@ -194,7 +219,7 @@ def plot_spectrum_map(ds: Any, path: str | Path, *, x: str = "speed", surface: b
                 ax.text(xv.max(), fm, f" mode {j + 1}", color="w", fontsize=8, va="bottom", ha="right")
     ax.set_xlabel(_label(x))
     ax.set_ylabel("frequency [Hz]")
-    ax.set_title(f"free-vibration spectrum{held}")
+    ax.set_title(f"free-vibration amplitude spectrum [m]{held}", fontsize=10)
     return _finish(fig, path)
 
 
@@ -233,23 +258,24 @@ def plot_comfort(ds: Any, path: str | Path, *, x: str = "speed") -> Path:
     lo = 0.0
     for (limit, level), c in zip(COMFORT_LEVELS, colors):
         ax.axhspan(lo, limit, color=c, zorder=0)
-        ax.text(xs.min(), limit, f" {level} ≤ {limit} m/s²", fontsize=8, va="top")
+        ax.text(xs.max(), limit, f"{level} ≤ {limit} m/s² ", fontsize=8, va="top", ha="right")
         lo = limit
     ymax = max(np.nanmax(y) * 1.1 if np.any(np.isfinite(y)) else 0.0, 2.2)
     ax.axhspan(COMFORT_LEVELS[-1][0], ymax, color="#f4a582", zorder=0)
-    ax.text(xs.min(), ymax, f" not acceptable > {COMFORT_LEVELS[-1][0]} m/s²", fontsize=8, va="top")
-    ax.plot(xs, y, "k-o", ms=3, lw=1.2, label="max |car-body acceleration|")
+    # Band names at the right, the legend at the left: neither hides the other.
+    ax.text(xs.max(), ymax, f"not acceptable > {COMFORT_LEVELS[-1][0]} m/s² ", fontsize=8, va="top", ha="right")
+    ax.plot(*break_gaps(xs, y), "k-o", ms=3, lw=1.2, label="max |car-body acceleration|")
     ax.set_ylim(0, ymax)
     ax.set_xlabel(_label(x))
     ax.set_ylabel("car-body vertical acceleration [m/s²]")
-    ax.set_title(f"passenger comfort, EN 1990 A2{held}")
+    ax.set_title(f"passenger comfort, EN 1990 A2: car-body vertical acceleration [m/s²]{held}", fontsize=10)
     ax.legend(loc="upper left")
     return _finish(fig, path)
 
 
 def plot_stored_histories(series: list[tuple[str, np.ndarray, dict[str, np.ndarray], float]],
                           path: str | Path) -> Path:
-    """Kept history channels of a few cases over t/t_f (shaded: free vibration after t_f).
+    """Kept history channels of a few cases over time t [s] (shaded: free vibration after the first t_f).
 
     ``series``: (label, t [s], {channel: values}, t_f [s]) per case.
     """
@@ -257,18 +283,23 @@ def plot_stored_histories(series: list[tuple[str, np.ndarray, dict[str, np.ndarr
     channels = sorted({c for _, _, ch, _ in series for c in ch})
     fig, axes = plt.subplots(len(channels), 1, figsize=(10, 3.2 * len(channels)), squeeze=False,
                              constrained_layout=True)
-    tmax = 1.0
-    for label, t, ch, tf in series:
-        tt = t / tf if tf > 0 else t
-        tmax = max(tmax, float(tt.max()))
+    from fe_frame.result_tables import column_unit
+
+    tmax, tf_min = 0.0, np.inf
+    for k, (label, t, ch, tf) in enumerate(series):
+        tmax = max(tmax, float(t.max()))
+        tf_min = min(tf_min, tf) if tf > 0 else tf_min
         for ax, c in zip(axes[:, 0], channels):
             if c in ch:
-                scale, unit = (1e3, "mm") if c.endswith("displacement") else (1.0, "SI")
-                ax.plot(tt, ch[c] * scale, lw=1.0, label=label)
-                ax.set_ylabel(f"{c} [{unit}]")
+                unit = column_unit(c).replace("^2", "²")
+                scale, unit = (1e3, "mm") if unit == "m" else (1.0, unit)
+                ax.plot(t, ch[c] * scale, lw=1.0, label=f"{label} (t_f = {tf:.3g} s)", **line_style(k))
+                head, _, q = c.rpartition(".")
+                ax.set_ylabel(f"{q} of {head} [{unit}]")
     for ax in axes[:, 0]:
-        ax.axvspan(1.0, tmax, color="0.92", zorder=0)
+        if np.isfinite(tf_min) and tf_min < tmax:
+            ax.axvspan(tf_min, tmax, color="0.92", zorder=0)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper right")
-    axes[-1, 0].set_xlabel("t / t_f   (t_f: last axle leaves the deck; shaded: free vibration)")
+        ax.legend(fontsize=8, loc="best")
+    axes[-1, 0].set_xlabel("time t [s]   (shaded after t_f, when the last axle leaves the deck: free vibration)")
     return _finish(fig, path)

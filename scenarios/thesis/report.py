@@ -138,7 +138,13 @@ def run_report(out: str | Path, *, backend: str = "exudyn", quick: bool = False,
     out = Path(out)
     t0 = time.perf_counter()
     results = []
-    for name in studies or list(STUDIES):
+    names = list(studies or STUDIES)
+    from tqdm import tqdm
+
+    # One bar over the studies above the sweeps' own bars: a long report says where it is.
+    bar = tqdm(names, desc="thesis report", unit="study", disable=not progress, position=0)
+    for name in bar:
+        bar.set_postfix_str(name)
         results.append(run_study(name, out / "studies" / name, backend=backend, quick=quick, workers=workers,
                                  progress=progress))
     wall = time.perf_counter() - t0

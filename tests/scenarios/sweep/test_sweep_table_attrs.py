@@ -79,3 +79,12 @@ def test_cases_index_gives_the_axis_values_of_every_case_file(sweep_dir: Path) -
                                                                          (50.0, 0.3)]
     for r in rows:
         assert r["status"] == "ok" and (sweep_dir / "cases" / f"{r['case_id']}.json").exists()
+
+
+def test_lines_break_across_unsampled_stretches() -> None:
+    from scenarios.plotting.sweep_maps import break_gaps, quantity_label
+
+    x, y = break_gaps(np.array([10.0, 20.0, 30.0, 80.0, 90.0]), np.arange(5.0))
+    assert np.isnan(x[3]) and np.isnan(y[3]) and x.size == 6
+    assert quantity_label("bay1_mid.dmf") == "dynamic magnification factor at bay1_mid [-]"
+    assert quantity_label("p1.acceleration") == "peak |acceleration| of p1 [m/s^2]"
