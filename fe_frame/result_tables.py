@@ -1,15 +1,13 @@
 """A `Result` as a pandas DataFrame or an xarray Dataset, with units on every column.
 
 Kept apart from `fe_frame.results` so the result type stays numpy-only; pandas and xarray
-(a dependency, pandas comes with it) are imported when a conversion is asked for.
+(a dependency, pandas comes with it) are imported when a conversion is asked for. The
+functions take a `fe_frame.results.Result` but do not import it: `Result` imports them.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
-
-if TYPE_CHECKING:
-    from fe_frame.results import Result
+from typing import Any
 
 #: Unit of each structure / vehicle quantity (vehicle rotations "theta" are in rad, rad/s, rad/s²).
 UNITS = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2"}
@@ -31,7 +29,7 @@ def column_unit(column: str) -> str:
                      "contact_force)")
 
 
-def to_dataframe(result: Result) -> Any:
+def to_dataframe(result: Any) -> Any:
     """Every history as one column of a ``pandas.DataFrame`` indexed by time ``t`` [s].
 
     Columns are named as in ``histories.csv``; ``df.attrs["units"]`` maps each to its unit
@@ -48,7 +46,7 @@ def to_dataframe(result: Result) -> Any:
     return df
 
 
-def to_xarray(result: Result) -> Any:
+def to_xarray(result: Any) -> Any:
     """The histories as an ``xarray.Dataset`` over ``t`` and the ``point`` / ``vehicle_dof`` / ``wheel`` names.
 
     Variables ``displacement``, ``velocity``, ``acceleration`` (point, t), ``vehicle_displacement``,
