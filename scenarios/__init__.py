@@ -8,7 +8,8 @@ The data flow, from what a user writes to what they read::
 The names below are imported on first use (so that ``vsi``, the sweep workers and the studies
 load only what they need)::
 
-    from scenarios import load_scenario, simulate
+    from scenarios import load_scenario
+    from scenarios.simulate import simulate  # the module scenarios.simulate shadows a package-level `simulate`
     result = simulate(load_scenario("my_frame.toml"), "exudyn")
 """
 
