@@ -34,8 +34,11 @@ from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
+from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.reference import SimulationError
+from fe_frame.solver.structure_operator import ReducedStructure
 from fe_frame.solver.time_grid import step_count
+from fe_frame.vehicles.train import train_matrices
 
 #: Normal modes kept when neither the scenario nor the caller says how many.
 DEFAULT_N_MODES = 20
@@ -218,6 +221,7 @@ class ExudynSweep:
         n = step_count(t_end, sc.dt)
         mbs = self.mbs
         self.contact.configure(sc.speed, sc.x_lead0, sc.dt, n)
+        self._static_start(sc)
         if not self._assembled:
             mbs.Assemble()
             self.contact.after_assemble()
@@ -235,6 +239,28 @@ class ExudynSweep:
             raise SimulationError(self._failure(sc, "SolveDynamic returned False"))
         solver = mbs.sys["dynamicSolver"]
         return self._result(sc, n, record_every, solver, time.perf_counter() - t_wall)
+
+    def _static_start(self, sc: Scenario) -> None:
+        """Start on the static deflection under the wheels on the deck at t = 0, as the reference does
+        (`fe_frame.solver.coupled.CoupledSystem.static_state`); nothing changes when none is on it."""
+        system = CoupledSystem(ReducedStructure(self.reduced), train_matrices(sc.train), sc.speed, sc.x_lead0,
+                               sc.irregularity)
+        kin = system.kinematics(0.0)
+        r = self.reduced.n
+        X0 = system.static_state(0.0) if kin.idx.size else np.zeros(system.n)
+        mbs, b = self.mbs, self.bodies
+        mbs.SetNodeParameter(self.modal.node, "initialCoordinates", X0[:r].tolist())
+        for node in b.body_nodes:
+            sel = np.flatnonzero(b.z_node == node)
+            coords = np.zeros(int(b.z_coordinate[sel].max()) + 1)
+            coords[b.z_coordinate[sel]] = X0[r + sel]
+            mbs.SetNodeParameter(int(node), "initialCoordinates", coords.tolist())
+        # The wheels ride on the deflected deck: y = G u0 + r, ẏ = V (G' u0 + r').
+        y0, v0, _ = system.wheel_motion(kin, X0[:r], np.zeros(r))
+        for w in self.contact.wheels:
+            node = int(b.wheel_node[w])
+            mbs.SetNodeParameter(node, "initialCoordinates", [float(y0[w])])
+            mbs.SetNodeParameter(node, "initialVelocities", [float(v0[w])])
 
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")

@@ -194,12 +194,13 @@ class CoupledSystem:
         b_z = -(tr.Czz @ zd + tr.Kzz @ z + tr.Cwz.T @ yd + tr.Kwz.T @ y)
         return np.concatenate([b_u, b_z])
 
-    def set_coefficients(self, cc: float, ck: float) -> None:
-        """Fix A = M + cc·C + ck·K for all later `solve` calls and factorise its constant parts."""
+    def set_coefficients(self, cc: float, ck: float, *, cm: float = 1.0) -> None:
+        """Fix A = cm·M + cc·C + ck·K for all later `solve` calls and factorise its constant parts
+        (cm = 0, cc = 0, ck = 1 with V = 0 gives the static stiffness, see `static_state`)."""
         self._coeffs = (cc, ck)
         self._lambda_cache = None
         tr = self.tr
-        self.Azz = tr.Mzz + cc * tr.Czz + ck * tr.Kzz
+        self.Azz = cm * tr.Mzz + cc * tr.Czz + ck * tr.Kzz
         # n_z is small (≤ ~10 per car): an explicit inverse makes each use one matvec.
         self.Azz_inv = np.linalg.inv(self.Azz) if self.n_z else np.zeros((0, 0))
         self.F = cc * tr.Cwz + ck * tr.Kwz  # (n_w, n_z)
@@ -211,7 +212,7 @@ class CoupledSystem:
             self.Q0 = np.zeros((tr.n_w, tr.n_w))
             self.Q1 = np.zeros((tr.n_w, tr.n_w))
         V = self.V
-        self.pa = tr.m_w + cc * tr.c_w + ck * tr.k_w
+        self.pa = cm * tr.m_w + cc * tr.c_w + ck * tr.k_w
         self.pb = 2 * cc * V * tr.m_w + ck * V * tr.c_w
         self.pc = ck * V**2 * tr.m_w
         # Wheels that change the effective matrix: a moving force (no mass, no spring) does not,
@@ -220,7 +221,7 @@ class CoupledSystem:
             (self.pa != 0) | (self.pb != 0) | (self.pc != 0) | np.any(self.Q0 != 0, 1) | np.any(self.Q1 != 0, 1)
         )
         if isinstance(self.s, FullStructure):
-            self.A0 = self.s.factor(1.0, cc, ck)
+            self.A0 = self.s.factor(cm, cc, ck)
             # Deck DOFs in the order the train meets them, for look-ahead batches of columns.
             order = self.s.deck.dofs.ravel()
             order = order[order >= 0]
@@ -239,7 +240,7 @@ class CoupledSystem:
             self._last_used = np.zeros(size, dtype=np.int64)
             self._clock = 0
         else:
-            self.A0_dense = self.s.effective(1.0, cc, ck)
+            self.A0_dense = self.s.effective(cm, cc, ck)
 
     #: Columns of A0⁻¹ are solved in batches along the deck: a multi-right-hand-side
     #: SuperLU solve costs ~4× less per column than single solves (measured, 3000 DOFs).
@@ -359,6 +360,22 @@ class CoupledSystem:
         return y - self.A0.solve(g_s)
 
     # -- initial state ------------------------------------------------------------------
+    def static_state(self, t: float) -> np.ndarray:
+        """X (n,) of structure and vehicles at rest in static equilibrium with the wheels where they are at t.
+
+        Why: a wheel on the deck at t = 0 on a structure at rest and unloaded is a load step
+        (thesis eq. 3.9 with u = 0): the node under it accelerates at once, the contact force
+        starts below the static load and the unresolved stiff modes (column axial modes of
+        a frame joint) ring at the step's Nyquist rate. Starting from the static deflection
+        under the wheel loads (and the vehicles settled on it) makes the contact force at t
+        equal the static load. Solved with V = 0: A = K of the coupled system (no inertia,
+        no convective terms), one factorisation.
+        """
+        at_rest = CoupledSystem(self.s, self.tr, 0.0, self.x_lead0 + self.V * t, self.irr)
+        at_rest.set_coefficients(0.0, 1.0, cm=0.0)
+        zero = np.zeros(self.n)
+        return at_rest.solve(0.0, at_rest.residual(0.0, zero, zero))
+
     def initial_acceleration(self, t: float, X: np.ndarray, Xd: np.ndarray) -> np.ndarray:
         """Ẍ(t) from M(t) Ẍ = f − C Ẋ − K X, with one factorisation of M(t) (before the loop)."""
         saved = self._coeffs

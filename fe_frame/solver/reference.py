@@ -61,7 +61,10 @@ def run_reference(
     system = CoupledSystem(op, tm, scenario.speed, scenario.x_lead0, scenario.irregularity)
     t_end = scenario.duration(model.deck.length)
     n = system.n
-    solver = INTEGRATORS[scenario.integrator](system, 0.0, np.zeros(n), np.zeros(n), t_end, scenario.dt)
+    # Wheels on the deck at t = 0 start on its static deflection (see CoupledSystem.static_state);
+    # with none on it the structure is at rest and undeformed, vehicles at their static equilibrium.
+    X0 = system.static_state(0.0) if system.kinematics(0.0).idx.size else np.zeros(n)
+    solver = INTEGRATORS[scenario.integrator](system, 0.0, X0, np.zeros(n), t_end, scenario.dt)
 
     R = model.output_matrix(scenario.outputs)
     if basis is not None:
