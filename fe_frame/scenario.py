@@ -96,10 +96,13 @@ class Scenario:
         span = self.duration(self.deck_length())
         steps = span / self.dt
         if steps > MAX_STEPS:
+            how = (f"t_end = {self.t_end} s" if self.t_end is not None else
+                   f"{self.leave_time(deck_len):.4g} s to cross from entry = {self.entry} m at speed = "
+                   f"{self.speed:.4g} m/s with a train of {self.train.length:.4g} m, + free_vibration = "
+                   f"{self.free_vibration} s")
             raise ValueError(
-                f"Scenario {self.name!r}: {steps:.3g} time steps (dt = {self.dt} s over {span:.4g} s) "
-                f"exceed the limit of {MAX_STEPS}; the train (length {self.train.length:.4g} m) or the run is too long "
-                "for this step"
+                f"Scenario {self.name!r}: {steps:.3g} time steps (dt = {self.dt} s over {span:.4g} s: {how}) "
+                f"exceed the limit of {MAX_STEPS}; shorten the run or coarsen the step"
             )
 
     def deck_length(self) -> float:

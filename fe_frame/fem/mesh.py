@@ -245,9 +245,41 @@ def mesh_single_beam(beam: SimplySupportedBeam | Cantilever, *, supports: str) -
     return mb.finish(fixed, beam.cracks, list(mb.members[0].elements))
 
 
+#: A structure meshed into more DOFs than this is refused before any array is built: the reference
+#: back end's column cache and histories grow with it, and 1e-4 m elements on a 210 m frame
+#: (6e6 DOFs) ran for minutes without a word.
+MAX_DOFS = 200_000
+
+
+def estimated_dofs(structure: Structure) -> tuple[int, int]:
+    """(elements, DOFs) the mesh of ``structure`` will have (3 per node, supports included), without meshing."""
+    size = structure.element_size
+    if isinstance(structure, PlaneFrame):
+        nb, ns = len(structure.bay_lengths), len(structure.storey_heights)
+        n_el = (sum(_divisions(h, size) for h in structure.storey_heights) * (nb + 1)
+                + sum(_divisions(b, size) for b in structure.bay_lengths) * ns)
+        members = (nb + 1) * ns + nb * ns
+        n_nodes = n_el - members + (nb + 1) * (ns + 1)  # interior nodes of every member + the joints
+    else:
+        n_el = _divisions(structure.length, size)
+        n_nodes = n_el + 1
+    return n_el, 3 * n_nodes
+
+
+def check_mesh_size(structure: Structure) -> None:
+    """Refuse a structure whose mesh would exceed `MAX_DOFS`, naming its element size and the counts."""
+    n_el, n_dof = estimated_dofs(structure)
+    if n_dof > MAX_DOFS:
+        raise ValueError(
+            f"element_size = {structure.element_size:g} m gives {n_el} elements ({n_dof} DOFs), more than the "
+            f"{MAX_DOFS} DOFs accepted; use a larger element_size"
+        )
+
+
 def mesh_structure(structure: Structure) -> Mesh:
     """The mesh of any structure description: frames in the thesis's point order, beams pinned-roller,
-    cantilevers clamped-free."""
+    cantilevers clamped-free. Refused before any work when it would exceed `MAX_DOFS`."""
+    check_mesh_size(structure)
     if isinstance(structure, PlaneFrame):
         return mesh_plane_frame(structure)
     if isinstance(structure, SimplySupportedBeam):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar, Vehicle
-from fe_frame.vehicles.train import Train
+from fe_frame.vehicles.train import Train, check_wheel_count, wheel_count
 
 #: Table 3.1's moving force [N]; its sprung mass is Mv = 5750 kg on kv = 1595 kN/m (ω_v = 16.66 rad/s).
 NEVES_FORCE = 60822.0
@@ -77,4 +77,5 @@ def train_by_names(names: Sequence[str], *, count: int = 1) -> Train:
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise ValueError(f"train count must be an integer >= 1, got {count!r}")
     vehicles = [vehicle_by_name(n) for n in names]
+    check_wheel_count(count * sum(wheel_count(v) for v in vehicles), f"count = {count} × {len(vehicles)} vehicles")
     return Train.coupled(vehicles * count)

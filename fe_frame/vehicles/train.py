@@ -39,14 +39,14 @@ class Train:
                 raise ValueError(
                     f"Train.offsets[{i}] = {self.offsets[i]} m makes vehicle {i + 1} overlap vehicle {i} by {-gap} m"
                 )
-        n_w = sum(v.layout().axle_loads.__len__() or sum(b.is_wheel for b in v.layout().bodies) for v in self.vehicles)
-        if n_w > MAX_WHEELS:
-            raise ValueError(f"the train has {n_w} wheels/axles, more than the {MAX_WHEELS} accepted")
+        check_wheel_count(sum(wheel_count(v) for v in self.vehicles))
 
     @classmethod
     def of(cls, vehicle: Vehicle, count: int) -> Train:
         """``count`` identical vehicles coupled end to end."""
         positive_int("count", count)
+        # Refuse before building the tuple: a count of 10⁶ took 89 s to reach the check in __post_init__.
+        check_wheel_count(count * wheel_count(vehicle), f"count = {count} × {wheel_count(vehicle)} per vehicle")
         if count > 1:
             _require_length(vehicle, "Train.of")
         L = vehicle.layout().length
@@ -88,6 +88,18 @@ class Train:
     def length(self) -> float:
         """From the front end of the first vehicle to the rear end of the last [m]."""
         return self.offsets[-1] + self.vehicles[-1].layout().length
+
+
+def wheel_count(vehicle: Vehicle) -> int:
+    """Wheels (or moving-force axles) of one vehicle."""
+    layout = vehicle.layout()
+    return len(layout.axle_loads) or sum(b.is_wheel for b in layout.bodies)
+
+
+def check_wheel_count(n_w: int, how: str = "") -> None:
+    if n_w > MAX_WHEELS:
+        detail = f" ({how})" if how else ""
+        raise ValueError(f"the train has {n_w} wheels/axles{detail}, more than the {MAX_WHEELS} accepted")
 
 
 def _require_length(vehicle: Vehicle, where: str) -> None:

@@ -13,6 +13,8 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from fe_frame.solver.reference import SimulationError
+
 #: Subcommand name -> module path (the module provides HELP, add_arguments, run).
 SUBCOMMANDS: dict[str, str] = {
     "modes": "scenarios.cli.modes",
@@ -46,16 +48,24 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``vsi`` with ``argv`` (default: the process arguments); returns the exit code.
 
-    Input errors (ValueError, OSError) are reported on stderr as ``vsi COMMAND: error: ...``
-    with exit code 2; argparse usage errors exit with 2 as usual.
+    Input errors (ValueError, OSError) are reported on stderr as one line ``vsi COMMAND: error: ...``
+    with exit code 2, failed runs (`SimulationError`) as ``vsi COMMAND: simulation failed: ...``
+    with exit code 3, never as a traceback; argparse usage errors exit with 2 as usual.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return int(args._run(args) or 0)
     except (ValueError, OSError) as exc:
-        print(f"vsi {args.command}: error: {exc}", file=sys.stderr)
+        print(f"vsi {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except SimulationError as exc:  # a run that failed (diverged, non-finite): its message names the scenario
+        print(f"vsi {args.command}: simulation failed: {_one_line(exc)}", file=sys.stderr)
+        return 3
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
 
 
 if __name__ == "__main__":

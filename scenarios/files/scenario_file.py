@@ -44,8 +44,6 @@ Every mistake raises ValueError naming the file, the field and its value.
 
 from __future__ import annotations
 
-import math
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -58,6 +56,17 @@ from fe_frame.vehicles.library import train_by_names, vehicle_by_name
 from fe_frame.vehicles.models import VEHICLE_TYPES
 from fe_frame.vehicles.train import Train
 from scenarios.files.structure_file import structure_from_mapping
+from scenarios.files.values import (
+    RANGES,
+    VEHICLE_FIELDS,
+    array,
+    in_physical_range,
+    integer,
+    parse_toml,
+    read_text,
+    real,
+    string,
+)
 
 _TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs"}
 _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
@@ -67,15 +76,12 @@ _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
 def load_scenario(path: str | Path) -> Scenario:
     """Read a scenario TOML file (format: module docstring)."""
     p = Path(path)
-    return parse_scenario(p.read_text(encoding="utf-8"), source=str(p), default_name=p.stem)
+    return parse_scenario(read_text(p), source=str(p), default_name=p.stem)
 
 
 def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "scenario") -> Scenario:
     """Parse scenario TOML ``text``; errors are prefixed by ``source``."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{source}: not valid TOML: {exc}") from None
+    data = parse_toml(text, source)
     try:
         return scenario_from_mapping(data, default_name=default_name)
     except (ValueError, TypeError) as exc:
@@ -88,33 +94,31 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
     for table in ("structure", "train", "run"):
         if table not in data:
             raise ValueError(f"[{table}] is missing")
-    name = str(data.get("name", default_name))
+    name = string("name", data.get("name", default_name))
     structure = structure_from_mapping(data["structure"], source="[structure]", label=name).structure
     run = data["run"]
     _keys(run, _RUN, "[run]")
     if "speed" in run and "speed_kmh" in run:
         raise ValueError("[run] give speed [m/s] or speed_kmh, not both")
     if "speed" in run:
-        speed = _num("run.speed", run["speed"])
+        speed = in_physical_range("run.speed", run["speed"], "speed", lo_open=True)
     elif "speed_kmh" in run:
-        speed = _num("run.speed_kmh", run["speed_kmh"]) / 3.6
+        speed = real("run.speed_kmh", run["speed_kmh"], lo=0.0, hi=3.6 * RANGES["speed"][1], lo_open=True,
+                     unit="km/h") / 3.6
     else:
         raise ValueError("run.speed is missing (train speed [m/s], or speed_kmh)")
     if "dt" not in run:
         raise ValueError("run.dt is missing (time step [s])")
     kwargs: dict[str, Any] = {
         "dt": _num("run.dt", run["dt"]),
-        "free_vibration": float(run.get("free_vibration", 0.0)),
-        "entry": float(run.get("entry", 0.0)),
-        "integrator": run.get("integrator", "newmark"),
+        "free_vibration": real("run.free_vibration", run.get("free_vibration", 0.0), lo=0.0, unit="s"),
+        "entry": real("run.entry", run.get("entry", 0.0), hi=0.0, unit="m"),
+        "integrator": string("run.integrator", run.get("integrator", "newmark")),
     }
     if "t_end" in run:
         kwargs["t_end"] = _num("run.t_end", run["t_end"])
     if "n_modes" in run:
-        n = run["n_modes"]
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise ValueError(f"run.n_modes must be an integer >= 1, got {n!r}")
-        kwargs["n_modes"] = n
+        kwargs["n_modes"] = integer("run.n_modes", run["n_modes"])
     if "max_frequency_hz" in run:
         kwargs["max_frequency_hz"] = _num("run.max_frequency_hz", run["max_frequency_hz"])
     return Scenario(
@@ -133,9 +137,14 @@ def _keys(table: Any, allowed: set[str], where: str) -> None:
 
 
 def _num(field: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{field} must be a finite number > 0, got {value!r}")
-    return float(value)
+    return real(field, value, lo=0.0, lo_open=True)
+
+
+def _numbers(field: str, value: Any, quantity: str | None = None) -> list[float]:
+    items = array(field, value)
+    if quantity is None:
+        return [real(f"{field}[{i}]", v) for i, v in enumerate(items)]
+    return [in_physical_range(f"{field}[{i}]", v, quantity) for i, v in enumerate(items)]
 
 
 def _train(t: Any) -> Train:
@@ -143,11 +152,15 @@ def _train(t: Any) -> Train:
     if "loads" in t:
         if "vehicle" in t or "vehicles" in t or "count" in t:
             raise ValueError("[train] give either loads (moving forces) or vehicle + count")
-        return Train.moving_forces(t["loads"], positions=t.get("positions"), spacing=t.get("spacing"))
+        loads = _numbers("train.loads", t["loads"], "load")
+        positions = _numbers("train.positions", t["positions"]) if "positions" in t else None
+        spacing = real("train.spacing", t["spacing"], lo=0.0, unit="m") if "spacing" in t else None
+        return Train.moving_forces(loads, positions=positions, spacing=spacing)
     if "vehicles" in t:
         if "vehicle" in t:
             raise ValueError("[train] give either vehicle (one kind of car) or vehicles (a list of names), not both")
-        return train_by_names(t["vehicles"], count=t.get("count", 1))
+        names = [string(f"train.vehicles[{i}]", n) for i, n in enumerate(array("train.vehicles", t["vehicles"]))]
+        return train_by_names(names, count=integer("train.count", t.get("count", 1)))
     if "vehicle" not in t:
         raise ValueError("train.vehicle is missing (a vehicle name or an inline [train.vehicle] table)")
     v = t["vehicle"]
@@ -156,18 +169,22 @@ def _train(t: Any) -> Train:
     else:
         if not isinstance(v, Mapping) or "type" not in v:
             raise ValueError(f"train.vehicle must be a name or a table with a type, got {v!r}")
-        cls = VEHICLE_TYPES.get(v["type"])
+        cls = VEHICLE_TYPES.get(v["type"]) if isinstance(v["type"], str) else None
         if cls is None:
             raise ValueError(f"train.vehicle.type must be one of {', '.join(VEHICLE_TYPES)}, got {v['type']!r}")
-        fields = {k: val for k, val in v.items() if k != "type"}
+        fields = {k: _vehicle_field(k, val) for k, val in v.items() if k != "type"}
         try:
             vehicle = cls(**fields)
         except TypeError as exc:
             raise ValueError(f"train.vehicle ({v['type']}): {exc}") from None
-    count = t.get("count", 1)
-    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-        raise ValueError(f"train.count must be an integer >= 1, got {count!r}")
-    return Train.of(vehicle, count)
+    return Train.of(vehicle, integer("train.count", t.get("count", 1)))
+
+
+def _vehicle_field(key: str, value: Any) -> float:
+    quantity = VEHICLE_FIELDS.get(key)
+    if quantity is None:  # an unknown field: the vehicle class names it
+        return value
+    return in_physical_range(f"train.vehicle.{key}", value, quantity)
 
 
 def _damping(d: Any) -> Rayleigh | Modal | None:
@@ -177,10 +194,17 @@ def _damping(d: Any) -> Rayleigh | Modal | None:
     kind = d.get("type")
     if "zeta" not in d:
         raise ValueError("damping.zeta is missing (damping ratio, e.g. 0.02)")
+    zeta = in_physical_range("damping.zeta", d["zeta"], "zeta")
     if kind == "rayleigh":
-        return Rayleigh(float(d["zeta"]), tuple(d.get("modes", (1, 2))))
+        modes = array("damping.modes", d.get("modes", [1, 2]))
+        if len(modes) != 2:
+            raise ValueError(f"damping.modes must name two modes [i, j] (1-based), got {modes!r}")
+        i, j = (integer(f"damping.modes[{k}]", m) for k, m in enumerate(modes))
+        if i == j:
+            raise ValueError(f"damping.modes must name two different modes, got {modes!r}")
+        return Rayleigh(zeta, (i, j))
     if kind == "modal":
-        return Modal(float(d["zeta"]), int(d.get("n_modes", 20)))
+        return Modal(zeta, integer("damping.n_modes", d.get("n_modes", 20)))
     raise ValueError(f"damping.type must be 'rayleigh' or 'modal', got {kind!r}")
 
 
@@ -193,7 +217,9 @@ def _irregularity(r: Any) -> Sinusoid | None:
     for k in ("amplitude", "wavelength"):
         if k not in r:
             raise ValueError(f"irregularity.{k} is missing")
-    return Sinusoid(float(r["amplitude"]), float(r["wavelength"]), float(r.get("phase", 0.0)))
+    return Sinusoid(in_physical_range("irregularity.amplitude", r["amplitude"], "amplitude"),
+                    in_physical_range("irregularity.wavelength", r["wavelength"], "wavelength"),
+                    real("irregularity.phase", r.get("phase", 0.0), unit="rad"))
 
 
 def _outputs(items: Any) -> tuple[OutputPoint, ...]:
@@ -204,5 +230,15 @@ def _outputs(items: Any) -> tuple[OutputPoint, ...]:
         _keys(o, _OUTPUT, f"outputs[{i}]")
         if "name" not in o:
             raise ValueError(f"outputs[{i}].name is missing")
-        out.append(OutputPoint(**o))
+        kw: dict[str, Any] = {"name": string(f"outputs[{i}].name", o["name"])}
+        if "direction" in o:
+            kw["direction"] = string(f"outputs[{i}].direction", o["direction"])
+        for key in ("point", "member"):
+            if key in o:
+                kw[key] = integer(f"outputs[{i}].{key}", o[key], lo=1 if key == "point" else 0)
+        if "xi" in o:
+            kw["xi"] = real(f"outputs[{i}].xi", o["xi"], lo=0.0, hi=1.0)
+        if "deck_x" in o:
+            kw["deck_x"] = real(f"outputs[{i}].deck_x", o["deck_x"], lo=0.0, unit="m")
+        out.append(OutputPoint(**kw))
     return tuple(out)

@@ -46,6 +46,7 @@ from fe_frame.fem.mesh import mesh_structure
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.library import crack_at_point, structure_by_name
 from fe_frame.structure.section import Section
+from scenarios.files.values import in_physical_range, read_text
 
 KINDS = ("frame", "simply_supported_beam", "cantilever")
 _SECTION_KEYS = {"E", "A", "I", "m", "rho", "b", "h", "nu"}
@@ -84,7 +85,7 @@ def load_structure(path: str | Path) -> StructureDescription:
         If it is not valid TOML or describes no valid structure (the message names the field).
     """
     p = Path(path)
-    text = p.read_text(encoding="utf-8")
+    text = read_text(p)
     return parse_structure(text, source=str(p), label=p.stem)
 
 
@@ -220,7 +221,7 @@ def _section(table: Any, where: str) -> Section:
     _check_keys(table, _SECTION_KEYS, f"[{where}]")
     if "E" not in table:
         raise ValueError(f"{where}.E is missing (Young's modulus [Pa])")
-    E = _number(f"{where}.E", table["E"])
+    E = in_physical_range(f"{where}.E", _number(f"{where}.E", table["E"]), "E")
     b = _number(f"{where}.b", table["b"]) if "b" in table else 0.0
     h = _number(f"{where}.h", table["h"]) if "h" in table else 0.0
     if "A" in table:
@@ -240,7 +241,10 @@ def _section(table: Any, where: str) -> Section:
         raise ValueError(
             f"{where} needs exactly one of m (mass per length [kg/m]) and rho (density [kg/m³]), got {given}"
         )
-    m = _number(f"{where}.m", table["m"]) if "m" in table else _number(f"{where}.rho", table["rho"]) * A
+    if "m" in table:
+        m = in_physical_range(f"{where}.m", _number(f"{where}.m", table["m"]), "mass_per_length")
+    else:
+        m = in_physical_range(f"{where}.rho", _number(f"{where}.rho", table["rho"]), "rho") * A
     nu = table.get("nu", 0.3)
     if isinstance(nu, bool) or not isinstance(nu, (int, float)) or not 0.0 < nu < 0.5:
         raise ValueError(f"{where}.nu must be a number in (0, 0.5), got {nu!r}")

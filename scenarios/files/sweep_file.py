@@ -68,6 +68,7 @@ from scenarios.files.sweep_params import (
     PARAMETERS,
     apply_params,
 )
+from scenarios.files.values import read_text
 
 _OPTION_KEYS = {"dmf_points", "static", "fft_point", "histories", "spectrum_bins", "spectrum_f_max",
                 "superposition", "span", "n_frequencies"}
@@ -228,7 +229,7 @@ def case_id(digest: str, params: Mapping[str, Any]) -> str:
 def load_sweep(path: str | Path) -> SweepFile:
     """Read a sweep file (format: module docstring)."""
     p = Path(path)
-    return parse_sweep(p.read_text(encoding="utf-8"), source=str(p), default_name=p.stem)
+    return parse_sweep(read_text(p), source=str(p), default_name=p.stem)
 
 
 def parse_sweep(text: str, *, source: str = "<string>", default_name: str = "sweep") -> SweepFile:
