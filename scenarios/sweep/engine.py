@@ -34,11 +34,25 @@ from scenarios.files.sweep_file import Case, SweepFile
 from scenarios.files.sweep_params import STRUCTURE_AXES, TRAIN_ONLY
 from scenarios.sweep import case as sweep_case
 from scenarios.sweep.case import spectrum_f_max
-from scenarios.sweep.store import ERROR, atomic_write, case_file, software_version, stored_status, write_case
+from scenarios.sweep.store import (
+    DAMAGED,
+    ERROR,
+    atomic_write,
+    read_case,
+    software_version,
+    stored_status,
+    sweep_lock,
+    write_case,
+)
 
 #: Tasks kept in flight per worker: enough to hide the hand-over latency, few enough that
 #: pending work (and its memory) stays bounded.
 IN_FLIGHT_PER_WORKER = 4
+
+#: With no result for this long [s] the engine asks the executor whether any worker is left.
+WATCHDOG_POLL_S = 5.0
+#: A Dask cluster without a worker for this long [s] ends the sweep (stored cases kept).
+NO_WORKER_TIMEOUT_S = 60.0
 
 @dataclass(frozen=True)
 class SweepSummary:
@@ -57,6 +71,8 @@ class SweepSummary:
     wall_time_s : float
     table : dict
         Paths of the written table files (see `scenarios.sweep.table.write_table`).
+    damaged : tuple of str
+        Case files found damaged (do not read back whole) and recomputed by this call: "<id>: why".
     """
 
     out: Path
@@ -66,6 +82,7 @@ class SweepSummary:
     n_failed: int
     wall_time_s: float
     table: dict
+    damaged: tuple[str, ...] = ()
 
 
 # --- planning ----------------------------------------------------------------------------
@@ -137,8 +154,12 @@ class _Serial:
         pass
 
 
-def _executor(workers: int, scheduler: str | None) -> tuple[Any, int, Callable[[], None]]:
-    """(executor, worker count, close) for local processes, this process, or a Dask cluster."""
+def _executor(workers: int, scheduler: str | None) -> tuple[Any, int, Callable[[], None], Callable[[], int] | None]:
+    """(executor, worker count, close, live-worker count or None) for local processes, this process, or Dask.
+
+    Only Dask needs the live count: a process pool fails its futures when a worker dies
+    (BrokenProcessPool), while a Dask future waits for a worker that may never come.
+    """
     if scheduler is not None:
         try:
             from dask.distributed import Client
@@ -146,13 +167,13 @@ def _executor(workers: int, scheduler: str | None) -> tuple[Any, int, Callable[[
             raise ValueError(f"--scheduler {scheduler!r} needs dask.distributed: {exc}") from None
         client = Client(scheduler, timeout=30)
         n = max(1, sum(client.nthreads().values()))
-        return client.get_executor(pure=False), n, client.close
+        return client.get_executor(pure=False), n, client.close, lambda: len(client.nthreads())
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers!r}")
     if workers == 1:
-        return _Serial(), 1, lambda: None
+        return _Serial(), 1, lambda: None, None
     pool = cf.ProcessPoolExecutor(max_workers=workers)
-    return pool, workers, lambda: pool.shutdown(wait=True, cancel_futures=True)
+    return pool, workers, lambda: pool.shutdown(wait=True, cancel_futures=True), None
 
 
 def run_sweep(
@@ -164,6 +185,7 @@ def run_sweep(
     progress: bool = True,
     retry_failed: bool = False,
     on_record: Callable[[dict[str, Any]], None] | None = None,
+    no_worker_timeout_s: float = NO_WORKER_TIMEOUT_S,
 ) -> SweepSummary:
     """Run every case of ``sweep`` not yet stored in ``out``; write the table.
 
@@ -182,6 +204,8 @@ def run_sweep(
         Run again the cases stored with status "error".
     on_record : callable, optional
         Called with every record as it is stored (benchmarks measure memory with it).
+    no_worker_timeout_s : float
+        With a Dask scheduler: stop when it has had no worker for this long [s].
 
     Returns
     -------
@@ -191,28 +215,43 @@ def run_sweep(
     ------
     KeyboardInterrupt
         Re-raised after the cases already finished are stored; rerun to resume.
+    BlockingIOError
+        If another process runs a sweep in ``out`` (`scenarios.sweep.store.sweep_lock`).
+    RuntimeError
+        If a worker process died, or a Dask cluster has had no worker for ``no_worker_timeout_s``;
+        the cases finished until then are stored.
     """
+    out = Path(out)
+    (out / "cases").mkdir(parents=True, exist_ok=True)
+    with sweep_lock(out):
+        return _run_locked(sweep, out, workers, scheduler, progress, retry_failed, on_record, no_worker_timeout_s)
+
+
+def _run_locked(sweep: SweepFile, out: Path, workers: int, scheduler: str | None, progress: bool,
+                retry_failed: bool, on_record: Callable[[dict[str, Any]], None] | None,
+                no_worker_timeout_s: float) -> SweepSummary:
     from tqdm import tqdm
 
     from scenarios.sweep.table import write_table
 
     t0 = time.perf_counter()
-    out = Path(out)
-    (out / "cases").mkdir(parents=True, exist_ok=True)
     (out / "sweep.toml").write_text(sweep.text, encoding="utf-8")
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
 
+    # Read every stored case once: a file that does not read back whole is recomputed, not skipped.
+    status = {c.case_id: stored_status(out, c.case_id) for c in sweep.cases()}
+    damaged = tuple(f"{cid}: {rec['error']}" for cid in status if status[cid] == DAMAGED
+                    for rec in [read_case(out, cid)] if rec is not None)
+
     def pending(case: Case) -> bool:
-        if not retry_failed:
-            return not case_file(out, case.case_id).exists()
-        status = stored_status(out, case.case_id)
-        return status is None or status == ERROR
+        s = status[case.case_id]
+        return s is None or s == DAMAGED or (retry_failed and s == ERROR)
 
     n_total = sweep.n_cases
-    # Count what is stored already (cheap: one stat per case) for the bar's start.
     n_pending = sum(1 for c in sweep.cases() if pending(c))
     f_max = spectrum_f_max(sweep)
-    executor, n_workers, close = _executor(workers, scheduler)
+    executor, n_workers, close, alive = _executor(workers, scheduler)
+    no_worker_since: float | None = None
     bar = tqdm(total=n_total, initial=n_total - n_pending, unit="case", desc=sweep.scenario.name,
                disable=not progress, dynamic_ncols=True, smoothing=0.1)
     n_run = 0
@@ -243,7 +282,18 @@ def run_sweep(
                 in_flight[fut] = cases
             if not in_flight:
                 break
-            done, _ = cf.wait(list(in_flight), return_when=cf.FIRST_COMPLETED)
+            done, _ = cf.wait(list(in_flight), timeout=WATCHDOG_POLL_S, return_when=cf.FIRST_COMPLETED)
+            if not done and alive is not None:
+                if alive() > 0:
+                    no_worker_since = None
+                else:
+                    no_worker_since = no_worker_since or time.perf_counter()
+                    if time.perf_counter() - no_worker_since >= no_worker_timeout_s:
+                        interrupt = RuntimeError(
+                            f"the Dask scheduler {scheduler} has had no worker for {no_worker_timeout_s:g} s; "
+                            f"{n_run} case(s) of this run are stored in {out / 'cases'}; start workers and rerun "
+                            "to resume")
+                        break
             for fut in done:
                 cases = in_flight.pop(fut)
                 try:
@@ -283,7 +333,7 @@ def run_sweep(
     table = write_table(sweep, out)
     n_ok = table["n_ok"]
     n_failed = table["n_failed"]
-    return SweepSummary(out, n_total, n_run, n_ok, n_failed, time.perf_counter() - t0, table)
+    return SweepSummary(out, n_total, n_run, n_ok, n_failed, time.perf_counter() - t0, table, damaged)
 
 
 def _write_manifest(out: Path, sweep: SweepFile, started: str, wall: float, n_run: int, *, interrupted: bool) -> None:

@@ -7,18 +7,24 @@ code that wrote a folder.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import subprocess
-from collections.abc import Callable
+import zipfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-#: Status values of a stored case.
-OK, ERROR = "ok", "error"
+#: Status values of a stored case ("damaged": its files exist but do not read back whole).
+OK, ERROR, DAMAGED = "ok", "error", "damaged"
+
+#: The lock file of a sweep folder, holding the PID of the process that runs the sweep.
+LOCK_NAME = ".vsi-sweep.lock"
 
 
 def software_version() -> dict[str, str]:
@@ -75,25 +81,44 @@ def write_case(out: Path, record: dict[str, Any]) -> None:
 
 
 def read_case(out: Path, case_id: str, *, arrays: bool = False) -> dict[str, Any] | None:
-    """The stored record of ``case_id`` (with its arrays if asked), or None if it is not stored."""
+    """The stored record of ``case_id`` (with its arrays if asked), or None if it is not stored.
+
+    A case whose JSON or ``.npz`` does not read back whole (a disk that filled up, a copy cut
+    short, an editor) gives ``{"case_id", "status": "damaged", "error": why}``: the engine
+    recomputes it and the table shows it, rather than a silent "missing".
+    """
     path = case_file(out, case_id)
     try:
-        rec = json.loads(path.read_text())
+        rec = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         return None
-    except (json.JSONDecodeError, UnicodeDecodeError):
-        return None  # a torn file cannot come from the atomic writer; treat as not done
-    if arrays:
-        rec["arrays"] = {}
+    except (json.JSONDecodeError, UnicodeDecodeError, OSError) as exc:
+        return _damaged(case_id, f"{path.name} does not read back ({type(exc).__name__}: {exc})")
+    if not isinstance(rec, dict) or rec.get("status") not in (OK, ERROR):
+        return _damaged(case_id, f"{path.name} holds no case record")
+    names = rec.get("arrays") or []
+    if names:
         npz = path.with_suffix(".npz")
-        if npz.exists():
+        try:
             with np.load(npz) as data:
-                rec["arrays"] = {k: data[k] for k in data.files}
+                loaded = {k: data[k] for k in data.files}  # reads every array: a truncated one fails here
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            return _damaged(case_id, f"{npz.name} does not read back ({type(exc).__name__}: {exc})")
+        if sorted(loaded) != sorted(names):
+            return _damaged(case_id, f"{npz.name} holds {sorted(loaded)}, the record lists {sorted(names)}")
+        if arrays:
+            rec["arrays"] = loaded
+    elif arrays:
+        rec["arrays"] = {}
     return rec
 
 
+def _damaged(case_id: str, why: str) -> dict[str, Any]:
+    return {"case_id": case_id, "status": DAMAGED, "error": why, "row": {}}
+
+
 def stored_status(out: Path, case_id: str) -> str | None:
-    """"ok", "error" or None (not stored)."""
+    """"ok", "error", "damaged" or None (not stored)."""
     rec = read_case(out, case_id)
     return None if rec is None else rec.get("status")
 
@@ -106,3 +131,31 @@ def _jsonable(x: Any) -> Any:
     if isinstance(x, np.generic):
         return x.item()
     return x
+
+
+@contextmanager
+def sweep_lock(out: Path) -> Iterator[Path]:
+    """Hold the advisory lock of sweep folder ``out`` while the block runs (fcntl, released by the OS on exit).
+
+    Raises
+    ------
+    BlockingIOError
+        If another process holds it: two sweeps on one folder would compute every case twice
+        and race on the table. The message names that process's PID.
+    """
+    path = Path(out) / LOCK_NAME
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
+            raise BlockingIOError(
+                f"{out} is in use by another vsi sweep (PID {holder}); wait for it to finish, or give another --out"
+            ) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield path
+    finally:
+        os.close(fd)  # closing releases the lock; the file stays (removing it would race a waiting process)
