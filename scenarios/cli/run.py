@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 
 from fe_frame.scenario import Scenario
+from scenarios.cli.output import claim
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
 from scenarios.simulate import BACKENDS, simulate
@@ -54,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"{n:<32} {first}")
         return 0
     scenario = resolve(args)
+    claim(args.out, ("histories.csv", "summary.json", "histories.png"))  # before the run: refuse at once
     result = simulate(scenario, args.backend)
     out = result.write(args.out)
     peaks = result.peaks()

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from scenarios.cli.output import claim, default_out
 from scenarios.files.sweep_file import load_sweep
 from scenarios.simulate import BACKENDS
 
@@ -44,7 +45,8 @@ def run(args: argparse.Namespace) -> int:
     sweep = load_sweep(args.sweep)
     if args.backend is not None:
         sweep = sweep.with_constant("backend", args.backend)
-    out = args.out or f"out/sweep/{sweep.scenario.name}"
+    out = claim(args.out or default_out("sweep", sweep.scenario.name), _SWEEP_FILES,
+                written_by_tool=("manifest.json",))
     axes = " × ".join(f"{a.name}[{len(a.values)}]" for a in sweep.axes) or "one case"
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
     print(f"{sweep.scenario.name}: {sweep.n_cases} cases ({axes}) on {where} -> {out}")
@@ -55,6 +57,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"\ninterrupted: finished cases are stored in {out}/cases; run the same command to resume",
               file=sys.stderr)
         return 130
+    except RuntimeError as exc:  # a worker died or no Dask worker is left: the stored cases are kept
+        print(f"vsi sweep: stopped: {exc}", file=sys.stderr)
+        return 1
+    for line in summary.damaged:
+        print(f"  DAMAGED case file recomputed: {line}", file=sys.stderr)
     print(f"  {summary.n_run} case(s) run in {summary.wall_time_s:.1f} s; {summary.n_ok} ok, "
           f"{summary.n_failed} failed, {summary.n_cases - summary.n_ok - summary.n_failed} missing")
     if summary.n_failed:
@@ -91,5 +98,7 @@ def _print_speeds(path) -> None:  # noqa: ANN001
               f"critical {crit or '-'}; cancellation {canc or '-'}")
 
 
+#: What `vsi sweep` writes into its folder (besides cases/).
+_SWEEP_FILES = ("sweep.csv", "sweep.nc", "speeds.csv", "mean_dmf.csv", "sweep.toml", "manifest.json")
 _SPEED_FIELDS = {"point", "mode", "f_hz", "Lf_m", "L_m", "max_dmf", "speed_at_max_dmf"}
 _SPEED_PREFIX = ("peak", "trough", "critical", "cancellation")
