@@ -241,13 +241,13 @@ class ExudynSweep:
         return self._result(sc, n, record_every, solver, time.perf_counter() - t_wall)
 
     def _static_start(self, sc: Scenario) -> None:
-        """Start on the static deflection under the wheels on the deck at t = 0, as the reference does
-        (`fe_frame.solver.coupled.CoupledSystem.static_state`); nothing changes when none is on it."""
+        """Start on the static deflection under the vehicle wheels on the deck at t = 0, as the reference
+        does (`fe_frame.solver.coupled.CoupledSystem.initial_state`); zeros when none is on it."""
         system = CoupledSystem(ReducedStructure(self.reduced), train_matrices(sc.train), sc.speed, sc.x_lead0,
                                sc.irregularity)
         kin = system.kinematics(0.0)
         r = self.reduced.n
-        X0 = system.static_state(0.0) if kin.idx.size else np.zeros(system.n)
+        X0 = system.initial_state(0.0)
         mbs, b = self.mbs, self.bodies
         mbs.SetNodeParameter(self.modal.node, "initialCoordinates", X0[:r].tolist())
         for node in b.body_nodes:

@@ -360,16 +360,28 @@ class CoupledSystem:
         return y - self.A0.solve(g_s)
 
     # -- initial state ------------------------------------------------------------------
+    def initial_state(self, t: float) -> np.ndarray:
+        """X (n,) to start from at t: `static_state` if a vehicle wheel (mass, spring or damper on it) is on
+        the deck, else zeros (undeformed structure at rest, vehicles in their static equilibrium).
+
+        Moving forces keep the rest start: a run of them must stay the sum of its time-shifted
+        single-force runs (`scenarios.sweep.superposition`), each arriving on an unloaded structure.
+        """
+        tr = self.tr
+        vehicle = (tr.m_w != 0) | (tr.k_w != 0) | (tr.c_w != 0)
+        if tr.n_z:
+            vehicle |= np.any(tr.Kwz != 0, 1) | np.any(tr.Cwz != 0, 1)
+        if not np.any(self.kinematics(t).on & vehicle):
+            return np.zeros(self.n)
+        return self.static_state(t)
+
     def static_state(self, t: float) -> np.ndarray:
         """X (n,) of structure and vehicles at rest in static equilibrium with the wheels where they are at t.
 
-        Why: a wheel on the deck at t = 0 on a structure at rest and unloaded is a load step
-        (thesis eq. 3.9 with u = 0): the node under it accelerates at once, the contact force
-        starts below the static load and the unresolved stiff modes (column axial modes of
-        a frame joint) ring at the step's Nyquist rate. Starting from the static deflection
-        under the wheel loads (and the vehicles settled on it) makes the contact force at t
-        equal the static load. Solved with V = 0: A = K of the coupled system (no inertia,
-        no convective terms), one factorisation.
+        Why: a wheel on an unloaded structure at rest is a load step: the node under it (a frame
+        joint, held by the column's axial stiffness) accelerates at once, the contact force starts
+        below the static load and unresolved stiff modes ring. Solved with V = 0: A = K of the
+        coupled system (no inertia, no convective terms).
         """
         at_rest = CoupledSystem(self.s, self.tr, 0.0, self.x_lead0 + self.V * t, self.irr)
         at_rest.set_coefficients(0.0, 1.0, cm=0.0)

@@ -61,9 +61,8 @@ def run_reference(
     system = CoupledSystem(op, tm, scenario.speed, scenario.x_lead0, scenario.irregularity)
     t_end = scenario.duration(model.deck.length)
     n = system.n
-    # Wheels on the deck at t = 0 start on its static deflection (see CoupledSystem.static_state);
-    # with none on it the structure is at rest and undeformed, vehicles at their static equilibrium.
-    X0 = system.static_state(0.0) if system.kinematics(0.0).idx.size else np.zeros(n)
+    # Vehicle wheels on the deck at t = 0 start on its static deflection (CoupledSystem.initial_state).
+    X0 = system.initial_state(0.0)
     solver = INTEGRATORS[scenario.integrator](system, 0.0, X0, np.zeros(n), t_end, scenario.dt)
 
     R = model.output_matrix(scenario.outputs)
