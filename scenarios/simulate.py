@@ -35,12 +35,37 @@ def simulate(scenario: Scenario, backend: str = "reference", *, model: Structure
         One of `BACKENDS`.
     model : StructureModel, optional
         The scenario's structure already built (a sweep worker's cache); built here if omitted.
+
+    The result carries ``metadata["plausibility"]`` (`checked`): warnings and the deck
+    accelerations filtered at f_EN; a result no linear model can mean raises SimulationError.
     """
     check_backend(backend)
+    if model is None:
+        model = StructureModel.build(scenario.structure, scenario.damping)
     if backend == "reference":
         from fe_frame.solver.reference import run_reference
 
-        return run_reference(scenario, model=model)
-    from exudyn_models.backend import run_exudyn  # Exudyn is imported only when it runs
+        result = run_reference(scenario, model=model)
+    else:
+        from exudyn_models.backend import run_exudyn  # Exudyn is imported only when it runs
 
-    return run_exudyn(scenario, model=model)
+        result = run_exudyn(scenario, model=model)
+    return checked(result, scenario, model)
+
+
+def checked(result: Result, scenario: Scenario, model: StructureModel) -> Result:
+    """``result`` with the plausibility check of `fe_frame.post.plausibility` in ``metadata["plausibility"]``.
+
+    Raises
+    ------
+    SimulationError
+        If the result is beyond anything a linear model can mean (a deflection beyond the span).
+    """
+    from fe_frame.post.plausibility import assess
+    from fe_frame.solver.reference import SimulationError
+
+    p = assess(result, scenario, model)
+    if p.fatal:
+        raise SimulationError(f"scenario {scenario.name!r}: implausible result: {'; '.join(p.fatal)}")
+    result.metadata["plausibility"] = p.to_dict()
+    return result

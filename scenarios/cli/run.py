@@ -9,6 +9,7 @@ peak of every channel, loss-of-contact events, the run's metadata) and DIR/histo
 from __future__ import annotations
 
 import argparse
+import sys
 
 from fe_frame.scenario import Scenario
 from scenarios.cli.output import claim
@@ -61,9 +62,19 @@ def run(args: argparse.Namespace) -> int:
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.get('n_steps')} steps, "
           f"{result.metadata.get('wall_time_s', float('nan')):.2f} s")
+    plaus = result.metadata.get("plausibility", {})
+    filtered = plaus.get("acceleration_filtered_peaks", {})
+    f_en = plaus.get("acceleration_cutoff_hz")
     for name in result.point_names:
+        key = f"{name}.acceleration"
+        flt = f"   ≤ f_EN: {filtered[key]:8.4f} m/s²" if key in filtered else ""
         print(f"  {name:<28} max |u| = {peaks[f'{name}.displacement'] * 1e3:9.4f} mm   "
-              f"max |a| = {peaks[f'{name}.acceleration']:8.4f} m/s²")
+              f"max |a| raw = {peaks[key]:8.4f} m/s²{flt}")
+    if filtered:
+        print(f"  accelerations ≤ f_EN = {f_en:.1f} Hz are the ones to check against EN 1990 (3.5 / 5 m/s²); "
+              "the raw ones include higher modes")
+    for w in plaus.get("warnings", []):
+        print(f"WARNING: {scenario.name}: {w}", file=sys.stderr)
     bodies = [n for n in result.vehicle_dof_names if n.endswith("body.y")]
     if bodies:
         worst = max(bodies, key=lambda n: peaks[f"{n}.acceleration"])

@@ -1,0 +1,107 @@
+"""Issue 15, classes 6 and 8: implausible results warn or fail; f_EN-filtered deck accelerations beside raw ones."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fe_frame.fem.model import StructureModel
+from fe_frame.fem.points import OutputPoint
+from fe_frame.post.filters import lowpass
+from fe_frame.post.plausibility import CONTACT_FACTOR, assess
+from fe_frame.scenario import Scenario
+from fe_frame.solver.reference import SimulationError
+from fe_frame.structure.library import structure_by_name
+from fe_frame.track.irregularity import Sinusoid
+from fe_frame.vehicles.library import vehicle_by_name
+from fe_frame.vehicles.models import MovingForce, SprungMass
+from fe_frame.vehicles.train import Train
+from scenarios.cli.main import main
+from scenarios.simulate import simulate
+
+MID = (OutputPoint("mid", deck_x=16.0),)
+
+
+def _scenario(train: Train, **kw) -> Scenario:  # noqa: ANN003
+    base = {"structure": structure_by_name("lou_beam"), "train": train, "speed": 30.0, "dt": 0.002,
+            "free_vibration": 0.3, "outputs": MID}
+    return Scenario(**{**base, **kw})
+
+
+def test_a_plausible_run_has_no_warning_and_filtered_accelerations() -> None:
+    sc = _scenario(Train.of(vehicle_by_name("lou2005_coach"), 1))
+    r = simulate(sc)
+    p = r.metadata["plausibility"]
+    assert p["warnings"] == [] and 30.0 <= p["acceleration_cutoff_hz"]
+    model = StructureModel.build(sc.structure)
+    f_en = assess(r, sc, model).cutoff_hz
+    expected = np.max(np.abs(lowpass(r.point("mid", "acceleration"), sc.dt, f_en)))
+    assert p["acceleration_filtered_peaks"]["mid.acceleration"] == pytest.approx(expected, rel=1e-12)
+    assert p["acceleration_filtered_peaks"]["mid.acceleration"] <= r.peaks()["mid.acceleration"] * (1 + 1e-9)
+    assert "filtered" in p["read"]
+
+
+def test_an_undamped_frame_rings_raw_but_not_filtered() -> None:
+    """ζ = 0 on the full FE model: the raw deck acceleration holds the high modes, the f_EN one does not."""
+    sc = Scenario(structure=structure_by_name("table_4_2_viaduct_1_bay"),
+                  train=Train.of(vehicle_by_name("lou2005_coach"), 1), speed=50.0, dt=0.001, free_vibration=0.5,
+                  outputs=(OutputPoint("mid", deck_x=15.0),))
+    r = simulate(sc)
+    raw = r.peaks()["mid.acceleration"]
+    flt = r.metadata["plausibility"]["acceleration_filtered_peaks"]["mid.acceleration"]
+    assert flt < raw
+
+
+@pytest.mark.parametrize(("load", "verdict"), [(1.0e7, "none"), (5.0e7, "warn"), (1.2e10, "fail")])
+def test_a_large_deflection_warns_and_one_beyond_the_span_fails(load: float, verdict: str) -> None:
+    """The Lou beam (L = 32 m) under one moving force: 8.7 mm per MN at midspan, so 87 mm, 0.43 m > L/100
+    and 104 m > L."""
+    sc = _scenario(Train.of(MovingForce(load), 1))
+    model = StructureModel.build(sc.structure)
+    if verdict == "fail":
+        with pytest.raises(SimulationError, match=r"implausible result: point 'mid': max \|u\| = .* exceeds the span"):
+            simulate(sc, model=model)
+        return
+    w = simulate(sc, model=model).metadata["plausibility"]["warnings"]
+    assert w == [] if verdict == "none" else ("span/100 = 0.32 m" in w[0] and len(w) == 1)
+
+
+def test_contact_force_and_short_wavelength_warn(tmp_path: Path, capsys) -> None:  # noqa: ANN001
+    """A stiff oscillator on a 0.05 m, 5 mm rail wave: contact force many times W, wavelength unresolved."""
+    sc = _scenario(Train.of(SprungMass(Mv=1000.0, kv=1e9, mw=500.0), 1), irregularity=Sinusoid(5e-3, 0.05))
+    r = simulate(sc)
+    w = r.metadata["plausibility"]["warnings"]
+    assert any(f"exceeds {CONTACT_FACTOR:g} × its static load" in x for x in w)
+    assert any("irregularity.wavelength = 0.05 m is passed in" in x for x in w)
+    assert any("shorter than 2 deck elements" in x for x in w)
+    r.write(tmp_path)
+    summary = json.loads((tmp_path / "summary.json").read_text(encoding="utf-8"))
+    assert summary["metadata"]["plausibility"]["warnings"] == w
+
+
+def test_vsi_run_prints_raw_and_filtered_and_warnings(tmp_path: Path, capsys) -> None:  # noqa: ANN001
+    toml = tmp_path / "w.toml"
+    toml.write_text("""name = "w"
+[structure]
+name = "lou_beam"
+[train]
+vehicle = { type = "SprungMass", Mv = 1000.0, kv = 1e9, mw = 500.0 }
+[run]
+speed = 30.0
+dt = 0.002
+free_vibration = 0.2
+[irregularity]
+type = "sinusoid"
+amplitude = 5e-3
+wavelength = 0.05
+[[outputs]]
+name = "mid"
+deck_x = 16.0
+""", encoding="utf-8")
+    assert main(["run", str(toml), "--no-plots", "--out", str(tmp_path / "o")]) == 0
+    cap = capsys.readouterr()
+    assert "max |a| raw" in cap.out and "≤ f_EN" in cap.out and "ones to check against EN 1990" in cap.out
+    assert "WARNING: w: wheel" in cap.err and "WARNING: w: irregularity.wavelength" in cap.err
