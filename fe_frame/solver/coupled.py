@@ -194,12 +194,13 @@ class CoupledSystem:
         b_z = -(tr.Czz @ zd + tr.Kzz @ z + tr.Cwz.T @ yd + tr.Kwz.T @ y)
         return np.concatenate([b_u, b_z])
 
-    def set_coefficients(self, cc: float, ck: float) -> None:
-        """Fix A = M + cc·C + ck·K for all later `solve` calls and factorise its constant parts."""
+    def set_coefficients(self, cc: float, ck: float, *, cm: float = 1.0) -> None:
+        """Fix A = cm·M + cc·C + ck·K for all later `solve` calls and factorise its constant parts
+        (cm = 0, cc = 0, ck = 1 with V = 0 gives the static stiffness, see `static_state`)."""
         self._coeffs = (cc, ck)
         self._lambda_cache = None
         tr = self.tr
-        self.Azz = tr.Mzz + cc * tr.Czz + ck * tr.Kzz
+        self.Azz = cm * tr.Mzz + cc * tr.Czz + ck * tr.Kzz
         # n_z is small (≤ ~10 per car): an explicit inverse makes each use one matvec.
         self.Azz_inv = np.linalg.inv(self.Azz) if self.n_z else np.zeros((0, 0))
         self.F = cc * tr.Cwz + ck * tr.Kwz  # (n_w, n_z)
@@ -211,7 +212,7 @@ class CoupledSystem:
             self.Q0 = np.zeros((tr.n_w, tr.n_w))
             self.Q1 = np.zeros((tr.n_w, tr.n_w))
         V = self.V
-        self.pa = tr.m_w + cc * tr.c_w + ck * tr.k_w
+        self.pa = cm * tr.m_w + cc * tr.c_w + ck * tr.k_w
         self.pb = 2 * cc * V * tr.m_w + ck * V * tr.c_w
         self.pc = ck * V**2 * tr.m_w
         # Wheels that change the effective matrix: a moving force (no mass, no spring) does not,
@@ -220,7 +221,7 @@ class CoupledSystem:
             (self.pa != 0) | (self.pb != 0) | (self.pc != 0) | np.any(self.Q0 != 0, 1) | np.any(self.Q1 != 0, 1)
         )
         if isinstance(self.s, FullStructure):
-            self.A0 = self.s.factor(1.0, cc, ck)
+            self.A0 = self.s.factor(cm, cc, ck)
             # Deck DOFs in the order the train meets them, for look-ahead batches of columns.
             order = self.s.deck.dofs.ravel()
             order = order[order >= 0]
@@ -239,7 +240,7 @@ class CoupledSystem:
             self._last_used = np.zeros(size, dtype=np.int64)
             self._clock = 0
         else:
-            self.A0_dense = self.s.effective(1.0, cc, ck)
+            self.A0_dense = self.s.effective(cm, cc, ck)
 
     #: Columns of A0⁻¹ are solved in batches along the deck: a multi-right-hand-side
     #: SuperLU solve costs ~4× less per column than single solves (measured, 3000 DOFs).
@@ -359,6 +360,34 @@ class CoupledSystem:
         return y - self.A0.solve(g_s)
 
     # -- initial state ------------------------------------------------------------------
+    def initial_state(self, t: float) -> np.ndarray:
+        """X (n,) to start from at t: `static_state` if a vehicle wheel (mass, spring or damper on it) is on
+        the deck, else zeros (undeformed structure at rest, vehicles in their static equilibrium).
+
+        Moving forces keep the rest start: a run of them must stay the sum of its time-shifted
+        single-force runs (`scenarios.sweep.superposition`), each arriving on an unloaded structure.
+        """
+        tr = self.tr
+        vehicle = (tr.m_w != 0) | (tr.k_w != 0) | (tr.c_w != 0)
+        if tr.n_z:
+            vehicle |= np.any(tr.Kwz != 0, 1) | np.any(tr.Cwz != 0, 1)
+        if not np.any(self.kinematics(t).on & vehicle):
+            return np.zeros(self.n)
+        return self.static_state(t)
+
+    def static_state(self, t: float) -> np.ndarray:
+        """X (n,) of structure and vehicles at rest in static equilibrium with the wheels where they are at t.
+
+        Why: a wheel on an unloaded structure at rest is a load step: the node under it (a frame
+        joint, held by the column's axial stiffness) accelerates at once, the contact force starts
+        below the static load and unresolved stiff modes ring. Solved with V = 0: A = K of the
+        coupled system (no inertia, no convective terms).
+        """
+        at_rest = CoupledSystem(self.s, self.tr, 0.0, self.x_lead0 + self.V * t, self.irr)
+        at_rest.set_coefficients(0.0, 1.0, cm=0.0)
+        zero = np.zeros(self.n)
+        return at_rest.solve(0.0, at_rest.residual(0.0, zero, zero))
+
     def initial_acceleration(self, t: float, X: np.ndarray, Xd: np.ndarray) -> np.ndarray:
         """Ẍ(t) from M(t) Ẍ = f − C Ẋ − K X, with one factorisation of M(t) (before the loop)."""
         saved = self._coeffs

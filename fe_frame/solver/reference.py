@@ -61,7 +61,9 @@ def run_reference(
     system = CoupledSystem(op, tm, scenario.speed, scenario.x_lead0, scenario.irregularity)
     t_end = scenario.duration(model.deck.length)
     n = system.n
-    solver = INTEGRATORS[scenario.integrator](system, 0.0, np.zeros(n), np.zeros(n), t_end, scenario.dt)
+    # Vehicle wheels on the deck at t = 0 start on its static deflection (CoupledSystem.initial_state).
+    X0 = system.initial_state(0.0)
+    solver = INTEGRATORS[scenario.integrator](system, 0.0, X0, np.zeros(n), t_end, scenario.dt)
 
     R = model.output_matrix(scenario.outputs)
     if basis is not None:

@@ -14,6 +14,7 @@ import textwrap
 
 from fe_frame.scenario import Scenario
 from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
+from scenarios.cli.output import claim
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
 from scenarios.simulate import BACKENDS, simulate
@@ -71,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
     warning = speed_warning(scenario.speed, field="run.speed")
     if warning:
         print(warning, file=sys.stderr)
+    claim(args.out, ("histories.csv", "summary.json", "histories.png"))  # before the run: refuse at once
     result = simulate(scenario, args.backend)
     out = result.write(args.out)
     peaks = result.peaks()
@@ -79,9 +81,19 @@ def run(args: argparse.Namespace) -> int:
     note = mode_cap_note(result.metadata)
     if note:
         print(textwrap.fill(note, 100, initial_indent="  ", subsequent_indent="    "))
+    plaus = result.metadata.get("plausibility", {})
+    filtered = plaus.get("acceleration_filtered_peaks", {})
+    f_en = plaus.get("acceleration_cutoff_hz")
     for name in result.point_names:
+        key = f"{name}.acceleration"
+        flt = f"   ≤ f_EN: {filtered[key]:8.4f} m/s²" if key in filtered else ""
         print(f"  {name:<28} max |u| = {peaks[f'{name}.displacement'] * 1e3:9.4f} mm   "
-              f"max |a| = {peaks[f'{name}.acceleration']:8.4f} m/s²")
+              f"max |a| raw = {peaks[key]:8.4f} m/s²{flt}")
+    if filtered:
+        print(f"  accelerations ≤ f_EN = {f_en:.1f} Hz are the ones to check against EN 1990 (3.5 / 5 m/s²); "
+              "the raw ones include higher modes")
+    for w in plaus.get("warnings", []):
+        print(f"WARNING: {scenario.name}: {w}", file=sys.stderr)
     bodies = [n for n in result.vehicle_dof_names if n.endswith("body.y")]
     if bodies:
         worst = max(bodies, key=lambda n: peaks[f"{n}.acceleration"])
