@@ -1,4 +1,4 @@
-"""The Exudyn back end: a scenario as one Exudyn system (modal body + train + contact), run.
+"""The Exudyn back end: a scenario as one Exudyn system (structure bodies + train body + contact), run.
 
 `run_exudyn` builds a fresh system per call; `ExudynSweep` builds it once for a
 scenario template and re-runs it at other speeds (only the kinematics x_i(t) and the
@@ -8,14 +8,14 @@ static equilibrium on a level track, the structure undeformed at rest at t = 0 a
 loaded by the static wheel loads plus the dynamic part, contact force = upward rail force
 on the wheel including the static load.
 
-Time integration is Exudyn's generalised-α with ρ∞ = 0.9 (DESIGN: 1.0 and plain Newmark
-diverged once an axle left the deck), fixed step ``scenario.dt`` (no adaptive step: a
-failed Newton step must fail, not shrink the step off the time grid), ``endTime = n·dt``
-exactly, Newton tolerances at Exudyn's defaults (DESIGN: loosened ones gave 250 % errors)
-and the Jacobian renewed every step: the constraint rows change every step, and with the
-Jacobian kept Exudyn's modified Newton needs ≈5 iterations per step and leaves 0.3 % of
-the peak in deck-acceleration histories, against 1 iteration and 0.006 %. A failed solve
-raises `fe_frame.solver.reference.SimulationError` naming the scenario.
+The parts: the structure (`modal_body`: one body, or one per substructure of a
+component-mode model), the train (`train_body`: one body), the contact model
+(`contact.ConstraintContact`, the wheel–rail constraints with re-seating), the moving
+forces (`deck_loads`), the solver settings (`settings`). The Jacobian is renewed every
+step: the constraint rows change every step, and with the Jacobian kept Exudyn's modified
+Newton needs ≈5 iterations per step and leaves 0.3 % of the peak in deck-acceleration
+histories, against 1 iteration and 0.006 %. A failed solve raises
+`fe_frame.solver.reference.SimulationError` naming the scenario.
 """
 
 from __future__ import annotations
@@ -27,33 +27,19 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from exudyn_models.contact import ConstraintMode, WheelRailContact
-from exudyn_models.modal_body import add_modal_body
-from exudyn_models.vehicles import add_train
+from exudyn_models.contact import ConstraintContact, ConstraintMode
+from exudyn_models.deck_loads import MovingLoads
+from exudyn_models.deck_rows import DeckRows
+from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures
+from exudyn_models.reseat import reseat_nodes
+from exudyn_models.settings import SPECTRAL_RADIUS, n_steps, simulation_settings
+from exudyn_models.train_body import add_train_body
 from fe_frame.fem.model import StructureModel
+from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario, check_time_step
 from fe_frame.solver.reference import SimulationError
-
-#: Normal modes kept when neither the scenario nor the caller says how many.
-DEFAULT_N_MODES = 20
-
-#: Generalised-α spectral radius at infinite frequency (DESIGN: 1.0 diverged).
-SPECTRAL_RADIUS = 0.9
-
-#: Exudyn's sparse LU: the Newton matrix is a diagonal modal block bordered by the n_c
-#: constraint rows, which a sparse factorisation handles in O(r·n_c²) instead of the dense
-#: O((r + n_c + n_z)³); measured 5–10 % faster than EXUdense at r = 10, 1.3× at r = 100.
-LINEAR_SOLVER = exu.LinearSolverType.EigenSparse
-
-
-def n_steps(t_end: float, dt: float) -> int:
-    """Number of steps of a run to ``t_end`` [s] with step ``dt`` [s], as the reference integrators count."""
-    n = int(round(t_end / dt))
-    if abs(n * dt - t_end) > 1e-9 * max(1.0, t_end):
-        n = int(np.ceil(t_end / dt - 1e-9))
-    return n
 
 
 def check_reduced(reduced: ReducedModel, name: str) -> None:
@@ -97,19 +83,24 @@ class ExudynSweep:
     model : StructureModel, optional
         Pre-built structure; built from the scenario if None.
     reduced : ReducedModel, optional
-        The reduced structure to use; if None, ``model.reduced(n)`` with n from
-        ``n_modes``, else ``scenario.n_modes``, else the automatic rule
-        `fe_frame.reduction.mode_selection.select` (normal modes, capped at what dt resolves).
+        The reduced structure as one body; if None (and no ``substructures``),
+        ``model.reduced(n)`` with n from ``n_modes``, else ``scenario.n_modes``, else the
+        automatic rule `fe_frame.reduction.mode_selection.select` (normal modes, capped at
+        what dt resolves).
     n_modes : int, optional
         Normal modes to keep when ``reduced`` is None.
+    substructures : ComponentModes, optional
+        A component-mode model (`fe_frame.reduction.component_modes`), built as one body
+        per substructure sharing interface nodes; excludes ``reduced`` and ``n_modes``.
     jacobian_per_step : bool
         Recompute the Newton Jacobian every step (Exudyn's ``modifiedNewtonJacUpdatePerStep``);
         the constraint rows change every step, so a reused Jacobian costs extra iterations.
     spectral_radius : float
         Generalised-α ρ∞ in [0, 1].
-    constraint : {"user-function", "scaling"}
-        How the wheel–rail constraint rows reach Exudyn (`exudyn_models.contact.ConstraintMode`);
-        both solve the same equations, the user function is faster for every r measured.
+    constraint : {"auto", "scaling", "user-function"}
+        How the wheel–rail constraint rows reach Exudyn (`exudyn_models.contact`).
+    reseat_every_node : bool
+        Re-seat wheels at every deck node instead of only where the rail jumps (for checks).
     """
 
     def __init__(
@@ -119,16 +110,22 @@ class ExudynSweep:
         model: StructureModel | None = None,
         reduced: ReducedModel | None = None,
         n_modes: int | None = None,
+        substructures: ComponentModes | None = None,
         jacobian_per_step: bool = True,
         spectral_radius: float = SPECTRAL_RADIUS,
-        constraint: ConstraintMode = "user-function",
+        constraint: ConstraintMode = "auto",
+        reseat_every_node: bool = False,
     ) -> None:
         if not 0.0 <= spectral_radius <= 1.0:
             raise ValueError(f"spectral_radius must lie in [0, 1], got {spectral_radius!r}")
+        if substructures is not None and (reduced is not None or n_modes is not None):
+            raise ValueError("give substructures or reduced/n_modes, not both")
         if model is None:
             model = StructureModel.build(scenario.structure, scenario.damping)
         self.selection = None
-        if reduced is None:
+        if substructures is not None:
+            reduced = substructures.reduced
+        elif reduced is None:
             n = n_modes if n_modes is not None else scenario.n_modes
             if n is None:
                 # No mode count given: the automatic rule of fe_frame.reduction.mode_selection picks the
@@ -149,56 +146,77 @@ class ExudynSweep:
         self.template = scenario
         self.model = model
         self.reduced = reduced
+        self.substructures = substructures
         self.jacobian_per_step = bool(jacobian_per_step)
         self.spectral_radius = float(spectral_radius)
         self.output_rows = np.asarray(model.output_matrix(scenario.outputs) @ reduced.basis)  # (p, r)
 
         self.SC = exu.SystemContainer()
         mbs = self.mbs = self.SC.AddSystem()
-        self.modal = add_modal_body(mbs, reduced)
-        self.bodies = add_train(mbs, scenario.train)
-        self.contact = WheelRailContact(mbs, self.modal, reduced, self.bodies, scenario.irregularity,
-                                        constraint=constraint)
+        n_e = model.deck.elements.size
+        if substructures is None:
+            self.structure: StructureBodies = add_modal_body(mbs, reduced)
+            element_body = np.zeros(n_e, dtype=int)
+        else:
+            self.structure = add_substructures(mbs, substructures)
+            element_body = np.asarray(substructures.deck_component, dtype=int)
+        st = self.structure
+        n_loc = max(c.size for c in st.body_coords)
+        element_coords = np.full((n_e, n_loc), -1, dtype=int)
+        for e, b in enumerate(element_body):
+            element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
+        rows = DeckRows(reduced, element_coords)
+        self.train = add_train_body(mbs, scenario.train, separate_wheels=st.n_bodies > 1)
+        self.contact = ConstraintContact(
+            mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
+            reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
+        self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
-        self._q_sensors = [_sensor(mbs, eii.SensorNode(nodeNumber=self.modal.node, outputVariableType=v))
-                           for v in quantities]
-        self._body_sensors = {node: [_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v))
-                                     for v in quantities] for node in self.bodies.body_nodes}
-        self._force_sensor = (_sensor(mbs, eii.SensorObject(objectNumber=self.contact.connector,
-                                                            outputVariableType=ovt.Force))
-                              if self.contact.n_c else -1)
-        mbs.SetPreStepUserFunction(self.contact.pre_step)
+        self._q_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
+                           for node in st.nodes]
+        self._z_sensors = ([_sensor(mbs, eii.SensorNode(nodeNumber=self.train.body_node, outputVariableType=v))
+                            for v in quantities] if self.train.body_node >= 0 else [])
+        mbs.SetPreStepUserFunction(self._pre_step)
         self._assembled = False
+        self.error: BaseException | None = None
+        self._dt, self._n = 1.0, 0
+
+    def _pre_step(self, mbs: exu.MainSystem, t: float) -> bool:
+        """Exudyn PreStep user function: ``t`` is the end of the coming step.
+
+        Returns True (False, or None, would stop the simulation). An exception is kept in
+        ``error`` and stops the run, because Exudyn reports user-function errors only as text.
+        """
+        try:
+            k = int(round(t / self._dt))
+            if abs(t - k * self._dt) > 1e-6 * self._dt or not 1 <= k <= self._n:
+                raise RuntimeError(f"PreStep at t = {t!r} s is off the time grid k·{self._dt} s, k = 1 … {self._n}")
+            self.loads.apply(k)
+            self.contact.apply(mbs, k)
+            return True
+        except Exception as exc:  # noqa: BLE001 - re-raised by the back end after the solver returns
+            self.error = exc
+            return False
 
     def scenario(self, speed: float, dt: float | None = None) -> Scenario:
         """The template at ``speed`` [m/s] (and step ``dt`` [s] if given)."""
         return dataclasses.replace(self.template, speed=float(speed), dt=self.template.dt if dt is None else float(dt))
 
+    @property
+    def n_unknowns(self) -> int:
+        """Unknowns of the Newton system: ODE2 coordinates plus constraint equations (after `Assemble`)."""
+        if not self._assembled:
+            self.mbs.Assemble()
+            self.contact.after_assemble()
+            self._assembled = True
+        data = self.mbs.systemData
+        return len(data.GetODE2Coordinates()) + len(data.GetAECoordinates())
+
     def settings(self, n: int, dt: float, record_every: int, timers: bool = False) -> exu.SimulationSettings:
         """Exudyn settings of a run of ``n`` steps of ``dt`` [s] (``timers``: Exudyn's CPU timers on)."""
-        s = exu.SimulationSettings()
-        ti = s.timeIntegration
-        ti.startTime = 0.0
-        ti.endTime = n * dt
-        ti.numberOfSteps = n
-        ti.adaptiveStep = False  # a failed Newton step must fail, not shrink the step off the time grid
-        ti.automaticStepSize = False
-        ti.verboseMode = 0
-        ti.generalizedAlpha.spectralRadius = self.spectral_radius
-        ti.generalizedAlpha.computeInitialAccelerations = True
-        ti.newton.modifiedNewtonJacUpdatePerStep = self.jacobian_per_step
-        s.linearSolver.solverType = LINEAR_SOLVER
-        s.solution.file.write = False
-        s.solution.file.writeInitialValues = True  # also gates the t = 0 sensor sample
-        # Exudyn stores a sample when t ≥ t_last − 1e-10 and then advances t_last to
-        # max(t_last + period, t). Half a step makes every step a sample whatever the round-off
-        # in t; for every k-th step the period must be k·dt exactly (t_last accumulates it, and
-        # k·dt − dt/2 would drift by half a step per sample); `_result` checks the times.
-        s.solution.sensors.writePeriod = 0.5 * dt if record_every == 1 else record_every * dt
-        s.show.statistics = False
-        s.show.computationTime = bool(timers)  # with verboseMode 0 this fills solver.timer silently
-        return s
+        return simulation_settings(n, dt, record_every, spectral_radius=self.spectral_radius,
+                                   jacobian_per_step=self.jacobian_per_step, n_unknowns=self.n_unknowns, timers=timers)
 
     def run(self, speed: float | None = None, *, dt: float | None = None, record_every: int = 1,
             timers: bool = False) -> Result:
@@ -229,6 +247,8 @@ class ExudynSweep:
         t_end = sc.duration(self.model.deck.length)
         n = n_steps(t_end, sc.dt)
         mbs = self.mbs
+        self._dt, self._n, self.error = sc.dt, n, None
+        self.loads.configure(sc.speed, sc.x_lead0, sc.dt, n)
         self.contact.configure(sc.speed, sc.x_lead0, sc.dt, n)
         if not self._assembled:
             mbs.Assemble()
@@ -241,8 +261,8 @@ class ExudynSweep:
             ok = mbs.SolveDynamic(settings)
         except (exu.ExudynError, RuntimeError, ValueError) as exc:
             raise SimulationError(self._failure(sc, exc)) from exc
-        if self.contact.error is not None:
-            raise SimulationError(self._failure(sc, self.contact.error)) from self.contact.error
+        if self.error is not None:
+            raise SimulationError(self._failure(sc, self.error)) from self.error
         if not ok:
             raise SimulationError(self._failure(sc, "SolveDynamic returned False"))
         solver = mbs.sys["dynamicSolver"]
@@ -255,34 +275,29 @@ class ExudynSweep:
 
     def _result(self, sc: Scenario, n: int, record_every: int, solver, wall: float) -> Result:  # noqa: ANN001
         mbs = self.mbs
-        q = [np.asarray(mbs.GetSensorStoredData(s)) for s in self._q_sensors]
-        t = q[0][:, 0]
+        st = self.structure
         expected = n // record_every + 1
-        # Exudyn also stores the last step; the reference keeps only multiples of record_every.
-        keep = slice(0, expected)
+        keep = slice(0, expected)  # Exudyn also stores the last step; the reference keeps multiples of record_every
+        stored = [[np.asarray(mbs.GetSensorStoredData(s)) for s in node] for node in self._q_sensors]
+        t = stored[0][0][:, 0]
         if t.size == expected + 1 and n % record_every:
             t = t[keep]
         if t.size != expected or not np.allclose(t, np.arange(expected) * record_every * sc.dt, rtol=0, atol=1e-9):
             raise SimulationError(f"scenario {sc.name!r}: Exudyn stored {t.size} samples, expected {expected} "
                                   f"at k·{record_every}·{sc.dt} s")
         t = np.arange(expected) * record_every * sc.dt  # exact grid, as the reference
-        qd, qv, qa = (h[keep, 1:].T for h in q)  # (r, n_t)
+        q = np.zeros((3, st.n, t.size))
+        for coords, data in zip(st.node_coords, stored):
+            for j in range(3):
+                q[j, coords] = data[j][keep, 1:].T
         R = self.output_rows
-        b = self.bodies
+        b = self.train
         z = np.zeros((3, b.n_z, t.size))
-        for node, sensors in self._body_sensors.items():
-            data = [np.asarray(mbs.GetSensorStoredData(s))[keep, 1:].T for s in sensors]
-            for i in np.flatnonzero(b.z_node == node):
-                for j in range(3):
-                    z[j, i] = data[j][b.z_coordinate[i]]
-        cf = np.tile(b.static_loads[:, None], (1, t.size))
-        if self.contact.n_c:
-            lam = np.asarray(mbs.GetSensorStoredData(self._force_sensor))[keep, 1:].T  # (n_c, n_t)
-            lam = lam.reshape(self.contact.n_c, t.size)
-            cf[self.contact.wheels] -= lam
-            cf[self.contact.wheels, 0] += self.contact.initial_force_correction
+        for j, s in enumerate(self._z_sensors):
+            z[j] = np.asarray(mbs.GetSensorStoredData(s))[keep, 1:].T
+        cf = self.contact.contact_force(np.arange(expected) * record_every)
         wx = self.contact.wheel_x(t).T
-        out = (R @ qd, R @ qv, R @ qa, z, cf)
+        out = (R @ q[0], R @ q[1], R @ q[2], z, cf)
         if not all(np.all(np.isfinite(a)) for a in out):
             raise SimulationError(f"scenario {sc.name!r}: Exudyn produced non-finite values")
         timer = solver.timer
@@ -303,9 +318,10 @@ class ExudynSweep:
                 "spectral_radius": self.spectral_radius, "scenario": sc.name, "dt_s": sc.dt, "speed_m_s": sc.speed,
                 "n_structure_dofs": self.reduced.n, "n_vehicle_dofs": b.n_z, "n_wheels": b.n_w,
                 "n_steps": n, "newton_iterations": int(solver.it.newtonStepsCount),
-                "n_reseats": self.contact.n_reseats, "solver_time_s": float(timer.total),
-                "python_s": {k: float(v) for k, v in self.contact.timers.items()}, "exudyn_timers_s": meta_timers,
-                "constraint": self.contact.constraint, "wall_time_s": wall,
+                "n_reseats": self.contact.reseater.n_reseats, "solver_time_s": float(timer.total),
+                "python_s": {"pre_step": self.contact.time_s, "reseat": self.contact.reseater.time_s},
+                "exudyn_timers_s": meta_timers, "contact": self.contact.name, "constraint": self.contact.constraint,
+                "n_bodies": st.n_bodies, "n_unknowns": self.n_unknowns, "wall_time_s": wall,
                 **({} if self.selection is None else {
                     "mode_selection_rule": self.selection.rule,
                     "mode_selection_estimated_error": float(self.selection.estimated_error),
@@ -324,7 +340,8 @@ def run_exudyn(
     record_every: int = 1,
     jacobian_per_step: bool = True,
     spectral_radius: float = SPECTRAL_RADIUS,
-    constraint: ConstraintMode = "user-function",
+    constraint: ConstraintMode = "auto",
+    substructures: ComponentModes | None = None,
 ) -> Result:
     """Run ``scenario`` on a freshly built Exudyn system of its reduced structure.
 
@@ -339,7 +356,7 @@ def run_exudyn(
         Normal modes kept when ``reduced`` is None (default ``scenario.n_modes``, else 20).
     record_every : int
         Keep every k-th step in the histories.
-    jacobian_per_step : bool
+    jacobian_per_step, spectral_radius, constraint, substructures
         See `ExudynSweep`.
 
     Returns
@@ -348,5 +365,5 @@ def run_exudyn(
         Same channels as `fe_frame.solver.reference.run_reference`.
     """
     sweep = ExudynSweep(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
-                        spectral_radius=spectral_radius, constraint=constraint)
+                        spectral_radius=spectral_radius, constraint=constraint, substructures=substructures)
     return sweep.run(record_every=record_every)

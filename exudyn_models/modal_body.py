@@ -1,4 +1,8 @@
-"""The reduced frame as one Exudyn body: `NodeGenericODE2` + `ObjectGenericODE2`.
+"""The reduced frame as Exudyn bodies: `NodeGenericODE2` + `ObjectGenericODE2`.
+
+One body for a normal-mode (or single Craig–Bampton) model; for a component-mode model
+(`fe_frame.reduction.component_modes`) one body per substructure, sharing the nodes of
+their interface coordinates.
 
 The body carries the reduced M, K, D of a `fe_frame.reduction.reduced_model.ReducedModel` on its r
 coordinates q (u ≈ Φ q): diagonal for mass-normalised normal modes, full for
@@ -24,29 +28,8 @@ import exudyn.itemInterface as eii
 import numpy as np
 import scipy.sparse as sp
 
+from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.reduction.reduced_model import ReducedModel
-
-
-@dataclass(frozen=True)
-class ModalBody:
-    """Item numbers of the modal body in its Exudyn system.
-
-    Attributes
-    ----------
-    node : int
-        The `NodeGenericODE2` holding q (r coordinates).
-    object : int
-        The `ObjectGenericODE2` with M, K, D and the force vector Φᵀ f [N].
-    marker : int
-        A `MarkerNodeCoordinates` on all of q, for the wheel–rail constraint.
-    n : int
-        r, the number of reduced coordinates.
-    """
-
-    node: int
-    object: int
-    marker: int
-    n: int
 
 
 def matrix_container(A: np.ndarray) -> exu.MatrixContainer:
@@ -89,34 +72,81 @@ def zero_jacobian(n: int):  # noqa: ANN201
     return jacobian
 
 
-def add_modal_body(mbs: exu.MainSystem, reduced: ReducedModel) -> ModalBody:
-    """Add ``reduced`` to ``mbs`` as a generic second-order body, at rest and undeformed.
+@dataclass(frozen=True)
+class StructureBodies:
+    """The reduced structure in its Exudyn system: one body, or one per substructure.
 
-    Parameters
+    Attributes
     ----------
-    mbs : exudyn.MainSystem
-    reduced : ReducedModel
-        Its M, K, D (r, r) become the body's mass, stiffness and damping matrices.
+    nodes : tuple of int
+        `NodeGenericODE2` of each coordinate group.
+    node_coords : tuple of ndarray of int
+        Reduced coordinates (indices into q) each node holds, in its coordinate order.
+    objects : tuple of int
+        The `ObjectGenericODE2` of each body (the whole model, or a substructure).
+    markers : tuple of int
+        A marker on all coordinates of each body, for the wheel–rail constraint.
+    body_coords : tuple of ndarray of int
+        Reduced coordinates of each body, in its marker's coordinate order.
+    n : int
+        r, the number of reduced coordinates.
+    """
 
-    Returns
-    -------
-    ModalBody
+    nodes: tuple[int, ...]
+    node_coords: tuple[np.ndarray, ...]
+    objects: tuple[int, ...]
+    markers: tuple[int, ...]
+    body_coords: tuple[np.ndarray, ...]
+    n: int
+
+    @property
+    def n_bodies(self) -> int:
+        return len(self.objects)
+
+
+def _add_node(mbs: exu.MainSystem, n: int, name: str) -> int:
+    zeros = [0.0] * n
+    return int(mbs.AddNode(eii.NodeGenericODE2(referenceCoordinates=zeros, initialCoordinates=zeros,
+                                               initialCoordinates_t=zeros, numberOfODE2Coordinates=n, name=name)))
+
+
+def _add_body(mbs: exu.MainSystem, nodes: list[int], M: np.ndarray, K: np.ndarray, D: np.ndarray, name: str) -> int:
+    n = M.shape[0]
+    return int(mbs.AddObject(eii.ObjectGenericODE2(
+        nodeNumbers=nodes, massMatrix=matrix_container(M), stiffnessMatrix=matrix_container(K),
+        dampingMatrix=matrix_container(_drop_roundoff(D)), forceVector=np.zeros(n),
+        jacobianUserFunction=zero_jacobian(n), name=name)))
+
+
+def add_modal_body(mbs: exu.MainSystem, reduced: ReducedModel) -> StructureBodies:
+    """Add ``reduced`` to ``mbs`` as one generic second-order body, at rest and undeformed.
+
+    Its M, K, D (r, r) become the body's mass, stiffness and damping matrices.
     """
     r = reduced.n
-    zeros = [0.0] * r
-    node = mbs.AddNode(
-        eii.NodeGenericODE2(
-            referenceCoordinates=zeros, initialCoordinates=zeros, initialCoordinates_t=zeros,
-            numberOfODE2Coordinates=r, name="frame.q",
-        )
-    )
-    D = _drop_roundoff(reduced.D)
-    obj = mbs.AddObject(
-        eii.ObjectGenericODE2(
-            nodeNumbers=[node], massMatrix=matrix_container(reduced.M), stiffnessMatrix=matrix_container(reduced.K),
-            dampingMatrix=matrix_container(D), forceVector=np.zeros(r), jacobianUserFunction=zero_jacobian(r),
-            name="frame",
-        )
-    )
-    marker = mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=node))
-    return ModalBody(node=int(node), object=int(obj), marker=int(marker), n=r)
+    node = _add_node(mbs, r, "frame.q")
+    obj = _add_body(mbs, [node], reduced.M, reduced.K, reduced.D, "frame")
+    marker = int(mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=node)))
+    coords = np.arange(r)
+    return StructureBodies((node,), (coords,), (obj,), (marker,), (coords,), r)
+
+
+def add_substructures(mbs: exu.MainSystem, cms: ComponentModes) -> StructureBodies:
+    """Add a component-mode model as one body per substructure sharing interface nodes.
+
+    Every coordinate group of ``cms`` (a substructure's fixed-interface modes, an interface
+    node's DOFs) is one node; a substructure's `ObjectGenericODE2` spans its own modes'
+    node and its interface nodes, with its Craig–Bampton M, K, D in that order. Exudyn
+    adds the bodies' matrices on the shared interface coordinates, which is the assembly
+    of the component-mode synthesis.
+    """
+    nodes = tuple(_add_node(mbs, g.size, f"cms.group{i}") for i, g in enumerate(cms.coordinate_groups))
+    group_of = {int(g[0]): i for i, g in enumerate(cms.coordinate_groups)}
+    objects, markers = [], []
+    for c in cms.components:
+        body_nodes = [nodes[group_of[int(g[0])]] for g in c.groups]
+        obj = _add_body(mbs, body_nodes, c.M, c.K, c.D, c.name)
+        objects.append(obj)
+        markers.append(int(mbs.AddMarker(eii.MarkerObjectODE2Coordinates(objectNumber=obj))))
+    return StructureBodies(nodes, tuple(cms.coordinate_groups), tuple(objects), tuple(markers),
+                           tuple(c.coords for c in cms.components), cms.reduced.n)

@@ -33,7 +33,7 @@ class ReducedModel:
         Φ: free-DOF displacements u = Φ q.
     dofs : DofMap
     deck : DeckPath
-    kind : {"modal", "craig-bampton"}
+    kind : {"modal", "craig-bampton", "static-correction", "component-modes"}
     omega : ndarray, shape (r,)
         Circular frequencies of the reduced model [rad/s] (eigenvalues of (K, M)).
     mode_numbers : ndarray of int
@@ -46,7 +46,7 @@ class ReducedModel:
     basis: np.ndarray
     dofs: DofMap
     deck: DeckPath
-    kind: Literal["modal", "craig-bampton", "static-correction"]
+    kind: Literal["modal", "craig-bampton", "static-correction", "component-modes"]
     omega: np.ndarray
     mode_numbers: np.ndarray
 

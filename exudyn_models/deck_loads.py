@@ -1,0 +1,87 @@
+"""Moving forces on the deck: axle loads without a body, as generalised forces on the structure.
+
+A moving force P at x(t) on the deck loads the reduced structure with −P·G(x)ᵀ (G the
+deck rows, downward P). The loads of every step are computed in blocks before the solver
+reaches them and copied into the bodies' ``forceVector`` in the PreStep; a body is
+written only while a force is on it or has just left it. Static wheel loads of vehicles
+with bodies are not here: they are constant loads on the wheel coordinates
+(`exudyn_models.train_body`).
+"""
+
+from __future__ import annotations
+
+import exudyn as exu
+import numpy as np
+
+from exudyn_models.deck_rows import DeckRows
+from exudyn_models.modal_body import StructureBodies
+from exudyn_models.train_body import TrainBody
+
+#: Floats of precomputed loads held at once (steps × r).
+LOAD_BUFFER = 2**22
+
+
+class MovingLoads:
+    """The moving-force axles of a train on a reduced structure.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+    structure : StructureBodies
+    rows : DeckRows
+        Rows on each deck element's body coordinates, in the body's coordinate order.
+    element_body : ndarray of int, shape (n_deck_elements,)
+    train : TrainBody
+    """
+
+    def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
+                 train: TrainBody) -> None:
+        self.mbs, self.structure, self.rows = mbs, structure, rows
+        self.element_body = np.asarray(element_body, dtype=int)
+        self.axles = np.flatnonzero(~train.contact)
+        self.loads = train.static_loads[self.axles]
+        self.s = train.wheel_s[self.axles]
+        self.speed = self.x_lead0 = 0.0
+        self.dt, self.n_steps = 1.0, 0
+
+    def configure(self, speed: float, x_lead0: float, dt: float, n_steps: int) -> None:
+        """Set a run's kinematics and write the t = 0 loads (before `Assemble` or a re-run)."""
+        self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
+        if not self.axles.size:
+            return
+        per_step = max(1, self.structure.n_bodies * self.rows.n_loc)
+        self._block_size = max(1, min(self.n_steps + 1, LOAD_BUFFER // per_step))
+        self._block = -1
+        self._loaded = np.ones(self.structure.n_bodies, dtype=bool)  # write every body at t = 0
+        self.apply(0)
+
+    def _fill(self, block: int) -> None:
+        b = self._block_size
+        k = np.arange(block * b, min((block + 1) * b, self.n_steps + 1))
+        x = self.x_lead0 + self.speed * (k * self.dt)[:, None] - self.s[None, :]  # (n_k, n_a)
+        on = self.rows.deck.on_deck(x)
+        # Per body, on its own coordinates: a shared interface coordinate is loaded once,
+        # by the body whose element carries the force.
+        f = np.zeros((k.size, self.structure.n_bodies, self.rows.n_loc))
+        if np.any(on):
+            rows, _ = self.rows(x[on], 1)
+            element = np.clip(np.searchsorted(self.rows.deck.x_start, x[on], side="right") - 1, 0,
+                              self.element_body.size - 1)
+            steps = np.broadcast_to(np.arange(k.size)[:, None], x.shape)[on]
+            P = np.broadcast_to(self.loads, x.shape)[on]
+            np.add.at(f, (steps, self.element_body[element]), -P[:, None] * rows[0])
+        self._block, self._f = block, f
+
+    def apply(self, k: int) -> None:
+        """Write step k's loads into the bodies' force vectors."""
+        if not self.axles.size:
+            return
+        block, j = divmod(k, self._block_size)
+        if block != self._block:
+            self._fill(block)
+        for b, (obj, coords) in enumerate(zip(self.structure.objects, self.structure.body_coords)):
+            fb = self._f[j, b, : coords.size]
+            loaded = bool(np.any(fb))
+            if loaded or self._loaded[b]:
+                self.mbs.SetObjectParameter(obj, "forceVector", fb)
+            self._loaded[b] = loaded

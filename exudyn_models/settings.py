@@ -1,0 +1,65 @@
+"""Exudyn solver settings of a passage: generalised-α, fixed step, linear solver by size.
+
+Generalised-α with ρ∞ = 0.9 (DESIGN: 1.0 and plain Newmark diverged once an axle left the
+deck), fixed step (no adaptive step: a failed Newton step must fail, not shrink the step
+off the time grid), ``endTime = n·dt`` exactly, Newton tolerances at Exudyn's defaults
+(DESIGN: loosened ones gave 250 % errors), the Jacobian renewed every step.
+"""
+
+from __future__ import annotations
+
+import exudyn as exu
+import numpy as np
+
+#: Generalised-α spectral radius at infinite frequency (DESIGN: 1.0 diverged).
+SPECTRAL_RADIUS = 0.9
+
+#: Systems with fewer unknowns (ODE2 + constraint equations) than this use Exudyn's dense LU,
+#: larger ones the sparse LU (DESIGN: EXUdense beat EigenSparse below ~50 unknowns, the
+#: reverse above ~100: the Newton matrix is a diagonal modal block bordered by the
+#: constraint rows, which a sparse factorisation handles in O(r·n_c²)).
+DENSE_SOLVER_LIMIT = 50
+
+
+def n_steps(t_end: float, dt: float) -> int:
+    """Number of steps of a run to ``t_end`` [s] with step ``dt`` [s], as the reference integrators count."""
+    n = int(round(t_end / dt))
+    if abs(n * dt - t_end) > 1e-9 * max(1.0, t_end):
+        n = int(np.ceil(t_end / dt - 1e-9))
+    return n
+
+
+def linear_solver(n_unknowns: int) -> exu.LinearSolverType:
+    """Exudyn's linear solver for a Newton system of ``n_unknowns`` unknowns."""
+    return exu.LinearSolverType.EXUdense if n_unknowns < DENSE_SOLVER_LIMIT else exu.LinearSolverType.EigenSparse
+
+
+def simulation_settings(n: int, dt: float, record_every: int, *, spectral_radius: float, jacobian_per_step: bool,
+                        n_unknowns: int, timers: bool = False) -> exu.SimulationSettings:
+    """Settings of a run of ``n`` steps of ``dt`` [s], sensors every ``record_every``-th step.
+
+    ``n_unknowns`` picks the linear solver (`linear_solver`); ``timers`` switches Exudyn's
+    CPU timers on (filled silently with verboseMode 0).
+    """
+    s = exu.SimulationSettings()
+    ti = s.timeIntegration
+    ti.startTime = 0.0
+    ti.endTime = n * dt
+    ti.numberOfSteps = n
+    ti.adaptiveStep = False
+    ti.automaticStepSize = False
+    ti.verboseMode = 0
+    ti.generalizedAlpha.spectralRadius = spectral_radius
+    ti.generalizedAlpha.computeInitialAccelerations = True
+    ti.newton.modifiedNewtonJacUpdatePerStep = jacobian_per_step
+    s.linearSolver.solverType = linear_solver(n_unknowns)
+    s.solution.file.write = False  # DESIGN: 3.5× faster
+    s.solution.file.writeInitialValues = True  # also gates the t = 0 sensor sample
+    # Exudyn stores a sample when t ≥ t_last − 1e-10 and then advances t_last to
+    # max(t_last + period, t). Half a step makes every step a sample whatever the round-off
+    # in t; for every k-th step the period must be k·dt exactly (t_last accumulates it, and
+    # k·dt − dt/2 would drift by half a step per sample); the back end checks the times.
+    s.solution.sensors.writePeriod = 0.5 * dt if record_every == 1 else record_every * dt
+    s.show.statistics = False
+    s.show.computationTime = bool(timers)
+    return s
