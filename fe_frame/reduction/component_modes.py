@@ -249,11 +249,12 @@ def component_modes(
         K, M = _local_matrices(model, els, order)
         ni = i.size
         Kii, Kib, Mii = K[:ni, :ni], K[:ni, ni:], M[:ni, :ni]
-        lam, phi = sla.eigh(Kii, Mii)
-        keep = lam <= lam_max
+        # Only the modes below the cut-off (the interior DOFs all carry mass: consistent beam mass).
+        lam, phi = sla.eigh(Kii, Mii, subset_by_value=(-np.inf, lam_max), driver="gvx")
+        keep = np.ones(lam.size, dtype=bool)
         T = np.zeros((order.size, int(keep.sum()) + b.size))
         T[:ni, : keep.sum()] = phi[:, keep]
-        T[:ni, keep.sum():] = -np.linalg.solve(Kii, Kib)
+        T[:ni, keep.sum():] = -sla.cho_solve(sla.cho_factor(Kii), Kib)
         T[ni:, keep.sum():] = np.eye(b.size)
         locals_.append((els, order, mine, T.T @ M @ T, T.T @ K @ T, T, np.sqrt(lam[keep]) / (2 * np.pi)))
         n_modes.append(int(keep.sum()))
