@@ -91,8 +91,8 @@ def where_time_goes(r: Result) -> str:
     parts = {
         "factorisation": ex["factorization"], "Jacobian (ODE2 part)": ex["jacobianODE2"],
         "Jacobian (constraints)": ex["jacobianAE"], "constraint residual + Cqᵀλ": ex["AERHS"] + ex["reactionForces"],
-        "ODE2 residual": ex["ODE2RHS"], "PreStep (Python)": py["pre_step"],
-        "  of which re-seating": py["reseat"], "constraint user function (Python)": py["constraint_function"],
+        "ODE2 residual": ex["ODE2RHS"], "Python (PreStep, user functions)": ex["python"],
+        "  of which re-seating": py["reseat"],
     }
     rows = [f"      {k:<36} {v:7.3f} s  {v / total:6.1%}" for k, v in parts.items()]
     n = m["n_steps"]

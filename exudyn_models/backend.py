@@ -177,6 +177,9 @@ class ExudynSweep:
                            for node in st.nodes]
         self._z_sensors = ([_sensor(mbs, eii.SensorNode(nodeNumber=self.train.body_node, outputVariableType=v))
                             for v in quantities] if self.train.body_node >= 0 else [])
+        # Only the parts with work per step (a train of cars has no moving forces, a train of forces no contact).
+        self._step_work = [f for f, used in ((self.loads.apply, self.loads.axles.size),
+                                             (self.contact.apply, self.contact.n_c)) if used]
         mbs.SetPreStepUserFunction(self._pre_step)
         self._assembled = False
         self.error: BaseException | None = None
@@ -192,8 +195,8 @@ class ExudynSweep:
             k = int(round(t / self._dt))
             if abs(t - k * self._dt) > 1e-6 * self._dt or not 1 <= k <= self._n:
                 raise RuntimeError(f"PreStep at t = {t!r} s is off the time grid k·{self._dt} s, k = 1 … {self._n}")
-            self.loads.apply(k)
-            self.contact.apply(mbs, k)
+            for apply in self._step_work:
+                apply(mbs, k)
             return True
         except Exception as exc:  # noqa: BLE001 - re-raised by the back end after the solver returns
             self.error = exc
@@ -244,12 +247,15 @@ class ExudynSweep:
                 f"Scenario {sc.name!r}: dt = {sc.dt} s lets an axle at V = {sc.speed} m/s cross more than one "
                 f"deck element ({h_min:.4g} m) per step; use dt <= {h_min / sc.speed:.3g} s"
             )
-        t_end = sc.duration(self.model.deck.length)
+        # Scenario's kinematics each rebuild the train matrices: ask once per run.
+        L = self.model.deck.length
+        t_leave, x_lead0 = sc.leave_time(L), sc.x_lead0
+        t_end = sc.t_end if sc.t_end is not None else t_leave + sc.free_vibration  # Scenario.duration
         n = n_steps(t_end, sc.dt)
         mbs = self.mbs
         self._dt, self._n, self.error = sc.dt, n, None
-        self.loads.configure(sc.speed, sc.x_lead0, sc.dt, n)
-        self.contact.configure(sc.speed, sc.x_lead0, sc.dt, n)
+        self.loads.configure(sc.speed, x_lead0, sc.dt, n)
+        self.contact.configure(sc.speed, x_lead0, sc.dt, n)
         if not self._assembled:
             mbs.Assemble()
             self.contact.after_assemble()
@@ -257,6 +263,7 @@ class ExudynSweep:
         else:
             mbs.AssembleInitializeSystemCoordinates()
         settings = self.settings(n, sc.dt, record_every, timers)
+        t_solve = time.perf_counter()
         try:
             ok = mbs.SolveDynamic(settings)
         except (exu.ExudynError, RuntimeError, ValueError) as exc:
@@ -265,15 +272,17 @@ class ExudynSweep:
             raise SimulationError(self._failure(sc, self.error)) from self.error
         if not ok:
             raise SimulationError(self._failure(sc, "SolveDynamic returned False"))
+        self._solve_wall = time.perf_counter() - t_solve
         solver = mbs.sys["dynamicSolver"]
-        return self._result(sc, n, record_every, solver, time.perf_counter() - t_wall)
+        return self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall)
 
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")
         t = f" at t = {solver.it.currentTime:.6g} s (step {solver.it.currentStepIndex})" if solver is not None else ""
         return f"scenario {sc.name!r}: Exudyn solve failed{t}: {cause}"
 
-    def _result(self, sc: Scenario, n: int, record_every: int, solver, wall: float) -> Result:  # noqa: ANN001
+    def _result(self, sc: Scenario, n: int, record_every: int, solver, t_leave: float,  # noqa: ANN001
+                wall: float) -> Result:
         mbs = self.mbs
         st = self.structure
         expected = n // record_every + 1
@@ -312,16 +321,17 @@ class ExudynSweep:
             vehicle_dof_names=b.z_names,
             vehicle_displacement=z[0], vehicle_velocity=z[1], vehicle_acceleration=z[2],
             wheel_names=b.wheel_names, wheel_x=wx, contact_force=cf,
-            t_leave=sc.leave_time(self.model.deck.length),
+            t_leave=t_leave,
             metadata={
                 "backend": f"exudyn-{self.reduced.kind}-{self.reduced.n}", "integrator": "generalized-alpha",
                 "spectral_radius": self.spectral_radius, "scenario": sc.name, "dt_s": sc.dt, "speed_m_s": sc.speed,
                 "n_structure_dofs": self.reduced.n, "n_vehicle_dofs": b.n_z, "n_wheels": b.n_w,
                 "n_steps": n, "newton_iterations": int(solver.it.newtonStepsCount),
                 "n_reseats": self.contact.reseater.n_reseats, "solver_time_s": float(timer.total),
-                "python_s": {"pre_step": self.contact.time_s, "reseat": self.contact.reseater.time_s},
+                "python_s": {"reseat": self.contact.reseater.time_s},
                 "exudyn_timers_s": meta_timers, "contact": self.contact.name, "constraint": self.contact.constraint,
                 "n_bodies": st.n_bodies, "n_unknowns": self.n_unknowns, "wall_time_s": wall,
+                "solve_wall_s": self._solve_wall,
                 **({} if self.selection is None else {
                     "mode_selection_rule": self.selection.rule,
                     "mode_selection_estimated_error": float(self.selection.estimated_error),

@@ -30,7 +30,6 @@ curvature jumps, its state is re-seated (`exudyn_models.reseat`).
 
 from __future__ import annotations
 
-import time
 from typing import Literal
 
 import exudyn as exu
@@ -96,7 +95,6 @@ class ConstraintContact:
         self.connectors: np.ndarray = np.zeros((self.n_c, 0), dtype=int)  # (n_c, n_bodies), or (1, 1) for one body
         self.speed = self.x_lead0 = 0.0
         self.dt, self.n_steps = 1.0, 0
-        self.time_s = 0.0
         if self.n_c:
             self._build()
 
@@ -187,9 +185,8 @@ class ConstraintContact:
             self._fill(block)
         return j
 
-    def _write(self, k: int) -> None:
-        """Copy step k's rows and offsets into Exudyn."""
-        j = self._step(k)
+    def _write(self, j: int) -> None:
+        """Copy the rows and offsets of step j of the current block into Exudyn."""
         mbs, con = self.mbs, self.connectors
         if self.structure.n_bodies == 1:
             on = self._on_any[j]
@@ -228,9 +225,9 @@ class ConstraintContact:
         """
         self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
         self.reseater.reset(self.speed, self.dt)
-        self.time_s = 0.0
         if not self.n_c:
             return
+        self._several = self.structure.n_bodies > 1
         self._block_size = max(1, min(self.n_steps + 1, ROW_BUFFER // max(1, self.n_c * self.rows.n_loc)))
         self._block = -1
         self._lam: list[np.ndarray] = []
@@ -243,7 +240,7 @@ class ConstraintContact:
                     self.mbs.SetObjectParameter(int(self.connectors[i, b]), "activeConnector", active)
             self._was_on = np.ones(self.n_c, dtype=bool)
         self._any_on = True
-        self._write(0)
+        self._write(self._step(0))
         x0 = self._x[0]
         # The structure starts undeformed at rest (q = q̇ = 0): each wheel is at r(x), moving with V·r'(x).
         y0, v0 = self.reseater.rail(x0, 0), self.speed * self.reseater.rail(x0, 1)
@@ -275,22 +272,23 @@ class ConstraintContact:
                                             for row in self.connectors], dtype=int)
 
     def apply(self, mbs: exu.MainSystem, k: int) -> None:
-        """PreStep work for step k (ending at t_k): record λ(t_{k−1}), copy rows, re-seat."""
-        if not self.n_c:
-            return
-        t0 = time.perf_counter()
-        if self.structure.n_bodies > 1:
+        """PreStep work for step k (ending at t_k): record λ(t_{k−1}), copy rows, re-seat.
+
+        Kept lean: at a few µs per step for a small model, every Python call here shows.
+        """
+        block, j = divmod(k, self._block_size)
+        if block != self._block:
+            self._fill(block)
+        if self._several:
             self._record_lambda()
-        self._write(k)
-        j = k % self._block_size
-        if k == 1 or self._change_any[j]:
+        self._write(j)
+        if self._change_any[j] or k == 1:
             if j > 0:
                 x_old, b_old = self._x[j - 1], self._branch[j - 1]
             else:
                 x_old, b_old = self._prev_block_end
             change = np.arange(self.n_c) if k == 1 else np.flatnonzero(self._change[j])
             self.reseater.apply(mbs, change, x_old[change], b_old[change], self._branch[j][change], first=k == 1)
-        self.time_s += time.perf_counter() - t0
 
     def _record_lambda(self) -> None:
         lam = np.asarray(self.mbs.systemData.GetAECoordinates(configuration=exu.ConfigurationType.Current))

@@ -53,7 +53,7 @@ class MovingLoads:
         self._block_size = max(1, min(self.n_steps + 1, LOAD_BUFFER // per_step))
         self._block = -1
         self._loaded = np.ones(self.structure.n_bodies, dtype=bool)  # write every body at t = 0
-        self.apply(0)
+        self.apply(self.mbs, 0)
 
     def _fill(self, block: int) -> None:
         b = self._block_size
@@ -72,8 +72,8 @@ class MovingLoads:
             np.add.at(f, (steps, self.element_body[element]), -P[:, None] * rows[0])
         self._block, self._f = block, f
 
-    def apply(self, k: int) -> None:
-        """Write step k's loads into the bodies' force vectors."""
+    def apply(self, mbs: exu.MainSystem, k: int) -> None:
+        """Write step k's loads into the bodies' force vectors (PreStep of step k)."""
         if not self.axles.size:
             return
         block, j = divmod(k, self._block_size)

@@ -1,0 +1,278 @@
+"""Benchmark: the Exudyn back end's speed (issue 11), three parts printed in one run.
+
+1. Overhead per step. The back end (`ExudynSweep`) against a *bare* Exudyn model of the
+   same equations built here with plain Exudyn calls: the same reduced M, K, D as one
+   body, the same train matrices as one body, one connector whose ``scalingMarker0`` a
+   PreStep copies from rows computed before the run, no re-seating, no result
+   post-processing. One 10-DOF coach (Lou et al. 2005) on the 32 m Table 3.3 beam with
+   5 and 10 modes, and 5 coaches. Printed: µs per step of each, their ratio, and how far
+   the two agree (deck deflection peak; contact force, which differs where the back end
+   re-seats at the deck ends).
+2. Reference / Exudyn at equal accuracy. 5 coaches at 50 m/s over the thesis 3-bay
+   viaduct (5 m elements) and the 20-bay frame of 25 m members with 1 m elements. The
+   full-FE reference runs once; Exudyn runs a ladder of global-mode counts and of
+   component-mode models (one Craig–Bampton substructure per bay, fixed-interface modes
+   up to a cut-off). "Equal accuracy": peak deck deflection, car-body displacement and
+   car-body acceleration within 0.5 % of the reference's. A CMS model's interface
+   constraint modes have high Ritz frequencies; it runs at the largest dt/k the
+   one-mode-per-10-steps rule admits (printed). Times: the passage (``run``), and
+   separately the build (reduction + Exudyn system).
+3. Scaling with the viaduct's length. Time per simulated second (2 s of a 5-coach passage)
+   against the number of bays, 1–40, 1 m elements, CMS with modes ≤ 30 Hz per bay.
+
+BLAS is limited to one thread (threadpoolctl): on a shared 2-core machine multi-threaded
+BLAS made a 225 × 225 eigenproblem 20× slower, which would distort every ratio.
+
+    PYTHONPATH=. python benchmarks/bench_exudyn_speed.py [--quick] [--parts 1,2,3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+import scipy.sparse as sp
+from threadpoolctl import threadpool_limits
+
+from exudyn_models.backend import ExudynSweep
+from exudyn_models.settings import simulation_settings
+from fe_frame.fem.damping import Rayleigh
+from fe_frame.fem.model import StructureModel
+from fe_frame.fem.points import OutputPoint
+from fe_frame.reduction.component_modes import component_modes
+from fe_frame.results import Result
+from fe_frame.scenario import Scenario
+from fe_frame.solver.reference import run_reference
+from fe_frame.structure.frames import PlaneFrame
+from fe_frame.structure.library import VIADUCT_SECTION, structure_by_name
+from fe_frame.vehicles.library import vehicle_by_name
+from fe_frame.vehicles.train import Train, train_matrices
+
+SPEED = 50.0  # m/s
+DAMPING = Rayleigh(0.02)
+TOLERANCE = 0.005
+EQUAL_ACCURACY = ("deck deflection", "car-body displacement", "car-body acceleration")
+
+
+# --- 1. the bare model -----------------------------------------------------------------
+
+
+def _mc(A: np.ndarray) -> exu.MatrixContainer:
+    mc = exu.MatrixContainer()
+    mc.SetWithSparseMatrix(sp.csr_matrix(A), useDenseMatrix=False)
+    return mc
+
+
+def bare_run(sc: Scenario, model: StructureModel, n_modes: int, n: int, n_unknowns: int) -> tuple[float, np.ndarray]:
+    """The same equations in plain Exudyn; returns (seconds of SolveDynamic, deck-point deflections (p, n+1))."""
+    red = model.reduced(n_modes)
+    tm = train_matrices(sc.train)
+    r, nz, nw = red.n, tm.n_z, tm.n_w
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+
+    def zero(k: int):  # noqa: ANN202
+        z = _mc(np.zeros((k, k)))
+        return lambda mbs, t, i, q, qt, f0, f1: z
+
+    nq = mbs.AddNode(eii.NodeGenericODE2(referenceCoordinates=[0.0] * r, initialCoordinates=[0.0] * r,
+                                         initialCoordinates_t=[0.0] * r, numberOfODE2Coordinates=r))
+    mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=[nq], massMatrix=_mc(red.M), stiffnessMatrix=_mc(red.K),
+                                        dampingMatrix=_mc(np.diag(np.diag(red.D))), jacobianUserFunction=zero(r)))
+    nzn = mbs.AddNode(eii.NodeGenericODE2(referenceCoordinates=[0.0] * nz, initialCoordinates=[0.0] * nz,
+                                          initialCoordinates_t=[0.0] * nz, numberOfODE2Coordinates=nz))
+    nwn = mbs.AddNode(eii.NodeGenericODE2(referenceCoordinates=[0.0] * nw, initialCoordinates=[0.0] * nw,
+                                          initialCoordinates_t=[0.0] * nw, numberOfODE2Coordinates=nw))
+    M = sp.block_diag([tm.Mzz, np.diag(tm.m_w)]).toarray()
+    K = np.block([[tm.Kzz, tm.Kwz.T], [tm.Kwz, np.diag(tm.k_w)]])
+    C = np.block([[tm.Czz, tm.Cwz.T], [tm.Cwz, np.diag(tm.c_w)]])
+    mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=[nzn, nwn], massMatrix=_mc(M), stiffnessMatrix=_mc(K),
+                                        dampingMatrix=_mc(C), forceVector=np.r_[np.zeros(nz), -tm.static_loads],
+                                        jacobianUserFunction=zero(nz + nw)))
+    mq = mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=nq))
+    mw = mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=nwn))
+    # Rows of every step before the run: G(x_i(t_k)) on the deck, 0 off it.
+    t = np.arange(n + 1) * sc.dt
+    x = sc.x_lead0 + sc.speed * t[:, None] - tm.wheel_s[None, :]
+    on = model.deck.on_deck(x)
+    G = np.zeros(x.shape + (r,))
+    G[on] = red.deck_rows(x[on])[0]
+    con = mbs.AddObject(eii.ObjectConnectorCoordinateVector(markerNumbers=[mq, mw], scalingMarker0=G[0],
+                                                            scalingMarker1=np.eye(nw), offset=np.zeros(nw)))
+    dt = sc.dt
+
+    def pre_step(mbs, t):  # noqa: ANN001, ANN202
+        mbs.SetObjectParameter(con, "scalingMarker0", G[int(round(t / dt))])
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=nq, outputVariableType=exu.OutputVariableType.Coordinates,
+                                          storeInternal=True, writeToFile=False))
+    mbs.Assemble()
+    s = simulation_settings(n, dt, 1, spectral_radius=0.9, jacobian_per_step=True, n_unknowns=n_unknowns)
+    t0 = time.perf_counter()
+    mbs.SolveDynamic(s)
+    wall = time.perf_counter() - t0
+    q = np.asarray(mbs.GetSensorStoredData(sensor))[:, 1:].T
+    R = np.asarray(model.output_matrix(sc.outputs) @ red.basis)
+    return wall, R @ q
+
+
+def overhead(quick: bool) -> None:
+    print("\n== 1. back end vs a bare Exudyn model of the same equations (µs per step, best of 3)")
+    structure = structure_by_name("lou_beam")
+    model = StructureModel.build(structure, DAMPING, n_modes=12)
+    points = tuple(OutputPoint(f"p{i}", deck_x=x) for i, x in enumerate((8.0, 16.0, 24.0)))
+    print(f"  {'case':<33} {'bare':>8} {'solve':>9} {'ratio':>6} {'run':>9} {'ratio':>6}   peak deflection Δ")
+    for coaches, n_modes in ((1, 5), (1, 10), (5, 10)):
+        t_end = 1.0 if quick else None
+        f_max = float(model.reduced(n_modes).omega.max()) / (2 * np.pi)
+        dt = 0.001 / math.ceil(0.001 * 10.0 * f_max)  # 10 steps per period of the highest mode
+        sc = Scenario(structure, Train.of(vehicle_by_name("lou2005_coach"), coaches), speed=SPEED, dt=dt,
+                      damping=DAMPING, outputs=points, t_end=t_end, name="overhead")
+        sweep = ExudynSweep(sc, model=model, n_modes=n_modes)
+        sweep.run()
+        best_b, best_e, best_s = math.inf, math.inf, math.inf
+        for _ in range(3):
+            t0 = time.perf_counter()
+            res = sweep.run()
+            best_e = min(best_e, time.perf_counter() - t0)
+            best_s = min(best_s, res.metadata["solve_wall_s"])
+            n = res.metadata["n_steps"]
+            wall, w = bare_run(sc, model, n_modes, n, res.metadata["n_unknowns"])
+            best_b = min(best_b, wall)
+        diff = np.max(np.abs(w - res.displacement)) / np.max(np.abs(res.displacement))
+        print(f"  {coaches} coach(es), {n_modes:>2} modes, dt {dt * 1e3:.2g} ms {best_b / n * 1e6:8.1f} "
+              f"{best_s / n * 1e6:9.1f} {best_s / best_b:6.2f} {best_e / n * 1e6:9.1f} {best_e / best_b:6.2f}   "
+              f"{diff:.1e} of the peak, {res.metadata['n_reseats']} re-seats")
+    print("  (solve: SolveDynamic of each; run: the back end's whole run() incl. set-up, rows and the Result)")
+
+
+# --- 2. equal accuracy -----------------------------------------------------------------
+
+
+def twenty_bay(bays: int = 20, element: float = 1.0) -> PlaneFrame:
+    return PlaneFrame.regular(bays=bays, storeys=1, bay_length=25.0, storey_height=25.0, section=VIADUCT_SECTION,
+                              element_size=element)
+
+
+def scenario(structure, model: StructureModel, coaches: int, dt: float, t_end: float | None) -> Scenario:  # noqa: ANN001
+    L = model.deck.length
+    bays = max(1, int(round(L / 25.0)))
+    points = tuple(OutputPoint(f"bay{i + 1}", deck_x=(i + 0.5) * L / bays) for i in range(bays))
+    return Scenario(structure, Train.of(vehicle_by_name("lou2005_coach"), coaches), speed=SPEED, dt=dt,
+                    damping=DAMPING, outputs=points, t_end=t_end, name="speed")
+
+
+def peaks(r: Result) -> dict[str, float]:
+    body = [i for i, n in enumerate(r.vehicle_dof_names) if n.endswith(".body.y")]
+    return {"deck deflection": float(np.max(np.abs(r.displacement))),
+            "car-body displacement": float(np.max(np.abs(r.vehicle_displacement[body]))),
+            "car-body acceleration": float(np.max(np.abs(r.vehicle_acceleration[body])))}
+
+
+def cms_dt(dt: float, cms) -> float:  # noqa: ANN001
+    """The largest dt/k (k integer) that resolves the CMS model's highest frequency with 10 steps."""
+    f = float(cms.reduced.omega.max()) / (2 * np.pi)
+    return dt / max(1, math.ceil(dt * 10.0 * f * (1 + 1e-9)))
+
+
+def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder: list[int],  # noqa: ANN001
+                   cuts: list[float]) -> None:
+    model = StructureModel.build(structure, DAMPING, n_modes=max(ladder) + 5)
+    sc = scenario(structure, model, 5, dt, t_end)
+    print(f"\n== 2. {label}: {model.system.dofs.n_free} DOFs, 5 coaches at {SPEED} m/s, dt = {dt} s")
+    t0 = time.perf_counter()
+    ref = run_reference(sc, model=model)
+    t_ref = time.perf_counter() - t0
+    p_ref = peaks(ref)
+    print(f"  reference (full FE): {t_ref:.2f} s, {ref.metadata['n_steps']} steps")
+    print(f"  {'model':<26} {'r':>4} {'dt':>7} {'build':>7} {'run':>7} {'ref/run':>8} {'ref/(b+r)':>9}  "
+          + "  ".join(f"{k[:21]:>21}" for k in EQUAL_ACCURACY))
+    found = {}
+
+    def report(kind: str, name: str, make) -> None:  # noqa: ANN001
+        t0 = time.perf_counter()
+        sweep, dt_run = make()
+        t_build = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        res = sweep.run(dt=dt_run, timers=True)
+        t_run = time.perf_counter() - t0
+        err = {k: abs(v / p_ref[k] - 1) for k, v in peaks(res).items()}
+        ok = all(e <= TOLERANCE for e in err.values())
+        if ok and kind not in found:
+            found[kind] = (name, t_run, t_build, res)
+        print(f"  {name:<26} {sweep.reduced.n:>4} {dt_run:7.5f} {t_build:6.2f}s {t_run:6.2f}s {t_ref / t_run:7.2f}x "
+              f"{t_ref / (t_build + t_run):8.2f}x  "
+              + "  ".join(f"{err[k]:>20.3%}{' ' if err[k] <= TOLERANCE else '*'}" for k in EQUAL_ACCURACY))
+
+    for n in ladder:
+        report("modes", f"{n} global modes", lambda n=n: (ExudynSweep(sc, model=model, reduced=model.reduced(n)), dt))
+    for f in cuts:
+        def make(f: float = f):  # noqa: ANN202
+            cms = component_modes(model, max_frequency_hz=f)
+            d = cms_dt(dt, cms)
+            return ExudynSweep(scenario(structure, model, 5, d, t_end), model=model, substructures=cms), d
+        report("cms", f"CMS per bay, ≤ {f:g} Hz", make)
+    for kind, (name, t_run, t_build, res) in found.items():
+        m = res.metadata
+        ex = m["exudyn_timers_s"] or {}
+        print(f"  => equal accuracy with {kind}: {name}: reference/Exudyn = {t_ref / t_run:.2f} (run), "
+              f"{t_ref / (t_run + t_build):.2f} (build + run); {t_run / m['n_steps'] * 1e6:.0f} µs/step, "
+              f"{m['n_unknowns']} unknowns, {m['newton_iterations'] / m['n_steps']:.2f} Newton it./step, "
+              f"{m['n_reseats']} re-seats ({m['python_s']['reseat']:.2f} s)"
+              + (", Exudyn timers [µs/step] " + ", ".join(f"{k} {v / m['n_steps'] * 1e6:.0f}" for k, v in ex.items()
+                                                        if v > 0) if ex else ""))
+    if not found:
+        print("  no model of the ladders reached equal accuracy (* marks metrics outside 0.5 %)")
+
+
+# --- 3. scaling with the number of bays --------------------------------------------------
+
+
+def scaling(quick: bool) -> None:
+    print("\n== 3. time per simulated second vs number of bays (5 coaches, 1 m elements, CMS ≤ 30 Hz per bay)")
+    print(f"  {'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'coupled':>7} {'dt':>7} {'s per sim. s':>12} "
+          f"{'µs/step':>8} {'build':>7}")
+    for bays in ((1, 2, 5, 10) if quick else (1, 2, 5, 10, 20, 40)):
+        structure = twenty_bay(bays)
+        t0 = time.perf_counter()
+        model = StructureModel.build(structure, DAMPING, n_modes=2)
+        cms = component_modes(model, max_frequency_hz=30.0)
+        dt = cms_dt(0.002, cms)
+        sc = scenario(structure, model, 5, dt, 2.0)
+        sweep = ExudynSweep(sc, model=model, substructures=cms)
+        t_build = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        res = sweep.run()
+        t = time.perf_counter() - t0
+        n = res.metadata["n_steps"]
+        coupled = max(c.size for c in sweep.structure.body_coords)
+        print(f"  {bays:>4} {model.system.dofs.n_free:>6} {cms.reduced.n:>5} {sweep.structure.n_bodies:>6} "
+              f"{coupled:>7} {dt:7.4f} {t / 2.0:12.2f} {t / n * 1e6:8.0f} {t_build:6.1f}s")
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="shorter runs (first 3 s of each passage, fewer bays)")
+    ap.add_argument("--parts", default="1,2,3", help="which parts to run, e.g. 1,3")
+    args = ap.parse_args(argv)
+    parts = {int(p) for p in args.parts.split(",")}
+    t_end = 3.0 if args.quick else None
+    with threadpool_limits(1):
+        if 1 in parts:
+            overhead(args.quick)
+        if 2 in parts:
+            equal_accuracy("thesis 3-bay viaduct, 5 m elements", structure_by_name("table_4_2_viaduct_3_bay"),
+                           0.002, t_end, [20, 25, 30, 40], [30.0, 45.0])
+            equal_accuracy("20-bay frame, 1 m elements", twenty_bay(), 0.002, t_end, [100, 150], [30.0, 45.0])
+        if 3 in parts:
+            scaling(args.quick)
+
+
+if __name__ == "__main__":
+    main()
