@@ -15,8 +15,10 @@
    up to a cut-off). "Equal accuracy": peak deck deflection, car-body displacement and
    car-body acceleration within 0.5 % of the reference's. A CMS model's interface
    constraint modes have high Ritz frequencies; it runs at the largest dt/k the
-   one-mode-per-10-steps rule admits (printed). Times: the passage (``run``), and
-   separately the build (reduction + Exudyn system).
+   one-mode-per-10-steps rule admits (printed); global-mode models are also run at 2 and 4
+   times the reference's dt where their highest mode and the deck elements allow it (equal
+   accuracy is judged on the peaks, not on the step). Times: the passage (``run``), and
+   separately the build (eigensolution or CMS reduction + the Exudyn system).
 3. Scaling with the viaduct's length. Time per simulated second (2 s of a 5-coach passage)
    against the number of bays, 1–40, 1 m elements, CMS with modes ≤ 30 Hz per bay.
 
@@ -41,9 +43,11 @@ from threadpoolctl import threadpool_limits
 from exudyn_models.backend import ExudynSweep
 from exudyn_models.settings import simulation_settings
 from fe_frame.fem.damping import Rayleigh
+from fe_frame.fem.modal import solve_modes
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.reduction.component_modes import component_modes
+from fe_frame.reduction.reduced_model import modal_reduction
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
@@ -204,20 +208,31 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
         t_run = time.perf_counter() - t0
         err = {k: abs(v / p_ref[k] - 1) for k, v in peaks(res).items()}
         ok = all(e <= TOLERANCE for e in err.values())
-        if ok and kind not in found:
+        if ok and (kind not in found or t_run < found[kind][1]):  # the fastest at equal accuracy
             found[kind] = (name, t_run, t_build, res)
         print(f"  {name:<26} {sweep.reduced.n:>4} {dt_run:7.5f} {t_build:6.2f}s {t_run:6.2f}s {t_ref / t_run:7.2f}x "
               f"{t_ref / (t_build + t_run):8.2f}x  "
               + "  ".join(f"{err[k]:>20.3%}{' ' if err[k] <= TOLERANCE else '*'}" for k in EQUAL_ACCURACY))
 
+    def global_modes(n: int, k: int):  # noqa: ANN202
+        # The build includes the eigensolution (the reference needs none), at dt·k when the modes allow it.
+        red = modal_reduction(model.system, model.deck, solve_modes(model.system, n), np.arange(n), model.damping)
+        return ExudynSweep(scenario(structure, model, 5, k * dt, t_end), model=model, reduced=red), k * dt
+
     for n in ladder:
-        report("modes", f"{n} global modes", lambda n=n: (ExudynSweep(sc, model=model, reduced=model.reduced(n)), dt))
+        f_max = float(model.modes.omega[n - 1]) / (2 * np.pi)
+        for k in (1, 2, 4):
+            if k == 1 or (10 * f_max * k * dt <= 1 and SPEED * k * dt <= model.min_deck_element()):
+                report("modes", f"{n} global modes, dt×{k}", lambda n=n, k=k: global_modes(n, k))
+    def cms_model(f: float, bodies: bool):  # noqa: ANN202
+        cms = component_modes(model, max_frequency_hz=f)
+        d = cms_dt(dt, cms)
+        kw = {"substructures": cms} if bodies else {"reduced": cms.reduced}
+        return ExudynSweep(scenario(structure, model, 5, d, t_end), model=model, **kw), d
+
     for f in cuts:
-        def make(f: float = f):  # noqa: ANN202
-            cms = component_modes(model, max_frequency_hz=f)
-            d = cms_dt(dt, cms)
-            return ExudynSweep(scenario(structure, model, 5, d, t_end), model=model, substructures=cms), d
-        report("cms", f"CMS per bay, ≤ {f:g} Hz", make)
+        report("CMS", f"CMS per bay, ≤ {f:g} Hz", lambda f=f: cms_model(f, True))
+        report("CMS as one body", f"CMS ≤ {f:g} Hz, one body", lambda f=f: cms_model(f, False))
     for kind, (name, t_run, t_build, res) in found.items():
         m = res.metadata
         ex = m["exudyn_timers_s"] or {}

@@ -53,6 +53,11 @@ def simulation_settings(n: int, dt: float, record_every: int, *, spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
     ti.newton.modifiedNewtonJacUpdatePerStep = jacobian_per_step
     s.linearSolver.solverType = linear_solver(n_unknowns)
+    # The Newton matrix keeps its sparsity pattern from step to step (connector rows keep their
+    # zeros as entries): the sparse LU's ordering is computed once. Measured: bit-identical
+    # results, factorisation 96 → 58 µs per step (3-bay viaduct, 25 modes, 5 coaches), 435 → 192
+    # µs (10-bay CMS model as one body).
+    s.linearSolver.reuseAnalyzedPattern = True
     s.solution.file.write = False  # DESIGN: 3.5× faster
     s.solution.file.writeInitialValues = True  # also gates the t = 0 sensor sample
     # Exudyn stores a sample when t ≥ t_last − 1e-10 and then advances t_last to

@@ -21,9 +21,9 @@ if TYPE_CHECKING:
 
 TARGET = 0.005
 
-FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "static-correction", "rule")
-MARKERS = {"first-n": "o-", "deck-share": "s", "cut-off": "^", "craig-bampton": "D", "static-correction": "P",
-           "rule": "*", "exudyn": "X"}
+FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "component-modes", "static-correction", "rule")
+MARKERS = {"first-n": "o-", "deck-share": "s", "cut-off": "^", "craig-bampton": "D", "component-modes": "v",
+           "static-correction": "P", "rule": "*", "exudyn": "X"}
 SHORT = {"deck_deflection": "defl.", "deck_acceleration": "deck acc.", "car_body_acceleration": "car acc.",
          "contact_force": "contact"}
 

@@ -11,6 +11,8 @@ the *same* equations on reduced structures (`fe_frame.solver.reference.run_refer
   up to 1.94·f_EN, and the thesis's "N + 1 modes" for an N-storey frame (§2.4.4);
 * ``craig-bampton``: u_y of 3 or of all deck nodes as boundary + fixed-interface modes
   up to f_EN;
+* ``component-modes``: one Craig–Bampton substructure per bay, fixed-interface modes up to
+  f_EN or up to the rule's cut-off (`scenarios.reduction.cms`);
 * ``static-correction``: the f_EN band or the first N + 1 modes, plus static residual
   vectors of the train's axle loads (`fe_frame.reduction.mode_selection`);
 * ``rule``: `fe_frame.reduction.mode_selection.select` with its "modal" and "static-correction" methods.
@@ -65,6 +67,7 @@ from fe_frame.solver.structure_operator import ReducedStructure
 from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.train import Train, train_matrices
+from scenarios.reduction.cms import cms_variants
 
 #: The target of issue 7 on every metric [-].
 TARGET = 0.005
@@ -303,6 +306,8 @@ def variants(p: PreparedCase, *, quick: bool = False) -> list[Variant]:
     for label, idx, k in static_variants:
         red = static_correction(m, modal(idx), cases, k, max_frequency_hz=f_dt)
         out.append(Variant("static-correction", f"{label} + {red.n - idx.size} static", red))
+    cms, _ = cms_variants(m, band, f_dt)  # component-mode synthesis beside the global modes
+    out += [Variant(*v) for v in cms]
     for method, s in p.selections.items():
         out.append(Variant("rule", f"select({method})", s.reduced_model))
     return out
