@@ -37,7 +37,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from exudyn_models.deck_rows import DeckRows, deck_branch
-from exudyn_models.modal_body import StructureBodies
+from exudyn_models.modal_body import StructureBodies, matrix_container, zero_jacobian
 from exudyn_models.reseat import Reseater, pieces
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.irregularity import Irregularity
@@ -50,6 +50,23 @@ ROW_BUFFER = 2**22
 
 ConstraintMode = Literal["auto", "scaling", "user-function"]
 CONSTRAINT_MODES: tuple[str, ...] = ("auto", "scaling", "user-function")
+
+
+def resolve_constraint(structure: StructureBodies, constraint: ConstraintMode) -> str:
+    """The constraint route for ``structure``: "scaling" or "user-function" ("auto" picks by size).
+
+    Several bodies: "scaling" is one connector per (wheel, body), "user-function" one
+    connector for all wheels on a carrier of all structure coordinates. "auto" takes the
+    user function there: Exudyn's fixed cost per connector (≈0.7 µs per step each, active or
+    not) made n_c × n_bodies connectors the slower choice (measured in benchmarks/bench_exudyn_speed.py).
+    """
+    if constraint not in CONSTRAINT_MODES:
+        raise ValueError(f"constraint must be one of {CONSTRAINT_MODES}, got {constraint!r}")
+    if constraint != "auto":
+        return constraint
+    if structure.n_bodies > 1:
+        return "user-function"
+    return "scaling" if structure.n <= SCALING_MAX_COORDS else "user-function"
 
 
 class ConstraintContact:
@@ -78,13 +95,10 @@ class ConstraintContact:
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
                  train: TrainBody, irregularity: Irregularity | None, *, reseat_at: np.ndarray,
                  constraint: ConstraintMode = "auto") -> None:
-        if constraint not in CONSTRAINT_MODES:
-            raise ValueError(f"constraint must be one of {CONSTRAINT_MODES}, got {constraint!r}")
-        if constraint == "auto":
-            constraint = "scaling" if structure.n_bodies > 1 or structure.n <= SCALING_MAX_COORDS else "user-function"
-        if structure.n_bodies > 1 and constraint != "scaling":
-            raise ValueError("several structure bodies take constraint = 'scaling' only, got 'user-function'")
+        constraint = resolve_constraint(structure, constraint)
         self.constraint = constraint
+        #: One connector per (wheel, body), or one for all wheels.
+        self.per_body = structure.n_bodies > 1 and constraint == "scaling"
         self.mbs, self.structure, self.rows, self.train = mbs, structure, rows, train
         self.element_body = np.asarray(element_body, dtype=int)
         self.wheels = np.flatnonzero(train.contact)  # indices into the train's wheels
@@ -101,18 +115,28 @@ class ConstraintContact:
     # -- Exudyn items ---------------------------------------------------------------------
     def _build(self) -> None:
         mbs, n_c, st = self.mbs, self.n_c, self.structure
-        if st.n_bodies == 1:
+        if not self.per_body:
             wheels = int(mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=self.train.wheel_node)))
             r = st.n
+            marker = st.markers[0]
+            self._carrier_order = np.arange(r)
+            if st.n_bodies > 1:
+                # A carrier with zero matrices bundles all structure nodes for one marker; its
+                # coordinates are the nodes' in node order.
+                carrier = mbs.AddObject(eii.ObjectGenericODE2(
+                    nodeNumbers=list(st.nodes), massMatrix=matrix_container(np.zeros((r, r))),
+                    jacobianUserFunction=zero_jacobian(r), name="structure-carrier"))
+                marker = int(mbs.AddMarker(eii.MarkerObjectODE2Coordinates(objectNumber=carrier)))
+                self._carrier_order = np.concatenate(st.node_coords)
             if self.constraint == "scaling":
                 item = eii.ObjectConnectorCoordinateVector(
-                    markerNumbers=[st.markers[0], wheels], scalingMarker0=np.zeros((n_c, r)),
+                    markerNumbers=[marker, wheels], scalingMarker0=np.zeros((n_c, r)),
                     scalingMarker1=np.eye(n_c), offset=np.zeros(n_c), name="wheel-rail")
             else:
                 # scalingMarker0 only sets the number of equations; the user functions use the
                 # rows and offsets the PreStep copies for the step.
                 item = eii.ObjectConnectorCoordinateVector(
-                    markerNumbers=[st.markers[0], wheels], scalingMarker0=np.zeros((n_c, 1)),
+                    markerNumbers=[marker, wheels], scalingMarker0=np.zeros((n_c, 1)),
                     constraintUserFunction=self._constraint_uf, jacobianUserFunction=self._jacobian_uf,
                     name="wheel-rail")
                 self._jac = np.zeros((n_c, r + n_c))
@@ -176,6 +200,14 @@ class ConstraintContact:
         self._on_any = np.any(on, axis=1).tolist()
         self._change_any = np.any(change, axis=1).tolist()
         self._body = self.element_body[np.clip(branch, 0, self.element_body.size - 1)]
+        if self.structure.n_bodies > 1 and not self.per_body:
+            # Local rows to the carrier's order (a padding -1 goes to a dropped last column).
+            pos = np.full(self.structure.n + 1, self.structure.n)
+            pos[self._carrier_order] = np.arange(self.structure.n)
+            cols = pos[self.rows.element_coords[np.clip(branch, 0, self.element_body.size - 1)]]
+            full = np.zeros(x.shape + (self.structure.n + 1,))
+            np.put_along_axis(full, cols, rows, axis=2)
+            rows = full[..., :-1]
         self._rows = rows
         self._offset = self.reseater.rail(x, 0)
 
@@ -188,7 +220,7 @@ class ConstraintContact:
     def _write(self, j: int) -> None:
         """Copy the rows and offsets of step j of the current block into Exudyn."""
         mbs, con = self.mbs, self.connectors
-        if self.structure.n_bodies == 1:
+        if not self.per_body:
             on = self._on_any[j]
             if self.constraint == "scaling":
                 if on or self._any_on:  # rows off the deck stay zero: no write
@@ -227,11 +259,11 @@ class ConstraintContact:
         self.reseater.reset(self.speed, self.dt)
         if not self.n_c:
             return
-        self._several = self.structure.n_bodies > 1
+        self._several = self.per_body
         self._block_size = max(1, min(self.n_steps + 1, ROW_BUFFER // max(1, self.n_c * self.rows.n_loc)))
         self._block = -1
         self._lam: list[np.ndarray] = []
-        if self.structure.n_bodies > 1:
+        if self.per_body:
             j = self._step(0)
             self._active = self._body[j].copy()
             for i in range(self.n_c):  # a re-used system: every connector back to its t = 0 state
@@ -245,7 +277,7 @@ class ConstraintContact:
         # The structure starts undeformed at rest (q = q̇ = 0): each wheel is at r(x), moving with V·r'(x).
         y0, v0 = self.reseater.rail(x0, 0), self.speed * self.reseater.rail(x0, 1)
         tb = self.train
-        if self.structure.n_bodies == 1:
+        if len(tb.wheel_nodes) == 1:
             self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates", y0.tolist())
             self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates_t", v0.tolist())
         else:
@@ -267,7 +299,7 @@ class ConstraintContact:
             else:
                 idx = np.array([mbs.GetNodeODE2Index(n) for n in nodes], dtype=int)
             self.reseater.wheel_index = idx
-            if st.n_bodies > 1:
+            if self.per_body:
                 self._lam_index = np.array([[mbs.systemData.GetObjectLTGAE(int(c))[0] for c in row]
                                             for row in self.connectors], dtype=int)
 
@@ -301,7 +333,7 @@ class ConstraintContact:
         """
         cf = np.tile(self.train.static_loads[:, None], (1, keep.size))
         if self.n_c:
-            if self.structure.n_bodies == 1:
+            if not self.per_body:
                 lam = np.asarray(self.mbs.GetSensorStoredData(self._sensor))[:, 1:]
                 lam = lam[: keep.size].T.reshape(self.n_c, keep.size)
             else:

@@ -124,3 +124,14 @@ def test_substructures_exclude_reduced() -> None:
     cms = component_modes(model, max_frequency_hz=F_CUT)
     with pytest.raises(ValueError, match="give substructures or reduced/n_modes, not both"):
         ExudynSweep(scenario, model=model, substructures=cms, n_modes=5)
+
+
+def test_both_constraint_routes_agree(coaches) -> None:  # noqa: ANN001
+    """One connector per (wheel, substructure) and one user-function connector for all: one model."""
+    scenario, model, cms = coaches
+    scenario = dataclasses.replace(scenario, train=Train.of(vehicle_by_name("lou2005_coach"), 2), t_end=2.0)
+    a = run_exudyn(scenario, model=model, substructures=cms, constraint="scaling")
+    b = run_exudyn(scenario, model=model, substructures=cms, constraint="user-function")
+    # Same linear equations solved to Newton's tolerance (relative 1e-8 of the residual).
+    errors = history_errors(a, b)
+    assert max(errors.values()) <= 1e-8, errors
