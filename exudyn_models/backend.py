@@ -27,7 +27,7 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from exudyn_models.contact import ConstraintContact, ConstraintMode, resolve_constraint
+from exudyn_models.contact import ConstraintContact, ConstraintMode
 from exudyn_models.deck_loads import MovingLoads
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures
@@ -166,7 +166,7 @@ class ExudynSweep:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        constraint = resolve_constraint(st, constraint)
+        # One node per wheel only for one connector per (wheel, substructure); "auto" takes one connector.
         self.train = add_train_body(mbs, scenario.train,
                                     separate_wheels=st.n_bodies > 1 and constraint == "scaling")
         self.contact = ConstraintContact(

@@ -16,13 +16,16 @@ How the rows reach Exudyn:
 * one structure body (normal modes, one Craig–Bampton body): one
   `ObjectConnectorCoordinateVector` with a row per wheel between the body's coordinates
   (marker 0) and the wheels' node (marker 1), X1·y − X0·q − v_off = 0 with X1 = I, X0 = G
-  written into ``scalingMarker0`` ("scaling", the default up to `SCALING_MAX_COORDS`
-  coordinates) or given by a constraint user function and its Jacobian [−G, I]
-  ("user-function"). Exudyn 1.13 multiplies ``scalingMarker0`` (n_c × r) by its marker's
-  r × r identity Jacobian at every residual, O(n_c·r²), so above a size the user function wins;
-* several bodies (component modes): one connector per (wheel, substructure) on the
-  substructure's coordinates only, active while the wheel is on it (inactive: λ = 0).
-  A wheel's row then touches only the substructure under it.
+  written into ``scalingMarker0`` ("scaling") or given by a constraint user function and
+  its Jacobian [−G, I] ("user-function"). Exudyn 1.13 multiplies ``scalingMarker0``
+  (n_c × r) by its marker's r × r identity Jacobian at every residual, O(n_c·r²), so above
+  a size the user function wins ("auto", `SCALING_MAX_WORK`);
+* several bodies (component modes): a wheel's row is non-zero only on the substructure
+  under it. Either one user-function connector for all wheels on a carrier of all
+  structure nodes ("user-function", the "auto" choice), or one connector per (wheel,
+  substructure) on that substructure's coordinates only, active while the wheel is on it
+  (inactive: λ = 0; "scaling"). The second keeps every connector small, but Exudyn's fixed
+  cost per connector, active or not, grows with wheels × bays.
 
 Where a wheel crosses a point where the rail's height, slope or (at cracked elements)
 curvature jumps, its state is re-seated (`exudyn_models.reseat`).
@@ -42,8 +45,12 @@ from exudyn_models.reseat import Reseater, pieces
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.irregularity import Irregularity
 
-#: "auto" picks "scaling" up to this many coordinates per body, else "user-function".
-SCALING_MAX_COORDS = 60
+#: "auto" picks "scaling" for one body while n_c·r² (wheels × coordinates²) stays below this,
+#: else "user-function". Exudyn's reaction forces of ``scalingMarker0`` cost O(n_c·r²), the user
+#: functions a few Python calls per Newton iteration. Measured (µs per step, scaling / user
+#: function): 4 wheels, r = 5: 11.2 / 23.0; 20 wheels, r = 5: 55.5 / 66.5; 4 wheels, r = 25:
+#: 36.5 / 49.0; 20 wheels, r = 25: 130 / 109; 20 wheels, r = 40: 186 / 118.
+SCALING_MAX_WORK = 6000
 
 #: Floats of precomputed rows held at once (n_steps × n_c × n_loc); beyond it, blocks of steps.
 ROW_BUFFER = 2**22
@@ -52,7 +59,7 @@ ConstraintMode = Literal["auto", "scaling", "user-function"]
 CONSTRAINT_MODES: tuple[str, ...] = ("auto", "scaling", "user-function")
 
 
-def resolve_constraint(structure: StructureBodies, constraint: ConstraintMode) -> str:
+def resolve_constraint(structure: StructureBodies, constraint: ConstraintMode, n_c: int) -> str:
     """The constraint route for ``structure``: "scaling" or "user-function" ("auto" picks by size).
 
     Several bodies: "scaling" is one connector per (wheel, body), "user-function" one
@@ -66,7 +73,7 @@ def resolve_constraint(structure: StructureBodies, constraint: ConstraintMode) -
         return constraint
     if structure.n_bodies > 1:
         return "user-function"
-    return "scaling" if structure.n <= SCALING_MAX_COORDS else "user-function"
+    return "scaling" if n_c * structure.n**2 <= SCALING_MAX_WORK else "user-function"
 
 
 class ConstraintContact:
@@ -95,7 +102,7 @@ class ConstraintContact:
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
                  train: TrainBody, irregularity: Irregularity | None, *, reseat_at: np.ndarray,
                  constraint: ConstraintMode = "auto") -> None:
-        constraint = resolve_constraint(structure, constraint)
+        constraint = resolve_constraint(structure, constraint, int(np.count_nonzero(train.contact)))
         self.constraint = constraint
         #: One connector per (wheel, body), or one for all wheels.
         self.per_body = structure.n_bodies > 1 and constraint == "scaling"
