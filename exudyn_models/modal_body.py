@@ -7,8 +7,8 @@ their interface coordinates.
 The body carries the reduced M, K, D of a `fe_frame.reduction.reduced_model.ReducedModel` on its r
 coordinates q (u ≈ Φ q): diagonal for mass-normalised normal modes, full for
 Craig–Bampton; modal or Rayleigh damping comes in through ``ReducedModel.D``. Its
-``forceVector`` holds the deck loads Φᵀ Nᵀ P of the static wheel loads and moving forces
-and is rewritten each step by the contact's PreStep function.
+``forceVector`` holds the deck loads Φᵀ Nᵀ P of moving forces (`exudyn_models.deck_loads`);
+static wheel loads of vehicles reach the deck through the constraint.
 
 Two Exudyn 1.13 costs shape this module (measured here): an `ObjectGenericODE2` without
 a ``jacobianUserFunction`` gets its Jacobian by numerical differentiation, 2r evaluations
