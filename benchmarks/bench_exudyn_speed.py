@@ -22,10 +22,13 @@
 3. Scaling with the viaduct's length. Time per simulated second (2 s of a 5-coach passage)
    against the number of bays, 1–40, 1 m elements, CMS with modes ≤ 30 Hz per bay.
 
-BLAS is limited to one thread (threadpoolctl): on a shared 2-core machine multi-threaded
-BLAS made a 225 × 225 eigenproblem 20× slower, which would distort every ratio.
+Times are CPU times of this process (`time.process_time`; everything here runs on one
+thread), the best of ``--repeat`` runs: on the shared machine wall times varied 2–4× with
+the other users' load. BLAS is limited to one
+thread (threadpoolctl): on a shared 2-core machine multi-threaded BLAS made a 225 × 225
+eigenproblem 20× slower, which would distort every ratio.
 
-    PYTHONPATH=. python benchmarks/bench_exudyn_speed.py [--quick] [--parts 1,2,3]
+    PYTHONPATH=. python benchmarks/bench_exudyn_speed.py [--quick] [--parts 1,2,3] [--repeat 3]
 """
 
 from __future__ import annotations
@@ -118,9 +121,9 @@ def bare_run(sc: Scenario, model: StructureModel, n_modes: int, n: int, n_unknow
                                           storeInternal=True, writeToFile=False))
     mbs.Assemble()
     s = simulation_settings(n, dt, 1, spectral_radius=0.9, jacobian_per_step=True, n_unknowns=n_unknowns)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     mbs.SolveDynamic(s)
-    wall = time.perf_counter() - t0
+    wall = time.process_time() - t0
     q = np.asarray(mbs.GetSensorStoredData(sensor))[:, 1:].T
     R = np.asarray(model.output_matrix(sc.outputs) @ red.basis)
     return wall, R @ q
@@ -142,10 +145,10 @@ def overhead(quick: bool) -> None:
         sweep.run()
         best_b, best_e, best_s = math.inf, math.inf, math.inf
         for _ in range(3):
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             res = sweep.run()
-            best_e = min(best_e, time.perf_counter() - t0)
-            best_s = min(best_s, res.metadata["solve_wall_s"])
+            best_e = min(best_e, time.process_time() - t0)
+            best_s = min(best_s, res.metadata["solve_cpu_s"])
             n = res.metadata["n_steps"]
             wall, w = bare_run(sc, model, n_modes, n, res.metadata["n_unknowns"])
             best_b = min(best_b, wall)
@@ -185,14 +188,22 @@ def cms_dt(dt: float, cms) -> float:  # noqa: ANN001
     return dt / max(1, math.ceil(dt * 10.0 * f * (1 + 1e-9)))
 
 
+def best_of(repeat: int, fn):  # noqa: ANN001, ANN201
+    """(best CPU time [s], last result) of ``repeat`` calls of ``fn``."""
+    best, out = math.inf, None
+    for _ in range(repeat):
+        t0 = time.process_time()
+        out = fn()
+        best = min(best, time.process_time() - t0)
+    return best, out
+
+
 def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder: list[int],  # noqa: ANN001
-                   cuts: list[float]) -> None:
+                   cuts: list[float], repeat: int) -> None:
     model = StructureModel.build(structure, DAMPING, n_modes=max(ladder) + 5)
     sc = scenario(structure, model, 5, dt, t_end)
     print(f"\n== 2. {label}: {model.system.dofs.n_free} DOFs, 5 coaches at {SPEED} m/s, dt = {dt} s")
-    t0 = time.perf_counter()
-    ref = run_reference(sc, model=model)
-    t_ref = time.perf_counter() - t0
+    t_ref, ref = best_of(repeat, lambda: run_reference(sc, model=model))
     p_ref = peaks(ref)
     print(f"  reference (full FE): {t_ref:.2f} s, {ref.metadata['n_steps']} steps")
     print(f"  {'model':<26} {'r':>4} {'dt':>7} {'build':>7} {'run':>7} {'ref/run':>8} {'ref/(b+r)':>9}  "
@@ -200,12 +211,10 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
     found = {}
 
     def report(kind: str, name: str, make) -> None:  # noqa: ANN001
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         sweep, dt_run = make()
-        t_build = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        res = sweep.run(dt=dt_run, timers=True)
-        t_run = time.perf_counter() - t0
+        t_build = time.process_time() - t0
+        t_run, res = best_of(repeat, lambda: sweep.run(dt=dt_run, timers=True))
         err = {k: abs(v / p_ref[k] - 1) for k, v in peaks(res).items()}
         ok = all(e <= TOLERANCE for e in err.values())
         if ok and (kind not in found or t_run < found[kind][1]):  # the fastest at equal accuracy
@@ -249,22 +258,20 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
 # --- 3. scaling with the number of bays --------------------------------------------------
 
 
-def scaling(quick: bool) -> None:
+def scaling(quick: bool, repeat: int) -> None:
     print("\n== 3. time per simulated second vs number of bays (5 coaches, 1 m elements, CMS ≤ 30 Hz per bay)")
     print(f"  {'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'coupled':>7} {'dt':>7} {'s per sim. s':>12} "
           f"{'µs/step':>8} {'build':>7}")
     for bays in ((1, 2, 5, 10) if quick else (1, 2, 5, 10, 20, 40)):
         structure = twenty_bay(bays)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         model = StructureModel.build(structure, DAMPING, n_modes=2)
         cms = component_modes(model, max_frequency_hz=30.0)
         dt = cms_dt(0.002, cms)
         sc = scenario(structure, model, 5, dt, 2.0)
         sweep = ExudynSweep(sc, model=model, substructures=cms)
-        t_build = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        res = sweep.run()
-        t = time.perf_counter() - t0
+        t_build = time.process_time() - t0
+        t, res = best_of(repeat, sweep.run)
         n = res.metadata["n_steps"]
         coupled = max(c.size for c in sweep.structure.body_coords)
         print(f"  {bays:>4} {model.system.dofs.n_free:>6} {cms.reduced.n:>5} {sweep.structure.n_bodies:>6} "
@@ -275,6 +282,7 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="shorter runs (first 3 s of each passage, fewer bays)")
     ap.add_argument("--parts", default="1,2,3", help="which parts to run, e.g. 1,3")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per timing of parts 2 and 3 (the best is kept)")
     args = ap.parse_args(argv)
     parts = {int(p) for p in args.parts.split(",")}
     t_end = 3.0 if args.quick else None
@@ -283,10 +291,11 @@ def main(argv: list[str] | None = None) -> None:
             overhead(args.quick)
         if 2 in parts:
             equal_accuracy("thesis 3-bay viaduct, 5 m elements", structure_by_name("table_4_2_viaduct_3_bay"),
-                           0.002, t_end, [20, 25, 30, 40], [30.0, 45.0])
-            equal_accuracy("20-bay frame, 1 m elements", twenty_bay(), 0.002, t_end, [100, 150], [30.0, 45.0])
+                           0.002, t_end, [20, 25, 30, 40], [30.0, 45.0], args.repeat)
+            equal_accuracy("20-bay frame, 1 m elements", twenty_bay(), 0.002, t_end, [100, 150], [30.0],
+                           args.repeat)
         if 3 in parts:
-            scaling(args.quick)
+            scaling(args.quick, args.repeat)
 
 
 if __name__ == "__main__":

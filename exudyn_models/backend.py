@@ -265,7 +265,7 @@ class ExudynSweep:
         else:
             mbs.AssembleInitializeSystemCoordinates()
         settings = self.settings(n, sc.dt, record_every, timers)
-        t_solve = time.perf_counter()
+        t_solve, cpu_solve = time.perf_counter(), time.process_time()
         try:
             ok = mbs.SolveDynamic(settings)
         except (exu.ExudynError, RuntimeError, ValueError) as exc:
@@ -275,6 +275,7 @@ class ExudynSweep:
         if not ok:
             raise SimulationError(self._failure(sc, "SolveDynamic returned False"))
         self._solve_wall = time.perf_counter() - t_solve
+        self._solve_cpu = time.process_time() - cpu_solve
         solver = mbs.sys["dynamicSolver"]
         return self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall)
 
@@ -333,7 +334,7 @@ class ExudynSweep:
                 "python_s": {"reseat": self.contact.reseater.time_s},
                 "exudyn_timers_s": meta_timers, "contact": self.contact.name, "constraint": self.contact.constraint,
                 "n_bodies": st.n_bodies, "n_unknowns": self.n_unknowns, "wall_time_s": wall,
-                "solve_wall_s": self._solve_wall,
+                "solve_wall_s": self._solve_wall, "solve_cpu_s": self._solve_cpu,
                 **({} if self.selection is None else {
                     "mode_selection_rule": self.selection.rule,
                     "mode_selection_estimated_error": float(self.selection.estimated_error),
