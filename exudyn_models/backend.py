@@ -166,9 +166,8 @@ class ExudynSweep:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        # One node per wheel only for one connector per (wheel, substructure); "auto" takes one connector.
         self.train = add_train_body(mbs, scenario.train,
-                                    separate_wheels=st.n_bodies > 1 and constraint == "scaling")
+                                    separate_wheels=ConstraintContact.separate_wheels(st, constraint))
         self.contact = ConstraintContact(
             mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
             reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
@@ -330,9 +329,7 @@ class ExudynSweep:
                 "spectral_radius": self.spectral_radius, "scenario": sc.name, "dt_s": sc.dt, "speed_m_s": sc.speed,
                 "n_structure_dofs": self.reduced.n, "n_vehicle_dofs": b.n_z, "n_wheels": b.n_w,
                 "n_steps": n, "newton_iterations": int(solver.it.newtonStepsCount),
-                "n_reseats": self.contact.reseater.n_reseats, "solver_time_s": float(timer.total),
-                "python_s": {"reseat": self.contact.reseater.time_s},
-                "exudyn_timers_s": meta_timers, "contact": self.contact.name, "constraint": self.contact.constraint,
+                "solver_time_s": float(timer.total), "exudyn_timers_s": meta_timers, **self.contact.metadata(),
                 "n_bodies": st.n_bodies, "n_unknowns": self.n_unknowns, "wall_time_s": wall,
                 "solve_wall_s": self._solve_wall, "solve_cpu_s": self._solve_cpu,
                 **({} if self.selection is None else {

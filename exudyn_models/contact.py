@@ -1,5 +1,12 @@
 """Wheel–rail contact model "constraint": every wheel held on the rail by a point constraint.
 
+A contact model is one class with the interface the back end (`exudyn_models.backend`)
+uses: built on the structure bodies, the deck rows and the train body before `Assemble`;
+``configure`` (a run's kinematics and initial states), ``after_assemble``, ``apply``
+(the PreStep of step k), ``contact_force``, ``wheel_x``, ``metadata`` and ``n_c``. Other
+models (e.g. a unilateral penalty contact) can sit beside this one without touching the
+train or structure builders.
+
 Each contact wheel i obeys
 
     y_i − G(x_i(t))·q − r(x_i(t)) = 0,      x_i(t) = x_lead0 + V·t − s_i,
@@ -98,6 +105,16 @@ class ConstraintContact:
     """
 
     name = "constraint"
+
+    @staticmethod
+    def separate_wheels(structure: StructureBodies, constraint: ConstraintMode) -> bool:
+        """Whether the train needs one node per wheel (one connector per wheel and substructure)."""
+        return structure.n_bodies > 1 and constraint == "scaling"
+
+    def metadata(self) -> dict:
+        """What the contact model did in the last run, for `Result.metadata`."""
+        return {"contact": self.name, "constraint": self.constraint, "n_reseats": self.reseater.n_reseats,
+                "python_s": {"reseat": self.reseater.time_s}}
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
                  train: TrainBody, irregularity: Irregularity | None, *, reseat_at: np.ndarray,
