@@ -12,8 +12,8 @@ import numpy as np
 from fe_frame.reduction.error import METRICS
 from scenarios.reduction.result import FAMILIES, KAPPA, TARGET
 
-MARKERS = {"first-n": "o-", "deck-share": "s", "cut-off": "^", "craig-bampton": "D", "static-correction": "P",
-           "rule": "*", "exudyn": "X"}
+MARKERS = {"first-n": "o-", "deck-share": "s", "cut-off": "^", "craig-bampton": "D", "component-modes": "v",
+           "static-correction": "P", "rule": "*", "exudyn": "X"}
 def _grid(n: int) -> tuple[int, int]:
     cols = min(4, n)
     return (n + cols - 1) // cols, cols

@@ -14,7 +14,7 @@ TARGET = 0.005
 KAPPA = BAND_FACTOR
 
 #: Families of reduced structures, in the order of the tables and figures.
-FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "static-correction", "rule")
+FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "component-modes", "static-correction", "rule")
 
 
 @dataclass

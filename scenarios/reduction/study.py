@@ -12,6 +12,8 @@ the *same* equations on reduced structures (`fe_frame.solver.reference.run_refer
   N-storey frame (§2.4.4);
 * ``craig-bampton``: u_y of 3 or of all deck nodes as boundary + fixed-interface modes
   up to f_EN;
+* ``component-modes``: one Craig–Bampton substructure per bay, fixed-interface modes up to
+  f_EN or up to the rule's cut-off (`scenarios.reduction.cms`);
 * ``static-correction``: the f_EN band or the first N + 1 modes, plus static residual
   vectors of the train's axle loads (`fe_frame.reduction.mode_selection`);
 * ``rule``: `fe_frame.reduction.mode_selection.select` with its "modal" and "static-correction" methods.

@@ -18,6 +18,7 @@ from fe_frame.scenario import Scenario
 from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.train import train_matrices
 from scenarios.reduction.cases import StudyCase, build_damping, build_train, deck_points
+from scenarios.reduction.cms import cms_variants
 from scenarios.reduction.result import KAPPA
 
 
@@ -141,6 +142,8 @@ def variants(p: PreparedCase, *, quick: bool = False) -> list[Variant]:
     for label, idx, k in static_variants:
         red = static_correction(m, modal(idx), cases, k, max_frequency_hz=f_dt)
         out.append(Variant("static-correction", f"{label} + {red.n - idx.size} static", red))
+    cms, _ = cms_variants(m, band, f_dt)  # component-mode synthesis beside the global modes
+    out += [Variant(*v) for v in cms]
     for method, s in p.selections.items():
         out.append(Variant("rule", f"select({method})", s.reduced_model))
     return out
