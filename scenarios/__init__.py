@@ -3,13 +3,12 @@
 The data flow, from what a user writes to what they read::
 
     scenario file ─► Scenario ─► simulate(scenario, backend) ─► Result ─► sweep table / report
-    scenarios.files              scenarios.simulate                       scenarios.sweep, .check, .thesis
+    scenarios.files              scenarios.backends                       scenarios.sweep, .check, .thesis
 
 The names below are imported on first use (so that ``vsi``, the sweep workers and the studies
 load only what they need)::
 
-    from scenarios import load_scenario
-    from scenarios.simulate import simulate  # the module scenarios.simulate shadows a package-level `simulate`
+    from scenarios import load_scenario, simulate
     result = simulate(load_scenario("my_frame.toml"), "exudyn")
 """
 
@@ -18,8 +17,8 @@ from typing import Any
 
 #: Public name -> module that defines it.
 _EXPORTS = {
-    "BACKENDS": "scenarios.simulate",
-    "simulate": "scenarios.simulate",
+    "BACKENDS": "scenarios.backends",
+    "simulate": "scenarios.backends",
     "load_scenario": "scenarios.files.scenario_file",
     "parse_scenario": "scenarios.files.scenario_file",
     "load_structure": "scenarios.files.structure_file",

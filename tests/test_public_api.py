@@ -31,3 +31,9 @@ def test_importing_scenarios_is_light():
             "if m in sys.modules]; print(heavy); sys.exit(1 if heavy else 0)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_scenarios_simulate_is_the_function_even_after_its_module_is_imported():
+    import scenarios.backends  # noqa: F401 (a submodule named like an export would shadow it)
+
+    assert callable(scenarios.simulate) and scenarios.simulate is scenarios.backends.simulate

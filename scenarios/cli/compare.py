@@ -109,7 +109,7 @@ def format_table(rows: list[Row]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Carry out ``vsi compare``; returns the exit code."""
-    from scenarios.simulate import simulate
+    from scenarios.backends import simulate
     from scenarios.sweep.case import structure_model
 
     args.list = False  # `resolve` is shared with `vsi run`, which also has --list

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from scenarios.simulate import BACKENDS
+from scenarios.backends import BACKENDS
 from scenarios.thesis.report import run_report
 from scenarios.thesis.studies import STUDIES
 

@@ -13,11 +13,11 @@ import sys
 import textwrap
 
 from fe_frame.scenario import Scenario
+from scenarios.backends import BACKENDS, simulate
 from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
 from scenarios.cli.output import claim
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
-from scenarios.simulate import BACKENDS, simulate
 
 HELP = "simulate one train passage (reference or Exudyn back end)"
 

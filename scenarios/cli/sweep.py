@@ -17,10 +17,10 @@ from __future__ import annotations
 import argparse
 import sys
 
+from scenarios.backends import BACKENDS
 from scenarios.cli.notes import speed_range_text, speed_warning
 from scenarios.cli.output import claim, default_out
 from scenarios.files.sweep_file import load_sweep
-from scenarios.simulate import BACKENDS
 
 HELP = "run a scenario over a grid of parameters (resumable; local processes or Dask)"
 

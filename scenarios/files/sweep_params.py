@@ -18,7 +18,7 @@ from fe_frame.structure.frames import Crack, PlaneFrame, Structure
 from fe_frame.structure.library import crack_at_point
 from fe_frame.vehicles.models import MovingForce, SprungMass
 from fe_frame.vehicles.train import Train
-from scenarios.simulate import BACKENDS
+from scenarios.backends import BACKENDS
 
 #: Sweepable parameters: name -> (value type, description with unit).
 PARAMETERS: dict[str, tuple[type, str]] = {

@@ -32,8 +32,8 @@ from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
+from scenarios.backends import simulate
 from scenarios.files.sweep_file import Case, SweepFile, SweepOptions
-from scenarios.simulate import simulate
 from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode
 from scenarios.sweep.superposition import single_force_scenario, superpose
 
@@ -53,7 +53,7 @@ def _static_crossing(structure: Structure, damping: Any, train: Train, point: Ou
 
 
 def simulate_case(scenario: Scenario, backend: str) -> Result:
-    """Run one case on ``backend`` (`scenarios.simulate.simulate`) with this worker's cached structure model."""
+    """Run one case on ``backend`` (`scenarios.backends.simulate`) with this worker's cached structure model."""
     return simulate(scenario, backend, model=structure_model(scenario.structure, scenario.damping))
 
 

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
-from scenarios.simulate import BACKENDS
+from scenarios.backends import BACKENDS
 from scenarios.thesis.compare import StudyResult
 from scenarios.thesis.study_files import write_study
 

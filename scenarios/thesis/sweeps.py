@@ -29,7 +29,7 @@ from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.postprocess import influence_line
 from fe_frame.structure.frames import Structure
-from scenarios.simulate import check_backend
+from scenarios.backends import check_backend
 from scenarios.sweep.blas_threads import limit_blas_threads
 
 Backend = Literal["exudyn", "reference"]

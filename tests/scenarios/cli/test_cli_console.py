@@ -83,8 +83,8 @@ def test_vsi_run_on_exudyn_prints_the_mode_cap_and_compare_shows_what_it_costs(
 
 
 def test_a_run_compared_with_itself_differs_by_nothing(tmp_path: Path) -> None:
+    from scenarios.backends import simulate
     from scenarios.files.scenario_file import load_scenario
-    from scenarios.simulate import simulate
 
     r = simulate(load_scenario(_file(tmp_path)), "reference")
     rows = compare_results(r, r, 30.0)

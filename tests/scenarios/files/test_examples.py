@@ -7,10 +7,10 @@ from dataclasses import replace
 import pytest
 
 from fe_frame.fem.points import OutputPoint
+from scenarios.backends import simulate
 from scenarios.data import EXAMPLES_DIR
 from scenarios.files.scenario_file import load_scenario
 from scenarios.files.sweep_file import load_sweep
-from scenarios.simulate import simulate
 
 
 def test_the_examples_are_there_and_parse() -> None:

@@ -15,7 +15,7 @@ from fe_frame.scenario import Scenario
 from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.train import Train, train_matrices
-from scenarios.simulate import simulate
+from scenarios.backends import simulate
 
 STRUCTURES = ["table_4_2_viaduct_1_bay", "lou_beam"]
 VEHICLES = ["section_5_1_oscillator", "lou2005_coach"]

@@ -19,8 +19,8 @@ from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.models import MovingForce, SprungMass
 from fe_frame.vehicles.train import Train
+from scenarios.backends import simulate
 from scenarios.cli.main import main
-from scenarios.simulate import simulate
 
 MID = (OutputPoint("mid", deck_x=16.0),)
 
