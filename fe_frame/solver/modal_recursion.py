@@ -1,0 +1,138 @@
+"""Exact discrete solution of uncoupled damped oscillators under a load linear over each step.
+
+Each mode n obeys q̈ + 2ζω q̇ + ω² q = p(t). With the state x = (q, q̇) and the load taken
+linear in time between its samples p_k = p(k·h), the state at the next sample is exactly
+
+    x_{k+1} = Φ x_k + G0 p_k + G1 p_{k+1},
+
+Φ = e^{Ah}, A = [[0, 1], [−ω², −2ζω]]. Φ, G0 and G1 come from one matrix exponential of
+the system augmented by the load and its slope (Van Loan 1978): ż = [[A, b, 0], [0, 0, 1],
+[0, 0, 0]]·z, z = (x, p, ṗ), b = (0, 1), holds p(t) linear, so e^{Mh} carries (x_k, p_k,
+ṗ_k) to (x_{k+1}, p_{k+1}, ṗ_k) for any ζ ≥ 0 (under-, critically or over-damped) with no
+case split. There is no stability limit and no period error: for a load that is linear
+between samples (a ramp, a triangle) the recursion is exact to round-off at any h, and
+for a smooth load its only error is the linear interpolation of p between samples.
+
+Eliminating the state gives a second-order IIR filter per mode with denominator
+1 − tr(Φ) z⁻¹ + det(Φ) z⁻², run by `scipy.signal.lfilter` in compiled code along the time
+axis, vectorised over any leading axes (runs, speeds, trains).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.signal import lfilter
+
+from fe_frame._checks import positive
+
+
+@dataclass(frozen=True)
+class ModalRecursion:
+    """The exact one-step update of r uncoupled oscillators at step h (module notes).
+
+    Attributes
+    ----------
+    omega : ndarray, shape (r,)
+        Circular frequencies ω [rad/s], > 0.
+    zeta : ndarray, shape (r,)
+        Damping ratios ζ [-], ≥ 0.
+    dt : float
+        Step h [s].
+    phi : ndarray, shape (r, 2, 2)
+        e^{Ah} per mode.
+    g0, g1 : ndarray, shape (r, 2)
+        Weights of p_k and p_{k+1} in the state update [s², s].
+    """
+
+    omega: np.ndarray
+    zeta: np.ndarray
+    dt: float
+    phi: np.ndarray
+    g0: np.ndarray
+    g1: np.ndarray
+
+    @classmethod
+    def build(cls, omega: np.ndarray, zeta: np.ndarray, dt: float) -> ModalRecursion:
+        """Coefficients for frequencies ``omega`` [rad/s] and ratios ``zeta`` [-] at step ``dt`` [s]."""
+        h = positive("dt", dt)
+        om = np.atleast_1d(np.asarray(omega, dtype=float))
+        ze = np.broadcast_to(np.asarray(zeta, dtype=float), om.shape).copy()
+        if np.any(~np.isfinite(om)) or np.any(om <= 0):
+            raise ValueError(f"omega must hold finite frequencies > 0 rad/s, got {om[~(om > 0)][:3]}")
+        if np.any(~np.isfinite(ze)) or np.any(ze < 0):
+            raise ValueError(f"zeta must hold finite damping ratios >= 0, got {ze[~(ze >= 0)][:3]}")
+        phi = np.empty((om.size, 2, 2))
+        g0 = np.empty((om.size, 2))
+        g1 = np.empty((om.size, 2))
+        for n, (w, z) in enumerate(zip(om, ze)):
+            M = np.zeros((4, 4))
+            M[0, 1] = 1.0
+            M[1, 0], M[1, 1] = -(w**2), -2.0 * z * w
+            M[1, 2] = 1.0  # the load p drives q̈
+            M[2, 3] = 1.0  # ṗ = slope
+            E = sla.expm(M * h)
+            phi[n] = E[:2, :2]
+            # x_{k+1} = Φ x_k + E[:2,2] p_k + E[:2,3] (p_{k+1} − p_k)/h
+            g1[n] = E[:2, 3] / h
+            g0[n] = E[:2, 2] - g1[n]
+        return cls(om, ze, h, phi, g0, g1)
+
+    @property
+    def n(self) -> int:
+        return int(self.omega.size)
+
+    def integrate(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇, q̈) at the samples from rest at t = 0 under modal loads ``p``.
+
+        Parameters
+        ----------
+        p : ndarray, shape (..., r, n_t)
+            Modal loads at t_k = k·dt [N/kg for mass-normalised modes]; p[..., 0] acts from
+            t = 0 on (the state at t = 0 is zero whatever p_0: a load that is switched on).
+
+        Returns
+        -------
+        q, qd, qdd : ndarray, shape (..., r, n_t)
+            Modal displacement, velocity and acceleration; q̈_k = p_k − 2ζω q̇_k − ω² q_k
+            (the equation of motion holds at every sample).
+        """
+        p = np.asarray(p, dtype=float)
+        if p.ndim < 2 or p.shape[-2] != self.n:
+            raise ValueError(f"p must have shape (..., {self.n}, n_t), got {p.shape}")
+        q = np.zeros_like(p)
+        qd = np.zeros_like(p)
+        if p.shape[-1] >= 2:
+            for n in range(self.n):
+                pn = p[..., n, :]
+                # e_k: the forcing of x_k, e_0 = 0 (rest at t = 0), e_k = G0 p_{k−1} + G1 p_k.
+                e = np.zeros(pn.shape + (2,))
+                e[..., 1:, :] = pn[..., :-1, None] * self.g0[n] + pn[..., 1:, None] * self.g1[n]
+                f = self.phi[n]
+                a = np.array([1.0, -(f[0, 0] + f[1, 1]), f[0, 0] * f[1, 1] - f[0, 1] * f[1, 0]])
+                # x(z) = adj(I − Φ z⁻¹) e(z) / det(I − Φ z⁻¹): one numerator per state component.
+                e1, e2 = e[..., 0], e[..., 1]
+                u_in = e1.copy()
+                u_in[..., 1:] += -f[1, 1] * e1[..., :-1] + f[0, 1] * e2[..., :-1]
+                v_in = e2.copy()
+                v_in[..., 1:] += f[1, 0] * e1[..., :-1] - f[0, 0] * e2[..., :-1]
+                q[..., n, :] = lfilter([1.0], a, u_in, axis=-1)
+                qd[..., n, :] = lfilter([1.0], a, v_in, axis=-1)
+        w = self.omega[:, None]
+        qdd = p - 2.0 * self.zeta[:, None] * w * qd - w**2 * q
+        return q, qd, qdd
+
+    def integrate_states(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(q, q̇) by the state update itself, a Python loop over steps (slow; for checking `integrate`).
+
+        ``p`` of shape (r, n_t); returns two arrays of that shape.
+        """
+        p = np.asarray(p, dtype=float)
+        x = np.zeros((self.n, 2))
+        out = np.zeros((2,) + p.shape)
+        for k in range(1, p.shape[-1]):
+            x = np.einsum("nij,nj->ni", self.phi, x) + self.g0 * p[:, k - 1, None] + self.g1 * p[:, k, None]
+            out[:, :, k] = x.T
+        return out[0], out[1]

@@ -1,0 +1,230 @@
+"""Moving forces on a normal-mode model: exact modal recursion, vectorised over runs.
+
+A moving force carries no mass, so the structure stays linear and time invariant and each
+kept mode is an independent oscillator q̈_n + 2ζ_nω_n q̇_n + ω_n² q_n = φ_nᵀ F(t) with
+F(t) = −Σ_a P_a N(x_a(t))ᵀ, the consistent load of the axles on the deck (downward P_a,
+shape functions N of the deck element under axle a, x_a = x_lead0 + V·t − s_a). The
+oscillators are integrated by `fe_frame.solver.modal_recursion.ModalRecursion` (exact for
+the load linear between samples; no period error, no stability limit).
+
+Displacements carry the static correction of the truncated modes (the mode-acceleration
+method): u = Φq + (K⁻¹ − ΦΩ⁻²Φᵀ)F(t), exact in the quasi-static limit whatever the number
+of modes kept. Velocities and accelerations are those of the kept modes (the EN check
+counts accelerations only up to its cut-off, which the kept modes cover).
+
+Damping must be diagonal on the kept modes (Rayleigh, or modal damping): a damping that
+couples them (a non-proportional one, or a Craig–Bampton model) is refused by name.
+
+Histories are computed in batches of runs (any trains × any speeds): one scatter of all
+axle–step loads into deck-DOF load histories, one matrix product to modal loads and
+static corrections, one IIR filter call per mode over the batch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from fe_frame.fem.elements import hermite
+from fe_frame.fem.model import StructureModel
+from fe_frame.fem.points import OutputPoint
+from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.solver.modal_recursion import ModalRecursion
+
+#: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the
+#: damping counts as coupling the modes (Rayleigh and modal damping leave ~1e-14 round-off).
+COUPLING_TOLERANCE = 1e-8
+#: Floats held per batch of runs (deck-DOF loads, modal loads, histories): ~160 MB.
+BATCH_FLOATS = 20_000_000
+
+
+@dataclass(frozen=True)
+class AxleSet:
+    """The axles of one moving-force train.
+
+    Attributes
+    ----------
+    s : ndarray, shape (n_a,)
+        Positions behind the train's front end [m] (the first axle need not be at 0).
+    loads : ndarray, shape (n_a,)
+        Downward forces P [N].
+    """
+
+    s: np.ndarray
+    loads: np.ndarray
+
+    def __post_init__(self) -> None:
+        s = np.asarray(self.s, dtype=float).ravel()
+        P = np.asarray(self.loads, dtype=float).ravel()
+        if s.size == 0 or s.shape != P.shape:
+            raise ValueError(f"AxleSet needs as many loads as axle positions (at least one), got {s.size} "
+                             f"positions and {P.size} loads")
+        if not (np.all(np.isfinite(s)) and np.all(np.isfinite(P))):
+            raise ValueError("AxleSet.s and AxleSet.loads must be finite")
+        object.__setattr__(self, "s", s)
+        object.__setattr__(self, "loads", P)
+
+    @property
+    def length(self) -> float:
+        """First to last axle [m]."""
+        return float(self.s.max() - self.s.min())
+
+
+class MovingLoadModel:
+    """A normal-mode model with its output points, ready for moving-force runs.
+
+    Parameters
+    ----------
+    model : StructureModel
+        The full FE model (stiffness for the static correction, deck path, output rows).
+    reduced : ReducedModel
+        Mass-normalised normal modes (``kind == "modal"``) with a diagonal damping.
+    outputs : tuple of OutputPoint
+        Points whose histories are computed (any structure point, in its direction).
+    static_correction : bool
+        Add (K⁻¹ − ΦΩ⁻²Φᵀ)F to the displacements (module notes).
+
+    Raises
+    ------
+    ValueError
+        If ``reduced`` is not a normal-mode model or its damping couples the modes.
+    """
+
+    def __init__(self, model: StructureModel, reduced: ReducedModel, outputs: tuple[OutputPoint, ...], *,
+                 static_correction: bool = True) -> None:
+        if reduced.kind != "modal":
+            raise ValueError(f"the moving-load fast path needs a normal-mode model, got reduced.kind = "
+                             f"{reduced.kind!r}; use the reference back end")
+        if not np.allclose(reduced.M, np.eye(reduced.n), rtol=0, atol=1e-9):
+            raise ValueError("the moving-load fast path needs mass-normalised modes (reduced.M = I)")
+        D = np.asarray(reduced.D)
+        off = np.abs(D - np.diag(np.diag(D)))
+        if off.max(initial=0.0) > COUPLING_TOLERANCE * max(np.abs(np.diag(D)).max(initial=0.0), 1e-300):
+            i, j = np.unravel_index(np.argmax(off), D.shape)
+            raise ValueError(
+                f"damping couples modes {i + 1} and {j + 1} (ΦᵀCΦ[{i}, {j}] = {D[i, j]:.3g} against diagonal "
+                f"{D[i, i]:.3g}, {D[j, j]:.3g}): the modal recursion needs damping that is diagonal on the modes "
+                "(Rayleigh or modal); use the reference back end for this damping"
+            )
+        self.model = model
+        self.reduced = reduced
+        self.outputs = tuple(outputs)
+        self.static_correction = bool(static_correction)
+        self.omega = np.asarray(reduced.omega, dtype=float)
+        self.zeta = np.diag(D) / (2.0 * self.omega)
+        deck = model.deck
+        self.deck = deck
+        free = deck.dofs[deck.dofs >= 0]
+        self.deck_dofs = np.unique(free)  # (n_dd,) free DOFs the axles load
+        loc = np.searchsorted(self.deck_dofs, np.where(deck.dofs >= 0, deck.dofs, self.deck_dofs[0]))
+        self._loc = np.where(deck.dofs >= 0, loc, -1)  # (n_el, 4) into deck_dofs, −1: fixed
+        self._le = np.diff(deck.x_start)
+        self.basis_deck = np.asarray(reduced.basis[self.deck_dofs])  # (n_dd, r)
+        R = model.output_matrix(self.outputs)
+        self.rows = np.asarray(R @ reduced.basis)  # (n_p, r)
+        if self.static_correction and self.outputs:
+            lu = spla.splu(model.system.K.tocsc())
+            Z = lu.solve(np.asarray(R.T.todense()))  # K⁻¹Rᵀ, (n_free, n_p)
+            self.residual = Z[self.deck_dofs].T - (self.rows / self.omega**2) @ self.basis_deck.T
+        else:
+            self.residual = np.zeros((len(self.outputs), self.deck_dofs.size))
+        self._recursions: dict[float, ModalRecursion] = {}
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.omega.size)
+
+    def recursion(self, dt: float) -> ModalRecursion:
+        """The `ModalRecursion` of the kept modes at step ``dt`` [s] (built once per step)."""
+        rec = self._recursions.get(float(dt))
+        if rec is None:
+            rec = self._recursions[float(dt)] = ModalRecursion.build(self.omega, self.zeta, dt)
+        return rec
+
+    # -- loads ------------------------------------------------------------------------------
+    def deck_loads(self, axles: AxleSet, speed: float, x_lead0: float, n_t: int, dt: float,
+                   out: np.ndarray | None = None) -> np.ndarray:
+        """Consistent deck-DOF loads F(t_k) [N] of ``axles`` at ``speed`` [m/s], shape (n_t, n_dd).
+
+        Axle a is at x = x_lead0 + V·k·dt − s_a; it loads the deck while 0 ≤ x ≤ L (the
+        tolerance of `DeckPath.on_deck`, as the reference back end), upward positive.
+        ``out`` (n_t, n_dd), if given, is filled in place (added to).
+        """
+        n_dd = self.deck_dofs.size
+        if out is None:
+            out = np.zeros((n_t, n_dd))
+        L, V = self.deck.length, float(speed)
+        # Steps at which each axle may be on the deck (one step of margin each side;
+        # `on_deck` decides at the tolerance of the reference back end).
+        k0 = np.clip(np.floor((axles.s - x_lead0) / (V * dt)).astype(np.int64) - 1, 0, n_t)
+        k1 = np.clip(np.ceil((axles.s - x_lead0 + L) / (V * dt)).astype(np.int64) + 2, 0, n_t)
+        counts = k1 - k0
+        total = int(counts.sum())
+        if total == 0:
+            return out
+        axle = np.repeat(np.arange(axles.s.size), counts)
+        start = np.repeat(np.cumsum(counts) - counts, counts)
+        k = np.repeat(k0, counts) + (np.arange(total) - start)
+        x = x_lead0 + V * (k * dt) - axles.s[axle]
+        on = self.deck.on_deck(x)
+        k, x, P = k[on], x[on], axles.loads[axle[on]]
+        e, xi = self.deck.locate(x)
+        N = hermite(xi, self._le[e])[0]  # (p, 4)
+        loc = self._loc[e]
+        w = -P[:, None] * N  # downward force on an upward-positive deck
+        w[loc < 0] = 0.0
+        flat = (k[:, None] * n_dd + np.maximum(loc, 0)).ravel()
+        out += np.bincount(flat, weights=w.ravel(), minlength=n_t * n_dd).reshape(n_t, n_dd)
+        return out
+
+    # -- runs -------------------------------------------------------------------------------
+    def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float
+                  ) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray]]:
+        """Output-point histories of moving-force runs, computed in batches.
+
+        Parameters
+        ----------
+        runs : sequence of (AxleSet, speed [m/s], x_lead0 [m], n_t)
+            Each run: its axles, speed, front-end position at t = 0 and number of samples
+            t_k = k·dt, k < n_t.
+        dt : float
+            Step [s].
+
+        Yields
+        ------
+        (i, u, v, a) : int and three ndarrays of shape (n_p, n_t_i)
+            Run index into ``runs`` and its displacement (static correction included when
+            enabled), velocity and acceleration at the output points [m, m/s, m/s²].
+            Runs come in batches of similar length, not in the order given.
+        """
+        rec = self.recursion(dt)
+        n_dd, r, n_p = self.deck_dofs.size, self.n_modes, len(self.outputs)
+        # Modal loads and static corrections from the deck-DOF loads in one product.
+        T = np.hstack([self.basis_deck, self.residual.T])  # (n_dd, r + n_p)
+        order = np.argsort([run[3] for run in runs], kind="stable")[::-1]
+        per_sample = n_dd + 2 * (r + n_p) + 6 * r
+        i = 0
+        while i < order.size:
+            n_max = int(runs[order[i]][3])
+            size = max(1, min(order.size - i, BATCH_FLOATS // max(per_sample * n_max, 1)))
+            batch = order[i:i + size]
+            F = np.zeros((size, n_max, n_dd))
+            for b, j in enumerate(batch):
+                axles, V, x0, n_t = runs[j]
+                self.deck_loads(axles, V, x0, int(n_t), dt, out=F[b, :int(n_t)])
+            PS = (F.reshape(-1, n_dd) @ T).reshape(size, n_max, r + n_p)
+            del F
+            p = np.ascontiguousarray(PS[:, :, :r].transpose(0, 2, 1))  # (size, r, n_max)
+            q, qd, qdd = rec.integrate(p)
+            u = np.einsum("pr,brt->bpt", self.rows, q)
+            if self.static_correction:
+                u += PS[:, :, r:].transpose(0, 2, 1)
+            v = np.einsum("pr,brt->bpt", self.rows, qd)
+            a = np.einsum("pr,brt->bpt", self.rows, qdd)
+            for b, j in enumerate(batch):
+                n_t = int(runs[j][3])
+                yield int(j), u[b, :, :n_t], v[b, :, :n_t], a[b, :, :n_t]
+            i += size

@@ -1,0 +1,204 @@
+"""The moving-load fast path as a back end: one `Result` per scenario, or peaks of a whole sweep.
+
+`run_moving_load` runs a scenario whose train is made of moving forces (no mass, no
+spring: `is_moving_force_train`) on normal modes with the exact modal recursion
+(`fe_frame.solver.moving_load`) and returns the `fe_frame.results.Result` of the reference
+back end's conventions: t = 0 when the first axle is at ``scenario.entry``, samples
+t_k = k·dt up to the run's end (`fe_frame.solver.time_grid`), upward positive, histories at
+the scenario's output points, each force's position and its constant contact force.
+
+`sweep_peaks` gives the peaks of many trains at many speeds in arrays, without building a
+`Result` per run (the EN 1991-2 check, sweeps of force series).
+
+Modes: ``scenario.n_modes`` if set, else the automatic rule of
+`fe_frame.reduction.mode_selection.select` (normal modes, capped at what dt resolves) — the
+rule the Exudyn back end uses — plus the static correction of the rest.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from fe_frame.fem.model import StructureModel
+from fe_frame.post.filters import lowpass
+from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.results import Result
+from fe_frame.scenario import Scenario
+from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
+from fe_frame.solver.time_grid import step_count
+from fe_frame.vehicles.train import Train, TrainMatrices, train_matrices
+
+#: The name of this back end in metadata and on the command line.
+BACKEND = "modal"
+
+
+def is_moving_force_train(train: Train | TrainMatrices) -> bool:
+    """True when no wheel of ``train`` has mass, spring or damper and no car has a body DOF."""
+    tm = train if isinstance(train, TrainMatrices) else train_matrices(train)
+    return tm.n_z == 0 and not (np.any(tm.m_w) or np.any(tm.c_w) or np.any(tm.k_w))
+
+
+def not_applicable_reason(scenario: Scenario) -> str | None:
+    """Why the fast path cannot run ``scenario`` (None when it can)."""
+    tm = train_matrices(scenario.train)
+    if not is_moving_force_train(tm):
+        kinds = sorted({type(v).__name__ for v in scenario.train.vehicles})
+        return (f"scenario {scenario.name!r}: the modal fast path needs a train of moving forces only (no mass, "
+                f"spring or damper), got vehicles {', '.join(kinds)}; use --backend reference or exudyn")
+    return None
+
+
+def axle_set(train: Train | TrainMatrices) -> AxleSet:
+    """The axles (positions behind the front [m], downward loads [N]) of a moving-force train."""
+    tm = train if isinstance(train, TrainMatrices) else train_matrices(train)
+    return AxleSet(tm.wheel_s, tm.static_loads)
+
+
+def modal_model(
+    scenario: Scenario, model: StructureModel, reduced: ReducedModel | None = None, *, static_correction: bool = True
+) -> tuple[MovingLoadModel, dict]:
+    """The `MovingLoadModel` for ``scenario`` and the metadata of its mode choice (module notes)."""
+    info: dict = {}
+    if reduced is None:
+        if scenario.n_modes is not None:
+            reduced = model.reduced(scenario.n_modes)
+            info["mode_selection_rule"] = f"scenario.n_modes = {scenario.n_modes}"
+        else:
+            from fe_frame.reduction.mode_selection import select
+
+            sel = select(model, scenario, method="modal", on_time_step_limit="cap")
+            reduced = sel.reduced_model
+            info.update({"mode_selection_rule": sel.rule,
+                         "mode_selection_estimated_error": float(sel.estimated_error),
+                         "mode_selection_limited_by_time_step": bool(sel.limited_by_time_step)})
+    return MovingLoadModel(model, reduced, scenario.outputs, static_correction=static_correction), info
+
+
+def run_moving_load(
+    scenario: Scenario,
+    *,
+    model: StructureModel | None = None,
+    reduced: ReducedModel | None = None,
+    static_correction: bool = True,
+    modal: MovingLoadModel | None = None,
+) -> Result:
+    """Run the moving-force ``scenario`` on the modal fast path.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its train must be made of moving forces; its damping must be diagonal on the modes.
+    model : StructureModel, optional
+        Pre-built structure; built from the scenario if None.
+    reduced : ReducedModel, optional
+        The normal modes to use; default: module notes.
+    static_correction : bool
+        Add the truncated modes' static response to the displacements.
+    modal : MovingLoadModel, optional
+        A model already built for these outputs (a sweep's cache); overrides the three above.
+
+    Raises
+    ------
+    ValueError
+        If the train has mass or springs (`not_applicable_reason`) or the damping couples modes.
+    """
+    t_wall = time.perf_counter()
+    reason = not_applicable_reason(scenario)
+    if reason is not None:
+        raise ValueError(reason)
+    info: dict = {}
+    if modal is None:
+        if model is None:
+            model = StructureModel.build(scenario.structure, scenario.damping)
+        modal, info = modal_model(scenario, model, reduced, static_correction=static_correction)
+    tm = train_matrices(scenario.train)
+    L = modal.deck.length
+    n_t = step_count(scenario.duration(L), scenario.dt) + 1
+    t = np.arange(n_t) * scenario.dt
+    _, u, v, a = next(modal.histories([(axle_set(tm), scenario.speed, scenario.x_lead0, n_t)], scenario.dt))
+    wheel_x = scenario.x_lead0 - tm.wheel_s[:, None] + scenario.speed * t[None, :]
+    empty = np.zeros((0, n_t))
+    return Result(
+        t=t, point_names=tuple(p.name for p in scenario.outputs), displacement=u, velocity=v, acceleration=a,
+        vehicle_dof_names=(), vehicle_displacement=empty, vehicle_velocity=empty, vehicle_acceleration=empty,
+        wheel_names=tm.wheel_names, wheel_x=wheel_x, contact_force=np.repeat(tm.static_loads[:, None], n_t, axis=1),
+        t_leave=scenario.leave_time(L),
+        metadata={
+            "backend": f"{BACKEND}-{modal.n_modes}",
+            "route": "moving-load fast path: exact modal recursion (load linear over each step)"
+                     + (", static correction of the truncated modes" if modal.static_correction else ""),
+            "scenario": scenario.name, "dt_s": scenario.dt, "speed_m_s": scenario.speed,
+            "n_modes": modal.n_modes, "static_correction": modal.static_correction,
+            "n_structure_dofs": modal.n_modes, "n_vehicle_dofs": 0, "n_wheels": tm.n_w, "n_steps": n_t - 1,
+            "wall_time_s": time.perf_counter() - t_wall, **info,
+        },
+    )
+
+
+@dataclass(frozen=True)
+class SweepPeaks:
+    """Peaks of moving-force runs over trains × speeds (`sweep_peaks`).
+
+    Attributes
+    ----------
+    displacement, velocity, acceleration : ndarray, shape (n_tr, n_v, n_p)
+        max |·| over each run at each output point [m, m/s, m/s²].
+    acceleration_filtered : ndarray, shape (n_tr, n_v, n_p)
+        max |lowpass(a)| (`fe_frame.post.filters.lowpass` at ``f_cut``; = acceleration when None).
+    n_steps : ndarray of int, shape (n_tr, n_v)
+        Steps of each run.
+    """
+
+    displacement: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    acceleration_filtered: np.ndarray
+    n_steps: np.ndarray
+
+
+def sweep_peaks(
+    modal: MovingLoadModel,
+    trains: Sequence[AxleSet],
+    speeds: np.ndarray,
+    dt: float,
+    *,
+    free_vibration: float = 0.0,
+    entry: float = 0.0,
+    f_cut: float | None = None,
+    filtered_points: np.ndarray | None = None,
+) -> SweepPeaks:
+    """Peaks at ``modal``'s output points of every train of ``trains`` at every speed of ``speeds`` [m/s].
+
+    Each run is a `Scenario` with this train, speed, ``dt``, ``entry`` and ``free_vibration``
+    (t = 0 with the first axle at ``entry``; the run ends ``free_vibration`` s after the
+    last axle has left the deck). ``filtered_points`` (indices of output points, default
+    all) are the points whose accelerations are low-pass filtered (elsewhere NaN).
+    """
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    if np.any(speeds <= 0) or not np.all(np.isfinite(speeds)):
+        raise ValueError(f"speeds must be finite and > 0 m/s, got {speeds[~(speeds > 0)][:3]}")
+    if entry > 0:
+        raise ValueError(f"entry must be <= 0 m, got {entry!r}")
+    L = modal.deck.length
+    n_p = len(modal.outputs)
+    filt = np.arange(n_p) if filtered_points is None else np.asarray(filtered_points, dtype=int)
+    runs, where = [], []
+    for i, ax in enumerate(trains):
+        for j, V in enumerate(speeds):
+            t_end = (L - entry + ax.length) / V + free_vibration
+            runs.append((ax, float(V), entry + float(ax.s.min()), step_count(t_end, dt) + 1))
+            where.append((i, j))
+    shape = (len(trains), speeds.size, n_p)
+    out = {k: np.zeros(shape) for k in ("u", "v", "a")}
+    a_f = np.full(shape, np.nan)
+    steps = np.zeros(shape[:2], dtype=int)
+    for k, u, v, a in modal.histories(runs, dt):
+        i, j = where[k]
+        out["u"][i, j], out["v"][i, j], out["a"][i, j] = (np.max(np.abs(h), axis=1) for h in (u, v, a))
+        a_f[i, j, filt] = np.max(np.abs(lowpass(a[filt], dt, f_cut)), axis=1)
+        steps[i, j] = u.shape[1] - 1
+    return SweepPeaks(out["u"], out["v"], out["a"], a_f, steps)
