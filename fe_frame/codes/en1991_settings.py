@@ -76,6 +76,11 @@ class CheckSettings:
         2 % (7 % at 20 steps, where the third mode's phase drifts; tests/test_en1991.py).
     points_per_span : int
         Deck points per span where accelerations are recorded (at k/(n+1) of the span).
+    static_correction : bool
+        Add the static response of the modes above the cut-off to the displacements of
+        moving-force trains (mode-acceleration method), so that y_dyn and the full-model
+        y_stat of the dynamic factor see the same stiffness (without it the kept modes
+        miss ~0.2 % of the static midspan deflection of a simply supported span).
     """
 
     line_speed_kmh: float
@@ -88,6 +93,7 @@ class CheckSettings:
     free_vibration: float = 0.5
     steps_per_period: int = 40
     points_per_span: int = 7
+    static_correction: bool = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bridge_type", bridge_type(self.bridge_type))

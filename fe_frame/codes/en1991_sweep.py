@@ -16,13 +16,14 @@ Rules (every number carries its clause):
 * car-body vertical acceleration against the comfort levels of EN 1990 Table A2.9
   (1.0 / 1.3 / 2.0 m/s² for very good / good / acceptable).
 
-The sweep (`run_check`) runs on the reference back end (`fe_frame.solver.reference.run_reference`)
-on the normal-mode model of the structure, records the deck at seven points per span and
-keeps peaks only. Trains of vehicle models run one passage per speed; all moving-force
-trains at one speed come from a single unit-force passage by superposition (the structure
-is linear and time invariant under massless forces), which makes the ten HSLM trains cost
-one run per speed. It knows nothing of HSLM: give it any trains
-(``fe_frame.codes.hslm.hslm_trains()`` for the ten Universal Trains).
+The sweep (`run_check`) runs on the normal-mode model of the structure up to the cut-off and
+records the deck at seven points per span, keeping peaks only. Moving-force trains (HSLM,
+axle lists) take the moving-load fast path (`fe_frame.solver.moving_load`): the exact modal
+recursion, all trains at all speeds in arrays, displacements with the static correction of
+the truncated modes. Trains of vehicle models (mass, springs) run one passage per speed on
+the reference back end (`fe_frame.solver.reference.run_reference`), in parallel processes.
+It knows nothing of HSLM: give it any trains (``fe_frame.codes.hslm.hslm_trains()`` for the
+ten Universal Trains).
 """
 
 from __future__ import annotations
@@ -45,6 +46,8 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.post.filters import lowpass
 from fe_frame.post.postprocess import max_static_response
 from fe_frame.scenario import max_step_for_elements
+from fe_frame.solver.moving_load import MovingLoadModel
+from fe_frame.solver.moving_load_run import axle_set, is_moving_force_train, sweep_peaks
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 
@@ -96,7 +99,7 @@ def deck_points(structure: Structure, per_span: int) -> tuple[np.ndarray, np.nda
 
 
 def _is_moving_forces(train: Train) -> bool:
-    return all(v.layout().axle_loads for v in train.vehicles)
+    return is_moving_force_train(train)
 
 
 def _body_points(train: Train) -> list[tuple[str, str | None, float]]:
@@ -162,61 +165,18 @@ def _run_vehicles(args: tuple) -> list[tuple]:
     return [(i, j, *_peaks(res.acceleration[:n_acc], res.displacement[n_acc:], dt, f_cut), body)]
 
 
-def _shifted_sum(y: np.ndarray, dy: np.ndarray | None, tau: np.ndarray, P: np.ndarray, dt: float, n: int) -> np.ndarray:
-    """Σ_i P_i·y(t − τ_i) on the grid t_k = k·dt, k < n, from samples y (p, N) of the unit response
-    (zero before 0): cubic Hermite between samples when dy (y's time derivative) is given, else
-    the cubic through the four nearest samples (the sample before t = 0 being 0)."""
-    out = np.zeros((y.shape[0], n))
-    N = y.shape[1]
-    y_pad = np.concatenate([np.zeros((y.shape[0], 1)), y, y[:, -1:]], axis=1) if dy is None else y
-    for P_i, t_i in zip(P, tau, strict=True):
-        first = int(np.ceil(t_i / dt - 1e-9))
-        if first >= n:
-            continue
-        u = (np.arange(first, n) * dt - t_i) / dt  # unit-run time in steps, >= 0
-        m = np.minimum(u.astype(int), N - 2)
-        th = u - m
-        if dy is None:
-            # Lagrange weights of samples m−1, m, m+1, m+2 (y_pad is y shifted by one sample).
-            w0 = -th * (th - 1) * (th - 2) / 6
-            w1 = (th + 1) * (th - 1) * (th - 2) / 2
-            w2 = -(th + 1) * th * (th - 2) / 2
-            w3 = (th + 1) * th * (th - 1) / 6
-            out[:, first:] += P_i * (w0 * y_pad[:, m] + w1 * y_pad[:, m + 1] + w2 * y_pad[:, m + 2]
-                                     + w3 * y_pad[:, m + 3])
-        else:
-            h00, h10 = 2 * th**3 - 3 * th**2 + 1, th**3 - 2 * th**2 + th
-            h01, h11 = -2 * th**3 + 3 * th**2, th**3 - th**2
-            out[:, first:] += P_i * (h00 * y[:, m] + h10 * dt * dy[:, m] + h01 * y[:, m + 1] + h11 * dt * dy[:, m + 1])
-    return out
-
-
-def _run_moving_forces(args: tuple) -> list[tuple]:
-    """All moving-force trains at one speed from one unit-force run (superposition).
-
-    A moving force carries no mass, so the structure stays linear and time invariant: a
-    force P_i entering τ_i = s_i/V after the first adds P_i·h(t − τ_i), h the response to a
-    unit force entering at t = 0. Between samples of h the displacement is interpolated by
-    cubic Hermite (its derivative, the velocity, is recorded) and the acceleration by the
-    cubic through four samples; both errors are O(Δt⁴), below the integrator's O(Δt²).
-    """
-    from fe_frame.solver.reference import run_reference
-
-    j, axles, speed, dt, zeta, free_vib, f_cut, n_acc, deck_length = args
-    model, reduced = _WORKER[zeta]
-    reach = max(float(s.max()) for _, _, s, _ in axles)
-    unit = Train.moving_forces([1.0], positions=[0.0])
-    res = run_reference(_scenario(unit, speed, dt, zeta, free_vib + reach / speed, None, "unit force"),
-                        model=model, reduced=reduced)
-    out = []
-    for i, _name, s, P in axles:
-        t_end = (deck_length + float(s.max())) / speed + free_vib
-        n = min(int(np.floor(t_end / dt + 1e-9)) + 1, res.t.size)
-        tau = s / speed
-        acc = _shifted_sum(res.acceleration[:n_acc], None, tau, P, dt, n)
-        disp = _shifted_sum(res.displacement[n_acc:], res.velocity[n_acc:], tau, P, dt, n)
-        out.append((i, j, *_peaks(acc, disp, dt, f_cut), np.nan))
-    return out
+def _moving_force_peaks(structure: Structure, trains: list[Train], speeds_kmh: np.ndarray, dt: float, zeta: float,
+                        n_keep: int, points: tuple[OutputPoint, ...], n_acc: int, settings: CheckSettings,
+                        f_cut: float) -> tuple[np.ndarray, ...]:
+    """(filtered peak |a|, raw peak |a|, index of the filtered peak's point, peak |u| per midspan) of
+    every moving-force train at every speed, shapes (n_tr, n_v) and (n_tr, n_v, n_s): the fast path."""
+    model = StructureModel.build(structure, Modal(zeta, n_keep), n_modes=n_keep)
+    modal = MovingLoadModel(model, model.reduced(n_keep), points, static_correction=settings.static_correction)
+    pk = sweep_peaks(modal, [axle_set(t) for t in trains], speeds_kmh / 3.6, dt,
+                     free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc))
+    filt = pk.acceleration_filtered[:, :, :n_acc]
+    return (filt.max(axis=2), pk.acceleration[:, :, :n_acc].max(axis=2), filt.argmax(axis=2),
+            pk.displacement[:, :, n_acc:])
 
 
 def required_profile_range(
@@ -276,52 +236,55 @@ def run_check(
     names = tuple(trains)
     is_mf = np.array([_is_moving_forces(trains[n]) for n in names])
 
-    _init_worker(structure, basis.n_keep, (z_mf, z_veh), points)
-    model = _WORKER[z_mf][0]
+    model = StructureModel.build(structure, Modal(z_mf, basis.n_keep), n_modes=basis.n_keep)
     dt = 1.0 / (settings.steps_per_period * f_top)
-    # An axle must not cross more than one deck element per step (reference back end).
+    # An axle must not cross more than one deck element per step (the reference back end's
+    # deck interpolation, used by vehicle-model trains; the same step for every train keeps
+    # the EN filter and the peaks of all trains comparable).
     dt = min(dt, max_step_for_elements(speeds.max() / 3.6, model.min_deck_element()))
     static = np.array([[static_maximum(model, trains[n], OutputPoint("m", deck_x=float(x))) for x in mids]
                        for n in names])
-
-    mf_axles = []
-    for i, n in enumerate(names):
-        if is_mf[i]:
-            tm = train_matrices(trains[n])
-            order = np.argsort(tm.wheel_s)
-            mf_axles.append((i, n, tm.wheel_s[order] - tm.wheel_s.min(), tm.static_loads[order]))
-    tasks: list[tuple[Callable, tuple]] = []
-    if mf_axles:
-        tasks += [(_run_moving_forces, (j, mf_axles, float(v) / 3.6, dt, z_mf, settings.free_vibration,
-                                        basis.cutoff_hz, x_acc.size, model.deck.length))
-                  for j, v in enumerate(speeds)]
-    tasks += [(_run_vehicles, (i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration,
-                               basis.cutoff_hz, x_acc.size, irregularity))
-              for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]
     shape = (len(names), speeds.size)
     a_f, a_raw, a_x, body = np.zeros(shape), np.zeros(shape), np.zeros(shape), np.full(shape, np.nan)
     disp = np.zeros(shape + (mids.size,))
+    mf = np.flatnonzero(is_mf)
+    if mf.size:
+        af, ar, k, d = _moving_force_peaks(structure, [trains[names[i]] for i in mf], speeds, dt, z_mf, basis.n_keep,
+                                           points, x_acc.size, settings, basis.cutoff_hz)
+        a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
+    tasks = [(i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration, basis.cutoff_hz, x_acc.size,
+              irregularity) for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]
+    total = len(tasks) + int(mf.size > 0)
+    if progress is not None and mf.size:
+        progress(1, total)
 
     def collect(outs: list[tuple], done: int) -> None:
-        for i, j, af, ar, k, d, b in outs:
-            a_f[i, j], a_raw[i, j], a_x[i, j], disp[i, j], body[i, j] = af, ar, x_acc[k], d, b
+        for i, j, af_, ar_, k_, d_, b_ in outs:
+            a_f[i, j], a_raw[i, j], a_x[i, j], disp[i, j], body[i, j] = af_, ar_, x_acc[k_], d_, b_
         if progress is not None:
-            progress(done, len(tasks))
+            progress(done + int(mf.size > 0), total)
 
-    if workers == 1:
-        for done, (fn, a) in enumerate(tasks, start=1):
-            collect(fn(a), done)
-    else:
+    if tasks and workers == 1:
+        _init_worker(structure, basis.n_keep, (z_veh,), points)
+        for done, a in enumerate(tasks, start=1):
+            collect(_run_vehicles(a), done)
+    elif tasks:
         with ProcessPoolExecutor(max_workers=min(workers, os.cpu_count() or 1, len(tasks)), initializer=_init_worker,
-                                 initargs=(structure, basis.n_keep, (z_mf, z_veh), points)) as pool:
-            futures = [pool.submit(fn, a) for fn, a in tasks]
+                                 initargs=(structure, basis.n_keep, (z_veh,), points)) as pool:
+            futures = [pool.submit(_run_vehicles, a) for a in tasks]
             for done, fut in enumerate(futures, start=1):
                 collect(fut.result(), done)
+    routes = []
+    if mf.size:
+        routes.append(f"moving forces: modal fast path (exact recursion, {basis.n_keep} normal modes"
+                      + (", static correction)" if settings.static_correction else ")"))
+    if tasks:
+        routes.append(f"vehicle models: reference back end (Newmark, {basis.n_keep} normal modes)")
     return CheckResult(
         settings=settings, basis=basis, span=float(span), damping_moving_forces=float(z_mf),
         damping_vehicles=float(z_veh), dt=float(dt), speeds_kmh=speeds, train_names=names, moving_forces=is_mf,
         deck_x=x_acc, midspans=mids, peak_acceleration=a_f, peak_acceleration_unfiltered=a_raw,
         peak_acceleration_x=a_x, peak_displacement=disp, static_displacement=static, car_body_acceleration=body,
-        metadata={"backend": "reference (normal modes up to the cut-off); moving forces by superposition",
-                  "workers": int(workers), "n_runs": len(tasks)},
+        metadata={"backend": "; ".join(routes), "workers": int(workers),
+                  "n_runs": len(tasks) + int(mf.size) * speeds.size, "n_time_stepped_runs": len(tasks)},
     )

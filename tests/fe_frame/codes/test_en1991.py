@@ -12,6 +12,8 @@ data: no mesh, no time integrator.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -160,10 +162,9 @@ def test_hslm_peak_acceleration_matches_closed_form_near_resonance() -> None:
     # HSLM-A1 (D = 18 m) resonates with f1 = 4 Hz at V = f1·D = 72 m/s = 259 km/h.
     settings = CheckSettings(260.0 / 1.2, "prestressed-concrete", "ballasted", start_kmh=250.0, step_kmh=10.0)
     assert settings.speeds_kmh.tolist() == [250.0, 260.0]
-    # Tolerance 1 %: Newmark's time-step error, which falls with Δt (measured at 260 km/h:
-    # 0.29 %, 0.40 %, 0.10 % at 20, 40, 80 steps per period of mode 3; not monotonic
-    # because mode 3's phase error beats with mode 1 at the sampled peak).
-    result = _check_envelope(("HSLM-A1",), settings, rtol=0.01)
+    # Tolerance 0.05 %: the modal recursion's load interpolation between samples (measured
+    # 0.008 % and 0.003 % at 250 and 260 km/h; Newmark, the route before, 0.40 % at 260 km/h).
+    result = _check_envelope(("HSLM-A1",), settings, rtol=5e-4)
     # Δζ of eq. 6.13 is in the damping of moving-force runs: ζ = 1.0 % + 0.296 %.
     assert result.damping_moving_forces == pytest.approx(0.01 + 0.118 / 0.398 / 100)
     # The resonance is real: far above the 3.5 m/s² limit.
@@ -171,8 +172,10 @@ def test_hslm_peak_acceleration_matches_closed_form_near_resonance() -> None:
 
 
 def test_peak_acceleration_converges_to_closed_form_at_second_order() -> None:
-    # Off resonance (HSLM-A2 at 200 km/h) the third mode shapes the peak and Newmark's phase
-    # error on it dominates: halving Δt must cut the error by 4 (average acceleration, order 2).
+    # Off resonance (HSLM-A2 at 200 km/h) the third mode shapes the peak. The modal recursion
+    # has no period error; what is left is the modal load taken linear between samples, an
+    # O(Δt²) error: halving Δt must cut it by 4 (measured 0.13 %, 0.031 %, 0.0074 % at 20,
+    # 40, 80 steps per period; Newmark, the route before, had 1.7 % at 40).
     errors = []
     for steps in (20, 40):
         settings = CheckSettings(200.0 / 1.2, "prestressed-concrete", "ballasted", start_kmh=200.0, step_kmh=10.0,
@@ -182,20 +185,24 @@ def test_peak_acceleration_converges_to_closed_form_at_second_order() -> None:
         errors.append(abs(result.peak_acceleration_unfiltered[0, 0] / raw[0] - 1))
     order = np.log2(errors[0] / errors[1])
     assert 1.7 < order < 2.5, f"observed order {order:.2f} from errors {errors}"
-    assert errors[1] < 0.02  # the default 40 steps per period: within 2 % (measured 1.7 %)
+    assert errors[1] < 1e-3  # the default 40 steps per period
 
 
-def test_superposition_equals_a_direct_run_of_the_train() -> None:
-    """run_check builds moving-force trains from one unit-force run; a direct run of the whole
-    train on the same model and time grid must agree to the interpolation error between
-    samples (O(Δt⁴): measured 6e-5 on the acceleration, 1e-6 on the displacement)."""
+def test_check_equals_direct_runs_of_the_train() -> None:
+    """run_check's moving-force peaks come from the fast path in array form: a direct
+    `run_moving_load` of the whole train on the same modes and time grid gives them to
+    round-off; the reference back end (Newmark) on the same modes agrees within its period
+    error (measured 0.17 % on the acceleration, 2e-5 on the displacement at 40 steps per
+    period of mode 3)."""
     from fe_frame.fem.damping import Modal
     from fe_frame.fem.model import StructureModel
     from fe_frame.fem.points import OutputPoint
     from fe_frame.scenario import Scenario
+    from fe_frame.solver.moving_load_run import run_moving_load
     from fe_frame.solver.reference import run_reference
 
-    settings = CheckSettings(250.0 / 1.2, "prestressed-concrete", "ballasted", start_kmh=250.0, step_kmh=10.0)
+    settings = CheckSettings(250.0 / 1.2, "prestressed-concrete", "ballasted", start_kmh=250.0, step_kmh=10.0,
+                             static_correction=False)
     train = HSLM_A["HSLM-A3"].train()
     result = run_check(BEAM, {"A3": train}, settings)
     zeta = result.damping_moving_forces
@@ -204,10 +211,19 @@ def test_superposition_equals_a_direct_run_of_the_train() -> None:
     points += tuple(OutputPoint(f"m{k}", deck_x=float(x)) for k, x in enumerate(result.midspans))
     sc = Scenario(BEAM, train, speed=250.0 / 3.6, dt=result.dt, damping=Modal(zeta, 3), outputs=points,
                   free_vibration=settings.free_vibration)
-    direct = run_reference(sc, model=model, reduced=model.reduced(3))
     n = result.deck_x.size
-    assert result.peak_acceleration_unfiltered[0, 0] == pytest.approx(np.abs(direct.acceleration[:n]).max(), rel=5e-4)
-    assert result.peak_displacement[0, 0, 0] == pytest.approx(np.abs(direct.displacement[n:]).max(), rel=1e-5)
+    fast = run_moving_load(sc, model=model, reduced=model.reduced(3), static_correction=False)
+    assert result.peak_acceleration_unfiltered[0, 0] == pytest.approx(np.abs(fast.acceleration[:n]).max(), rel=1e-12)
+    assert result.peak_displacement[0, 0, 0] == pytest.approx(np.abs(fast.displacement[n:]).max(), rel=1e-12)
+    direct = run_reference(sc, model=model, reduced=model.reduced(3))
+    assert result.peak_acceleration_unfiltered[0, 0] == pytest.approx(np.abs(direct.acceleration[:n]).max(), rel=4e-3)
+    assert result.peak_displacement[0, 0, 0] == pytest.approx(np.abs(direct.displacement[n:]).max(), rel=2e-4)
+    # The static correction adds the quasi-static response of the modes above the cut-off:
+    # 0.2 % of a static midspan deflection (Σ_{j≥5, odd} j⁻⁴ / Σ_{odd} j⁻⁴), measured +0.033 %
+    # of this near-resonant dynamic peak.
+    corrected = run_check(BEAM, {"A3": train}, replace(settings, static_correction=True))
+    gain = corrected.peak_displacement[0, 0, 0] / result.peak_displacement[0, 0, 0] - 1
+    assert 1e-4 < gain < 2e-3, gain
 
 
 @pytest.mark.slow
