@@ -5,7 +5,10 @@ Back ends (`BACKENDS`):
 * ``"reference"``: direct Newmark / Wilson-θ integration of the full coupled FE system
   (`fe_frame.solver.reference.run_reference`);
 * ``"exudyn"``: the Exudyn modal co-simulation (`exudyn_models.backend.run_exudyn`), on the
-  reduced structure of the automatic mode selection unless the scenario fixes the modes.
+  reduced structure of the automatic mode selection unless the scenario fixes the modes;
+* ``"modal"``: the moving-load fast path (`fe_frame.solver.moving_load_run.run_moving_load`):
+  the exact modal recursion with the static correction of the truncated modes, for trains of
+  moving forces only (a train with mass is refused with the reason); same mode choice.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 
 #: Back-end names, the default first.
-BACKENDS: tuple[str, ...] = ("reference", "exudyn")
+BACKENDS: tuple[str, ...] = ("reference", "exudyn", "modal")
 
 
 def check_backend(backend: str, *, field: str = "backend") -> str:
@@ -41,6 +44,10 @@ def simulate(scenario: Scenario, backend: str = "reference", *, model: Structure
         from fe_frame.solver.reference import run_reference
 
         return run_reference(scenario, model=model)
+    if backend == "modal":
+        from fe_frame.solver.moving_load_run import run_moving_load
+
+        return run_moving_load(scenario, model=model)
     from exudyn_models.backend import run_exudyn  # Exudyn is imported only when it runs
 
     return run_exudyn(scenario, model=model)

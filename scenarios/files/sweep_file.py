@@ -29,7 +29,7 @@
     histories = ["p1.displacement"]   # channels kept per case (Result.columns() names)
     spectrum_bins = 200         # free-vibration spectrum kept per case on a fixed grid ...
     spectrum_f_max = 150.0      # ... up to this frequency [Hz] (default 1.25 × the 6th mode)
-    superposition = "auto"      # moving forces: one single-force run per speed ("on", "off")
+    superposition = "auto"      # moving forces: the modal fast path ("on", "off": the sweep's back end)
     span = 1.0                  # L₁ of Sv and Lf/L [m] (default: the first bay)
 
 The cases are the product of the axes, in the order the axes are written (the last
@@ -101,7 +101,9 @@ class SweepOptions:
     spectrum_f_max : float or None
         Upper frequency of the kept spectrum [Hz]; None: 1.25 × the base structure's 6th mode.
     superposition : {"auto", "on", "off"}
-        Moving-force trains: build spacing / car-count variants from one single-force run.
+        Moving-force trains: "auto" and "on" run them on the moving-load fast path (back end
+        "modal", the exact modal recursion; "on" requires moving forces), grouping spacing /
+        car-count variants per task; "off" runs every case on the sweep's back end.
     span : float or None
         L₁ [m] of Sv = πV/(ω₂L₁) and Lf/L₁; None: the first bay (or the beam) of each case.
     n_frequencies : int

@@ -1,4 +1,4 @@
-"""The worker side of a sweep: run a case (or a superposition group) and reduce it to a table row.
+"""The worker side of a sweep: run a case (or a group of moving-force cases) and reduce it to a table row.
 
 A task is a tuple of cases run in one worker process. A Result never leaves the worker:
 what comes back is, per case, a row of scalars (the peaks and derived figures) and the
@@ -7,6 +7,10 @@ the network carry a few kilobytes per case whatever the length of the run.
 
 Structure models (mesh, matrices, modes, damping) and static references are cached per
 process: a speed sweep builds its frame once per worker.
+
+Cases whose train is made of moving forces run on the moving-load fast path (back end
+"modal": the exact modal recursion, `fe_frame.solver.moving_load_run`) unless the sweep's
+``superposition`` option is "off"; the table's ``backend_run`` column says which ran.
 """
 
 from __future__ import annotations
@@ -30,12 +34,12 @@ from fe_frame.post.postprocess import (
 )
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
+from fe_frame.solver.moving_load_run import is_moving_force_train
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 from scenarios.files.sweep_file import Case, SweepFile, SweepOptions
 from scenarios.simulate import simulate
 from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode
-from scenarios.sweep.superposition import single_force_scenario, superpose
 
 #: Cached structure models per worker process; a sweep over crack positions holds one per position.
 MODEL_CACHE_SIZE = 16
@@ -162,60 +166,37 @@ def _error_text(exc: Exception) -> str:
     return f"{type(exc).__name__}: {exc}{where}"
 
 
+def case_backend(sweep: SweepFile, scenario: Scenario, params: dict[str, Any]) -> str:
+    """The back end a case runs on: "modal" (the fast path) for moving forces unless the sweep's
+    ``superposition`` option is "off", else the sweep's own."""
+    if sweep.options.superposition != "off" and is_moving_force_train(scenario.train):
+        return "modal"
+    return sweep.backend_of(params)
+
+
 def run_task(sweep: SweepFile, cases: tuple[Case, ...], superposed: bool,
              spectrum_f_max: float | None) -> list[dict[str, Any]]:
-    """Run ``cases`` (one, or a superposition group) and return one record per case.
+    """Run ``cases`` (one, or a group of moving-force cases) and return one record per case.
+
+    ``superposed`` marks a group of cases that differ only in their moving-force train
+    (spacing, count): they run one after the other in this worker on the fast path, which
+    shares the structure model between them.
 
     A case that raises an ``Exception`` is recorded with status "error" and its message;
     the others go on. KeyboardInterrupt and SystemExit propagate (they stop the sweep).
     """
-    if superposed:
-        return _run_group(sweep, cases, spectrum_f_max)
     out = []
     for case in cases:
         t0 = time.perf_counter()
         try:
             scenario = sweep.case_scenario(case.params)
-            result = simulate_case(scenario, sweep.backend_of(case.params))
+            result = simulate_case(scenario, case_backend(sweep, scenario, case.params))
             row, arrays = case_row(scenario, result, sweep.options, spectrum_f_max=spectrum_f_max,
                                    spacing=case.params.get("spacing", sweep.constants.get("spacing")))
         except Exception as exc:  # a failing case is recorded, the sweep goes on
             out.append(_record(case, "error", error=_error_text(exc), wall=time.perf_counter() - t0))
             continue
         out.append(_record(case, "ok", row=row, arrays=arrays, wall=time.perf_counter() - t0))
-    return out
-
-
-def _run_group(sweep: SweepFile, cases: tuple[Case, ...], spectrum_f_max: float | None) -> list[dict[str, Any]]:
-    """Cases differing only in spacing / car count of a moving-force train: one single-force run."""
-    t0 = time.perf_counter()
-    out: list[dict[str, Any]] = []
-    built: list[tuple[Case, Scenario]] = []
-    for case in cases:
-        try:
-            built.append((case, sweep.case_scenario(case.params)))
-        except Exception as exc:
-            out.append(_record(case, "error", error=_error_text(exc)))
-    if not built:
-        return out
-    backend = sweep.backend_of(built[0][0].params)
-    try:
-        model = structure_model(built[0][1].structure, built[0][1].damping)
-        single = simulate_case(single_force_scenario([s for _, s in built], model.deck.length), backend)
-    except Exception as exc:
-        msg = f"single-force run for superposition failed: {_error_text(exc)}"
-        return out + [_record(c, "error", error=msg, wall=time.perf_counter() - t0) for c, _ in built]
-    shared = (time.perf_counter() - t0) / len(built)
-    for case, scenario in built:
-        t1 = time.perf_counter()
-        try:
-            result = superpose(single, scenario, model.deck.length)
-            row, arrays = case_row(scenario, result, sweep.options, spectrum_f_max=spectrum_f_max,
-                                   spacing=case.params.get("spacing", sweep.constants.get("spacing")))
-        except Exception as exc:
-            out.append(_record(case, "error", error=_error_text(exc), wall=shared + time.perf_counter() - t1))
-            continue
-        out.append(_record(case, "ok", row=row, arrays=arrays, wall=shared + time.perf_counter() - t1))
     return out
 
 

@@ -14,8 +14,9 @@ Cases run in a pool of processes (`concurrent.futures.ProcessPoolExecutor`, 2 by
 default), serially in this process for ``workers=1``, or on a Dask cluster given a
 scheduler address (dask.distributed's concurrent.futures interface, so the loop is one).
 At most a few tasks per worker are in flight: memory stays flat however many cases.
-Moving-force trains swept over spacing or car count are grouped: one single-force run
-per group gives every case of the group by superposition (`scenarios.sweep.superposition`).
+Moving-force trains run on the moving-load fast path (`scenarios.sweep.case.case_backend`);
+swept over spacing or car count they are grouped, one task per group, so that a worker
+builds the structure's modal model once for all of them.
 """
 
 from __future__ import annotations
@@ -72,7 +73,7 @@ class SweepSummary:
 
 
 def uses_superposition(sweep: SweepFile) -> bool:
-    """Whether cases are grouped into single-force superposition runs.
+    """Whether moving-force cases that differ only in their train are grouped into one task.
 
     "auto": the train is made of moving forces and spacing or cars is an axis; "on":
     always (moving forces required); "off": never.

@@ -64,8 +64,9 @@ COMMON_ASSUMPTIONS: tuple[str, ...] = (
     "model's. The reference back end integrates the full FE model (Newmark, average acceleration). Both run the "
     "same sweep files; only the back end constant differs.",
     "Every speed the thesis reads off a plot is read here on a 1 m/s grid too (a sweep axis); surfaces the "
-    "thesis only illustrates are coarser (each study says where). Moving-force series come from one single-force "
-    "run per speed by superposition (`scenarios.sweep.superposition`).",
+    "thesis only illustrates are coarser (each study says where). Moving-force series run on the moving-load fast "
+    "path whatever the back end constant (exact modal recursion, modes of the automatic rule plus the static "
+    "correction of the rest; `fe_frame.solver.moving_load`).",
 )
 
 
