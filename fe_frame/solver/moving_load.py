@@ -15,9 +15,10 @@ counts accelerations only up to its cut-off, which the kept modes cover).
 Damping must be diagonal on the kept modes (Rayleigh, or modal damping): a damping that
 couples them (a non-proportional one, or a Craig–Bampton model) is refused by name.
 
-Histories are computed in batches of runs (any trains × any speeds): one scatter of all
-axle–step loads into deck-DOF load histories, one matrix product to modal loads and
-static corrections, one IIR filter call per mode over the batch.
+Histories are computed in batches of runs (any trains × any speeds): per run, the loads of
+all axles at all steps as one sparse (steps × deck DOFs) matrix and one product of it with
+the deck rows of the modes and of the static correction; per batch, one IIR filter call
+per mode.
 """
 
 from __future__ import annotations
@@ -26,18 +27,19 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from fe_frame.fem.elements import hermite
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.post.filters import lowpass
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.solver.modal_recursion import ModalRecursion
 
 #: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the
 #: damping counts as coupling the modes (Rayleigh and modal damping leave ~1e-14 round-off).
 COUPLING_TOLERANCE = 1e-8
-#: Floats held per batch of runs (deck-DOF loads, modal loads, histories): ~160 MB.
+#: Floats held per batch of runs (modal loads, states, histories): ~160 MB.
 BATCH_FLOATS = 20_000_000
 
 
@@ -145,44 +147,52 @@ class MovingLoadModel:
         return rec
 
     # -- loads ------------------------------------------------------------------------------
-    def deck_loads(self, axles: AxleSet, speed: float, x_lead0: float, n_t: int, dt: float,
-                   out: np.ndarray | None = None) -> np.ndarray:
-        """Consistent deck-DOF loads F(t_k) [N] of ``axles`` at ``speed`` [m/s], shape (n_t, n_dd).
+    def deck_loads(self, axles: AxleSet, speed: float, x_lead0: float, n_t: int, dt: float) -> sp.csr_matrix:
+        """Consistent deck-DOF loads F(t_k) [N] of ``axles`` at ``speed`` [m/s], sparse, shape (n_t, n_dd).
 
         Axle a is at x = x_lead0 + V·k·dt − s_a; it loads the deck while 0 ≤ x ≤ L (the
-        tolerance of `DeckPath.on_deck`, as the reference back end), upward positive.
-        ``out`` (n_t, n_dd), if given, is filled in place (added to).
+        tolerance of `DeckPath.on_deck`, as the reference back end), upward positive. Row k
+        holds the 4 shape-function weights of every axle on the deck at t_k, so a product
+        with it costs 4 × (axles on the deck) per step, not the deck's DOF count.
         """
-        n_dd = self.deck_dofs.size
-        if out is None:
-            out = np.zeros((n_t, n_dd))
         L, V = self.deck.length, float(speed)
-        # Steps at which each axle may be on the deck (one step of margin each side;
-        # `on_deck` decides at the tolerance of the reference back end).
-        k0 = np.clip(np.floor((axles.s - x_lead0) / (V * dt)).astype(np.int64) - 1, 0, n_t)
-        k1 = np.clip(np.ceil((axles.s - x_lead0 + L) / (V * dt)).astype(np.int64) + 2, 0, n_t)
-        counts = k1 - k0
+        order = np.argsort(axles.s, kind="stable")
+        s, P = axles.s[order], axles.loads[order]
+        # Axles on the deck at t_k are a contiguous run of the sorted ones: 0 ≤ x0 + V·t − s ≤ L,
+        # widened by one position of slack on each side; `on_deck` decides at its tolerance.
+        front = x_lead0 + V * dt * np.arange(n_t)
+        tol = 1e-6 * max(L, 1.0)
+        a0 = np.searchsorted(s, front - L - tol, side="left")
+        a1 = np.searchsorted(s, front + tol, side="right")
+        counts = a1 - a0
         total = int(counts.sum())
-        if total == 0:
-            return out
-        axle = np.repeat(np.arange(axles.s.size), counts)
-        start = np.repeat(np.cumsum(counts) - counts, counts)
-        k = np.repeat(k0, counts) + (np.arange(total) - start)
-        x = x_lead0 + V * (k * dt) - axles.s[axle]
+        k = np.repeat(np.arange(n_t), counts)
+        a = np.repeat(a0 - (np.cumsum(counts) - counts), counts) + np.arange(total)
+        x = front[k] - s[a]
         on = self.deck.on_deck(x)
-        k, x, P = k[on], x[on], axles.loads[axle[on]]
-        e, xi = self.deck.locate(x)
-        N = hermite(xi, self._le[e])[0]  # (p, 4)
-        loc = self._loc[e]
-        w = -P[:, None] * N  # downward force on an upward-positive deck
+        w = np.zeros((total, 4))
+        loc = np.zeros((total, 4), dtype=np.int64)
+        if np.any(on):
+            xo = np.clip(x[on], 0.0, L)
+            e = np.clip(np.searchsorted(self.deck.x_start, xo, side="right") - 1, 0, self._le.size - 1)
+            le = self._le[e]
+            xi = (xo - self.deck.x_start[e]) / le
+            # Hermite functions of `fe_frame.fem.elements.hermite` (values only: the derivatives
+            # it also returns are not needed and would triple the cost of this, the hot loop).
+            xi2 = xi * xi
+            xi3 = xi2 * xi
+            mP = -P[a[on]]  # downward force on an upward-positive deck
+            w[on] = np.stack([1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2)],
+                             axis=-1) * mP[:, None]
+            loc[on] = self._loc[e]
         w[loc < 0] = 0.0
-        flat = (k[:, None] * n_dd + np.maximum(loc, 0)).ravel()
-        out += np.bincount(flat, weights=w.ravel(), minlength=n_t * n_dd).reshape(n_t, n_dd)
-        return out
+        indptr = np.concatenate([[0], np.cumsum(4 * counts)])
+        return sp.csr_matrix((w.ravel(), np.maximum(loc, 0).ravel(), indptr), shape=(n_t, self.deck_dofs.size))
 
     # -- runs -------------------------------------------------------------------------------
-    def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float
-                  ) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray]]:
+    def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float, *,
+                  f_cut: float | None = None, filtered: np.ndarray | None = None,
+                  ) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]]:
         """Output-point histories of moving-force runs, computed in batches.
 
         Parameters
@@ -192,39 +202,51 @@ class MovingLoadModel:
             t_k = k·dt, k < n_t.
         dt : float
             Step [s].
+        f_cut : float, optional
+            Also low-pass filter the accelerations of the points ``filtered`` (indices, default
+            all) at ``f_cut`` [Hz] with `fe_frame.post.filters.lowpass`, each run on its own
+            record. The filter is linear, so it runs on whichever is fewer, the modal
+            accelerations or the points' (equal to round-off).
 
         Yields
         ------
-        (i, u, v, a) : int and three ndarrays of shape (n_p, n_t_i)
+        (i, u, v, a, a_f) : int, three ndarrays of shape (n_p, n_t_i), and ndarray (n_f, n_t_i) or None
             Run index into ``runs`` and its displacement (static correction included when
-            enabled), velocity and acceleration at the output points [m, m/s, m/s²].
-            Runs come in batches of similar length, not in the order given.
+            enabled), velocity and acceleration at the output points [m, m/s, m/s²], and the
+            filtered accelerations (None without ``f_cut``). Runs come in batches of
+            similar length, not in the order given.
         """
         rec = self.recursion(dt)
-        n_dd, r, n_p = self.deck_dofs.size, self.n_modes, len(self.outputs)
+        r, n_p = self.n_modes, len(self.outputs)
+        filt = np.arange(n_p) if filtered is None else np.asarray(filtered, dtype=int)
+        rows_f = self.rows[filt]
         # Modal loads and static corrections from the deck-DOF loads in one product.
         T = np.hstack([self.basis_deck, self.residual.T])  # (n_dd, r + n_p)
         order = np.argsort([run[3] for run in runs], kind="stable")[::-1]
-        per_sample = n_dd + 2 * (r + n_p) + 6 * r
+        per_sample = 2 * (r + n_p) + 6 * r + 3 * n_p
         i = 0
         while i < order.size:
             n_max = int(runs[order[i]][3])
             size = max(1, min(order.size - i, BATCH_FLOATS // max(per_sample * n_max, 1)))
             batch = order[i:i + size]
-            F = np.zeros((size, n_max, n_dd))
+            PS = np.zeros((size, n_max, r + n_p))
             for b, j in enumerate(batch):
                 axles, V, x0, n_t = runs[j]
-                self.deck_loads(axles, V, x0, int(n_t), dt, out=F[b, :int(n_t)])
-            PS = (F.reshape(-1, n_dd) @ T).reshape(size, n_max, r + n_p)
-            del F
+                PS[b, :int(n_t)] = self.deck_loads(axles, V, x0, int(n_t), dt) @ T
             p = np.ascontiguousarray(PS[:, :, :r].transpose(0, 2, 1))  # (size, r, n_max)
             q, qd, qdd = rec.integrate(p)
-            u = np.einsum("pr,brt->bpt", self.rows, q)
+            u = self.rows @ q  # (n_p, r) @ (size, r, n_max) -> (size, n_p, n_max)
             if self.static_correction:
                 u += PS[:, :, r:].transpose(0, 2, 1)
-            v = np.einsum("pr,brt->bpt", self.rows, qd)
-            a = np.einsum("pr,brt->bpt", self.rows, qdd)
+            v = self.rows @ qd
+            a = self.rows @ qdd
             for b, j in enumerate(batch):
                 n_t = int(runs[j][3])
-                yield int(j), u[b, :, :n_t], v[b, :, :n_t], a[b, :, :n_t]
+                a_f = None
+                if f_cut is not None:
+                    if rows_f.shape[0] > r:
+                        a_f = rows_f @ lowpass(qdd[b, :, :n_t], dt, f_cut)
+                    else:
+                        a_f = lowpass(a[b][filt, :n_t], dt, f_cut)
+                yield int(j), u[b, :, :n_t], v[b, :, :n_t], a[b, :, :n_t], a_f
             i += size

@@ -24,7 +24,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from fe_frame.fem.model import StructureModel
-from fe_frame.post.filters import lowpass
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
@@ -119,7 +118,7 @@ def run_moving_load(
     L = modal.deck.length
     n_t = step_count(scenario.duration(L), scenario.dt) + 1
     t = np.arange(n_t) * scenario.dt
-    _, u, v, a = next(modal.histories([(axle_set(tm), scenario.speed, scenario.x_lead0, n_t)], scenario.dt))
+    _, u, v, a, _ = next(modal.histories([(axle_set(tm), scenario.speed, scenario.x_lead0, n_t)], scenario.dt))
     wheel_x = scenario.x_lead0 - tm.wheel_s[:, None] + scenario.speed * t[None, :]
     empty = np.zeros((0, n_t))
     return Result(
@@ -196,9 +195,9 @@ def sweep_peaks(
     out = {k: np.zeros(shape) for k in ("u", "v", "a")}
     a_f = np.full(shape, np.nan)
     steps = np.zeros(shape[:2], dtype=int)
-    for k, u, v, a in modal.histories(runs, dt):
+    for k, u, v, a, af in modal.histories(runs, dt, f_cut=f_cut, filtered=filt):
         i, j = where[k]
         out["u"][i, j], out["v"][i, j], out["a"][i, j] = (np.max(np.abs(h), axis=1) for h in (u, v, a))
-        a_f[i, j, filt] = np.max(np.abs(lowpass(a[filt], dt, f_cut)), axis=1)
+        a_f[i, j, filt] = np.max(np.abs(a[filt] if af is None else af), axis=1)
         steps[i, j] = u.shape[1] - 1
     return SweepPeaks(out["u"], out["v"], out["a"], a_f, steps)

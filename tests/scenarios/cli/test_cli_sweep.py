@@ -12,7 +12,7 @@ from scenarios.cli.main import main
 from scenarios.sweep import case as sweep_case
 
 #: 10 forces of 50 N on the Table 2.1 frame (the thesis's §2.3.1.3), 4 speeds × 3 spacings:
-#: 12 cases from 4 single-force runs (superposition), each a few hundred steps.
+#: 12 moving-force cases in 4 groups (one per speed) on the fast path, each a few hundred steps.
 SWEEP = """
 name = "small_sweep"
 [structure]
@@ -105,7 +105,8 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_table(
     monkeypatch.setattr(sweep_case, "simulate_case", counting)
     assert main(["sweep", str(f), "--out", str(part), "--workers", "1", "--no-progress"]) == 0
     done_before = {p.stem for p in stored}
-    assert 60.0 in calls and len(calls) == 4 - len(done_before) // 3  # one single-force run per missing speed
+    # One fast-path run per missing case (a group is a speed's 3 spacings, stored together).
+    assert 60.0 in calls and len(calls) == 12 - 3 * (len(done_before) // 3)
     _assert_same_tables(full, part)
     # A third run has nothing left to do.
     calls.clear()

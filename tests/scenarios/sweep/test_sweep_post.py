@@ -106,4 +106,4 @@ superposition = "on"
     # cancellation speed, where mode 2's free vibration is what cancels.
     far = np.abs(v - 2 * f2 / 3) > 4.0
     assert np.all(cols["fft.mode"][far] == 2)
-    assert np.all(cols["backend_run"] == "reference+superposition")
+    assert all(str(b).startswith("modal-") for b in cols["backend_run"])  # moving forces: the fast path
