@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.fft import next_fast_len
 
 from fe_frame._checks import non_negative, positive
 
@@ -78,12 +77,6 @@ def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: 
     # the record's ends do not ring (an even mirror leaves a kink, a periodic wrap a jump).
     first, last = y[..., :1], y[..., -1:]
     ext = np.concatenate([2 * first - y[..., :0:-1], y, 2 * last - y[..., -2::-1]], axis=-1)
-    # Continue the extension with its end value up to a length with small prime factors: an FFT
-    # of a length with a large prime factor is 10-100x slower, and a constant continuation
-    # adds no new jump (the wrap-around from the end value back to the start, a record's
-    # length away from the record, was there before).
-    m = next_fast_len(ext.shape[-1], real=True)
-    ext = np.concatenate([ext, np.repeat(ext[..., -1:], m - ext.shape[-1], axis=-1)], axis=-1)
-    gain = filter_gain(np.fft.rfftfreq(m, dt), f_cut, transition=transition)
-    out = np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, n=m, axis=-1)
+    gain = filter_gain(np.fft.rfftfreq(ext.shape[-1], dt), f_cut, transition=transition)
+    out = np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, n=ext.shape[-1], axis=-1)
     return out[..., n - 1 : 2 * n - 1]
