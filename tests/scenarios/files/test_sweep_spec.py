@@ -66,7 +66,7 @@ def test_case_ids_survive_a_changed_range_but_not_a_changed_scenario() -> None:
     ("speed = {start = 1.0, stop = 5.0}", r"sweep.speed must be a list or a range"),
     ("speed = {start = 5.0, stop = 1.0, step = 1.0}", "stop = 1.0 is below start = 5.0"),
     ("cars = [1, 2.5]", r"sweep.cars\[1\] must be a whole number"),
-    ("backend = 'ansys'", "sweep.backend must be one of reference, exudyn, got 'ansys'"),
+    ("backend = 'ansys'", "sweep.backend must be one of reference, exudyn, modal, got 'ansys'"),
     ("speed = [1.0, 1.0]", "repeats values"),
     ("crack_point = [1, 99]", "point number must be an integer in"),
     ("bays = [0, 1]", "bays must be >= 1"),
