@@ -12,10 +12,10 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from scenarios.simulate import simulate
 
 from fe_frame import OutputPoint, Scenario, StructureModel, Train, run_reference, structure_by_name, vehicle_by_name
 from fe_frame.solver.moving_load_run import run_moving_load
+from scenarios.backends import simulate
 
 FRAME = structure_by_name("table_2_1_frame_1_bay")
 OUTPUTS = (OutputPoint("p1", point=6), OutputPoint("column", member=0, xi=0.5, direction="horizontal"))
