@@ -59,11 +59,13 @@ def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: 
     n = y.shape[-1]
     if n < 3:
         return y.copy()
-    # Before the first sample the structure was at rest: zeros, not a mirror. After the last
-    # the record's end is arbitrary: an even mirror. A point-symmetric ("odd") extension would
-    # pin the filtered end to the raw last sample, which carries every mode above the cut-off,
-    # and its influence reaches ~1/(transition·f_cut) back into the record.
-    ext = np.concatenate([np.zeros(y.shape[:-1] + (n - 1,)), y, y[..., -2::-1]], axis=-1)
+    # Before the first sample: point-symmetric ("odd") about the first value, so r and r' stay
+    # continuous there (zeros would put a step into a record that starts in motion, and the
+    # sharp roll-off would ring it by Gibbs' 9 %). After the last sample: an even mirror. An odd
+    # extension there would pin the filtered end to the raw last sample, which carries every
+    # mode above the cut-off, and its influence reaches ~1/(transition·f_cut) back into the record.
+    first = y[..., :1]
+    ext = np.concatenate([2 * first - y[..., :0:-1], y, y[..., -2::-1]], axis=-1)
     gain = filter_gain(np.fft.rfftfreq(ext.shape[-1], dt), f_cut, transition=transition)
     out = np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, n=ext.shape[-1], axis=-1)
     return out[..., n - 1 : 2 * n - 1]

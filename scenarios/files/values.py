@@ -75,7 +75,12 @@ def real(field: str, value: Any, *, lo: float = -math.inf, hi: float = math.inf,
 def in_physical_range(field: str, value: Any, quantity: str, *, lo_open: bool = False) -> float:
     """`real` with the interval of `RANGES` [quantity]."""
     lo, hi, unit = RANGES[quantity]
-    return real(field, value, lo=lo, hi=hi, lo_open=lo_open, unit=unit)
+    try:
+        return real(field, value, lo=lo, hi=hi, lo_open=lo_open, unit=unit)
+    except ValueError as exc:
+        if quantity == "speed" and isinstance(value, (int, float)) and not isinstance(value, bool) and value > hi:
+            raise ValueError(f"{exc}: did you mean speed_kmh = {value!r}?") from None
+        raise
 
 
 def integer(field: str, value: Any, *, lo: int = 1) -> int:

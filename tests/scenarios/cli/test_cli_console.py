@@ -6,9 +6,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import fe_frame
+from fe_frame.post.filters import lowpass
 from fe_frame.vehicles.library import VEHICLE_NAMES
 from scenarios.cli.compare import compare_results
 from scenarios.cli.main import main
@@ -48,11 +50,15 @@ def test_vsi_run_prints_the_speed_in_both_units_and_warns_on_km_h_given_as_m_s(
     cap = capsys.readouterr()
     assert "V = 50 m/s (180 km/h)" in cap.out
     assert "speed_kmh" not in cap.err
-    f.write_text(CAPPED.format(speed=300.0))
+    f.write_text(CAPPED.format(speed=180.0))  # plausible as km/h, possible as m/s: run, with a warning
     assert main(["run", str(f), "--out", str(tmp_path / "o"), "--no-plots"]) == 0
     cap = capsys.readouterr()
-    assert "V = 300 m/s (1080 km/h)" in cap.out
-    assert "run.speed = 300 m/s" in cap.err and "did you mean speed_kmh = 300?" in cap.err
+    assert "V = 180 m/s (648 km/h)" in cap.out
+    assert "run.speed = 180 m/s" in cap.err and "did you mean speed_kmh = 180?" in cap.err
+    f.write_text(CAPPED.format(speed=300.0))  # beyond any railway (issue 15's range): refused, with the hint
+    assert main(["run", str(f), "--out", str(tmp_path / "o"), "--no-plots"]) == 2
+    err = capsys.readouterr().err
+    assert "run.speed must lie in (0, 200] [m/s], got 300.0" in err and "did you mean speed_kmh = 300.0?" in err
 
 
 def test_speed_warning_threshold() -> None:
@@ -66,7 +72,7 @@ def test_vsi_run_on_exudyn_prints_the_mode_cap_and_compare_shows_what_it_costs(
     assert main(["run", str(f), "--backend", "exudyn", "--out", str(tmp_path / "x"), "--no-plots"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "kept only the modes up to 1/(10·dt) = 10 Hz (dt = 0.01 s)" in out
-    assert "its rule wanted modes up to 32.9 Hz" in out
+    assert "its rule wanted modes up to 58.2 Hz" in out  # 1.94 f_EN, f_EN = 30 Hz
     summary = json.loads((tmp_path / "x" / "summary.json").read_text())
     assert summary["metadata"]["mode_selection_limited_by_time_step"] is True
 
@@ -90,10 +96,13 @@ def test_a_run_compared_with_itself_differs_by_nothing(tmp_path: Path) -> None:
     rows = compare_results(r, r, 30.0)
     assert {row.unit for row in rows} == {"mm", "m/s²", "kN"}
     assert all(row.difference == 0.0 for row in rows)
-    # Filtering at 30 Hz cannot raise a peak much above the raw one (the filter's gain is <= 1).
+    # The filtered row is the one EN filter applied to the history (a low-pass may raise a peak:
+    # gain <= 1 bounds the spectrum, not the time history's maximum).
     raw, filt = (next(x for x in rows if x.quantity == q) for q in
                  ("bay1_mid max |acceleration|", "bay1_mid max |acceleration| ≤ 30 Hz"))
-    assert 0.5 * raw.reference < filt.reference <= 1.05 * raw.reference
+    dt = float(r.t[1] - r.t[0])
+    assert raw.reference == pytest.approx(float(np.max(np.abs(r.acceleration[0]))), rel=1e-12)
+    assert filt.reference == pytest.approx(float(np.max(np.abs(lowpass(r.acceleration[0], dt, 30.0)))), rel=1e-12)
 
 
 def test_mode_cap_note_only_when_capped() -> None:
