@@ -9,8 +9,6 @@ leading static residual vectors R = K⁻¹F − Φ Ω⁻² Φᵀ F, M-orthonorma
 
 from __future__ import annotations
 
-from typing import Literal
-
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse.linalg as spla
@@ -21,27 +19,6 @@ from fe_frame.fem.static import deck_load_vector
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
-
-Method = Literal["modal", "static-correction", "craig-bampton"]
-METHODS: tuple[str, ...] = ("modal", "static-correction", "craig-bampton")
-
-#: The method `select` uses unless told otherwise (see the module notes for why).
-DEFAULT_METHOD: Method = "static-correction"
-
-#: Default tolerance on every metric: 0.5 % (issue 7).
-DEFAULT_TOLERANCE = 0.005
-
-#: Modes answering above this multiple of an excitation frequency are quasi-static
-#: (dynamic amplification 1/(1 − (f_exc/f)²) ≤ 1.8 there; its excess is in ε_s's margin).
-EXCITATION_MARGIN = 1.5
-
-#: The reduced integrator needs this many steps per period of the highest kept mode
-#: (same rule as `fe_frame.scenario.check_time_step`).
-STEPS_PER_PERIOD = 10
-
-#: Modes are first computed up to twice this [Hz] to find the deck modes that fix f_EN
-#: (EN's floor is 30 Hz); `modes_up_to` extends them as the band requires.
-EN_BAND_GUESS_HZ = 30.0
 
 
 class StaticLoadCases:
