@@ -29,6 +29,7 @@ import numpy as np
 
 from exudyn_models.contact import ConstraintMode, WheelRailContact
 from exudyn_models.modal_body import add_modal_body
+from exudyn_models.penalty_contact import PenaltyContact
 from exudyn_models.vehicles import add_train
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.reduced_model import ReducedModel
@@ -157,8 +158,12 @@ class ExudynSweep:
         mbs = self.mbs = self.SC.AddSystem()
         self.modal = add_modal_body(mbs, reduced)
         self.bodies = add_train(mbs, scenario.train)
-        self.contact = WheelRailContact(mbs, self.modal, reduced, self.bodies, scenario.irregularity,
-                                        constraint=constraint)
+        if scenario.contact.model == "constraint":
+            self.contact = WheelRailContact(mbs, self.modal, reduced, self.bodies, scenario.irregularity,
+                                            constraint=constraint)
+        else:  # free wheels on contact springs (issue 16)
+            self.contact = PenaltyContact(mbs, self.modal, reduced, self.bodies, scenario.irregularity,
+                                          scenario.contact)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
         self._q_sensors = [_sensor(mbs, eii.SensorNode(nodeNumber=self.modal.node, outputVariableType=v))
@@ -168,6 +173,9 @@ class ExudynSweep:
         self._force_sensor = (_sensor(mbs, eii.SensorObject(objectNumber=self.contact.connector,
                                                             outputVariableType=ovt.Force))
                               if self.contact.n_c else -1)
+        self._wheel_sensors = ([[_sensor(mbs, eii.SensorNode(nodeNumber=int(n), outputVariableType=v))
+                                 for v in quantities[:2]] for n in self.bodies.wheel_node[self.contact.wheels]]
+                               if isinstance(self.contact, PenaltyContact) else [])
         mbs.SetPreStepUserFunction(self.contact.pre_step)
         self._assembled = False
 
@@ -248,6 +256,11 @@ class ExudynSweep:
         solver = mbs.sys["dynamicSolver"]
         return self._result(sc, n, record_every, solver, time.perf_counter() - t_wall)
 
+    def _wheel_states(self, keep: slice) -> tuple[np.ndarray, np.ndarray]:
+        """Recorded (y, ẏ) of the free contact wheels, each (n, n_t) [m, m/s]."""
+        data = [[np.asarray(self.mbs.GetSensorStoredData(s))[keep, 1] for s in pair] for pair in self._wheel_sensors]
+        return np.array([d[0] for d in data]), np.array([d[1] for d in data])
+
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")
         t = f" at t = {solver.it.currentTime:.6g} s (step {solver.it.currentStepIndex})" if solver is not None else ""
@@ -276,7 +289,9 @@ class ExudynSweep:
                 for j in range(3):
                     z[j, i] = data[j][b.z_coordinate[i]]
         cf = np.tile(b.static_loads[:, None], (1, t.size))
-        if self.contact.n_c:
+        if isinstance(self.contact, PenaltyContact):
+            cf[self.contact.wheels] = self.contact.contact_forces(t, qd, qv, *self._wheel_states(keep))
+        elif self.contact.n_c:
             lam = np.asarray(mbs.GetSensorStoredData(self._force_sensor))[keep, 1:].T  # (n_c, n_t)
             lam = lam.reshape(self.contact.n_c, t.size)
             cf[self.contact.wheels] -= lam
@@ -305,7 +320,7 @@ class ExudynSweep:
                 "n_steps": n, "newton_iterations": int(solver.it.newtonStepsCount),
                 "n_reseats": self.contact.n_reseats, "solver_time_s": float(timer.total),
                 "python_s": {k: float(v) for k, v in self.contact.timers.items()}, "exudyn_timers_s": meta_timers,
-                "constraint": self.contact.constraint, "wall_time_s": wall,
+                "constraint": self.contact.constraint, "contact_model": sc.contact.model, "wall_time_s": wall,
                 **({} if self.selection is None else {
                     "mode_selection_rule": self.selection.rule,
                     "mode_selection_estimated_error": float(self.selection.estimated_error),

@@ -40,6 +40,14 @@ def run_reference(
         Keep every k-th step in the histories (peaks are still taken from what is kept).
     """
     t_wall = time.perf_counter()
+    if scenario.contact.model != "constraint":
+        # The reference is the linear check where wheels stay on: a free wheel on a contact
+        # spring (and a unilateral one above all) is the Exudyn back end's.
+        raise ValueError(
+            f"Scenario {scenario.name!r}: contact model {scenario.contact.model!r} is not run by the reference back "
+            "end, which holds every wheel on the rail (contact model 'constraint'); run it on the exudyn back end "
+            "(vsi run --backend exudyn)"
+        )
     if model is None:
         model = StructureModel.build(scenario.structure, scenario.damping)
     if scenario.speed * scenario.dt > model.min_deck_element() * (1 + 1e-9):

@@ -35,6 +35,15 @@
     amplitude = 0.5e-3          # [m]
     wavelength = 5.0            # [m]
 
+    [contact]                   # optional; default model = "constraint" (wheels held on the rail)
+    model = "hertz"             # unilateral Hertz: coefficient = C_H [N/m^1.5], or the geometry:
+    wheel_radius = 0.46         # [m]   rolling radius
+    rail_profile_radius = 0.3   # [m]   rail-head crown radius
+    young_modulus = 2.1e11      # [Pa]
+    poisson_ratio = 0.3
+    # model = "linear" with stiffness = 1e10 [N/m] and damping = 0.0 [N·s/m]: bilateral penalty
+    # ("linear" and "hertz" run on the exudyn back end only)
+
     [[outputs]]                 # structure points: point = N (thesis numbering), deck_x = x [m],
     name = "p2"                 # or member = i with xi = fraction; direction "vertical" or "horizontal"
     deck_x = 45.0
@@ -53,6 +62,7 @@ from typing import Any
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
 from fe_frame.scenario import Scenario
+from fe_frame.track.contact import ContactLaw, contact_law
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import train_by_names, vehicle_by_name
 from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
@@ -61,7 +71,7 @@ from scenarios.files.structure_file import structure_from_mapping
 
 VEHICLE_TYPES = {"BogieCoach": BogieCoach, "TwoAxleCar": TwoAxleCar, "SprungMass": SprungMass,
                  "MovingForce": MovingForce}
-_TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs"}
+_TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact"}
 _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
 
@@ -122,7 +132,7 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
     return Scenario(
         structure=structure, train=_train(data["train"]), speed=speed, damping=_damping(data.get("damping")),
         irregularity=_irregularity(data.get("irregularity")), outputs=_outputs(data.get("outputs", [])),
-        name=name, **kwargs,
+        name=name, contact=_contact(data.get("contact")), **kwargs,
     )
 
 
@@ -196,6 +206,16 @@ def _irregularity(r: Any) -> Sinusoid | None:
         if k not in r:
             raise ValueError(f"irregularity.{k} is missing")
     return Sinusoid(float(r["amplitude"]), float(r["wavelength"]), float(r.get("phase", 0.0)))
+
+
+def _contact(c: Any) -> ContactLaw:
+    if c is None:
+        return contact_law("constraint")
+    if not isinstance(c, Mapping):
+        raise ValueError(f"[contact] must be a table, got {c!r}")
+    if "model" not in c:
+        raise ValueError("contact.model is missing ('constraint', 'linear' or 'hertz')")
+    return contact_law(c["model"], **{k: v for k, v in c.items() if k != "model"})
 
 
 def _outputs(items: Any) -> tuple[OutputPoint, ...]:

@@ -1,0 +1,237 @@
+"""Wheel–rail contact laws: the rigid constraint, a linear penalty, and unilateral Hertz.
+
+A scenario's ``contact`` is one of
+
+* `Constraint` — the thesis's model: every wheel is held on the rail (a kinematic
+  constraint); its force may turn negative, which then only flags a loss of contact;
+* `LinearPenalty` — a bilateral spring-damper of stiffness k and damping c between the
+  wheel (a free mass) and the rail: F = W + k·(δ − δ₀) + c·δ̇, the classical penalty
+  regularisation of the constraint, which it approaches as k → ∞ (error ∝ 1/k);
+* `Hertz` — the nonlinear unilateral wheel–rail spring F = C_H·δ^{3/2} for compression
+  δ > 0 and F = 0 for δ ≤ 0 (the wheel flies), with C_H given or from Hertz theory
+  (`hertz_coefficient`).
+
+δ is the compression (overlap) of the contact [m], positive when the wheel presses on the
+rail; δ₀ is its static value under the static wheel load W [N]. The laws are pure
+functions of δ (and δ̇) so that both the Exudyn back end and the independent validation
+model (scenarios.validation.wheel_flight) use the very same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.special import ellipe, ellipk
+
+from fe_frame._checks import in_range, non_negative, positive
+
+ContactModelName = Literal["constraint", "linear", "hertz"]
+#: The contact models by their scenario-file name, the default first.
+CONTACT_MODELS: tuple[str, ...] = ("constraint", "linear", "hertz")
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """Every wheel held on the rail (thesis §1.2): no contact stiffness, no flight."""
+
+    model = "constraint"  # a class attribute, not a field (as on the other laws)
+
+    @property
+    def exponent(self) -> float:
+        """Exponent n of F ∝ δⁿ used to locate contact-loss instants (a constraint force is linear in time)."""
+        return 1.0
+
+
+@dataclass(frozen=True)
+class LinearPenalty:
+    """Bilateral linear penalty contact: F = W + k·(δ − δ₀) + c·δ̇ (may turn negative).
+
+    Parameters
+    ----------
+    stiffness : float
+        k [N/m], > 0.
+    damping : float
+        c [N·s/m], ≥ 0.
+    """
+
+    stiffness: float
+    damping: float = 0.0
+    model = "linear"
+
+    def __post_init__(self) -> None:
+        positive("contact.stiffness", self.stiffness)
+        non_negative("contact.damping", self.damping)
+
+    @property
+    def exponent(self) -> float:
+        return 1.0
+
+    def static_compression(self, load: np.ndarray | float) -> np.ndarray:
+        """δ₀ = W/k [m] for static wheel loads W [N]."""
+        return np.asarray(load, dtype=float) / self.stiffness
+
+    def force(self, delta: np.ndarray, delta_rate: np.ndarray) -> np.ndarray:
+        """Upward rail force on the wheel [N] at compression δ [m] and its rate δ̇ [m/s]."""
+        return self.stiffness * np.asarray(delta) + self.damping * np.asarray(delta_rate)
+
+    def tangent(self, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(∂F/∂δ [N/m], ∂F/∂δ̇ [N·s/m]) at δ, shape of δ."""
+        d = np.asarray(delta, dtype=float)
+        return np.full_like(d, self.stiffness), np.full_like(d, self.damping)
+
+    def linearised_stiffness(self, load: np.ndarray | float) -> np.ndarray:
+        """∂F/∂δ at the static load [N/m] (k for every load)."""
+        return np.full_like(np.asarray(load, dtype=float), self.stiffness)
+
+
+@dataclass(frozen=True)
+class Hertz:
+    """Unilateral Hertzian wheel–rail spring F = C_H·max(δ, 0)^{3/2}.
+
+    The law and its tangent 1.5·C_H·δ^{1/2} are continuous at δ = 0 (the force leaves
+    and regains the rail without a jump), which is why the Exudyn back end needs no
+    active-set switching for it (exudyn_models.penalty_contact).
+
+    Parameters
+    ----------
+    coefficient : float
+        C_H [N/m^{3/2}], > 0 (e.g. from `hertz_coefficient`; ≈ 1e11 for steel wheels on rails).
+    """
+
+    coefficient: float
+    model = "hertz"
+
+    def __post_init__(self) -> None:
+        positive("contact.coefficient", self.coefficient)
+
+    @property
+    def exponent(self) -> float:
+        return 1.5
+
+    def static_compression(self, load: np.ndarray | float) -> np.ndarray:
+        """δ₀ = (W/C_H)^{2/3} [m] for static wheel loads W [N] (≥ 0)."""
+        return (np.asarray(load, dtype=float) / self.coefficient) ** (2.0 / 3.0)
+
+    def force(self, delta: np.ndarray, delta_rate: np.ndarray | None = None) -> np.ndarray:
+        """Upward rail force on the wheel [N] at compression δ [m]; zero in tension (δ ≤ 0)."""
+        return self.coefficient * np.maximum(np.asarray(delta, dtype=float), 0.0) ** 1.5
+
+    def tangent(self, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(∂F/∂δ [N/m], ∂F/∂δ̇ = 0) at δ."""
+        d = np.maximum(np.asarray(delta, dtype=float), 0.0)
+        return 1.5 * self.coefficient * np.sqrt(d), np.zeros_like(d)
+
+    def linearised_stiffness(self, load: np.ndarray | float) -> np.ndarray:
+        """∂F/∂δ at static load W [N]: 1.5·C_H^{2/3}·W^{1/3} [N/m]."""
+        return 1.5 * self.coefficient ** (2.0 / 3.0) * np.asarray(load, dtype=float) ** (1.0 / 3.0)
+
+    @classmethod
+    def from_geometry(cls, *, wheel_radius: float, rail_profile_radius: float, young_modulus: float,
+                      poisson_ratio: float) -> Hertz:
+        """Hertz law of a wheel of rolling radius R_w on a rail head of crown radius R_r (`hertz_coefficient`)."""
+        return cls(hertz_coefficient(wheel_radius=wheel_radius, rail_profile_radius=rail_profile_radius,
+                                     young_modulus=young_modulus, poisson_ratio=poisson_ratio))
+
+
+ContactLaw = Constraint | LinearPenalty | Hertz
+
+#: Curvature ratio B/A below which `hertz_coefficient` uses the equivalent sphere.
+NEAR_CIRCULAR = 1.001
+
+
+def hertz_coefficient(*, wheel_radius: float, rail_profile_radius: float, young_modulus: float,
+                      poisson_ratio: float) -> float:
+    """Hertz constant C_H [N/m^{3/2}] of a wheel on a rail, both of the same elastic material.
+
+    The wheel tread is taken cylindrical (rolling radius R_w in the running direction,
+    flat across) and the rail head straight along the track with crown radius R_r across,
+    so the principal relative curvatures are A = 1/(2R_w), B = 1/(2R_r) on aligned axes.
+    Hertz's solution for the elliptical contact (Johnson, *Contact Mechanics*, 1985,
+    eqs. 4.39, with the pressure p₀√(1 − x²/a² − y²/b²), a ≥ b, e² = 1 − b²/a²) gives
+
+        B'/A' = ((a/b)²·E(e) − K(e)) / (K(e) − E(e)),   A' = min(A, B), B' = max(A, B),
+        δ = (p₀/E*)·b·K(e),   A' = (p₀/E*)·b·(K − E)/(e²a²),   P = (2/3)π·a·b·p₀,
+
+    K, E the complete elliptic integrals of modulus e. Eliminating a, b, p₀:
+
+        P = C_H·δ^{3/2},   C_H = (2/3)π·E*·K(e)^{−3/2}·((K(e) − E(e))/(A'·e²))^{1/2},
+
+    with E* = E/(2(1 − ν²)) for two bodies of the same material. For A = B it becomes the
+    circular (4/3)·E*·√R with 1/R = 2A (checked in the tests).
+
+    Parameters
+    ----------
+    wheel_radius, rail_profile_radius : float
+        R_w, R_r [m], > 0.
+    young_modulus : float
+        E [Pa], > 0 (wheel and rail steel alike).
+    poisson_ratio : float
+        ν, in (−1, 0.5).
+    """
+    Rw = positive("contact.wheel_radius", wheel_radius)
+    Rr = positive("contact.rail_profile_radius", rail_profile_radius)
+    E = positive("contact.young_modulus", young_modulus)
+    nu = in_range("contact.poisson_ratio", poisson_ratio, -1.0, 0.5, closed=False)
+    e_star = E / (2.0 * (1.0 - nu**2))
+    A, B = sorted((1.0 / (2.0 * Rw), 1.0 / (2.0 * Rr)))
+    ratio = B / A
+    if ratio < NEAR_CIRCULAR:
+        # Nearly circular: the elliptic relations cancel to round-off (both sides O(e²)), while
+        # the equivalent sphere R_e = 1/(2√(AB)) is exact to < 1e-7 here (measured at B/A = 1.002).
+        return 4.0 / 3.0 * e_star * math.sqrt(1.0 / (2.0 * math.sqrt(A * B)))
+
+    def curvature_ratio(m: float) -> float:  # m = e²
+        K, Ee = ellipk(m), ellipe(m)
+        return (Ee / (1.0 - m) - K) / (K - Ee) - ratio
+
+    # The ratio grows monotonically from 1 (m → 0) to ∞ (m → 1); bracket away from both ends.
+    m = brentq(curvature_ratio, 1e-12, 1.0 - 1e-15, xtol=1e-15, rtol=1e-14)
+    K, Ee = ellipk(m), ellipe(m)
+    return float(2.0 / 3.0 * math.pi * e_star * K**-1.5 * math.sqrt((K - Ee) / (A * m)))
+
+
+def contact_law(model: str, **fields: float) -> ContactLaw:
+    """A contact law by its scenario-file name and fields (see `scenarios.files.scenario_file`).
+
+    ``"constraint"`` takes no fields; ``"linear"`` takes ``stiffness`` [N/m] and optional
+    ``damping`` [N·s/m]; ``"hertz"`` takes ``coefficient`` [N/m^{3/2}], or ``wheel_radius``,
+    ``rail_profile_radius`` [m], ``young_modulus`` [Pa] and ``poisson_ratio``.
+
+    Raises
+    ------
+    ValueError
+        Naming the field and its value: an unknown model, a missing, unknown or bad field.
+    """
+    allowed = {"constraint": set(), "linear": {"stiffness", "damping"},
+               "hertz": {"coefficient", "wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio"}}
+    if model not in allowed:
+        raise ValueError(f"contact.model must be one of {', '.join(map(repr, CONTACT_MODELS))}, got {model!r}")
+    extra = sorted(set(fields) - allowed[model])
+    if extra:
+        raise ValueError(f"contact.{extra[0]} is not a field of contact model {model!r}; "
+                         f"allowed: {', '.join(sorted(allowed[model])) or 'none'}")
+    for k, v in fields.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ValueError(f"contact.{k} must be a number, got {v!r}")
+    if model == "constraint":
+        return Constraint()
+    if model == "linear":
+        if "stiffness" not in fields:
+            raise ValueError("contact.stiffness is missing (penalty stiffness [N/m], e.g. 1e10)")
+        return LinearPenalty(float(fields["stiffness"]), float(fields.get("damping", 0.0)))
+    geometry = ("wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio")
+    given = [k for k in geometry if k in fields]
+    if "coefficient" in fields:
+        if given:
+            raise ValueError(f"contact: give coefficient or the geometry ({', '.join(geometry)}), not both "
+                             f"(got coefficient and {given[0]})")
+        return Hertz(float(fields["coefficient"]))
+    missing = [k for k in geometry if k not in fields]
+    if missing:
+        raise ValueError(f"contact.{missing[0]} is missing: the hertz model needs coefficient [N/m^1.5] or "
+                         f"all of {', '.join(geometry)}")
+    return Hertz.from_geometry(**{k: float(fields[k]) for k in geometry})
