@@ -10,16 +10,17 @@ the upward force F_i = F(δ_i, δ̇_i) acts on the wheel and −F_i on the deck 
 (generalised force −G(x_i)ᵀ F_i on the modal coordinates); G is the deck interpolation row
 (zero off the deck: the rigid approach track), r the rail profile, δ₀ the static compression
 under the static wheel load W_i, which acts on the wheel as a constant load −W_i (the
-suspension pre-load plus the wheel's weight; coordinates from static equilibrium, no
-gravity in the model, as in `exudyn_models.vehicles`). At rest on a level rigid rail
-F_i = W_i and everything balances.
+suspension pre-load plus the wheel's weight: `exudyn_models.train_body` puts it there for
+the constraint too; coordinates from static equilibrium, no gravity in the model). At rest
+on a level rigid rail F_i = W_i and everything balances.
 
 All wheels share one `ObjectGenericODE2` over (q, y) with a force user function and its
 analytic Jacobian: −(f_q·∂f/∂(q, y) + f_v·∂f/∂(q̇, ẏ)) with f = B·F, B = [−Gᵀ; I], so the
 Newton matrix gets f_q·B·diag(∂F/∂δ)·Bᵀ + f_v·B·diag(∂F/∂δ̇)·Bᵀ (and the small V·G' term
 of the damper). The rows G, G' and the rail terms are computed in blocks of steps before
-the run needs them and written for each step by the PreStep function (for the step's end,
-the time the generalised-α residual is evaluated at).
+the run needs them and selected for each step by the PreStep function (for the step's end,
+the time the generalised-α residual is evaluated at). Nothing needs re-seating: a free wheel
+meets a jump in the rail's slope (deck ends) as a finite change of its spring force.
 
 Contact and flight need no switching logic: the Hertz force C_H·δ^{3/2} and its tangent
 (3/2)·C_H·δ^{1/2} vanish continuously at δ = 0, so Newton sees a C¹ residual and converges
@@ -31,199 +32,220 @@ benchmarks/bench_contact_mechanisms.py). The linear penalty is bilateral (never 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from exudyn_models.contact import BLOCK, DeckRows
-from exudyn_models.modal_body import ModalBody, matrix_container
-from exudyn_models.vehicles import TrainBodies
-from fe_frame.reduction.reduced_model import ReducedModel
+from exudyn_models.deck_rows import DeckRows
+from exudyn_models.modal_body import StructureBodies, matrix_container
+from exudyn_models.train_body import TrainBody
 from fe_frame.track.contact import Hertz, LinearPenalty
 from fe_frame.track.irregularity import Irregularity
 
+#: Floats of precomputed rows held at once (steps × wheels × r, for G and G').
+ROW_BUFFER = 2**22
+
+
+@dataclass(frozen=True)
+class NoReseating:
+    """What the back end reports of re-seating for free wheels: none is needed."""
+
+    n_reseats: int = 0
+    time_s: float = 0.0
+
 
 class PenaltyContact:
-    """The contact springs and deck loads of one train on one reduced structure.
+    """The contact springs of one train on one reduced structure (one body or substructures).
 
     Parameters
     ----------
     mbs : exudyn.MainSystem
         The system, before `Assemble`.
-    modal : ModalBody
-    reduced : ReducedModel
-    bodies : TrainBodies
-        Wheels with ``wheel_node`` ≥ 0 get a contact spring; moving-force axles load the deck directly.
+    structure : StructureBodies
+    rows : DeckRows
+        Deck rows on the structure's coordinates (`exudyn_models.deck_rows`).
+    train : TrainBody
+        Its contact wheels get a spring each; moving-force axles are `exudyn_models.deck_loads`'.
     irregularity : callable r(x, derivative) or None
     law : LinearPenalty or Hertz
     """
 
-    constraint = "penalty"  # reported as the back end's constraint mode
+    constraint = "none"  # no wheel–rail constraint rows
 
-    def __init__(self, mbs: exu.MainSystem, modal: ModalBody, reduced: ReducedModel, bodies: TrainBodies,
+    def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, train: TrainBody,
                  irregularity: Irregularity | None, law: LinearPenalty | Hertz) -> None:
         if not isinstance(law, (LinearPenalty, Hertz)):
             raise ValueError(f"PenaltyContact needs a LinearPenalty or Hertz law, got {law!r}")
-        self.mbs, self.modal, self.reduced, self.bodies = mbs, modal, reduced, bodies
+        self.mbs, self.structure, self.rows, self.train = mbs, structure, rows, train
         self.irregularity, self.law = irregularity, law
-        self.deck_rows = DeckRows(reduced)
-        self.wheels = np.flatnonzero(bodies.contact)
-        self.n_c = 0  # no constraint rows (the back end's Lagrange-multiplier sensor is not needed)
-        self.n = int(self.wheels.size)
-        self.static_loads = np.asarray(bodies.static_loads, dtype=float)[self.wheels]
+        self.name = f"penalty-{law.model}"
+        self.reseater = NoReseating()
+        self.wheels = np.flatnonzero(train.contact)
+        self.n_c = int(self.wheels.size)
+        self.static_loads = np.asarray(train.static_loads, dtype=float)[self.wheels]
         self.delta0 = np.asarray(law.static_compression(self.static_loads), dtype=float)
         self.damped = isinstance(law, LinearPenalty) and law.damping > 0.0
-        r = modal.n
-        self.object = -1
-        if self.n:
-            nodes = [modal.node] + [int(k) for k in bodies.wheel_node[self.wheels]]
-            self.object = mbs.AddObject(eii.ObjectGenericODE2(
-                nodeNumbers=nodes, massMatrix=matrix_container(np.zeros((r + self.n, r + self.n))),
+        r, n = structure.n, self.n_c
+        # The spring object's coordinates: the structure nodes' (q in node order), then the wheels'.
+        perm = np.concatenate(structure.node_coords)
+        self._position = np.empty(r, dtype=int)
+        self._position[perm] = np.arange(r)
+        ovt = exu.OutputVariableType
+        self._sensors: list[tuple[int, int]] = []
+        if n:
+            nodes = list(structure.nodes) + list(train.wheel_nodes)
+            mbs.AddObject(eii.ObjectGenericODE2(
+                nodeNumbers=nodes, massMatrix=matrix_container(np.zeros((r + n, r + n))),
                 forceUserFunction=self._force_uf, jacobianUserFunction=self._jacobian_uf, name="wheel-rail springs"))
-            for i, node in enumerate(bodies.wheel_node[self.wheels]):
-                marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=int(node), coordinate=0))
-                mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=-float(self.static_loads[i])))
-        self._G = np.zeros((self.n, r))
-        self._Gx = np.zeros((self.n, r))
-        self._off = np.zeros(self.n)
-        self._off_rate = np.zeros(self.n)
-        self._f = np.zeros(r + self.n)
-        self._jac = np.zeros((r + self.n, r + self.n))
+            for node in nodes:  # the states the contact forces are evaluated from afterwards
+                self._sensors.append(tuple(int(mbs.AddSensor(eii.SensorNode(
+                    nodeNumber=node, outputVariableType=v, storeInternal=True, writeToFile=False)))
+                    for v in (ovt.Coordinates, ovt.Coordinates_t)))
+        self._f = np.zeros(r + n)
+        self._eye = np.eye(n)
         self.speed = self.x_lead0 = 0.0
         self.dt, self.n_steps = 1.0, 0
-        self.error: BaseException | None = None
-        self.n_reseats = 0
-        self.initial_force_correction = np.zeros(0)
-        self.timers = dict.fromkeys(("pre_step", "force_function", "jacobian_function"), 0.0)
+        self.time_s = 0.0
 
     # -- kinematics ---------------------------------------------------------------------
     def wheel_x(self, t: np.ndarray | float) -> np.ndarray:
         """Wheel positions along the deck [m], shape (n_t, n_w) for times t (n_t,)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        return self.x_lead0 + self.speed * t[:, None] - self.bodies.wheel_s[None, :]
+        return self.x_lead0 + self.speed * t[:, None] - self.train.wheel_s[None, :]
 
     def _rail(self, x: np.ndarray, derivative: int) -> np.ndarray:
         if self.irregularity is None:
             return np.zeros_like(x)
         return np.asarray(self.irregularity(x, derivative), dtype=float)
 
-    def rows(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Deck rows G and G' = dG/dx at wheel positions x (..., n_w), shape (..., n_w, r); zero off the deck."""
-        x = np.asarray(x, dtype=float)
-        on = self.reduced.deck.on_deck(x)
-        G = np.zeros(x.shape + (self.modal.n,))
-        Gx = np.zeros_like(G)
+    def deck_rows(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """G and G' = dG/dx at positions x (m,) in the spring object's q order, each (m, r); zero off the deck."""
+        x = np.asarray(x, dtype=float).ravel()
+        G = np.zeros((2, x.size, self.structure.n))
+        on = self.rows.deck.on_deck(x)
         if np.any(on):
-            R = self.deck_rows(x[on], 2)
-            G[on], Gx[on] = R[0], R[1]
-        return G, Gx
+            local, coords = self.rows(x[on], 2)  # (2, p, n_loc), (p, n_loc)
+            p = np.broadcast_to(np.flatnonzero(on)[:, None], coords.shape)
+            used = coords >= 0
+            for d in range(2):
+                G[d][p[used], self._position[coords[used]]] = local[d][used]
+        return G[0], G[1]
 
     def _fill(self, block: int) -> None:
-        k = np.arange(block * BLOCK, min((block + 1) * BLOCK, self.n_steps + 1))
-        x = self.wheel_x(k * self.dt)  # (b, n_w)
-        G, Gx = self.rows(x)
-        moving = ~self.bodies.contact
-        # Moving-force axles load the deck directly; the wheels' loads come through their springs.
-        self._force = -np.tensordot(G[:, moving], self.bodies.static_loads[moving], axes=([1], [0]))  # (b, r)
-        xc = x[:, self.wheels]
-        self._rows, self._rows_x = G[:, self.wheels], Gx[:, self.wheels]
-        self._offsets = self.delta0 + self._rail(xc, 0)
-        self._offset_rates = self.speed * self._rail(xc, 1)
+        b = self._block_size
+        k = np.arange(block * b, min((block + 1) * b, self.n_steps + 1))
+        x = self.wheel_x(k * self.dt)[:, self.wheels]  # (n_k, n)
+        G, Gx = self.deck_rows(x)
+        shape = x.shape + (self.structure.n,)
+        self._G, self._Gx = G.reshape(shape), Gx.reshape(shape)
+        self._offsets = self.delta0 + self._rail(x, 0)
+        self._offset_rates = self.speed * self._rail(x, 1)
         self._block = block
 
-    def _apply(self, k: int) -> None:
-        block, j = divmod(k, BLOCK)
+    def apply(self, mbs: exu.MainSystem, k: int) -> None:
+        """PreStep work for step k (ending at t_k): select its rows and rail terms."""
+        block, j = divmod(k, self._block_size)
         if block != self._block:
             self._fill(block)
-        self.mbs.SetObjectParameter(self.modal.object, "forceVector", self._force[j])
-        self._G, self._Gx = self._rows[j], self._rows_x[j]
-        self._off, self._off_rate = self._offsets[j], self._offset_rates[j]
+        self._j = j
 
     # -- the contact law in Exudyn ---------------------------------------------------------
-    def compression(self, q: np.ndarray, y: np.ndarray, qd: np.ndarray,
-                    yd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(δ, δ̇) [m, m/s] of the contact wheels for the current step's rows."""
-        delta = self._off + self._G @ q - y
-        rate = self._off_rate + self._G @ qd - yd
+    def _compression(self, X: np.ndarray, Xd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(δ, δ̇) [m, m/s] of the contact wheels for the current step, from the object's coordinates."""
+        r, j = self.structure.n, self._j
+        G = self._G[j]
+        delta = self._offsets[j] + G @ X[:r] - X[r:]
+        rate = self._offset_rates[j] + G @ Xd[:r] - Xd[r:]
         if self.damped:
-            rate = rate + self.speed * (self._Gx @ q)
+            rate = rate + self.speed * (self._Gx[j] @ X[:r])
         return delta, rate
 
     def _force_uf(self, mbs, t, item, q, q_t):  # noqa: ANN001, ANN202
         """Generalised contact forces [−Gᵀ F; F] (Exudyn forceUserFunction of the spring object)."""
         t0 = time.perf_counter()
-        X, Xd = np.asarray(q), np.asarray(q_t)
-        r = self.modal.n
-        F = self.law.force(*self.compression(X[:r], X[r:], Xd[:r], Xd[r:]))
+        F = self.law.force(*self._compression(np.asarray(q), np.asarray(q_t)))
+        r = self.structure.n
         f = self._f
-        f[:r] = -(F @ self._G)
+        f[:r] = -(F @ self._G[self._j])
         f[r:] = F
-        self.timers["force_function"] += time.perf_counter() - t0
+        self.time_s += time.perf_counter() - t0
         return f
 
     def _jacobian_uf(self, mbs, t, item, q, q_t, f_q, f_v):  # noqa: ANN001, ANN202
         """−(f_q·∂f/∂X + f_v·∂f/∂Ẋ) of f = B·F(δ, δ̇), B = [−Gᵀ; I], ∂δ/∂X = ∂δ̇/∂Ẋ = −Bᵀ."""
         t0 = time.perf_counter()
-        X = np.asarray(q)
-        r = self.modal.n
-        delta, _ = self.compression(X[:r], X[r:], np.zeros(r), np.zeros(self.n))
+        r = self.structure.n
+        delta, _ = self._compression(np.asarray(q), np.zeros(len(q)))
         kt, ct = self.law.tangent(delta)
-        B = np.vstack([-self._G.T, np.eye(self.n)])  # (r + n, n)
+        B = np.vstack([-self._G[self._j].T, self._eye])  # (r + n, n)
         J = B @ ((f_q * kt + f_v * ct)[:, None] * B.T)
-        if self.damped:
-            J[:, :r] -= f_q * B @ (ct[:, None] * self.speed * self._Gx)
-        self.timers["jacobian_function"] += time.perf_counter() - t0
+        if self.damped:  # δ̇ also depends on q through V·G'·q
+            J[:, :r] -= f_q * B @ (ct[:, None] * self.speed * self._Gx[self._j])
+        self.time_s += time.perf_counter() - t0
         return J
 
     # -- run set-up -----------------------------------------------------------------------
     def configure(self, speed: float, x_lead0: float, dt: float, n_steps: int) -> None:
-        """Set a run's kinematics, the t = 0 rows and loads and the wheels' initial states.
+        """Set a run's kinematics, the t = 0 rows and the wheels' initial states (before `Assemble` or a re-run).
 
-        The structure starts undeformed at rest, each wheel at its static compression on the
-        rail: y = r(x), ẏ = V·r'(x), so F = W at t = 0 on a level rail.
+        The structure starts undeformed at rest and each wheel at its static compression on
+        the rail, y = r(x), ẏ = V·r'(x): F = W at t = 0 on a level rail.
         """
         self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
-        self.error = None
-        self.timers = dict.fromkeys(self.timers, 0.0)
+        self.time_s = 0.0
+        if not self.n_c:
+            return
+        self._block_size = max(1, min(self.n_steps + 1, ROW_BUFFER // max(1, 2 * self.n_c * self.structure.n)))
         self._block = -1
-        self._apply(0)
+        self.apply(self.mbs, 0)
         x0 = self.wheel_x(0.0)[0, self.wheels]
         y0, v0 = self._rail(x0, 0), self.speed * self._rail(x0, 1)
-        for i, node in enumerate(self.bodies.wheel_node[self.wheels]):
-            self.mbs.SetNodeParameter(int(node), "initialCoordinates", [float(y0[i])])
-            self.mbs.SetNodeParameter(int(node), "initialVelocities", [float(v0[i])])
+        nodes = self.train.wheel_nodes
+        if len(nodes) == 1:
+            self.mbs.SetNodeParameter(nodes[0], "initialCoordinates", y0.tolist())
+            self.mbs.SetNodeParameter(nodes[0], "initialCoordinates_t", v0.tolist())
+        else:
+            for i, node in enumerate(nodes):
+                self.mbs.SetNodeParameter(node, "initialCoordinates", [float(y0[i])])
+                self.mbs.SetNodeParameter(node, "initialCoordinates_t", [float(v0[i])])
 
     def after_assemble(self) -> None:
         """Nothing to look up: the springs need no global indices."""
 
-    def pre_step(self, mbs: exu.MainSystem, t: float) -> bool:
-        """Exudyn PreStep user function: the rows of the coming step's end ``t``; returns True."""
-        t0 = time.perf_counter()
-        try:
-            k = int(round(t / self.dt))
-            if abs(t - k * self.dt) > 1e-6 * self.dt or not 1 <= k <= self.n_steps:
-                raise RuntimeError(f"PreStep at t = {t!r} s is off the time grid k·{self.dt} s, k = 1 … {self.n_steps}")
-            self._apply(k)
-            self.timers["pre_step"] += time.perf_counter() - t0
-            return True
-        except Exception as exc:  # noqa: BLE001 - re-raised by the back end after the solver returns
-            self.error = exc
-            return False
-
     # -- results ----------------------------------------------------------------------------
-    def contact_forces(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, y: np.ndarray,
-                       yd: np.ndarray) -> np.ndarray:
-        """Upward rail force on the contact wheels [N], (n, n_t), from recorded states.
+    def states(self, n_keep: int) -> tuple[np.ndarray, np.ndarray]:
+        """Recorded coordinates and velocities of the spring object, each (r + n, n_keep) in its order."""
+        out = []
+        for j in range(2):
+            out.append(np.vstack([np.asarray(self.mbs.GetSensorStoredData(s[j]))[:n_keep, 1:].T
+                                  for s in self._sensors]))
+        return out[0], out[1]
 
-        ``q``, ``qd`` (r, n_t) modal coordinates and velocities; ``y``, ``yd`` (n, n_t) wheel
-        displacements and velocities at times ``t`` (n_t,). The law is evaluated exactly as in
-        the user function (Hertz: exactly zero in flight).
+    def wheel_states(self, n_keep: int) -> tuple[np.ndarray, np.ndarray]:
+        """Recorded wheel displacement y and velocity ẏ [m, m/s], each (n_c, n_keep), from static equilibrium."""
+        X, Xd = self.states(n_keep)
+        r = self.structure.n
+        return X[r:], Xd[r:]
+
+    def contact_force(self, keep: np.ndarray) -> np.ndarray:
+        """Upward rail force on every wheel [N], shape (n_w, n_keep), at the kept step numbers ``keep``.
+
+        Moving-force axles carry their load; the wheels' forces are the law evaluated on the
+        recorded states exactly as in the user function (Hertz: exactly zero in flight).
         """
-        x = self.wheel_x(t)[:, self.wheels]  # (n_t, n)
-        G, Gx = self.rows(x)
-        delta = self.delta0[:, None] + self._rail(x, 0).T + np.einsum("tnr,rt->nt", G, q) - y
-        rate = self.speed * self._rail(x, 1).T + np.einsum("tnr,rt->nt", G, qd) - yd
+        keep = np.asarray(keep, dtype=int)
+        cf = np.tile(self.train.static_loads[:, None], (1, keep.size))
+        if not self.n_c:
+            return cf
+        X, Xd = self.states(keep.size)
+        r = self.structure.n
+        x = self.wheel_x(keep * self.dt)[:, self.wheels]  # (n_keep, n)
+        G, Gx = (a.reshape(x.shape + (r,)) for a in self.deck_rows(x))
+        delta = self.delta0[:, None] + self._rail(x, 0).T + np.einsum("tnr,rt->nt", G, X[:r]) - X[r:]
+        rate = self.speed * self._rail(x, 1).T + np.einsum("tnr,rt->nt", G, Xd[:r]) - Xd[r:]
         if self.damped:
-            rate = rate + self.speed * np.einsum("tnr,rt->nt", Gx, q)
-        return np.asarray(self.law.force(delta, rate), dtype=float)
+            rate = rate + self.speed * np.einsum("tnr,rt->nt", Gx, X[:r])
+        cf[self.wheels] = np.asarray(self.law.force(delta, rate), dtype=float)
+        return cf
