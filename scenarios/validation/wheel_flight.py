@@ -117,7 +117,7 @@ def wheel_flight(vehicle: SprungMass, law: Hertz | LinearPenalty, profile, *, sp
     while t < t_end - 1e-15:
         t_stop = next(b for b in breaks if b > t + 1e-15)
         piece[:] = [t, t_stop]
-        if not switched:
+        if not switched and isinstance(law, Hertz):
             # A new piece of rail: which side of δ = 0 it starts on (at a step the rail leaves at once).
             d, dd = compression(t, s)
             now = d > 0.0 or (d == 0.0 and dd > 0.0)
