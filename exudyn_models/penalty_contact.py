@@ -41,7 +41,7 @@ import numpy as np
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, matrix_container
 from exudyn_models.train_body import TrainBody
-from fe_frame.track.contact import Hertz, LinearPenalty
+from fe_frame.track.contact import Hertz, LinearPenalty, rail_transition_weight
 from fe_frame.track.irregularity import Irregularity
 
 #: Floats of precomputed rows held at once (steps × wheels × r, for G and G').
@@ -121,13 +121,31 @@ class PenaltyContact:
         return np.asarray(self.irregularity(x, derivative), dtype=float)
 
     def deck_rows(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """G and G' = dG/dx at positions x (m,) in the spring object's q order, each (m, r); zero off the deck."""
+        """Rail rows G and G' = dG/dx at x (m,) in the spring object's q order, each (m, r).
+
+        G is the deck interpolation row (zero off the deck), blended with the rigid track over
+        the law's ``rail_transition`` at both deck ends (`fe_frame.track.contact.rail_transition_weight`):
+        there G = s·G_e and G' = s'·G_e + s·G_e', G_e the end element's cubic continued beyond the deck.
+        """
         x = np.asarray(x, dtype=float).ravel()
+        deck = self.rows.deck
         G = np.zeros((2, x.size, self.structure.n))
-        on = self.rows.deck.on_deck(x)
-        if np.any(on):
-            local, coords = self.rows(x[on], 2)  # (2, p, n_loc), (p, n_loc)
-            p = np.broadcast_to(np.flatnonzero(on)[:, None], coords.shape)
+        ell = self.law.rail_transition
+        if ell > 0.0:
+            s, ds = rail_transition_weight(x, deck.length, ell)
+            near = s > 0.0
+        else:  # the kinked rail: exactly the constraint model's rows (same on-deck test)
+            near = deck.on_deck(x)
+            s, ds = near.astype(float), np.zeros(x.size)
+        if np.any(near):
+            xs = x[near]
+            element = None
+            if ell > 0.0:
+                n_e = deck.elements.size
+                element = np.clip(np.searchsorted(deck.x_start, xs, side="right") - 1, 0, n_e - 1)
+            local, coords = self.rows(xs, 2, element=element)  # (2, p, n_loc), (p, n_loc)
+            local = np.stack([s[near][:, None] * local[0], ds[near][:, None] * local[0] + s[near][:, None] * local[1]])
+            p = np.broadcast_to(np.flatnonzero(near)[:, None], coords.shape)
             used = coords >= 0
             for d in range(2):
                 G[d][p[used], self._position[coords[used]]] = local[d][used]

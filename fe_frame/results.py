@@ -98,8 +98,11 @@ class Result:
             cols[f"{name}.contact_force"] = f
         return cols
 
-    def write(self, directory: str | Path) -> Path:
-        """Write ``histories.csv`` (one column per channel, SI units) and ``summary.json``."""
+    def write(self, directory: str | Path, extra: dict | None = None) -> Path:
+        """Write ``histories.csv`` (one column per channel, SI units) and ``summary.json``.
+
+        ``extra``: further JSON-ready entries of the summary (e.g. the wheel-unloading summary).
+        """
         d = Path(directory)
         d.mkdir(parents=True, exist_ok=True)
         cols = self.columns()
@@ -113,6 +116,7 @@ class Result:
             "n_steps": int(self.t.size - 1),
             "peaks": self.peaks(),
             "loss_of_contact": [{"wheel": w_, "t_s": t_} for w_, t_ in self.loss_of_contact()],
+            **(extra or {}),
         }
         (d / "summary.json").write_text(json.dumps(summary, indent=2))
         return d

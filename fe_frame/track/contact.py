@@ -15,6 +15,20 @@ A scenario's ``contact`` is one of
 rail; δ₀ is its static value under the static wheel load W [N]. The laws are pure
 functions of δ (and δ̇) so that both the Exudyn back end and the independent validation
 model (scenarios.validation.wheel_flight) use the very same numbers.
+
+Rail transition (the free-wheel laws' ``rail_transition``, `rail_transition_weight`). Where
+the rail passes from the rigid track onto the deck, the deck's end rotation (and, on a
+frame, its end displacement) is a kink (a step) in the rail. A wheel held by a constraint is
+re-seated there (an inelastic impact); a free wheel on a stiff contact spring meets it as a
+velocity jump V·Δθ and rings with a force amplitude V·Δθ·√(k·m_w), which grows with the
+contact stiffness (measured: 5 coaches on the thesis's 3-bay viaduct at 50 m/s with Hertz
+contact flew off at the deck exit 447 times, landing at up to 1.7 MN, on a kinked rail). A
+real rail bends over the gap: its deflection under a point load spreads over ≈ π/β with β =
+(k_f/(4·E·I_rail))^{1/4} ≈ 1.4 m⁻¹ for a UIC 60 rail on a 100 MN/m² foundation, i.e. ≈ 2 m.
+``rail_transition`` = ℓ blends the rail over x_end ± ℓ/2 as y = s(x)·w_e(x) + (1 − s(x))·0,
+with w_e the end element's cubic continued beyond the deck and s the C² smoothstep 6u⁵ −
+15u⁴ + 10u³ (so rail height, slope and curvature stay continuous); the wheel's load reaches
+the deck through the same blended rows, so work and momentum stay consistent.
 """
 
 from __future__ import annotations
@@ -56,15 +70,20 @@ class LinearPenalty:
         k [N/m], > 0.
     damping : float
         c [N·s/m], ≥ 0.
+    rail_transition : float
+        Length [m] over which the rail passes smoothly from the rigid track to the deck at each
+        deck end (module docstring, *Rail transition*); 0 keeps the kinked rail of the constraint model.
     """
 
     stiffness: float
     damping: float = 0.0
+    rail_transition: float = 0.0
     model = "linear"
 
     def __post_init__(self) -> None:
         positive("contact.stiffness", self.stiffness)
         non_negative("contact.damping", self.damping)
+        non_negative("contact.rail_transition", self.rail_transition)
 
     @property
     def exponent(self) -> float:
@@ -100,13 +119,17 @@ class Hertz:
     ----------
     coefficient : float
         C_H [N/m^{3/2}], > 0 (e.g. from `hertz_coefficient`; ≈ 1e11 for steel wheels on rails).
+    rail_transition : float
+        As for `LinearPenalty`.
     """
 
     coefficient: float
+    rail_transition: float = 0.0
     model = "hertz"
 
     def __post_init__(self) -> None:
         positive("contact.coefficient", self.coefficient)
+        non_negative("contact.rail_transition", self.rail_transition)
 
     @property
     def exponent(self) -> float:
@@ -131,13 +154,14 @@ class Hertz:
 
     @classmethod
     def from_geometry(cls, *, wheel_radius: float, rail_profile_radius: float, young_modulus: float,
-                      poisson_ratio: float) -> Hertz:
+                      poisson_ratio: float, rail_transition: float = 0.0) -> Hertz:
         """Hertz law of a wheel of rolling radius R_w on a rail head of crown radius R_r (`hertz_coefficient`)."""
         return cls(hertz_coefficient(wheel_radius=wheel_radius, rail_profile_radius=rail_profile_radius,
-                                     young_modulus=young_modulus, poisson_ratio=poisson_ratio))
+                                     young_modulus=young_modulus, poisson_ratio=poisson_ratio), rail_transition)
 
 
 ContactLaw = Constraint | LinearPenalty | Hertz
+
 
 #: Curvature ratio B/A below which `hertz_coefficient` uses the equivalent sphere.
 NEAR_CIRCULAR = 1.001
@@ -199,15 +223,17 @@ def contact_law(model: str, **fields: float) -> ContactLaw:
 
     ``"constraint"`` takes no fields; ``"linear"`` takes ``stiffness`` [N/m] and optional
     ``damping`` [N·s/m]; ``"hertz"`` takes ``coefficient`` [N/m^{3/2}], or ``wheel_radius``,
-    ``rail_profile_radius`` [m], ``young_modulus`` [Pa] and ``poisson_ratio``.
+    ``rail_profile_radius`` [m], ``young_modulus`` [Pa] and ``poisson_ratio``; both free-wheel
+    models take an optional ``rail_transition`` [m] (module docstring).
 
     Raises
     ------
     ValueError
         Naming the field and its value: an unknown model, a missing, unknown or bad field.
     """
-    allowed = {"constraint": set(), "linear": {"stiffness", "damping"},
-               "hertz": {"coefficient", "wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio"}}
+    allowed = {"constraint": set(), "linear": {"stiffness", "damping", "rail_transition"},
+               "hertz": {"coefficient", "wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio",
+                         "rail_transition"}}
     if model not in allowed:
         raise ValueError(f"contact.model must be one of {', '.join(map(repr, CONTACT_MODELS))}, got {model!r}")
     extra = sorted(set(fields) - allowed[model])
@@ -222,16 +248,39 @@ def contact_law(model: str, **fields: float) -> ContactLaw:
     if model == "linear":
         if "stiffness" not in fields:
             raise ValueError("contact.stiffness is missing (penalty stiffness [N/m], e.g. 1e10)")
-        return LinearPenalty(float(fields["stiffness"]), float(fields.get("damping", 0.0)))
+        return LinearPenalty(float(fields["stiffness"]), float(fields.get("damping", 0.0)),
+                             float(fields.get("rail_transition", 0.0)))
     geometry = ("wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio")
     given = [k for k in geometry if k in fields]
     if "coefficient" in fields:
         if given:
             raise ValueError(f"contact: give coefficient or the geometry ({', '.join(geometry)}), not both "
                              f"(got coefficient and {given[0]})")
-        return Hertz(float(fields["coefficient"]))
+        return Hertz(float(fields["coefficient"]), float(fields.get("rail_transition", 0.0)))
     missing = [k for k in geometry if k not in fields]
     if missing:
         raise ValueError(f"contact.{missing[0]} is missing: the hertz model needs coefficient [N/m^1.5] or "
                          f"all of {', '.join(geometry)}")
-    return Hertz.from_geometry(**{k: float(fields[k]) for k in geometry})
+    return Hertz.from_geometry(**{k: float(fields[k]) for k in geometry},
+                               rail_transition=float(fields.get("rail_transition", 0.0)))
+
+
+def rail_transition_weight(x: np.ndarray, deck_length: float, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Weight s(x) of the deck's motion in the rail height and ds/dx [1/m] (module docstring, *Rail transition*).
+
+    s = 1 on the deck and 0 off it farther than ``length``/2 [m] from its ends; in between the
+    C² smoothstep 6u⁵ − 15u⁴ + 10u³ of u = (x + ℓ/2)/ℓ at the entry, (L + ℓ/2 − x)/ℓ at the exit.
+    ``length`` 0 gives the kinked rail: s = 1 on [0, L], 0 outside. Shapes of ``x``.
+    """
+    x = np.asarray(x, dtype=float)
+    L, ell = float(deck_length), float(length)
+    if ell <= 0.0:
+        return ((x >= 0.0) & (x <= L)).astype(float), np.zeros_like(x)
+    if ell > L:
+        raise ValueError(f"contact.rail_transition = {ell} m must not exceed the deck length {L} m")
+    u_in, u_out = (x + 0.5 * ell) / ell, (L + 0.5 * ell - x) / ell
+    u = np.clip(np.minimum(u_in, u_out), 0.0, 1.0)
+    sign = np.where(u_in <= u_out, 1.0, -1.0)
+    w = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+    dw = 30.0 * u**2 * (1.0 - u) ** 2 * sign / ell
+    return w, np.where((u > 0.0) & (u < 1.0), dw, 0.0)

@@ -3,14 +3,18 @@
 SCENARIO.toml describes the run (format: scenarios/files/scenario_file.py and the README);
 without one, the built-in default (5 coaches over the thesis's 3-bay viaduct at 50 m/s)
 runs. Writes DIR/histories.csv (one column per channel, SI units), DIR/summary.json (the
-peak of every channel, loss-of-contact events, the run's metadata) and DIR/histories.png.
+peak of every channel, loss-of-contact events, the wheel unloading ΔQ/Q0 with flights and
+landing forces, the run's metadata) and DIR/histories.png. The contact models "linear"
+and "hertz" ([contact] in the scenario) run on the exudyn back end only.
 """
 
 from __future__ import annotations
 
 import argparse
 
+from fe_frame.post.wheel_unloading import contact_summary
 from fe_frame.scenario import Scenario
+from fe_frame.vehicles.train import train_matrices
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
 from scenarios.simulate import BACKENDS, simulate
@@ -46,6 +50,21 @@ def resolve(args: argparse.Namespace) -> Scenario:
     return load_scenario(path)
 
 
+def _print_unloading(model: str, s: dict) -> None:
+    """The wheel-unloading lines of the console report (fe_frame.post.wheel_unloading.contact_summary)."""
+    line = f"  wheel unloading ({model} contact): max ΔQ/Q0 = {s['max_unloading']:.3f}"
+    if s["max_unloading_wheel"] is not None:
+        line += f" ({s['max_unloading_wheel']})"
+    print(line)
+    if s["n_flights"]:
+        airborne = [w for w in s["wheels"] if w["flights_s"]]
+        longest = max(airborne, key=lambda w: w["flight_time_s"])
+        landing = s["max_landing_force_N"]
+        print(f"  {s['n_flights']} flights of {len(airborne)} wheels; longest in the air {longest['wheel']} "
+              f"{longest['flight_time_s'] * 1e3:.2f} ms"
+              + (f"; max landing force {landing / 1e3:.1f} kN" if landing is not None else ""))
+
+
 def run(args: argparse.Namespace) -> int:
     """Carry out ``vsi run``; returns the exit code."""
     if args.list:
@@ -55,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     scenario = resolve(args)
     result = simulate(scenario, args.backend)
-    out = result.write(args.out)
+    unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
+    out = result.write(args.out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.get('n_steps')} steps, "
           f"{result.metadata.get('wall_time_s', float('nan')):.2f} s")
@@ -69,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
     lost = result.loss_of_contact()
     print(f"  contact force min {result.contact_force.min() / 1e3:.2f} kN"
           + (f"; LOSS OF CONTACT at {lost[0][0]} t = {lost[0][1]:.3f} s" if lost else ""))
+    _print_unloading(scenario.contact.model, unloading)
     if not args.no_plots:
         from scenarios.plotting.histories import plot_histories
 

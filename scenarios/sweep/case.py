@@ -79,7 +79,7 @@ def case_row(
     ``<p>.static_m`` (signed Rs), ``<p>.dmf``, ``<p>.impact_factor``; ``fft.frequency_hz``,
     ``fft.amplitude``, ``fft.mode``, ``fft.mode_frequency_hz`` (free vibration of the FFT
     point); ``<car>.body.comfort`` per car body and ``comfort.worst``, ``comfort.a_max_m_s2``;
-    ``t_leave_s``, ``n_steps``, ``backend_run``.
+    ``t_leave_s``, ``n_steps``, ``backend_run``; ``wheel.max_unloading`` (max ΔQ/Q₀ over the wheels).
 
     Arrays: ``t`` [s] and each requested history channel, shape (n_t,); ``spectrum``,
     shape (spectrum_bins,), the free-vibration amplitude on ``linspace(0, spectrum_f_max, bins)``.
@@ -101,6 +101,9 @@ def case_row(
         "t_leave_s": result.t_leave, "n_steps": int(result.t.size - 1),
         "backend_run": str(result.metadata.get("backend", "")),
     })
+    # Wheel unloading ΔQ/Q₀ = (Q₀ − min Q)/Q₀ over the wheels (> 1: the constraint would pull the wheel down).
+    q0 = train_matrices(scenario.train).static_loads
+    row["wheel.max_unloading"] = float(np.max((q0 - result.contact_force.min(axis=1)) / q0)) if q0.size else 0.0
     points = {p.name: p for p in scenario.outputs}
     dmf_points = options.dmf_points
     if dmf_points is None:

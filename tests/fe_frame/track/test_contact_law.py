@@ -120,3 +120,25 @@ def test_contact_law_from_fields() -> None:
 def test_contact_law_bad_input(model: str, fields: dict, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         contact_law(model, **fields)
+
+
+def test_rail_transition_weight_is_c2_and_its_derivative() -> None:
+    """s: 0 → 1 over x_end ± ℓ/2 with s, s', s'' continuous (s'' from differences); ds/dx matches s."""
+    from fe_frame.track.contact import rail_transition_weight
+
+    L, ell = 30.0, 2.0
+    x = np.linspace(-3.0, 33.0, 360001)
+    s, ds = rail_transition_weight(x, L, ell)
+    assert s[x < -1.0].max() == 0.0 and s[(x > 1.0) & (x < 29.0)].min() == 1.0 and s[x > 31.0].max() == 0.0
+    assert s[np.argmin(np.abs(x))] == pytest.approx(0.5) and s[np.argmin(np.abs(x - L))] == pytest.approx(0.5)
+    h = x[1] - x[0]
+    assert np.max(np.abs(np.gradient(s, h) - ds)) < 1e-6
+    d2 = np.diff(ds) / h
+    assert np.max(np.abs(np.diff(d2))) < 1e-3  # no jump in s'' (max |s''| = 5.77/ℓ² ≈ 1.44 m⁻²)
+    s0, ds0 = rail_transition_weight(x, L, 0.0)
+    assert np.array_equal(s0, ((x >= 0) & (x <= L)).astype(float)) and not np.any(ds0)
+    with pytest.raises(ValueError, match="contact.rail_transition = 40.0 m must not exceed the deck length 30.0 m"):
+        rail_transition_weight(x, L, 40.0)
+    with pytest.raises(ValueError, match="contact.rail_transition must be a finite number >= 0, got -1.0"):
+        Hertz(1e11, rail_transition=-1.0)
+    assert contact_law("hertz", coefficient=1e11, rail_transition=2.0) == Hertz(1e11, 2.0)
