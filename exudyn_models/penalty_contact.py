@@ -31,7 +31,6 @@ benchmarks/bench_contact_mechanisms.py). The linear penalty is bilateral (never 
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import exudyn as exu
@@ -104,10 +103,9 @@ class PenaltyContact:
                     nodeNumber=node, outputVariableType=v, storeInternal=True, writeToFile=False)))
                     for v in (ovt.Coordinates, ovt.Coordinates_t)))
         self._f = np.zeros(r + n)
-        self._eye = np.eye(n)
+        self._jac = np.zeros((r + n, r + n))
         self.speed = self.x_lead0 = 0.0
         self.dt, self.n_steps = 1.0, 0
-        self.time_s = 0.0
 
     # -- kinematics ---------------------------------------------------------------------
     def wheel_x(self, t: np.ndarray | float) -> np.ndarray:
@@ -167,41 +165,52 @@ class PenaltyContact:
         block, j = divmod(k, self._block_size)
         if block != self._block:
             self._fill(block)
-        self._j = j
+        self._Gk, self._Gxk = self._G[j], self._Gx[j]
+        self._offk, self._ratek = self._offsets[j], self._offset_rates[j]
 
     # -- the contact law in Exudyn ---------------------------------------------------------
-    def _compression(self, X: np.ndarray, Xd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(δ, δ̇) [m, m/s] of the contact wheels for the current step, from the object's coordinates."""
-        r, j = self.structure.n, self._j
-        G = self._G[j]
-        delta = self._offsets[j] + G @ X[:r] - X[r:]
-        rate = self._offset_rates[j] + G @ Xd[:r] - Xd[r:]
-        if self.damped:
-            rate = rate + self.speed * (self._Gx[j] @ X[:r])
-        return delta, rate
+    # Kept lean: these run once per Newton iteration (force) and once per step (Jacobian), and
+    # at ~10 numpy calls each their overhead, not their arithmetic, is the cost.
+    def _compression(self, X: np.ndarray, Xd: np.ndarray | None) -> tuple[np.ndarray, np.ndarray | float]:
+        """(δ, δ̇) [m, m/s] of the contact wheels for the current step, from the object's coordinates.
+
+        δ̇ only where the law has damping (0.0 otherwise: Hertz and an undamped penalty ignore it).
+        """
+        r = self.structure.n
+        delta = self._offk + self._Gk @ X[:r] - X[r:]
+        if not self.damped or Xd is None:
+            return delta, 0.0
+        return delta, self._ratek + self._Gk @ Xd[:r] - Xd[r:] + self.speed * (self._Gxk @ X[:r])
 
     def _force_uf(self, mbs, t, item, q, q_t):  # noqa: ANN001, ANN202
         """Generalised contact forces [−Gᵀ F; F] (Exudyn forceUserFunction of the spring object)."""
-        t0 = time.perf_counter()
-        F = self.law.force(*self._compression(np.asarray(q), np.asarray(q_t)))
-        r = self.structure.n
+        F = self.law.force(*self._compression(np.asarray(q), np.asarray(q_t) if self.damped else None))
         f = self._f
-        f[:r] = -(F @ self._G[self._j])
+        r = self.structure.n
+        f[:r] = -(F @ self._Gk)
         f[r:] = F
-        self.time_s += time.perf_counter() - t0
         return f
 
     def _jacobian_uf(self, mbs, t, item, q, q_t, f_q, f_v):  # noqa: ANN001, ANN202
-        """−(f_q·∂f/∂X + f_v·∂f/∂Ẋ) of f = B·F(δ, δ̇), B = [−Gᵀ; I], ∂δ/∂X = ∂δ̇/∂Ẋ = −Bᵀ."""
-        t0 = time.perf_counter()
+        """−(f_q·∂f/∂X + f_v·∂f/∂Ẋ) of f = B·F(δ, δ̇), B = [−Gᵀ; I], ∂δ/∂X = ∂δ̇/∂Ẋ = −Bᵀ.
+
+        With K = diag(f_q·∂F/∂δ + f_v·∂F/∂δ̇) that is B·K·Bᵀ = [[GᵀKG, −GᵀK], [−KG, K]], written
+        block by block; the damper's V·G'·q term adds −f_q·B·diag(∂F/∂δ̇)·V·G' to the q columns.
+        """
         r = self.structure.n
-        delta, _ = self._compression(np.asarray(q), np.zeros(len(q)))
+        delta, _ = self._compression(np.asarray(q), None)
         kt, ct = self.law.tangent(delta)
-        B = np.vstack([-self._G[self._j].T, self._eye])  # (r + n, n)
-        J = B @ ((f_q * kt + f_v * ct)[:, None] * B.T)
+        k = f_q * kt + f_v * ct if self.damped else f_q * kt
+        KG = k[:, None] * self._Gk  # (n, r)
+        J = self._jac
+        J[:r, :r] = self._Gk.T @ KG
+        J[r:, :r] = -KG
+        J[:r, r:] = -KG.T
+        J[r:, r:] = np.diag(k)
         if self.damped:  # δ̇ also depends on q through V·G'·q
-            J[:, :r] -= f_q * B @ (ct[:, None] * self.speed * self._Gx[self._j])
-        self.time_s += time.perf_counter() - t0
+            CG = (f_q * self.speed * ct)[:, None] * self._Gxk
+            J[:r, :r] += self._Gk.T @ CG
+            J[r:, :r] -= CG
         return J
 
     # -- run set-up -----------------------------------------------------------------------
@@ -212,7 +221,6 @@ class PenaltyContact:
         the rail, y = r(x), ẏ = V·r'(x): F = W at t = 0 on a level rail.
         """
         self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
-        self.time_s = 0.0
         if not self.n_c:
             return
         self._block_size = max(1, min(self.n_steps + 1, ROW_BUFFER // max(1, 2 * self.n_c * self.structure.n)))

@@ -22,6 +22,7 @@ that starts on a sinusoid with the rail's velocity but not its jerk rings with a
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -236,3 +237,17 @@ def test_penalty_coach_converges_to_the_constraint_as_1_over_k(kind: str) -> Non
         order = _order([e[key] for e in errs], k)
         assert np.all(np.abs(order - 1.0) < 0.1), (key, order)
     assert errs[-1]["deck"] < 1e-6  # measured 5.5e-9 (linear, 1e11 N/m) and 1.6e-8 (Hertz, 1e13)
+
+
+def test_damped_linear_penalty_has_an_exact_jacobian() -> None:
+    """With contact damping the law is still linear: one Newton iteration per step shows the Jacobian exact.
+
+    The damper sees δ̇ = G·q̇ + V·G'·q + V·r' − ẏ; with the V·G' term left out of the Jacobian
+    the same run took 17969 iterations in 9000 steps (measured). The
+    damped run also stays within the undamped one's 1/k distance of the constraint.
+    """
+    law = LinearPenalty(1e10, damping=2 * 0.1 * math.sqrt(1e10 * 450.0))  # ζ = 10 % on the 450 kg wheel
+    _, _, _, (c, r) = _sprung_mass_runs([Constraint(), law])
+    assert r.metadata["newton_iterations"] == r.metadata["n_steps"]
+    window = c.t < c.t_leave - 0.02
+    assert _errors(r, c, window)["deck"] < 1e-4

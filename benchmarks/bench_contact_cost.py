@@ -1,0 +1,106 @@
+"""Cost per passage of Hertz contact against the constraint model at the same accuracy (issue 16 target ≤ 2×).
+
+Case: the thesis's §4.2 passage, five 10-DOF coaches over the 3-bay viaduct at 50 m/s
+(built-in scenario ``coaches_3_bay_viaduct``: Rayleigh 2 %, 20 modes, 3 s free vibration)
+on a 0.5 mm / 5 m sinusoidal irregularity, where the wheels stay on. Hertz: C_H from a
+0.46 m wheel on a 0.30 m crown (9.4e10 N/m^1.5), 2 m rail transition at the deck ends.
+
+Accuracy of each model is measured against itself at dt_ref = 125 µs (its own converged
+passage: the two models are different physics, so each is compared with its own limit):
+max |Δ| over the history relative to the peak for deck displacement, deck acceleration and
+car-body acceleration, and relative to the peak of the dynamic part (Q − Q₀) for the contact
+force. For a target accuracy the cheapest step of each model meeting it on every metric is
+taken and the CPU times per passage (best of two, one process, Exudyn system re-used as a
+sweep) are compared.
+
+    PYTHONPATH=. python benchmarks/bench_contact_cost.py [--targets 0.05 0.02 0.01]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+
+import numpy as np
+
+from exudyn_models.backend import ExudynSweep
+from fe_frame.results import Result
+from fe_frame.track.contact import Constraint, Hertz
+from fe_frame.track.irregularity import Sinusoid
+from scenarios.data import BUILTIN_DIR
+from scenarios.files.scenario_file import load_scenario
+
+HERTZ = Hertz.from_geometry(wheel_radius=0.46, rail_profile_radius=0.3, young_modulus=2.1e11, poisson_ratio=0.3,
+                            rail_transition=2.0)
+STEPS = (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4)
+DT_REF = 1.25e-4
+
+
+def errors(r: Result, ref: Result, every: int) -> dict[str, float]:
+    """Max differences on the common time grid (``ref`` sampled every ``every`` steps)."""
+    def rel(a: np.ndarray, b: np.ndarray, scale: float) -> float:
+        return float(np.max(np.abs(a - b)) / scale)
+
+    sub = slice(0, None, every)
+    body = [i for i, n in enumerate(ref.vehicle_dof_names) if n.endswith("body.y")]
+    W = ref.contact_force[:, :1]
+    n = min(r.t.size, ref.t[sub].size)
+    return {
+        "deck u": rel(r.displacement[:, :n], ref.displacement[:, sub][:, :n], np.max(np.abs(ref.displacement))),
+        "deck a": rel(r.acceleration[:, :n], ref.acceleration[:, sub][:, :n], np.max(np.abs(ref.acceleration))),
+        "body a": rel(r.vehicle_acceleration[body, :n], ref.vehicle_acceleration[body][:, sub][:, :n],
+                      np.max(np.abs(ref.vehicle_acceleration[body]))),
+        "force": rel(r.contact_force[:, :n], ref.contact_force[:, sub][:, :n], np.max(np.abs(ref.contact_force - W))),
+    }
+
+
+def cpu_passage(sweep: ExudynSweep, dt: float, repeat: int = 2) -> tuple[float, Result]:
+    best, result = np.inf, None
+    for _ in range(repeat):
+        t0 = time.process_time()
+        result = sweep.run(dt=dt)
+        best = min(best, time.process_time() - t0)
+    return best, result
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--targets", type=float, nargs="+", default=[0.05, 0.02, 0.01])
+    args = ap.parse_args(argv)
+    base = load_scenario(BUILTIN_DIR / "coaches_3_bay_viaduct.toml")
+    base = dataclasses.replace(base, irregularity=Sinusoid(0.5e-3, 5.0))
+    table: dict[str, dict[float, tuple[float, dict[str, float], float]]] = {}
+    for name, law in (("constraint", Constraint()), ("hertz", HERTZ)):
+        sweep = ExudynSweep(dataclasses.replace(base, contact=law))
+        ref = sweep.run(dt=DT_REF)
+        table[name] = {}
+        for dt in STEPS:
+            cpu, r = cpu_passage(sweep, dt)
+            table[name][dt] = (cpu, errors(r, ref, int(round(dt / DT_REF))),
+                               r.metadata["newton_iterations"] / r.metadata["n_steps"])
+    keys = ("deck u", "deck a", "body a", "force")
+    print(f"{'model':<11}{'dt [ms]':>8}{'CPU [s]':>9}{'Newton':>8}" + "".join(f"{k:>10}" for k in keys))
+    for name, rows in table.items():
+        for dt, (cpu, e, it) in rows.items():
+            print(f"{name:<11}{dt * 1e3:8.3g}{cpu:9.2f}{it:8.2f}" + "".join(f"{e[k]:10.2e}" for k in keys))
+    for target in args.targets:
+        pick = {}
+        for name, rows in table.items():
+            ok = [(dt, cpu) for dt, (cpu, e, _) in rows.items() if max(e.values()) <= target]
+            pick[name] = min(ok, key=lambda p: p[1]) if ok else None
+        if pick["constraint"] and pick["hertz"]:
+            (dc, cc), (dh, ch) = pick["constraint"], pick["hertz"]
+            print(f"target {target:.0%}: constraint dt {dc * 1e3:g} ms {cc:.2f} s, "
+                  f"hertz dt {dh * 1e3:g} ms {ch:.2f} s: "
+                  f"ratio {ch / cc:.2f}")
+        else:
+            missing = [k for k, v in pick.items() if v is None]
+            print(f"target {target:.0%}: not reached by {missing} within the steps tried")
+    same = [table["hertz"][dt][0] / table["constraint"][dt][0] for dt in STEPS]
+    print("cost ratio hertz/constraint at equal dt:",
+          " ".join(f"{dt * 1e3:g} ms: {x:.2f}" for dt, x in zip(STEPS, same)))
+
+
+if __name__ == "__main__":
+    main()
