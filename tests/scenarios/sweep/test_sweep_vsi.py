@@ -56,6 +56,11 @@ def test_speed_by_crack_location_sweep_with_comfort(tmp_path: Path) -> None:
         assert all(lvl == comfort_class(a) for lvl, a in zip(levels, accel))
     np.testing.assert_allclose(cols["comfort.a_max_m_s2"],
                                np.max([cols[f"car{k}.body.y.acceleration"] for k in (1, 2, 3)], axis=0))
+    # Wheel unloading ΔQ/Q₀ from each wheel's minimum force; Q₀ = (5750 + 450 kg)·9.81 m/s² (§5.1 oscillator).
+    q0 = (5750.0 + 450.0) * 9.81
+    np.testing.assert_allclose(cols["wheel.max_unloading"],
+                               np.max([(q0 - np.asarray(cols[f"car{k}.wheel.contact_force.min"])) / q0
+                                       for k in (1, 2, 3)], axis=0), rtol=1e-12)
     # The crack at the top-beam centre (point 11) softens the deck mode more than one in a column.
     ds = read_table(tmp_path)
     assert ds["p11.dmf"].dims == ("speed", "crack_point")
