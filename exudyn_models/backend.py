@@ -173,7 +173,8 @@ class ExudynSweep:
                 mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
                 reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
         else:  # free wheels on contact springs (issue 16)
-            self.contact = PenaltyContact(mbs, st, rows, self.train, scenario.irregularity, scenario.contact)
+            self.contact = PenaltyContact(mbs, st, rows, self.train, scenario.irregularity, scenario.contact,
+                                          scenario.train)
         self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)

@@ -42,6 +42,7 @@ from exudyn_models.modal_body import StructureBodies, matrix_container
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.contact import Hertz, LinearPenalty, rail_transition_weight
 from fe_frame.track.irregularity import Irregularity
+from fe_frame.vehicles.train import Train, train_matrices
 
 #: Floats of precomputed rows held at once (steps × wheels × r, for G and G').
 ROW_BUFFER = 2**22
@@ -69,12 +70,14 @@ class PenaltyContact:
         Its contact wheels get a spring each; moving-force axles are `exudyn_models.deck_loads`'.
     irregularity : callable r(x, derivative) or None
     law : LinearPenalty or Hertz
+    vehicles : Train
+        The train ``train`` was built from (its wheel suspension stiffness and damping set the start).
     """
 
     constraint = "none"  # no wheel–rail constraint rows
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, train: TrainBody,
-                 irregularity: Irregularity | None, law: LinearPenalty | Hertz) -> None:
+                 irregularity: Irregularity | None, law: LinearPenalty | Hertz, vehicles: Train) -> None:
         if not isinstance(law, (LinearPenalty, Hertz)):
             raise ValueError(f"PenaltyContact needs a LinearPenalty or Hertz law, got {law!r}")
         self.mbs, self.structure, self.rows, self.train = mbs, structure, rows, train
@@ -86,6 +89,10 @@ class PenaltyContact:
         self.static_loads = np.asarray(train.static_loads, dtype=float)[self.wheels]
         self.delta0 = np.asarray(law.static_compression(self.static_loads), dtype=float)
         self.damped = isinstance(law, LinearPenalty) and law.damping > 0.0
+        tm = train_matrices(vehicles)
+        # Diagonal wheel stiffness and damping of the suspensions (the train's K_ww, C_ww), for the start.
+        self.wheel_stiffness = np.asarray(tm.k_w, dtype=float)[self.wheels]
+        self.wheel_damping = np.asarray(tm.c_w, dtype=float)[self.wheels]
         r, n = structure.n, self.n_c
         # The spring object's coordinates: the structure nodes' (q in node order), then the wheels'.
         perm = np.concatenate(structure.node_coords)
@@ -217,8 +224,15 @@ class PenaltyContact:
     def configure(self, speed: float, x_lead0: float, dt: float, n_steps: int) -> None:
         """Set a run's kinematics, the t = 0 rows and the wheels' initial states (before `Assemble` or a re-run).
 
-        The structure starts undeformed at rest and each wheel at its static compression on
-        the rail, y = r(x), ẏ = V·r'(x): F = W at t = 0 on a level rail.
+        The structure starts undeformed at rest, the car bodies at rest in static equilibrium
+        (z = 0), and each wheel moving with the rail, ẏ = V·r'(x), compressed so that its spring
+        carries what the constraint back end's rail carries at t = 0: the static load, the force
+        that gives the wheel the rail's acceleration and its suspension's pull,
+        F = W + m_w·V²·r''(x) + k_w·y + c_w·ẏ (y = r(x) + δ₀ − δ(F), solved by fixed-point
+        iteration; on a level rail F = W, y = 0). Started at the static compression instead, a
+        wheel on a curved rail rings on its contact spring from t = 0 with an amplitude that no
+        damping removes (measured for a sprung mass starting on a 1 mm crest of a 5 m wave:
+        0.38 of the dynamic contact force, for every C_H from 1e11 to 1e13).
         """
         self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
         if not self.n_c:
@@ -227,7 +241,14 @@ class PenaltyContact:
         self._block = -1
         self.apply(self.mbs, 0)
         x0 = self.wheel_x(0.0)[0, self.wheels]
-        y0, v0 = self._rail(x0, 0), self.speed * self._rail(x0, 1)
+        r0, v0 = self._rail(x0, 0), self.speed * self._rail(x0, 1)
+        # The force the rail must give each wheel at t = 0: its static load, its inertia on the
+        # rail's curvature, and its suspension, stretched by y (the bodies start at rest at z = 0).
+        inertia = self.train.wheel_mass * self.speed**2 * self._rail(x0, 2) + self.wheel_damping * v0
+        y0 = r0.copy()
+        for _ in range(4):  # y and the suspension force depend on each other weakly (k_w ≪ contact stiffness)
+            force = self.static_loads + inertia + self.wheel_stiffness * y0
+            y0 = r0 + self.delta0 - np.asarray(self.law.compression(force), dtype=float)
         nodes = self.train.wheel_nodes
         if len(nodes) == 1:
             self.mbs.SetNodeParameter(nodes[0], "initialCoordinates", y0.tolist())

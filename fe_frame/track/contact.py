@@ -93,6 +93,10 @@ class LinearPenalty:
         """δ₀ = W/k [m] for static wheel loads W [N]."""
         return np.asarray(load, dtype=float) / self.stiffness
 
+    def compression(self, force: np.ndarray | float) -> np.ndarray:
+        """δ [m] at which the spring alone (δ̇ = 0) carries ``force`` [N] (any sign: bilateral)."""
+        return np.asarray(force, dtype=float) / self.stiffness
+
     def force(self, delta: np.ndarray, delta_rate: np.ndarray) -> np.ndarray:
         """Upward rail force on the wheel [N] at compression δ [m] and its rate δ̇ [m/s]."""
         return self.stiffness * np.asarray(delta) + self.damping * np.asarray(delta_rate)
@@ -138,6 +142,10 @@ class Hertz:
     def static_compression(self, load: np.ndarray | float) -> np.ndarray:
         """δ₀ = (W/C_H)^{2/3} [m] for static wheel loads W [N] (≥ 0)."""
         return (np.asarray(load, dtype=float) / self.coefficient) ** (2.0 / 3.0)
+
+    def compression(self, force: np.ndarray | float) -> np.ndarray:
+        """δ = (F/C_H)^{2/3} [m] carrying ``force`` [N]; 0 for F ≤ 0 (the wheel just touches)."""
+        return (np.maximum(np.asarray(force, dtype=float), 0.0) / self.coefficient) ** (2.0 / 3.0)
 
     def force(self, delta: np.ndarray, delta_rate: np.ndarray | None = None) -> np.ndarray:
         """Upward rail force on the wheel [N] at compression δ [m]; zero in tension (δ ≤ 0)."""

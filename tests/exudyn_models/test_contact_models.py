@@ -14,9 +14,10 @@ times the dynamic force from 1e9 to 1e11 N/m); a curvature jump rings with m_w·
 in k (a clamped deck end: 1.7 % of the dynamic force for every k). So the order is measured on
 smooth rails: one sprung mass on the simply supported beam up to the moment it leaves (its
 end has w'' = 0 and the deck is at rest when it enters), and a coach on a clamped cantilever
-for the displacements until its first wheel reaches the free end. No rail irregularity: a wheel
-that starts on a sinusoid with the rail's velocity but not its jerk rings with an amplitude
-∝ k^{−1/2} (measured: the contact force error then fell only 4.7× per decade).
+for the displacements until its first wheel reaches the free end. No rail irregularity on the
+beam: a wheel starts on the rail consistent in height, velocity and acceleration
+(`test_start_on_a_curved_rail_is_consistent`) but not in jerk, and on a sinusoid that rings with
+an amplitude ∝ k^{−1/2} (measured: the contact force error then fell only 4.7× per decade).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ from fe_frame.solver.reference import run_reference
 from fe_frame.structure.frames import Cantilever
 from fe_frame.structure.library import structure_by_name
 from fe_frame.track.contact import Constraint, Hertz, LinearPenalty
+from fe_frame.track.irregularity import Sinusoid
 from fe_frame.track.joints import DippedJoint, RailStep
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.models import GRAVITY, SprungMass
@@ -251,3 +253,29 @@ def test_damped_linear_penalty_has_an_exact_jacobian() -> None:
     assert r.metadata["newton_iterations"] == r.metadata["n_steps"]
     window = c.t < c.t_leave - 0.02
     assert _errors(r, c, window)["deck"] < 1e-4
+
+
+def test_start_on_a_curved_rail_is_consistent() -> None:
+    """A wheel starting on a crest of the irregularity carries at t = 0 what the constraint's rail carries.
+
+    F(0) = W + m_w·V²·r''(x₀) + k_s·(y_w − y_b) (the bodies start at rest at z = 0, the wheel on
+    the rail): started at its static compression instead, the wheel rang on its spring with 0.38
+    of the dynamic force whatever C_H. Measured over 0.4 s on the rigid approach track (1 mm,
+    5 m wave, crest at x₀, 40 m/s): errors 1.3e-3, 2.8e-4, 5.7e-5 of the dynamic force for
+    C_H = 1e11, 1e12, 1e13 (order 1.0 in k_lin).
+    """
+    model = _model("neves_beam")
+    vehicle = SprungMass(Mv=5750.0, kv=1595e3, mw=450.0)
+    sc = Scenario(model.structure, Train.of(vehicle, 1), speed=40.0, dt=1e-4,
+                  irregularity=Sinusoid(1e-3, 5.0, math.pi / 2), entry=-20.0, t_end=0.4, name="crest start")
+    reduced = model.reduced(3)
+    c, *runs = [ExudynSweep(dataclasses.replace(sc, contact=law), model=model, reduced=reduced).run()
+                for law in (Constraint(), Hertz(1e11), Hertz(1e12))]
+    W = (vehicle.Mv + vehicle.mw) * GRAVITY
+    r2 = -1e-3 * (2 * math.pi / 5.0) ** 2  # r'' at the crest
+    assert c.contact_force[0, 0] == pytest.approx(W + vehicle.mw * 40.0**2 * r2 + vehicle.kv * 1e-3, rel=1e-9)
+    dyn = np.max(np.abs(c.contact_force - c.contact_force[:, :1]))
+    errs = [float(np.max(np.abs(r.contact_force - c.contact_force)) / dyn) for r in runs]
+    assert errs[0] < 3e-3
+    k = [float(Hertz(C).linearised_stiffness(W)) for C in (1e11, 1e12)]
+    assert 0.8 < _order(errs, k)[0] < 1.2
