@@ -3,7 +3,8 @@
 Case: the thesis's §4.2 passage, five 10-DOF coaches over the 3-bay viaduct at 50 m/s
 (built-in scenario ``coaches_3_bay_viaduct``: Rayleigh 2 %, 20 modes, 3 s free vibration)
 on a 0.5 mm / 5 m sinusoidal irregularity, where the wheels stay on. Hertz: C_H from a
-0.46 m wheel on a 0.30 m crown (9.4e10 N/m^1.5), 2 m rail transition at the deck ends.
+0.46 m wheel on a 0.30 m crown (9.4e10 N/m^1.5), 2 m rail transition at the deck ends;
+undamped, and with Hunt–Crossley damping for ζ = 10 % of the wheelset on its contact spring.
 
 Accuracy of each model is measured against itself at dt_ref = 125 µs (its own converged
 passage: the two models are different physics, so each is compared with its own limit):
@@ -33,6 +34,9 @@ from scenarios.files.scenario_file import load_scenario
 
 HERTZ = Hertz.from_geometry(wheel_radius=0.46, rail_profile_radius=0.3, young_modulus=2.1e11, poisson_ratio=0.3,
                             rail_transition=2.0)
+#: The same with Hunt–Crossley damping giving ζ = 10 % to a Lou (2005) wheelset (1780 kg) at its static load.
+W_COACH = 134764.875  # [N], train_matrices of lou2005_coach
+HERTZ_DAMPED = dataclasses.replace(HERTZ, damping=HERTZ.damping_for_ratio(0.1, W_COACH, 1780.0))
 STEPS = (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4)
 DT_REF = 1.25e-4
 
@@ -71,7 +75,7 @@ def main(argv: list[str] | None = None) -> None:
     base = load_scenario(BUILTIN_DIR / "coaches_3_bay_viaduct.toml")
     base = dataclasses.replace(base, irregularity=Sinusoid(0.5e-3, 5.0))
     table: dict[str, dict[float, tuple[float, dict[str, float], float]]] = {}
-    for name, law in (("constraint", Constraint()), ("hertz", HERTZ)):
+    for name, law in (("constraint", Constraint()), ("hertz", HERTZ), ("hertz-ζ10%", HERTZ_DAMPED)):
         sweep = ExudynSweep(dataclasses.replace(base, contact=law))
         ref = sweep.run(dt=DT_REF)
         table[name] = {}
@@ -89,17 +93,18 @@ def main(argv: list[str] | None = None) -> None:
         for name, rows in table.items():
             ok = [(dt, cpu) for dt, (cpu, e, _) in rows.items() if max(e.values()) <= target]
             pick[name] = min(ok, key=lambda p: p[1]) if ok else None
-        if pick["constraint"] and pick["hertz"]:
-            (dc, cc), (dh, ch) = pick["constraint"], pick["hertz"]
-            print(f"target {target:.0%}: constraint dt {dc * 1e3:g} ms {cc:.2f} s, "
-                  f"hertz dt {dh * 1e3:g} ms {ch:.2f} s: "
-                  f"ratio {ch / cc:.2f}")
-        else:
-            missing = [k for k, v in pick.items() if v is None]
-            print(f"target {target:.0%}: not reached by {missing} within the steps tried")
-    same = [table["hertz"][dt][0] / table["constraint"][dt][0] for dt in STEPS]
-    print("cost ratio hertz/constraint at equal dt:",
-          " ".join(f"{dt * 1e3:g} ms: {x:.2f}" for dt, x in zip(STEPS, same)))
+        for name in ("hertz", "hertz-ζ10%"):
+            if pick["constraint"] and pick[name]:
+                (dc, cc), (dh, ch) = pick["constraint"], pick[name]
+                print(f"target {target:.0%}: constraint dt {dc * 1e3:g} ms {cc:.2f} s, "
+                      f"{name} dt {dh * 1e3:g} ms {ch:.2f} s: ratio {ch / cc:.2f}")
+            else:
+                missing = [k for k in ("constraint", name) if pick[k] is None]
+                print(f"target {target:.0%}: not reached by {missing} within the steps tried")
+    for name in ("hertz", "hertz-ζ10%"):
+        same = [table[name][dt][0] / table["constraint"][dt][0] for dt in STEPS]
+        print(f"cost ratio {name}/constraint at equal dt:",
+              " ".join(f"{dt * 1e3:g} ms: {x:.2f}" for dt, x in zip(STEPS, same)))
 
 
 if __name__ == "__main__":

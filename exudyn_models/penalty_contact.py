@@ -88,7 +88,7 @@ class PenaltyContact:
         self.n_c = int(self.wheels.size)
         self.static_loads = np.asarray(train.static_loads, dtype=float)[self.wheels]
         self.delta0 = np.asarray(law.static_compression(self.static_loads), dtype=float)
-        self.damped = isinstance(law, LinearPenalty) and law.damping > 0.0
+        self.damped = law.damping > 0.0  # δ̇ enters the law (linear damper or Hunt–Crossley)
         tm = train_matrices(vehicles)
         # Diagonal wheel stiffness and damping of the suspensions (the train's K_ww, C_ww), for the start.
         self.wheel_stiffness = np.asarray(tm.k_w, dtype=float)[self.wheels]
@@ -205,9 +205,13 @@ class PenaltyContact:
         block by block; the damper's V·G'·q term adds −f_q·B·diag(∂F/∂δ̇)·V·G' to the q columns.
         """
         r = self.structure.n
-        delta, _ = self._compression(np.asarray(q), None)
-        kt, ct = self.law.tangent(delta)
-        k = f_q * kt + f_v * ct if self.damped else f_q * kt
+        if self.damped:
+            delta, rate = self._compression(np.asarray(q), np.asarray(q_t))
+            kt, ct = self.law.tangent(delta, rate)
+            k = f_q * kt + f_v * ct
+        else:
+            delta, _ = self._compression(np.asarray(q), None)
+            k = f_q * self.law.tangent(delta)[0]
         KG = k[:, None] * self._Gk  # (n, r)
         J = self._jac
         J[:r, :r] = self._Gk.T @ KG

@@ -101,8 +101,8 @@ class LinearPenalty:
         """Upward rail force on the wheel [N] at compression δ [m] and its rate δ̇ [m/s]."""
         return self.stiffness * np.asarray(delta) + self.damping * np.asarray(delta_rate)
 
-    def tangent(self, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(∂F/∂δ [N/m], ∂F/∂δ̇ [N·s/m]) at δ, shape of δ."""
+    def tangent(self, delta: np.ndarray, delta_rate: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(∂F/∂δ [N/m], ∂F/∂δ̇ [N·s/m]) at δ, shape of δ (constant: the law is linear)."""
         d = np.asarray(delta, dtype=float)
         return np.full_like(d, self.stiffness), np.full_like(d, self.damping)
 
@@ -113,11 +113,14 @@ class LinearPenalty:
 
 @dataclass(frozen=True)
 class Hertz:
-    """Unilateral Hertzian wheel–rail spring F = C_H·max(δ, 0)^{3/2}.
+    """Unilateral Hertzian wheel–rail spring F = C_H·max(δ, 0)^{3/2}, optionally with Hunt–Crossley damping.
 
     The law and its tangent 1.5·C_H·δ^{1/2} are continuous at δ = 0 (the force leaves
     and regains the rail without a jump), which is why the Exudyn back end needs no
-    active-set switching for it (exudyn_models.penalty_contact).
+    active-set switching for it (exudyn_models.penalty_contact). With ``damping`` χ > 0 the
+    force is Hunt and Crossley's (1975) F = max(C_H·δ^{3/2}·(1 + χ·δ̇), 0), still continuous at
+    δ = 0 (the damping scales with the contact's own force); at the static load it is a linear
+    damper c = χ·W, a damping ratio ζ = χ·W/(2·√(k_lin·m_w)) of the wheel on its spring.
 
     Parameters
     ----------
@@ -125,15 +128,19 @@ class Hertz:
         C_H [N/m^{3/2}], > 0 (e.g. from `hertz_coefficient`; ≈ 1e11 for steel wheels on rails).
     rail_transition : float
         As for `LinearPenalty`.
+    damping : float
+        χ [s/m], ≥ 0: Hunt–Crossley damping (0: the pure, undamped Hertz spring).
     """
 
     coefficient: float
     rail_transition: float = 0.0
+    damping: float = 0.0
     model = "hertz"
 
     def __post_init__(self) -> None:
         positive("contact.coefficient", self.coefficient)
         non_negative("contact.rail_transition", self.rail_transition)
+        non_negative("contact.damping", self.damping)
 
     @property
     def exponent(self) -> float:
@@ -144,28 +151,42 @@ class Hertz:
         return (np.asarray(load, dtype=float) / self.coefficient) ** (2.0 / 3.0)
 
     def compression(self, force: np.ndarray | float) -> np.ndarray:
-        """δ = (F/C_H)^{2/3} [m] carrying ``force`` [N]; 0 for F ≤ 0 (the wheel just touches)."""
+        """δ = (F/C_H)^{2/3} [m] carrying ``force`` [N] at rest; 0 for F ≤ 0 (the wheel just touches)."""
         return (np.maximum(np.asarray(force, dtype=float), 0.0) / self.coefficient) ** (2.0 / 3.0)
 
-    def force(self, delta: np.ndarray, delta_rate: np.ndarray | None = None) -> np.ndarray:
-        """Upward rail force on the wheel [N] at compression δ [m]; zero in tension (δ ≤ 0)."""
-        return self.coefficient * np.maximum(np.asarray(delta, dtype=float), 0.0) ** 1.5
-
-    def tangent(self, delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(∂F/∂δ [N/m], ∂F/∂δ̇ = 0) at δ."""
+    def force(self, delta: np.ndarray, delta_rate: np.ndarray | float = 0.0) -> np.ndarray:
+        """Upward rail force on the wheel [N] at compression δ [m] and rate δ̇ [m/s]; zero in tension (δ ≤ 0)."""
         d = np.maximum(np.asarray(delta, dtype=float), 0.0)
-        return 1.5 * self.coefficient * np.sqrt(d), np.zeros_like(d)
+        elastic = self.coefficient * d * np.sqrt(d)
+        if not self.damping:
+            return elastic
+        return np.maximum(elastic * (1.0 + self.damping * np.asarray(delta_rate, dtype=float)), 0.0)
+
+    def tangent(self, delta: np.ndarray, delta_rate: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(∂F/∂δ [N/m], ∂F/∂δ̇ [N·s/m]) at δ, δ̇ (zero where the damped force is clipped at 0)."""
+        d = np.maximum(np.asarray(delta, dtype=float), 0.0)
+        kt = 1.5 * self.coefficient * np.sqrt(d)
+        if not self.damping:
+            return kt, np.zeros_like(d)
+        factor = 1.0 + self.damping * np.asarray(delta_rate, dtype=float)
+        on = factor > 0.0
+        return np.where(on, kt * factor, 0.0), np.where(on, self.coefficient * d * np.sqrt(d) * self.damping, 0.0)
 
     def linearised_stiffness(self, load: np.ndarray | float) -> np.ndarray:
         """∂F/∂δ at static load W [N]: 1.5·C_H^{2/3}·W^{1/3} [N/m]."""
         return 1.5 * self.coefficient ** (2.0 / 3.0) * np.asarray(load, dtype=float) ** (1.0 / 3.0)
 
+    def damping_for_ratio(self, zeta: float, load: float, wheel_mass: float) -> float:
+        """χ [s/m] giving damping ratio ``zeta`` to a wheel of ``wheel_mass`` [kg] at static ``load`` [N]."""
+        return float(2.0 * zeta * np.sqrt(self.linearised_stiffness(load) * wheel_mass) / load)
+
     @classmethod
     def from_geometry(cls, *, wheel_radius: float, rail_profile_radius: float, young_modulus: float,
-                      poisson_ratio: float, rail_transition: float = 0.0) -> Hertz:
+                      poisson_ratio: float, rail_transition: float = 0.0, damping: float = 0.0) -> Hertz:
         """Hertz law of a wheel of rolling radius R_w on a rail head of crown radius R_r (`hertz_coefficient`)."""
         return cls(hertz_coefficient(wheel_radius=wheel_radius, rail_profile_radius=rail_profile_radius,
-                                     young_modulus=young_modulus, poisson_ratio=poisson_ratio), rail_transition)
+                                     young_modulus=young_modulus, poisson_ratio=poisson_ratio), rail_transition,
+                   damping)
 
 
 ContactLaw = Constraint | LinearPenalty | Hertz
@@ -231,8 +252,9 @@ def contact_law(model: str, **fields: float) -> ContactLaw:
 
     ``"constraint"`` takes no fields; ``"linear"`` takes ``stiffness`` [N/m] and optional
     ``damping`` [N·s/m]; ``"hertz"`` takes ``coefficient`` [N/m^{3/2}], or ``wheel_radius``,
-    ``rail_profile_radius`` [m], ``young_modulus`` [Pa] and ``poisson_ratio``; both free-wheel
-    models take an optional ``rail_transition`` [m] (module docstring).
+    ``rail_profile_radius`` [m], ``young_modulus`` [Pa] and ``poisson_ratio``, and optional
+    Hunt–Crossley ``damping`` [s/m]; both free-wheel models take an optional
+    ``rail_transition`` [m] (module docstring).
 
     Raises
     ------
@@ -241,7 +263,7 @@ def contact_law(model: str, **fields: float) -> ContactLaw:
     """
     allowed = {"constraint": set(), "linear": {"stiffness", "damping", "rail_transition"},
                "hertz": {"coefficient", "wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio",
-                         "rail_transition"}}
+                         "rail_transition", "damping"}}
     if model not in allowed:
         raise ValueError(f"contact.model must be one of {', '.join(map(repr, CONTACT_MODELS))}, got {model!r}")
     extra = sorted(set(fields) - allowed[model])
@@ -264,13 +286,15 @@ def contact_law(model: str, **fields: float) -> ContactLaw:
         if given:
             raise ValueError(f"contact: give coefficient or the geometry ({', '.join(geometry)}), not both "
                              f"(got coefficient and {given[0]})")
-        return Hertz(float(fields["coefficient"]), float(fields.get("rail_transition", 0.0)))
+        return Hertz(float(fields["coefficient"]), float(fields.get("rail_transition", 0.0)),
+                     float(fields.get("damping", 0.0)))
     missing = [k for k in geometry if k not in fields]
     if missing:
         raise ValueError(f"contact.{missing[0]} is missing: the hertz model needs coefficient [N/m^1.5] or "
                          f"all of {', '.join(geometry)}")
     return Hertz.from_geometry(**{k: float(fields[k]) for k in geometry},
-                               rail_transition=float(fields.get("rail_transition", 0.0)))
+                               rail_transition=float(fields.get("rail_transition", 0.0)),
+                               damping=float(fields.get("damping", 0.0)))
 
 
 def rail_transition_weight(x: np.ndarray, deck_length: float, length: float) -> tuple[np.ndarray, np.ndarray]:

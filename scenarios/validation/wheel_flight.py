@@ -15,7 +15,8 @@ It shares nothing with Exudyn: `scipy.integrate.solve_ivp` (DOP853, rtol 1e-11) 
 it piece by piece between the profile's kinks and the contact switches δ = 0, found as
 terminal events, so that every piece has a smooth right-hand side (flight: F = 0; contact:
 the law). The landing force is the value of F at the event δ̇ = 0 (maximum compression)
-after each landing, exact for a law that grows with δ.
+after each landing, exact for a law that grows with δ; with Hunt–Crossley damping (which the
+law may carry) contact means F > 0 and the landing force is F at dF/dt = 0.
 """
 
 from __future__ import annotations
@@ -93,19 +94,31 @@ def wheel_flight(vehicle: SprungMass, law: Hertz | LinearPenalty, profile, *, sp
             return [s[1], (F - W + spring) / m, s[3], -spring / M]
         return f
 
+    chi = law.damping if isinstance(law, Hertz) else 0.0
+
     def gap_event(direction: float):  # noqa: ANN202
-        # Directed, so that a piece starting at δ = 0 (just after a switch) does not stop at once.
+        # The wheel carries load where F > 0: δ > 0 and, with Hunt–Crossley damping, 1 + χ·δ̇ > 0.
+        # The switching function δ·(1 + χ·δ̇) for δ > 0 (δ otherwise) has the sign of F and is
+        # continuous. Directed, so that a piece starting at the switch does not stop at once.
         def gap(t: float, s: np.ndarray) -> float:
-            return compression(t, s)[0]
+            d, dd = compression(t, s)
+            return d * (1.0 + chi * dd) if d > 0.0 else d
 
         gap.terminal = True
         gap.direction = direction
         return gap
 
     def rate(t: float, s: np.ndarray) -> float:
-        return compression(t, s)[1]
+        # dF/dt = ∂F/∂δ·δ̇ + ∂F/∂δ̇·δ̈ (δ̈ = V²·r'' − ÿ_w); from + to −: the force peaks.
+        d, dd = compression(t, s)
+        if not chi or not isinstance(law, Hertz):
+            return dd
+        x = x0 + V * min(max(t, piece[0] + 1e-12), piece[1] - 1e-12)
+        ddd = V**2 * float(profile(x, 2)) - rhs(True)(t, s)[1]
+        kt, ct = law.tangent(d, dd)
+        return float(kt * dd + ct * ddd)
 
-    rate.direction = -1.0  # δ̇ from + to −: maximum compression
+    rate.direction = -1.0
 
     breaks = sorted({0.0, t_end, *[(xk - x0) / V for xk in kinks if 0.0 < (xk - x0) / V < t_end]})
     s = np.zeros(4)
@@ -120,7 +133,7 @@ def wheel_flight(vehicle: SprungMass, law: Hertz | LinearPenalty, profile, *, sp
         if not switched and isinstance(law, Hertz):
             # A new piece of rail: which side of δ = 0 it starts on (at a step the rail leaves at once).
             d, dd = compression(t, s)
-            now = d > 0.0 or (d == 0.0 and dd > 0.0)
+            now = (d > 0.0 and 1.0 + chi * dd > 0.0) or (d == 0.0 and dd > 0.0)
             if now != contact:
                 (land if now else lift).append(t)
                 waiting_peak = now

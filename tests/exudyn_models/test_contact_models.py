@@ -51,6 +51,8 @@ FLIGHT_TOLERANCE = 0.01
 #: A wheel under a light body, so that it leaves the rail at a few mm: body 5 t on 1 MN/m over a 1 t wheel.
 WHEEL = SprungMass(Mv=5000.0, kv=1e6, mw=1000.0, cv=0.0)
 HERTZ = Hertz(1e11)
+#: With Hunt–Crossley damping for ζ = 10 % of the wheel on its spring at the static load (χ = 3.81 s/m).
+HERTZ_DAMPED = Hertz(1e11, damping=HERTZ.damping_for_ratio(0.1, 6000.0 * GRAVITY, 1000.0))
 V = 40.0
 ENTRY = -20.0  # the wheel runs on the rigid approach track, 20 m before the deck
 
@@ -65,27 +67,30 @@ def _model(name: str) -> StructureModel:
     return _MODELS[name]
 
 
-def rigid_rail_run(profile, dt: float, t_end: float = 0.1):  # noqa: ANN001, ANN201
+def rigid_rail_run(profile, dt: float, t_end: float = 0.1, law: Hertz = HERTZ):  # noqa: ANN001, ANN201
     """The wheel on the approach track (a rigid rail) over ``profile``; returns (sweep, result)."""
     model = _model("neves_beam")
     sc = Scenario(model.structure, Train.of(WHEEL, 1), speed=V, dt=dt, irregularity=profile, entry=ENTRY,
-                  t_end=t_end, contact=HERTZ, name="wheel over a rail joint")
+                  t_end=t_end, contact=law, name="wheel over a rail joint")
     sweep = ExudynSweep(sc, model=model, reduced=model.reduced(3))
     return sweep, sweep.run()
 
 
+@pytest.mark.parametrize("law", [HERTZ, HERTZ_DAMPED], ids=["Hertz", "Hertz + Hunt-Crossley 10 %"])
 @pytest.mark.parametrize("profile", [RailStep(ENTRY + 1.0, -2e-3), DippedJoint(ENTRY + 1.0, 3e-3, 0.3)],
                          ids=["2 mm step down", "3 mm dipped joint"])
-def test_flight_and_landing_match_the_independent_model(profile) -> None:  # noqa: ANN001
+def test_flight_and_landing_match_the_independent_model(profile, law: Hertz) -> None:  # noqa: ANN001
     """Every flight time and landing force of the first three flights within 1 % of solve_ivp's.
 
     At dt = 50 µs (≈ 70 steps per Hertz contact period at the landing force) the worst differences
-    measured are 0.3 % (flight time after the step, whose lift-off falls between samples) and
-    0.2 % (landing forces); at 100 µs 0.6 % and 0.3 %.
+    measured are, undamped, 0.3 % (flight time after the step, whose lift-off falls between
+    samples) and 0.2 % (landing forces), at 100 µs 0.6 % and 0.3 %; with damping 0.45 % and 0.2 %
+    (at 100 µs 2.1 % and 0.4 %). Damped, "in the air" means F = 0, which starts before δ = 0
+    where the rail falls away faster than 1/χ.
     """
-    ref = wheel_flight(WHEEL, HERTZ, profile, speed=V, x0=ENTRY, t_end=0.1, kinks=profile.kinks())
-    _, r = rigid_rail_run(profile, 5e-5)
-    w = wheel_contacts(r, train_matrices(Train.of(WHEEL, 1)).static_loads, HERTZ.exponent)[0]
+    ref = wheel_flight(WHEEL, law, profile, speed=V, x0=ENTRY, t_end=0.1, kinks=profile.kinks())
+    _, r = rigid_rail_run(profile, 5e-5, law=law)
+    w = wheel_contacts(r, train_matrices(Train.of(WHEEL, 1)).static_loads, law.exponent)[0]
     n = min(3, len(ref.landing))
     assert len(w.flights) >= n >= 2
     for i in range(n):

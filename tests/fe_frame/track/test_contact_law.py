@@ -142,3 +142,20 @@ def test_rail_transition_weight_is_c2_and_its_derivative() -> None:
     with pytest.raises(ValueError, match="contact.rail_transition must be a finite number >= 0, got -1.0"):
         Hertz(1e11, rail_transition=-1.0)
     assert contact_law("hertz", coefficient=1e11, rail_transition=2.0) == Hertz(1e11, 2.0)
+
+
+def test_hunt_crossley_damping_law_and_tangent() -> None:
+    """F = max(C·δ^{3/2}(1 + χδ̇), 0): continuous at δ = 0, tangents = finite differences, ζ from χ."""
+    law = Hertz(1e11, damping=2.0)
+    assert float(law.force(0.0, 5.0)) == 0.0 and float(law.force(-1e-5, 5.0)) == 0.0
+    assert float(law.force(1e-4, -1.0)) == 0.0  # separating faster than 1/χ: no pull
+    d, v, e = 1e-4, 0.05, 1e-10
+    kt, ct = law.tangent(d, v)
+    assert float(kt) == pytest.approx(float(law.force(d + e, v) - law.force(d - e, v)) / (2 * e), rel=1e-6)
+    assert float(ct) == pytest.approx(float(law.force(d, v + 1e-6) - law.force(d, v - 1e-6)) / 2e-6, rel=1e-6)
+    W, m = 1.2e5, 1780.0
+    chi = law.damping_for_ratio(0.1, W, m)
+    c = chi * W  # linear damper at the static load: ∂F/∂δ̇ = C·δ₀^{3/2}·χ = W·χ
+    assert float(Hertz(1e11, damping=chi).tangent(law.static_compression(W), 0.0)[1]) == pytest.approx(c)
+    assert c / (2 * math.sqrt(float(law.linearised_stiffness(W)) * m)) == pytest.approx(0.1)
+    assert contact_law("hertz", coefficient=1e11, damping=2.0) == law
