@@ -10,7 +10,8 @@ Two cases:
   apart every D = 18 m, EN 1991-2 Table 6.3) at its axle load P = 170 kN, each a 36 m car
   with bogies 18 m apart and 9 m overhangs so that the bogie pitch is D along the whole train;
   ICE 3 suspension, bogie and wheelset masses (fe_frame.vehicles.real_trains); ζ = 1 %
-  (EN 1991-2 Table 6.6, prestressed concrete, L ≥ 20 m); 6 normal modes. Resonance
+  (EN 1991-2 Table 6.6, prestressed concrete, L ≥ 20 m); 4 normal modes (up to 80 Hz, which
+DT resolves; the fifth is at 121 Hz). Resonance
   V = f₁·D = 90 m/s.
 
 Every cell runs twice on the Exudyn back end: with unilateral Hertz contact (C_H from
@@ -95,7 +96,7 @@ def case_scenario(case: str, *, quick: bool = False) -> Scenario:
     if case == "hslm":
         base = load_scenario(CHECK_BUILTIN_DIR / "ss_beam_25m.toml")
         return dataclasses.replace(base, train=Train.of(hslm_like_coach(), 3 if quick else 9), dt=DT,
-                                   damping=Rayleigh(0.01, (1, 2)), free_vibration=0.0 if quick else 0.5, n_modes=6,
+                                   damping=Rayleigh(0.01, (1, 2)), free_vibration=0.0 if quick else 0.5, n_modes=4,
                                    outputs=(), name="hslm")
     raise ValueError(f"case must be 'viaduct' or 'hslm', got {case!r}")
 
@@ -181,11 +182,12 @@ def run(out: str | Path = "out/wheel_unloading", *, quick: bool = False) -> dict
     """Run the maps (``quick``: a 2 × 2 map of one coach on the viaduct), save JSON and PNGs in ``out``."""
     d = Path(out)
     grids = QUICK if quick else FULL
-    results = {case: run_map(case, grid, quick=quick) for case, grid in grids.items()}
     d.mkdir(parents=True, exist_ok=True)
-    (d / "wheel_unloading.json").write_text(json.dumps(results, indent=1, allow_nan=True))
-    for case, res in results.items():
+    results = {}
+    for case, grid in grids.items():  # each case saved as soon as it is done
+        res = results[case] = run_map(case, grid, quick=quick)
         res["figure"] = str(plot_map(res, d / f"wheel_unloading_{case}.png"))
+        (d / "wheel_unloading.json").write_text(json.dumps(results, indent=1, allow_nan=True))
     return results
 
 
