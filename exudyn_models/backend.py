@@ -167,12 +167,14 @@ class ExudynSweep:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        self.train = add_train_body(mbs, scenario.train, separate_wheels=st.n_bodies > 1)
         if scenario.contact.model == "constraint":
+            self.train = add_train_body(mbs, scenario.train,
+                                        separate_wheels=ConstraintContact.separate_wheels(st, constraint))
             self.contact: ConstraintContact | PenaltyContact = ConstraintContact(
                 mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
                 reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
         else:  # free wheels on contact springs (issue 16)
+            self.train = add_train_body(mbs, scenario.train, separate_wheels=PenaltyContact.separate_wheels(st))
             self.contact = PenaltyContact(mbs, st, rows, self.train, scenario.irregularity, scenario.contact,
                                           scenario.train)
         self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
@@ -268,7 +270,7 @@ class ExudynSweep:
         else:
             mbs.AssembleInitializeSystemCoordinates()
         settings = self.settings(n, sc.dt, record_every, timers)
-        t_solve = time.perf_counter()
+        t_solve, cpu_solve = time.perf_counter(), time.process_time()
         try:
             ok = mbs.SolveDynamic(settings)
         except (exu.ExudynError, RuntimeError, ValueError) as exc:
@@ -278,6 +280,7 @@ class ExudynSweep:
         if not ok:
             raise SimulationError(self._failure(sc, "SolveDynamic returned False"))
         self._solve_wall = time.perf_counter() - t_solve
+        self._solve_cpu = time.process_time() - cpu_solve
         solver = mbs.sys["dynamicSolver"]
         return self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall)
 
@@ -332,12 +335,10 @@ class ExudynSweep:
                 "spectral_radius": self.spectral_radius, "scenario": sc.name, "dt_s": sc.dt, "speed_m_s": sc.speed,
                 "n_structure_dofs": self.reduced.n, "n_vehicle_dofs": b.n_z, "n_wheels": b.n_w,
                 "n_steps": n, "newton_iterations": int(solver.it.newtonStepsCount),
-                "n_reseats": self.contact.reseater.n_reseats, "solver_time_s": float(timer.total),
-                "python_s": {"reseat": self.contact.reseater.time_s},
-                "exudyn_timers_s": meta_timers, "contact": self.contact.name, "constraint": self.contact.constraint,
+                "solver_time_s": float(timer.total), "exudyn_timers_s": meta_timers, **self.contact.metadata(),
                 "contact_model": sc.contact.model,
                 "n_bodies": st.n_bodies, "n_unknowns": self.n_unknowns, "wall_time_s": wall,
-                "solve_wall_s": self._solve_wall,
+                "solve_wall_s": self._solve_wall, "solve_cpu_s": self._solve_cpu,
                 **({} if self.selection is None else {
                     "mode_selection_rule": self.selection.rule,
                     "mode_selection_estimated_error": float(self.selection.estimated_error),

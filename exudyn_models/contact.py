@@ -1,5 +1,12 @@
 """Wheel–rail contact model "constraint": every wheel held on the rail by a point constraint.
 
+A contact model is one class with the interface the back end (`exudyn_models.backend`)
+uses: built on the structure bodies, the deck rows and the train body before `Assemble`;
+``configure`` (a run's kinematics and initial states), ``after_assemble``, ``apply``
+(the PreStep of step k), ``contact_force``, ``wheel_x``, ``metadata`` and ``n_c``. Other
+models (e.g. a unilateral penalty contact) can sit beside this one without touching the
+train or structure builders.
+
 Each contact wheel i obeys
 
     y_i − G(x_i(t))·q − r(x_i(t)) = 0,      x_i(t) = x_lead0 + V·t − s_i,
@@ -16,13 +23,16 @@ How the rows reach Exudyn:
 * one structure body (normal modes, one Craig–Bampton body): one
   `ObjectConnectorCoordinateVector` with a row per wheel between the body's coordinates
   (marker 0) and the wheels' node (marker 1), X1·y − X0·q − v_off = 0 with X1 = I, X0 = G
-  written into ``scalingMarker0`` ("scaling", the default up to `SCALING_MAX_COORDS`
-  coordinates) or given by a constraint user function and its Jacobian [−G, I]
-  ("user-function"). Exudyn 1.13 multiplies ``scalingMarker0`` (n_c × r) by its marker's
-  r × r identity Jacobian at every residual, O(n_c·r²), so above a size the user function wins;
-* several bodies (component modes): one connector per (wheel, substructure) on the
-  substructure's coordinates only, active while the wheel is on it (inactive: λ = 0).
-  A wheel's row then touches only the substructure under it.
+  written into ``scalingMarker0`` ("scaling") or given by a constraint user function and
+  its Jacobian [−G, I] ("user-function"). Exudyn 1.13 multiplies ``scalingMarker0``
+  (n_c × r) by its marker's r × r identity Jacobian at every residual, O(n_c·r²), so above
+  a size the user function wins ("auto", `SCALING_MAX_WORK`);
+* several bodies (component modes): a wheel's row is non-zero only on the substructure
+  under it. Either one user-function connector for all wheels on a carrier of all
+  structure nodes ("user-function", the "auto" choice), or one connector per (wheel,
+  substructure) on that substructure's coordinates only, active while the wheel is on it
+  (inactive: λ = 0; "scaling"). The second keeps every connector small, but Exudyn's fixed
+  cost per connector, active or not, grows with wheels × bays.
 
 Where a wheel crosses a point where the rail's height, slope or (at cracked elements)
 curvature jumps, its state is re-seated (`exudyn_models.reseat`).
@@ -37,19 +47,40 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from exudyn_models.deck_rows import DeckRows, deck_branch
-from exudyn_models.modal_body import StructureBodies
+from exudyn_models.modal_body import StructureBodies, matrix_container, zero_jacobian
 from exudyn_models.reseat import Reseater, pieces
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.irregularity import Irregularity
 
-#: "auto" picks "scaling" up to this many coordinates per body, else "user-function".
-SCALING_MAX_COORDS = 60
+#: "auto" picks "scaling" for one body while n_c·r² (wheels × coordinates²) stays below this,
+#: else "user-function". Exudyn's reaction forces of ``scalingMarker0`` cost O(n_c·r²), the user
+#: functions a few Python calls per Newton iteration. Measured (µs per step, scaling / user
+#: function): 4 wheels, r = 5: 11.2 / 23.0; 20 wheels, r = 5: 55.5 / 66.5; 4 wheels, r = 25:
+#: 36.5 / 49.0; 20 wheels, r = 25: 130 / 109; 20 wheels, r = 40: 186 / 118.
+SCALING_MAX_WORK = 6000
 
 #: Floats of precomputed rows held at once (n_steps × n_c × n_loc); beyond it, blocks of steps.
 ROW_BUFFER = 2**22
 
 ConstraintMode = Literal["auto", "scaling", "user-function"]
 CONSTRAINT_MODES: tuple[str, ...] = ("auto", "scaling", "user-function")
+
+
+def resolve_constraint(structure: StructureBodies, constraint: ConstraintMode, n_c: int) -> str:
+    """The constraint route for ``structure``: "scaling" or "user-function" ("auto" picks by size).
+
+    Several bodies: "scaling" is one connector per (wheel, body), "user-function" one
+    connector for all wheels on a carrier of all structure coordinates. "auto" takes the
+    user function there: Exudyn's fixed cost per connector (≈0.7 µs per step each, active or
+    not) made n_c × n_bodies connectors the slower choice (measured in benchmarks/bench_exudyn_speed.py).
+    """
+    if constraint not in CONSTRAINT_MODES:
+        raise ValueError(f"constraint must be one of {CONSTRAINT_MODES}, got {constraint!r}")
+    if constraint != "auto":
+        return constraint
+    if structure.n_bodies > 1:
+        return "user-function"
+    return "scaling" if n_c * structure.n**2 <= SCALING_MAX_WORK else "user-function"
 
 
 class ConstraintContact:
@@ -75,16 +106,23 @@ class ConstraintContact:
 
     name = "constraint"
 
+    @staticmethod
+    def separate_wheels(structure: StructureBodies, constraint: ConstraintMode) -> bool:
+        """Whether the train needs one node per wheel (one connector per wheel and substructure)."""
+        return structure.n_bodies > 1 and constraint == "scaling"
+
+    def metadata(self) -> dict:
+        """What the contact model did in the last run, for `Result.metadata`."""
+        return {"contact": self.name, "constraint": self.constraint, "n_reseats": self.reseater.n_reseats,
+                "python_s": {"reseat": self.reseater.time_s}}
+
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
                  train: TrainBody, irregularity: Irregularity | None, *, reseat_at: np.ndarray,
                  constraint: ConstraintMode = "auto") -> None:
-        if constraint not in CONSTRAINT_MODES:
-            raise ValueError(f"constraint must be one of {CONSTRAINT_MODES}, got {constraint!r}")
-        if constraint == "auto":
-            constraint = "scaling" if structure.n_bodies > 1 or structure.n <= SCALING_MAX_COORDS else "user-function"
-        if structure.n_bodies > 1 and constraint != "scaling":
-            raise ValueError("several structure bodies take constraint = 'scaling' only, got 'user-function'")
+        constraint = resolve_constraint(structure, constraint, int(np.count_nonzero(train.contact)))
         self.constraint = constraint
+        #: One connector per (wheel, body), or one for all wheels.
+        self.per_body = structure.n_bodies > 1 and constraint == "scaling"
         self.mbs, self.structure, self.rows, self.train = mbs, structure, rows, train
         self.element_body = np.asarray(element_body, dtype=int)
         self.wheels = np.flatnonzero(train.contact)  # indices into the train's wheels
@@ -101,18 +139,28 @@ class ConstraintContact:
     # -- Exudyn items ---------------------------------------------------------------------
     def _build(self) -> None:
         mbs, n_c, st = self.mbs, self.n_c, self.structure
-        if st.n_bodies == 1:
+        if not self.per_body:
             wheels = int(mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=self.train.wheel_node)))
             r = st.n
+            marker = st.markers[0]
+            self._carrier_order = np.arange(r)
+            if st.n_bodies > 1:
+                # A carrier with zero matrices bundles all structure nodes for one marker; its
+                # coordinates are the nodes' in node order.
+                carrier = mbs.AddObject(eii.ObjectGenericODE2(
+                    nodeNumbers=list(st.nodes), massMatrix=matrix_container(np.zeros((r, r))),
+                    jacobianUserFunction=zero_jacobian(r), name="structure-carrier"))
+                marker = int(mbs.AddMarker(eii.MarkerObjectODE2Coordinates(objectNumber=carrier)))
+                self._carrier_order = np.concatenate(st.node_coords)
             if self.constraint == "scaling":
                 item = eii.ObjectConnectorCoordinateVector(
-                    markerNumbers=[st.markers[0], wheels], scalingMarker0=np.zeros((n_c, r)),
+                    markerNumbers=[marker, wheels], scalingMarker0=np.zeros((n_c, r)),
                     scalingMarker1=np.eye(n_c), offset=np.zeros(n_c), name="wheel-rail")
             else:
                 # scalingMarker0 only sets the number of equations; the user functions use the
                 # rows and offsets the PreStep copies for the step.
                 item = eii.ObjectConnectorCoordinateVector(
-                    markerNumbers=[st.markers[0], wheels], scalingMarker0=np.zeros((n_c, 1)),
+                    markerNumbers=[marker, wheels], scalingMarker0=np.zeros((n_c, 1)),
                     constraintUserFunction=self._constraint_uf, jacobianUserFunction=self._jacobian_uf,
                     name="wheel-rail")
                 self._jac = np.zeros((n_c, r + n_c))
@@ -176,6 +224,14 @@ class ConstraintContact:
         self._on_any = np.any(on, axis=1).tolist()
         self._change_any = np.any(change, axis=1).tolist()
         self._body = self.element_body[np.clip(branch, 0, self.element_body.size - 1)]
+        if self.structure.n_bodies > 1 and not self.per_body:
+            # Local rows to the carrier's order (a padding -1 goes to a dropped last column).
+            pos = np.full(self.structure.n + 1, self.structure.n)
+            pos[self._carrier_order] = np.arange(self.structure.n)
+            cols = pos[self.rows.element_coords[np.clip(branch, 0, self.element_body.size - 1)]]
+            full = np.zeros(x.shape + (self.structure.n + 1,))
+            np.put_along_axis(full, cols, rows, axis=2)
+            rows = full[..., :-1]
         self._rows = rows
         self._offset = self.reseater.rail(x, 0)
 
@@ -188,7 +244,7 @@ class ConstraintContact:
     def _write(self, j: int) -> None:
         """Copy the rows and offsets of step j of the current block into Exudyn."""
         mbs, con = self.mbs, self.connectors
-        if self.structure.n_bodies == 1:
+        if not self.per_body:
             on = self._on_any[j]
             if self.constraint == "scaling":
                 if on or self._any_on:  # rows off the deck stay zero: no write
@@ -227,11 +283,11 @@ class ConstraintContact:
         self.reseater.reset(self.speed, self.dt)
         if not self.n_c:
             return
-        self._several = self.structure.n_bodies > 1
+        self._several = self.per_body
         self._block_size = max(1, min(self.n_steps + 1, ROW_BUFFER // max(1, self.n_c * self.rows.n_loc)))
         self._block = -1
         self._lam: list[np.ndarray] = []
-        if self.structure.n_bodies > 1:
+        if self.per_body:
             j = self._step(0)
             self._active = self._body[j].copy()
             for i in range(self.n_c):  # a re-used system: every connector back to its t = 0 state
@@ -245,7 +301,7 @@ class ConstraintContact:
         # The structure starts undeformed at rest (q = q̇ = 0): each wheel is at r(x), moving with V·r'(x).
         y0, v0 = self.reseater.rail(x0, 0), self.speed * self.reseater.rail(x0, 1)
         tb = self.train
-        if self.structure.n_bodies == 1:
+        if len(tb.wheel_nodes) == 1:
             self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates", y0.tolist())
             self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates_t", v0.tolist())
         else:
@@ -267,7 +323,7 @@ class ConstraintContact:
             else:
                 idx = np.array([mbs.GetNodeODE2Index(n) for n in nodes], dtype=int)
             self.reseater.wheel_index = idx
-            if st.n_bodies > 1:
+            if self.per_body:
                 self._lam_index = np.array([[mbs.systemData.GetObjectLTGAE(int(c))[0] for c in row]
                                             for row in self.connectors], dtype=int)
 
@@ -301,7 +357,7 @@ class ConstraintContact:
         """
         cf = np.tile(self.train.static_loads[:, None], (1, keep.size))
         if self.n_c:
-            if self.structure.n_bodies == 1:
+            if not self.per_body:
                 lam = np.asarray(self.mbs.GetSensorStoredData(self._sensor))[:, 1:]
                 lam = lam[: keep.size].T.reshape(self.n_c, keep.size)
             else:

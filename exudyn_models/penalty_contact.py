@@ -31,8 +31,6 @@ benchmarks/bench_contact_mechanisms.py). The linear penalty is bilateral (never 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
@@ -46,14 +44,6 @@ from fe_frame.vehicles.train import Train, train_matrices
 
 #: Floats of precomputed rows held at once (steps × wheels × r, for G and G').
 ROW_BUFFER = 2**22
-
-
-@dataclass(frozen=True)
-class NoReseating:
-    """What the back end reports of re-seating for free wheels: none is needed."""
-
-    n_reseats: int = 0
-    time_s: float = 0.0
 
 
 class PenaltyContact:
@@ -76,6 +66,15 @@ class PenaltyContact:
 
     constraint = "none"  # no wheel–rail constraint rows
 
+    @staticmethod
+    def separate_wheels(structure: StructureBodies) -> bool:
+        """Whether the train needs one node per wheel: no, the springs take one node for all or one each."""
+        return False
+
+    def metadata(self) -> dict:
+        """What the contact model did in the last run, for `Result.metadata` (no re-seating: free wheels)."""
+        return {"contact": self.name, "constraint": self.constraint, "n_reseats": 0, "python_s": {}}
+
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, train: TrainBody,
                  irregularity: Irregularity | None, law: LinearPenalty | Hertz, vehicles: Train) -> None:
         if not isinstance(law, (LinearPenalty, Hertz)):
@@ -83,7 +82,6 @@ class PenaltyContact:
         self.mbs, self.structure, self.rows, self.train = mbs, structure, rows, train
         self.irregularity, self.law = irregularity, law
         self.name = f"penalty-{law.model}"
-        self.reseater = NoReseating()
         self.wheels = np.flatnonzero(train.contact)
         self.n_c = int(self.wheels.size)
         self.static_loads = np.asarray(train.static_loads, dtype=float)[self.wheels]
