@@ -15,6 +15,29 @@ taken and the CPU times per passage (best of two, one process, Exudyn system re-
 sweep) are compared.
 
     PYTHONPATH=. python benchmarks/bench_contact_cost.py [--targets 0.05 0.02 0.01]
+
+Measured (Exudyn 1.13.6, 2 cores shared with other jobs; CPU s per passage; errors as above):
+
+    model        dt [ms]  CPU   Newton  deck u   deck a   body a   force
+    constraint   4        0.30  1.00    3.0e-3   1.7e-2   1.1e-2   1.6e-2
+                 2        0.40  1.00    7.7e-4   6.9e-3   4.4e-3   6.6e-3
+                 1        0.80  1.00    2.0e-4   3.2e-3   2.1e-3   3.5e-3
+                 0.5      1.59  1.00    5.9e-5   1.4e-3   9.1e-4   3.9e-3
+    hertz        4        0.34  5.35    3.0e-3   1.8e-2   2.6e-3   0.61
+                 2        0.55  3.73    7.4e-4   1.3e-2   6.8e-4   0.37
+                 1        0.99  2.81    1.8e-4   7.2e-3   3.5e-4   0.27
+                 0.5      1.94  2.00    4.4e-5   2.8e-3   1.1e-4   0.12
+                 0.25     4.20  2.00    8.7e-6   7.3e-4   2.2e-5   0.025
+    hertz ζ 10 % 2        0.80  4.03    7.4e-4   2.9e-3   6.5e-4   0.17
+                 1        1.34  3.00    1.8e-4   8.2e-4   1.6e-4   0.050
+                 0.5      2.46  2.02    4.4e-5   2.0e-4   3.9e-5   0.012
+
+At equal dt Hertz costs 1.12–1.38× the constraint (ζ = 10 %: 1.55–2.05×) and is as accurate in
+deck displacement and more accurate in car-body acceleration. Its contact force carries the
+wheelset's oscillation on its Hertz spring (≈ 130 Hz at the static load), which the constraint
+model does not have and which, undamped, rings through the whole passage: resolving it in phase
+to 2.5 % takes dt = 0.25 ms (14× the constraint's cost at its 1.6 % at 4 ms); with ζ = 10 %
+it decays and 5 % takes 1 ms (4.5×), 1.2 % takes 0.5 ms (8×).
 """
 
 from __future__ import annotations

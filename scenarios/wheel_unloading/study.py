@@ -25,6 +25,16 @@ flag (a negative contact force).
 
 Run ``python -m scenarios.wheel_unloading [--quick] [--out DIR]``; figures and
 ``wheel_unloading.json`` go to DIR.
+
+Found (full maps, speeds 30/40–110/120 m/s × amplitudes 0–6 mm): the two models agree on where
+contact is lost — the constraint's force turns negative in 4 (viaduct) and 3 (HSLM-like) of 63
+cells, and the Hertz wheels fly in those and in 2 and 1 neighbouring cells where the
+constraint's ΔQ/Q₀ is already 0.88–0.99 (viaduct: 90 m/s at 6 mm, 100 at ≥ 4, 110 at ≥ 3 mm).
+Below 50 m/s their ΔQ/Q₀ agree within 0.01. At high speed on a smooth rail the Hertz
+unloading is larger (viaduct at 80 m/s, 0 mm: 0.43 against 0.09), and it is reached within
+4 m of a deck end in 51 of the viaduct's 63 cells: the deck-end transition, where the
+constraint model re-seats the wheels (an inelastic impact) and a free wheel rings on its
+spring; those values depend on ``rail_transition``.
 """
 
 from __future__ import annotations
