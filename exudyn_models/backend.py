@@ -31,6 +31,7 @@ from exudyn_models.contact import ConstraintContact, ConstraintMode
 from exudyn_models.deck_loads import MovingLoads
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures
+from exudyn_models.penalty_contact import PenaltyContact
 from exudyn_models.reseat import reseat_nodes
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
@@ -168,11 +169,16 @@ class ExudynSweep:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        self.train = add_train_body(mbs, scenario.train,
-                                    separate_wheels=ConstraintContact.separate_wheels(st, constraint))
-        self.contact = ConstraintContact(
-            mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
-            reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
+        if scenario.contact.model == "constraint":
+            self.train = add_train_body(mbs, scenario.train,
+                                        separate_wheels=ConstraintContact.separate_wheels(st, constraint))
+            self.contact: ConstraintContact | PenaltyContact = ConstraintContact(
+                mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
+                reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
+        else:  # free wheels on contact springs (issue 16)
+            self.train = add_train_body(mbs, scenario.train, separate_wheels=PenaltyContact.separate_wheels(st))
+            self.contact = PenaltyContact(mbs, st, rows, self.train, scenario.irregularity, scenario.contact,
+                                          scenario.train)
         self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
@@ -254,7 +260,9 @@ class ExudynSweep:
         self._dt, self._n, self.error = sc.dt, n, None
         self.loads.configure(sc.speed, x_lead0, sc.dt, n)
         self.contact.configure(sc.speed, x_lead0, sc.dt, n)
-        static_start(self.mbs, self.structure, self.train, self.reduced, sc, x_lead0)
+        if isinstance(self.contact, ConstraintContact):
+            # Free wheels (penalty / Hertz) start on the rail from rest by their own rule (PenaltyContact.configure).
+            static_start(self.mbs, self.structure, self.train, self.reduced, sc, x_lead0)
         if not self._assembled:
             mbs.Assemble()
             self.contact.after_assemble()
@@ -328,6 +336,7 @@ class ExudynSweep:
                 "n_structure_dofs": self.reduced.n, "n_vehicle_dofs": b.n_z, "n_wheels": b.n_w,
                 "n_steps": n, "newton_iterations": int(solver.it.newtonStepsCount),
                 "solver_time_s": float(timer.total), "exudyn_timers_s": meta_timers, **self.contact.metadata(),
+                "contact_model": sc.contact.model,
                 "n_bodies": st.n_bodies, "n_unknowns": self.n_unknowns, "wall_time_s": wall,
                 "solve_wall_s": self._solve_wall, "solve_cpu_s": self._solve_cpu,
                 **({} if self.selection is None else {

@@ -47,6 +47,14 @@ def run_reference(
         or the basis's units; per s²]. For modal contributions, which points cannot give.
     """
     t_wall = time.perf_counter()
+    if scenario.contact.model != "constraint":
+        # The reference is the linear check where wheels stay on: a free wheel on a contact
+        # spring (and a unilateral one above all) is the Exudyn back end's.
+        raise ValueError(
+            f"Scenario {scenario.name!r}: contact model {scenario.contact.model!r} is not run by the reference back "
+            "end, which holds every wheel on the rail (contact model 'constraint'); run it on the exudyn back end "
+            "(vsi run --backend exudyn)"
+        )
     if model is None:
         model = StructureModel.build(scenario.structure, scenario.damping)
     check_element_crossing(scenario, model.min_deck_element())
