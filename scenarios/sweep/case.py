@@ -32,6 +32,7 @@ from fe_frame.post.postprocess import (
     max_static_response,
     speed_parameter,
 )
+from fe_frame.post.wheel_unloading import unloading_ratio
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load_run import is_moving_force_train
@@ -108,7 +109,8 @@ def case_row(
     })
     # Wheel unloading ΔQ/Q₀ = (Q₀ − min Q)/Q₀ over the wheels (> 1: the constraint would pull the wheel down).
     q0 = train_matrices(scenario.train).static_loads
-    row["wheel.max_unloading"] = float(np.max((q0 - result.contact_force.min(axis=1)) / q0)) if q0.size else 0.0
+    row["wheel.max_unloading"] = (float(np.max(unloading_ratio(result.contact_force.min(axis=1), q0))) if q0.size
+                                  else 0.0)
     points = {p.name: p for p in scenario.outputs}
     dmf_points = options.dmf_points
     if dmf_points is None:

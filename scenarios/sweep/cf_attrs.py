@@ -20,6 +20,7 @@ FIXED: dict[str, tuple[str | None, str]] = {
     "backend_run": (None, "back end that ran the case"),
     "comfort.worst": (None, "worst EN 1990 A2 comfort level of the car bodies"),
     "comfort.a_max_m_s2": ("m/s^2", "largest car-body vertical acceleration"),
+    "wheel.max_unloading": ("1", "largest wheel unloading dQ/Q0 = (Q0 - min Q)/Q0 over the wheels"),
     "span_m": ("m", "span L1 of Sv and Lf/L1"),
     "Lf_m": ("m", "distance Lf between the front ends of consecutive vehicles"),
     "Lf_over_L": ("1", "Lf / L1"),
