@@ -84,6 +84,30 @@ class ModalRecursion:
     def n(self) -> int:
         return int(self.omega.size)
 
+    def filters(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The recursion as two 2nd-order IIR filters per mode, p → q and p → q̇ (module notes).
+
+        Returns
+        -------
+        b_q, b_qd : ndarray, shape (r, 3)
+            Numerators adj(I − Φz⁻¹)(G1 + G0 z⁻¹), first and second row.
+        z_q, z_qd : ndarray, shape (r, 2)
+            Initial filter states (transposed direct form of `scipy.signal.lfilter`) per unit
+            p_0 that give the response to G1 p_0 alone at k = 0; minus p_0 times them keeps x_0 = 0.
+        a : ndarray, shape (r, 3)
+            Denominators 1 − tr(Φ) z⁻¹ + det(Φ) z⁻².
+        """
+        f00, f01, f10, f11 = (self.phi[:, i, j] for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
+        g0q, g0v, g1q, g1v = self.g0[:, 0], self.g0[:, 1], self.g1[:, 0], self.g1[:, 1]
+        a = np.stack([np.ones_like(f00), -(f00 + f11), f00 * f11 - f01 * f10], axis=1)
+        b_q = np.stack([g1q, g0q - f11 * g1q + f01 * g1v, -f11 * g0q + f01 * g0v], axis=1)
+        b_qd = np.stack([g1v, g0v + f10 * g1q - f00 * g1v, f10 * g0q - f00 * g0v], axis=1)
+        # A delta of weight p_0 through the numerator adj(I − Φz⁻¹)G1 equals the initial
+        # state (its two coefficients) of the transposed direct form.
+        z_q = np.stack([g1q, -f11 * g1q + f01 * g1v], axis=1)
+        z_qd = np.stack([g1v, f10 * g1q - f00 * g1v], axis=1)
+        return b_q, b_qd, z_q, z_qd, a
+
     def integrate(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, q̇, q̈) at the samples from rest at t = 0 under modal loads ``p``.
 
@@ -105,21 +129,15 @@ class ModalRecursion:
         q = np.zeros_like(p)
         qd = np.zeros_like(p)
         if p.shape[-1] >= 2:
+            b_q, b_qd, z_q, z_qd, a = self.filters()
+            zshape = p.shape[:-2] + (2,)
             for n in range(self.n):
                 pn = p[..., n, :]
-                # e_k: the forcing of x_k, e_0 = 0 (rest at t = 0), e_k = G0 p_{k−1} + G1 p_k.
-                e = np.zeros(pn.shape + (2,))
-                e[..., 1:, :] = pn[..., :-1, None] * self.g0[n] + pn[..., 1:, None] * self.g1[n]
-                f = self.phi[n]
-                a = np.array([1.0, -(f[0, 0] + f[1, 1]), f[0, 0] * f[1, 1] - f[0, 1] * f[1, 0]])
-                # x(z) = adj(I − Φ z⁻¹) e(z) / det(I − Φ z⁻¹): one numerator per state component.
-                e1, e2 = e[..., 0], e[..., 1]
-                u_in = e1.copy()
-                u_in[..., 1:] += -f[1, 1] * e1[..., :-1] + f[0, 1] * e2[..., :-1]
-                v_in = e2.copy()
-                v_in[..., 1:] += f[1, 0] * e1[..., :-1] - f[0, 0] * e2[..., :-1]
-                q[..., n, :] = lfilter([1.0], a, u_in, axis=-1)
-                qd[..., n, :] = lfilter([1.0], a, v_in, axis=-1)
+                p0 = pn[..., :1]
+                # The rest state x_0 = 0 whatever p_0: the filter's initial state cancels the
+                # response to p_0·G1 at k = 0 (what the state update never sees).
+                q[..., n, :] = lfilter(b_q[n], a[n], pn, axis=-1, zi=np.broadcast_to(-p0 * z_q[n], zshape))[0]
+                qd[..., n, :] = lfilter(b_qd[n], a[n], pn, axis=-1, zi=np.broadcast_to(-p0 * z_qd[n], zshape))[0]
         w = self.omega[:, None]
         qdd = p - 2.0 * self.zeta[:, None] * w * qd - w**2 * q
         return q, qd, qdd
