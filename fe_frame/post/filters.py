@@ -5,18 +5,27 @@ EN 1990 A2.4.4.2.1(4)P counts deck accelerations "up to" f_EN = max(30 Hz, 1.5·
 filtered peak (the EN 1991-2 check, the reduction study's metrics, the mode-selection rule,
 the console and summary of a run): zero phase, gain exactly 1 up to the cut-off — a mode at
 f₃, often right at the cut-off, keeps its full amplitude — then a raised-cosine roll-off to
-0 at (1 + transition)·f_cut, applied by FFT on a record extended point-symmetrically at
-both ends (r and r' stay continuous there, so the ends do not ring).
+0 at (1 + transition)·f_cut, applied by FFT on a record extended before its first sample point-symmetrically
+(r and r' stay continuous there, so the start does not ring) and after its last by an even
+mirror. The roll-off's impulse response decays over ~1/(transition·f_cut), so each
+extension is `EXTENSION_DECAYS` such times long (at most the record), and the FFT length
+is the next fast one (zeros past the mirror; they reach the record only through the
+impulse response's tail, ~1e-6 of the signal).
 """
 
 from __future__ import annotations
 
 import numpy as np
+import scipy.fft as sfft
 
 from fe_frame._checks import non_negative, positive
 
 #: Relative width of the raised-cosine roll-off above the cut-off [-].
 TRANSITION = 0.1
+#: Length of each extension of the record in decay times 1/(transition·f_cut) of the
+#: roll-off's impulse response [-] (HSLM passage records move by < 1.2e-6 of their peak, measured
+#: against extensions as long as the record: `tests/fe_frame/post/test_filters.py`).
+EXTENSION_DECAYS = 20.0
 
 
 def filter_gain(f_hz: np.ndarray | float, f_cut: float, *, transition: float = TRANSITION) -> np.ndarray:
@@ -64,8 +73,12 @@ def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: 
     # sharp roll-off would ring it by Gibbs' 9 %). After the last sample: an even mirror. An odd
     # extension there would pin the filtered end to the raw last sample, which carries every
     # mode above the cut-off, and its influence reaches ~1/(transition·f_cut) back into the record.
+    m = n - 1
+    if transition > 0:
+        m = min(m, int(np.ceil(EXTENSION_DECAYS / (transition * f_cut * dt))))
     first = y[..., :1]
-    ext = np.concatenate([2 * first - y[..., :0:-1], y, y[..., -2::-1]], axis=-1)
-    gain = filter_gain(np.fft.rfftfreq(ext.shape[-1], dt), f_cut, transition=transition)
-    out = np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, n=ext.shape[-1], axis=-1)
-    return out[..., n - 1 : 2 * n - 1]
+    ext = np.concatenate([2 * first - y[..., m:0:-1], y, np.flip(y[..., n - 1 - m:n - 1], axis=-1)], axis=-1)
+    n_fft = sfft.next_fast_len(ext.shape[-1], real=True)
+    gain = filter_gain(sfft.rfftfreq(n_fft, dt), f_cut, transition=transition)
+    out = sfft.irfft(sfft.rfft(ext, n=n_fft, axis=-1, workers=-1) * gain, n=n_fft, axis=-1, workers=-1)
+    return out[..., m:m + n]

@@ -60,3 +60,23 @@ def test_lowpass_starts_from_rest():
     out = lowpass(y, dt, 30.0)
     assert np.max(np.abs(out[t < 0.7])) < 1e-3 * np.max(np.abs(y))
     assert np.max(np.abs(out[(t > 1.3) & (t < 2.4)] - y[(t > 1.3) & (t < 2.4)])) < 1e-3
+
+
+def _lowpass_full_extension(y: np.ndarray, dt: float, f_cut: float) -> np.ndarray:
+    """The filter with extensions as long as the record and no padding (numpy's FFT)."""
+    n = y.shape[-1]
+    ext = np.concatenate([2 * y[..., :1] - y[..., :0:-1], y, y[..., -2::-1]], axis=-1)
+    gain = filter_gain(np.fft.rfftfreq(ext.shape[-1], dt), f_cut)
+    return np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, n=ext.shape[-1], axis=-1)[..., n - 1 : 2 * n - 1]
+
+
+def test_short_extensions_and_fast_fft_lengths_change_the_record_only_by_the_impulse_response_tail():
+    """Extensions of EXTENSION_DECAYS/(transition·f_cut) and a padded FFT against the full-length
+    extensions: a record in motion at both ends (a decaying mix of 5, 22, 29.5 and 40 Hz,
+    8 s at 0.84 ms, length 9525 = 3 · 5² · 127) moves by < 2e-6 of its peak (measured 5e-7)."""
+    dt = 0.84e-3
+    t = np.arange(9525) * dt
+    y = np.exp(-0.2 * t) * (np.sin(2 * np.pi * 5 * t + 0.3) + 0.5 * np.sin(2 * np.pi * 22 * t)
+                            + 0.3 * np.cos(2 * np.pi * 29.5 * t) + 0.4 * np.sin(2 * np.pi * 40 * t))
+    ref = _lowpass_full_extension(y, dt, 30.0)
+    assert np.max(np.abs(lowpass(y, dt, 30.0) - ref)) < 2e-6 * np.max(np.abs(ref))
