@@ -173,7 +173,9 @@ def _moving_force_peaks(structure: Structure, trains: list[Train], speeds_kmh: n
     model = StructureModel.build(structure, Modal(zeta, n_keep), n_modes=n_keep)
     modal = MovingLoadModel(model, model.reduced(n_keep), points, static_correction=settings.static_correction)
     pk = sweep_peaks(modal, [axle_set(t) for t in trains], speeds_kmh / 3.6, dt,
-                     free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc))
+                     free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc),
+                     displacement_points=np.arange(n_acc, len(points)), velocity_points=np.arange(0),
+                     acceleration_points=np.arange(n_acc))
     filt = pk.acceleration_filtered[:, :, :n_acc]
     return (filt.max(axis=2), pk.acceleration[:, :, :n_acc].max(axis=2), filt.argmax(axis=2),
             pk.displacement[:, :, n_acc:])

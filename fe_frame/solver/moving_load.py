@@ -192,6 +192,8 @@ class MovingLoadModel:
     # -- runs -------------------------------------------------------------------------------
     def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float, *,
                   f_cut: float | None = None, filtered: np.ndarray | None = None,
+                  displacement: np.ndarray | None = None, velocity: np.ndarray | None = None,
+                  acceleration: np.ndarray | None = None,
                   ) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]]:
         """Output-point histories of moving-force runs, computed in batches.
 
@@ -207,39 +209,53 @@ class MovingLoadModel:
             all) at ``f_cut`` [Hz] with `fe_frame.post.filters.lowpass`, each run on its own
             record. The filter is linear, so it runs on whichever is fewer, the modal
             accelerations or the points' (equal to round-off).
+        displacement, velocity, acceleration : ndarray of int, optional
+            Indices of the output points whose histories of that quantity are computed
+            (default all; an empty array: none). Only the displacement points get the static
+            correction.
 
         Yields
         ------
-        (i, u, v, a, a_f) : int, three ndarrays of shape (n_p, n_t_i), and ndarray (n_f, n_t_i) or None
+        (i, u, v, a, a_f) : int, ndarrays of shapes (n_u, n_t_i), (n_v, n_t_i), (n_a, n_t_i), and (n_f, n_t_i) or None
             Run index into ``runs`` and its displacement (static correction included when
-            enabled), velocity and acceleration at the output points [m, m/s, m/s²], and the
+            enabled), velocity and acceleration at the chosen points [m, m/s, m/s²], and the
             filtered accelerations (None without ``f_cut``). Runs come in batches of
             similar length, not in the order given.
         """
         rec = self.recursion(dt)
         r, n_p = self.n_modes, len(self.outputs)
-        filt = np.arange(n_p) if filtered is None else np.asarray(filtered, dtype=int)
-        rows_f = self.rows[filt]
-        # Modal loads and static corrections from the deck-DOF loads in one product.
-        T = np.hstack([self.basis_deck, self.residual.T])  # (n_dd, r + n_p)
+
+        def chosen(idx: np.ndarray | None) -> np.ndarray:
+            return np.arange(n_p) if idx is None else np.asarray(idx, dtype=int).ravel()
+
+        filt, iu, iv, ia = (chosen(k) for k in (filtered, displacement, velocity, acceleration))
+        rows_f, rows_u, rows_v, rows_a = (self.rows[k] for k in (filt, iu, iv, ia))
+        n_u = iu.size if self.static_correction else 0
+        # Modal loads and the displacement points' static corrections from the deck-DOF loads in one product.
+        T = np.hstack([self.basis_deck, self.residual[iu].T]) if n_u else self.basis_deck  # (n_dd, r + n_u)
         order = np.argsort([run[3] for run in runs], kind="stable")[::-1]
-        per_sample = 2 * (r + n_p) + 6 * r + 3 * n_p
+        per_sample = 5 * r + n_u + iu.size + iv.size + ia.size
         i = 0
         while i < order.size:
             n_max = int(runs[order[i]][3])
             size = max(1, min(order.size - i, BATCH_FLOATS // max(per_sample * n_max, 1)))
             batch = order[i:i + size]
-            PS = np.zeros((size, n_max, r + n_p))
+            p = np.zeros((size, r, n_max))
+            corr = np.zeros((size, n_u, n_max)) if n_u else None
             for b, j in enumerate(batch):
                 axles, V, x0, n_t = runs[j]
-                PS[b, :int(n_t)] = self.deck_loads(axles, V, x0, int(n_t), dt) @ T
-            p = np.ascontiguousarray(PS[:, :, :r].transpose(0, 2, 1))  # (size, r, n_max)
+                n_t = int(n_t)
+                PS = (self.deck_loads(axles, V, x0, n_t, dt) @ T).T  # (r + n_u, n_t)
+                p[b, :, :n_t] = PS[:r]
+                if n_u:
+                    corr[b, :, :n_t] = PS[r:]
             q, qd, qdd = rec.integrate(p)
-            u = self.rows @ q  # (n_p, r) @ (size, r, n_max) -> (size, n_p, n_max)
-            if self.static_correction:
-                u += PS[:, :, r:].transpose(0, 2, 1)
-            v = self.rows @ qd
-            a = self.rows @ qdd
+            del p
+            u = rows_u @ q  # (n_u, r) @ (size, r, n_max) -> (size, n_u, n_max)
+            if n_u:
+                u += corr
+            v = rows_v @ qd if iv.size else np.zeros((size, 0, n_max))
+            a = rows_a @ qdd if ia.size else np.zeros((size, 0, n_max))
             for b, j in enumerate(batch):
                 n_t = int(runs[j][3])
                 a_f = None
@@ -247,6 +263,6 @@ class MovingLoadModel:
                     if rows_f.shape[0] > r:
                         a_f = rows_f @ lowpass(qdd[b, :, :n_t], dt, f_cut)
                     else:
-                        a_f = lowpass(a[b][filt, :n_t], dt, f_cut)
+                        a_f = lowpass(rows_f @ qdd[b, :, :n_t], dt, f_cut)
                 yield int(j), u[b, :, :n_t], v[b, :, :n_t], a[b, :, :n_t], a_f
             i += size

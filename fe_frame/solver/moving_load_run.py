@@ -169,13 +169,19 @@ def sweep_peaks(
     entry: float = 0.0,
     f_cut: float | None = None,
     filtered_points: np.ndarray | None = None,
+    displacement_points: np.ndarray | None = None,
+    velocity_points: np.ndarray | None = None,
+    acceleration_points: np.ndarray | None = None,
 ) -> SweepPeaks:
     """Peaks at ``modal``'s output points of every train of ``trains`` at every speed of ``speeds`` [m/s].
 
     Each run is a `Scenario` with this train, speed, ``dt``, ``entry`` and ``free_vibration``
     (t = 0 with the first axle at ``entry``; the run ends ``free_vibration`` s after the
     last axle has left the deck). ``filtered_points`` (indices of output points, default
-    all) are the points whose accelerations are low-pass filtered (elsewhere NaN).
+    all) are the points whose accelerations are low-pass filtered (elsewhere NaN);
+    ``displacement_points``, ``velocity_points`` and ``acceleration_points`` (default all)
+    those whose peaks of that quantity are computed (elsewhere NaN): only what a caller reads
+    is computed.
     """
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if np.any(speeds <= 0) or not np.all(np.isfinite(speeds)):
@@ -184,7 +190,8 @@ def sweep_peaks(
         raise ValueError(f"entry must be <= 0 m, got {entry!r}")
     L = modal.deck.length
     n_p = len(modal.outputs)
-    filt = np.arange(n_p) if filtered_points is None else np.asarray(filtered_points, dtype=int)
+    filt, iu, iv, ia = (np.arange(n_p) if k is None else np.asarray(k, dtype=int).ravel()
+                        for k in (filtered_points, displacement_points, velocity_points, acceleration_points))
     runs, where = [], []
     for i, ax in enumerate(trains):
         for j, V in enumerate(speeds):
@@ -192,12 +199,20 @@ def sweep_peaks(
             runs.append((ax, float(V), entry + float(ax.s.min()), step_count(t_end, dt) + 1))
             where.append((i, j))
     shape = (len(trains), speeds.size, n_p)
-    out = {k: np.zeros(shape) for k in ("u", "v", "a")}
+    out = {k: np.full(shape, np.nan) for k in ("u", "v", "a")}
     a_f = np.full(shape, np.nan)
     steps = np.zeros(shape[:2], dtype=int)
-    for k, u, v, a, af in modal.histories(runs, dt, f_cut=f_cut, filtered=filt):
+    # Without a filter the "filtered" accelerations are the raw ones, at the filtered points too.
+    ia_all = ia if f_cut is not None else np.union1d(ia, filt)
+    at_filt = np.searchsorted(ia_all, filt)
+    for k, u, v, a, af in modal.histories(runs, dt, f_cut=f_cut, filtered=filt, displacement=iu, velocity=iv,
+                                          acceleration=ia_all):
         i, j = where[k]
-        out["u"][i, j], out["v"][i, j], out["a"][i, j] = (np.max(np.abs(h), axis=1) for h in (u, v, a))
-        a_f[i, j, filt] = np.max(np.abs(a[filt] if af is None else af), axis=1)
-        steps[i, j] = u.shape[1] - 1
+        for key, idx, h in (("u", iu, u), ("v", iv, v), ("a", ia_all, a)):
+            if idx.size:
+                out[key][i, j, idx] = np.max(np.abs(h), axis=1)
+        a_f[i, j, filt] = np.max(np.abs(a[at_filt] if af is None else af), axis=1)
+        steps[i, j] = int(runs[k][3]) - 1
+    if f_cut is None:
+        out["a"][:, :, np.setdiff1d(ia_all, ia)] = np.nan
     return SweepPeaks(out["u"], out["v"], out["a"], a_f, steps)
