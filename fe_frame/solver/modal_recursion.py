@@ -108,7 +108,7 @@ class ModalRecursion:
         z_qd = np.stack([g1v, f10 * g1q - f00 * g1v], axis=1)
         return b_q, b_qd, z_q, z_qd, a
 
-    def integrate(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def integrate(self, p: np.ndarray, *, velocity: bool = True) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         """(q, q̇, q̈) at the samples from rest at t = 0 under modal loads ``p``.
 
         Parameters
@@ -116,31 +116,46 @@ class ModalRecursion:
         p : ndarray, shape (..., r, n_t)
             Modal loads at t_k = k·dt [N/kg for mass-normalised modes]; p[..., 0] acts from
             t = 0 on (the state at t = 0 is zero whatever p_0: a load that is switched on).
+        velocity : bool
+            Return q̇; without it q̇ is None and q̈ comes from its own filter (the equation of
+            motion applied to the filters' coefficients), which saves the q̇ histories.
 
         Returns
         -------
         q, qd, qdd : ndarray, shape (..., r, n_t)
             Modal displacement, velocity and acceleration; q̈_k = p_k − 2ζω q̇_k − ω² q_k
-            (the equation of motion holds at every sample).
+            (the equation of motion holds at every sample, to round-off without ``velocity``).
         """
         p = np.asarray(p, dtype=float)
         if p.ndim < 2 or p.shape[-2] != self.n:
             raise ValueError(f"p must have shape (..., {self.n}, n_t), got {p.shape}")
         q = np.zeros_like(p)
-        qd = np.zeros_like(p)
-        if p.shape[-1] >= 2:
-            b_q, b_qd, z_q, z_qd, a = self.filters()
-            zshape = p.shape[:-2] + (2,)
-            for n in range(self.n):
-                pn = p[..., n, :]
-                p0 = pn[..., :1]
-                # The rest state x_0 = 0 whatever p_0: the filter's initial state cancels the
-                # response to p_0·G1 at k = 0 (what the state update never sees).
-                q[..., n, :] = lfilter(b_q[n], a[n], pn, axis=-1, zi=np.broadcast_to(-p0 * z_q[n], zshape))[0]
-                qd[..., n, :] = lfilter(b_qd[n], a[n], pn, axis=-1, zi=np.broadcast_to(-p0 * z_qd[n], zshape))[0]
+        qd = np.zeros_like(p) if velocity else None
         w = self.omega[:, None]
-        qdd = p - 2.0 * self.zeta[:, None] * w * qd - w**2 * q
-        return q, qd, qdd
+        c = 2.0 * self.zeta[:, None] * w
+        if p.shape[-1] < 2:
+            return q, qd, p - c * (0.0 if qd is None else qd) - w**2 * q
+        b_q, b_qd, z_q, z_qd, a = self.filters()
+        zshape = p.shape[:-2] + (2,)
+
+        def run(b: np.ndarray, z: np.ndarray, pn: np.ndarray) -> np.ndarray:
+            # The rest state x_0 = 0 whatever p_0: the filter's initial state cancels the
+            # response to p_0·G1 at k = 0 (what the state update never sees).
+            return lfilter(b, a[n], pn, axis=-1, zi=np.broadcast_to(-pn[..., :1] * z, zshape))[0]
+
+        if velocity:
+            for n in range(self.n):
+                q[..., n, :] = run(b_q[n], z_q[n], p[..., n, :])
+                qd[..., n, :] = run(b_qd[n], z_qd[n], p[..., n, :])
+            return q, qd, p - c * qd - w**2 * q
+        # q̈ = p − 2ζω q̇ − ω² q, p = lfilter(a, a, p): one more filter with these combinations.
+        b_a = a - c * b_qd - w**2 * b_q
+        z_a = -c * z_qd - w**2 * z_q
+        qdd = np.empty_like(p)
+        for n in range(self.n):
+            q[..., n, :] = run(b_q[n], z_q[n], p[..., n, :])
+            qdd[..., n, :] = run(b_a[n], z_a[n], p[..., n, :])
+        return q, None, qdd
 
     def integrate_states(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(q, q̇) by the state update itself, a Python loop over steps (slow; for checking `integrate`).

@@ -249,7 +249,7 @@ class MovingLoadModel:
                 p[b, :, :n_t] = PS[:r]
                 if n_u:
                     corr[b, :, :n_t] = PS[r:]
-            q, qd, qdd = rec.integrate(p)
+            q, qd, qdd = rec.integrate(p, velocity=bool(iv.size))
             del p
             u = rows_u @ q  # (n_u, r) @ (size, r, n_max) -> (size, n_u, n_max)
             if n_u:

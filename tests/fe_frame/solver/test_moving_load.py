@@ -53,6 +53,11 @@ def test_iir_filter_equals_the_state_update() -> None:
     # Poles within ζωΔt ≈ 1e-4 of the unit circle: the direct-form filter keeps ~1e-11.
     assert np.abs(q - q2).max() < 1e-9 * np.abs(q2).max()
     assert np.abs(qd - qd2).max() < 1e-9 * np.abs(qd2).max()
+    # Without velocities, q̈ comes from its own filter: the equation of motion to round-off.
+    q3, qd3, qdd3 = rec.integrate(p, velocity=False)
+    assert qd3 is None and np.array_equal(q3, q)
+    qdd = rec.integrate(p)[2]
+    assert np.abs(qdd3 - qdd).max() < 1e-10 * np.abs(qdd).max()
 
 
 def test_single_force_matches_frybas_series(model: StructureModel) -> None:
@@ -93,6 +98,14 @@ def test_all_speeds_and_trains_at_once_equal_single_runs(model: StructureModel) 
             np.testing.assert_allclose(pk.displacement[i, j], np.abs(r.displacement).max(1), rtol=1e-12)
             np.testing.assert_allclose(pk.acceleration[i, j], np.abs(r.acceleration).max(1), rtol=1e-12)
             assert pk.n_steps[i, j] == r.t.size - 1
+    # Only the quantities and points asked for (the EN check's choice): the same peaks, NaN elsewhere.
+    few = sweep_peaks(modal, [AxleSet(*_axles(t)) for t in trains], speeds, dt, free_vibration=0.2, f_cut=30.0,
+                      filtered_points=[1], displacement_points=[0], velocity_points=[], acceleration_points=[1])
+    np.testing.assert_allclose(few.displacement[..., 0], pk.displacement[..., 0], rtol=1e-12)
+    np.testing.assert_allclose(few.acceleration[..., 1], pk.acceleration[..., 1], rtol=1e-10)
+    np.testing.assert_allclose(few.acceleration_filtered[..., 1], pk.acceleration_filtered[..., 1], rtol=1e-10)
+    assert np.all(np.isnan(few.velocity)) and np.all(np.isnan(few.displacement[..., 1]))
+    assert np.all(np.isnan(few.acceleration[..., 0])) and np.all(np.isnan(few.acceleration_filtered[..., 0]))
 
 
 def _axles(train: Train) -> tuple[np.ndarray, np.ndarray]:
