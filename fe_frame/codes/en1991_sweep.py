@@ -167,7 +167,7 @@ def _run_vehicles(args: tuple) -> list[tuple]:
 
 def _moving_force_peaks(structure: Structure, trains: list[Train], speeds_kmh: np.ndarray, dt: float, zeta: float,
                         n_keep: int, points: tuple[OutputPoint, ...], n_acc: int, settings: CheckSettings,
-                        f_cut: float) -> tuple[np.ndarray, ...]:
+                        f_cut: float, workers: int = 1) -> tuple[np.ndarray, ...]:
     """(filtered peak |a|, raw peak |a|, index of the filtered peak's point, peak |u| per midspan) of
     every moving-force train at every speed, shapes (n_tr, n_v) and (n_tr, n_v, n_s): the fast path."""
     model = StructureModel.build(structure, Modal(zeta, n_keep), n_modes=n_keep)
@@ -175,7 +175,7 @@ def _moving_force_peaks(structure: Structure, trains: list[Train], speeds_kmh: n
     pk = sweep_peaks(modal, [axle_set(t) for t in trains], speeds_kmh / 3.6, dt,
                      free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc),
                      displacement_points=np.arange(n_acc, len(points)), velocity_points=np.arange(0),
-                     acceleration_points=np.arange(n_acc))
+                     acceleration_points=np.arange(n_acc), workers=workers)
     filt = pk.acceleration_filtered[:, :, :n_acc]
     return (filt.max(axis=2), pk.acceleration[:, :, :n_acc].max(axis=2), filt.argmax(axis=2),
             pk.displacement[:, :, n_acc:])
@@ -209,7 +209,8 @@ def run_check(
         Moving-force trains get ζ + Δζ, trains of vehicle models ζ (Table 6.6 only).
     settings : CheckSettings
     workers : int
-        Processes running passages in parallel (1: in this process).
+        Processes running passages in parallel (1: in this process), moving-force runs
+        (shared among them by `sweep_peaks`) and vehicle-model passages alike.
     progress : callable(done, total), optional
         Called after each passage.
     irregularity : callable r(x, derivative), optional
@@ -252,7 +253,7 @@ def run_check(
     mf = np.flatnonzero(is_mf)
     if mf.size:
         af, ar, k, d = _moving_force_peaks(structure, [trains[names[i]] for i in mf], speeds, dt, z_mf, basis.n_keep,
-                                           points, x_acc.size, settings, basis.cutoff_hz)
+                                           points, x_acc.size, settings, basis.cutoff_hz, workers)
         a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
     tasks = [(i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration, basis.cutoff_hz, x_acc.size,
               irregularity) for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]

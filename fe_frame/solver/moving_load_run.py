@@ -17,8 +17,10 @@ rule the Exudyn back end uses — plus the static correction of the rest.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -172,6 +174,7 @@ def sweep_peaks(
     displacement_points: np.ndarray | None = None,
     velocity_points: np.ndarray | None = None,
     acceleration_points: np.ndarray | None = None,
+    workers: int = 1,
 ) -> SweepPeaks:
     """Peaks at ``modal``'s output points of every train of ``trains`` at every speed of ``speeds`` [m/s].
 
@@ -181,38 +184,74 @@ def sweep_peaks(
     all) are the points whose accelerations are low-pass filtered (elsewhere NaN);
     ``displacement_points``, ``velocity_points`` and ``acceleration_points`` (default all)
     those whose peaks of that quantity are computed (elsewhere NaN): only what a caller reads
-    is computed.
+    is computed. ``workers`` > 1 shares the runs among that many processes (each run's
+    peaks are the same whichever process computes them).
     """
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if np.any(speeds <= 0) or not np.all(np.isfinite(speeds)):
         raise ValueError(f"speeds must be finite and > 0 m/s, got {speeds[~(speeds > 0)][:3]}")
     if entry > 0:
         raise ValueError(f"entry must be <= 0 m, got {entry!r}")
+    if int(workers) != workers or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
     L = modal.deck.length
     n_p = len(modal.outputs)
-    filt, iu, iv, ia = (np.arange(n_p) if k is None else np.asarray(k, dtype=int).ravel()
-                        for k in (filtered_points, displacement_points, velocity_points, acceleration_points))
+    pts = tuple(np.arange(n_p) if k is None else np.asarray(k, dtype=int).ravel()
+                for k in (filtered_points, displacement_points, velocity_points, acceleration_points))
     runs, where = [], []
     for i, ax in enumerate(trains):
         for j, V in enumerate(speeds):
             t_end = (L - entry + ax.length) / V + free_vibration
             runs.append((ax, float(V), entry + float(ax.s.min()), step_count(t_end, dt) + 1))
             where.append((i, j))
+    n_w = min(int(workers), os.cpu_count() or 1, len(runs))
+    if n_w <= 1:
+        peaks = _run_peaks(modal, runs, dt, f_cut, pts)
+    else:
+        # Interleaved by length, so every process gets as many long runs as short ones.
+        order = np.argsort([run[3] for run in runs], kind="stable")
+        shares = [order[w::n_w] for w in range(n_w)]
+        peaks = np.full((4, len(runs), n_p), np.nan)
+        with ProcessPoolExecutor(max_workers=n_w, initializer=_init_worker, initargs=(modal,)) as pool:
+            futures = [pool.submit(_worker_peaks, [runs[k] for k in share], dt, f_cut, pts) for share in shares]
+            for share, fut in zip(shares, futures):
+                peaks[:, share] = fut.result()
     shape = (len(trains), speeds.size, n_p)
-    out = {k: np.full(shape, np.nan) for k in ("u", "v", "a")}
-    a_f = np.full(shape, np.nan)
+    ij = tuple(np.array(where, dtype=int).reshape(-1, 2).T)
+    u, v, a, a_f = (np.full(shape, np.nan) for _ in range(4))
+    for arr, pk in zip((u, v, a, a_f), peaks):
+        arr[ij] = pk
     steps = np.zeros(shape[:2], dtype=int)
+    steps[ij] = [run[3] - 1 for run in runs]
+    return SweepPeaks(u, v, a, a_f, steps)
+
+
+# One model per worker process of `sweep_peaks`, sent once by the pool initializer.
+_WORKER: dict = {}
+
+
+def _init_worker(modal: MovingLoadModel) -> None:
+    _WORKER["modal"] = modal
+
+
+def _worker_peaks(runs: list, dt: float, f_cut: float | None, pts: tuple[np.ndarray, ...]) -> np.ndarray:
+    return _run_peaks(_WORKER["modal"], runs, dt, f_cut, pts)
+
+
+def _run_peaks(modal: MovingLoadModel, runs: list, dt: float, f_cut: float | None,
+               pts: tuple[np.ndarray, ...]) -> np.ndarray:
+    """Peaks (u, v, a, filtered a) of ``runs``, shape (4, n_runs, n_p), NaN where not asked (`sweep_peaks`)."""
+    filt, iu, iv, ia = pts
+    out = np.full((4, len(runs), len(modal.outputs)), np.nan)
     # Without a filter the "filtered" accelerations are the raw ones, at the filtered points too.
     ia_all = ia if f_cut is not None else np.union1d(ia, filt)
     at_filt = np.searchsorted(ia_all, filt)
     for k, u, v, a, af in modal.histories(runs, dt, f_cut=f_cut, filtered=filt, displacement=iu, velocity=iv,
                                           acceleration=ia_all):
-        i, j = where[k]
-        for key, idx, h in (("u", iu, u), ("v", iv, v), ("a", ia_all, a)):
+        for m, idx, h in ((0, iu, u), (1, iv, v), (2, ia_all, a)):
             if idx.size:
-                out[key][i, j, idx] = np.max(np.abs(h), axis=1)
-        a_f[i, j, filt] = np.max(np.abs(a[at_filt] if af is None else af), axis=1)
-        steps[i, j] = int(runs[k][3]) - 1
+                out[m, k, idx] = np.max(np.abs(h), axis=1)
+        out[3, k, filt] = np.max(np.abs(a[at_filt] if af is None else af), axis=1)
     if f_cut is None:
-        out["a"][:, :, np.setdiff1d(ia_all, ia)] = np.nan
-    return SweepPeaks(out["u"], out["v"], out["a"], a_f, steps)
+        out[2][:, np.setdiff1d(ia_all, ia)] = np.nan
+    return out

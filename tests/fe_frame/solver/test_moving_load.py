@@ -106,6 +106,11 @@ def test_all_speeds_and_trains_at_once_equal_single_runs(model: StructureModel) 
     np.testing.assert_allclose(few.acceleration_filtered[..., 1], pk.acceleration_filtered[..., 1], rtol=1e-10)
     assert np.all(np.isnan(few.velocity)) and np.all(np.isnan(few.displacement[..., 1]))
     assert np.all(np.isnan(few.acceleration[..., 0])) and np.all(np.isnan(few.acceleration_filtered[..., 0]))
+    # Runs shared among two processes: the same peaks.
+    two = sweep_peaks(modal, [AxleSet(*_axles(t)) for t in trains], speeds, dt, free_vibration=0.2, f_cut=30.0,
+                      workers=2)
+    for name in ("displacement", "velocity", "acceleration", "acceleration_filtered", "n_steps"):
+        np.testing.assert_array_equal(getattr(two, name), getattr(pk, name))
 
 
 def _axles(train: Train) -> tuple[np.ndarray, np.ndarray]:
