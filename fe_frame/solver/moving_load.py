@@ -123,6 +123,8 @@ class MovingLoadModel:
         self.deck_dofs = np.unique(free)  # (n_dd,) free DOFs the axles load
         loc = np.searchsorted(self.deck_dofs, np.where(deck.dofs >= 0, deck.dofs, self.deck_dofs[0]))
         self._loc = np.where(deck.dofs >= 0, loc, -1)  # (n_el, 4) into deck_dofs, −1: fixed
+        self._free = (self._loc >= 0).astype(float)
+        self._loc_free = np.maximum(self._loc, 0)
         self._le = np.diff(deck.x_start)
         self.basis_deck = np.asarray(reduced.basis[self.deck_dofs])  # (n_dd, r)
         R = model.output_matrix(self.outputs)
@@ -169,25 +171,25 @@ class MovingLoadModel:
         k = np.repeat(np.arange(n_t), counts)
         a = np.repeat(a0 - (np.cumsum(counts) - counts), counts) + np.arange(total)
         x = front[k] - s[a]
-        on = self.deck.on_deck(x)
-        w = np.zeros((total, 4))
-        loc = np.zeros((total, 4), dtype=np.int64)
-        if np.any(on):
-            xo = np.clip(x[on], 0.0, L)
-            e = np.clip(np.searchsorted(self.deck.x_start, xo, side="right") - 1, 0, self._le.size - 1)
-            le = self._le[e]
-            xi = (xo - self.deck.x_start[e]) / le
-            # Hermite functions of `fe_frame.fem.elements.hermite` (values only: the derivatives
-            # it also returns are not needed and would triple the cost of this, the hot loop).
-            xi2 = xi * xi
-            xi3 = xi2 * xi
-            mP = -P[a[on]]  # downward force on an upward-positive deck
-            w[on] = np.stack([1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2)],
-                             axis=-1) * mP[:, None]
-            loc[on] = self._loc[e]
-        w[loc < 0] = 0.0
+        # An axle in the slack but off the deck weighs 0; its clipped position keeps the indices valid.
+        mP = np.where(self.deck.on_deck(x), -P[a], 0.0)  # downward force on an upward-positive deck
+        xo = np.clip(x, 0.0, L)
+        e = np.clip(np.searchsorted(self.deck.x_start, xo, side="right") - 1, 0, self._le.size - 1)
+        le = self._le[e]
+        xi = (xo - self.deck.x_start[e]) / le
+        # Hermite functions of `fe_frame.fem.elements.hermite` (values only: the derivatives
+        # it also returns are not needed and would triple the cost of this, the hot loop).
+        xi2 = xi * xi
+        xi3 = xi2 * xi
+        h3 = 3 * xi2 - 2 * xi3
+        mP = mP[:, None] * self._free[e]  # (total, 4): 0 at fixed DOFs
+        w = np.empty((total, 4))
+        w[:, 0] = mP[:, 0] * (1 - h3)
+        w[:, 1] = mP[:, 1] * le * (xi - 2 * xi2 + xi3)
+        w[:, 2] = mP[:, 2] * h3
+        w[:, 3] = mP[:, 3] * le * (xi3 - xi2)
         indptr = np.concatenate([[0], np.cumsum(4 * counts)])
-        return sp.csr_matrix((w.ravel(), np.maximum(loc, 0).ravel(), indptr), shape=(n_t, self.deck_dofs.size))
+        return sp.csr_matrix((w.ravel(), self._loc_free[e].ravel(), indptr), shape=(n_t, self.deck_dofs.size))
 
     # -- runs -------------------------------------------------------------------------------
     def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float, *,
