@@ -231,6 +231,10 @@ _WORKER: dict = {}
 
 
 def _init_worker(modal: MovingLoadModel) -> None:
+    from threadpoolctl import threadpool_limits
+
+    # The processes share the cores: a BLAS thread pool per process would only oversubscribe them.
+    _WORKER["limits"] = threadpool_limits(1)
     _WORKER["modal"] = modal
 
 
