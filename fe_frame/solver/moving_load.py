@@ -39,8 +39,10 @@ from fe_frame.solver.modal_recursion import ModalRecursion
 #: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the
 #: damping counts as coupling the modes (Rayleigh and modal damping leave ~1e-14 round-off).
 COUPLING_TOLERANCE = 1e-8
-#: Floats held per batch of runs (modal loads, states, histories): ~160 MB.
-BATCH_FLOATS = 20_000_000
+#: Floats held per batch of runs (modal loads, states, histories): ~16 MB. Larger batches
+#: gain nothing (the IIR and the products run per mode or per run anyway) and pay for fresh
+#: pages: 160 MB batches made a cold 57-speed HSLM sweep 2.4x slower.
+BATCH_FLOATS = 2_000_000
 
 
 @dataclass(frozen=True)
