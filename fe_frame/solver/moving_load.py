@@ -39,8 +39,10 @@ from fe_frame.solver.modal_recursion import ModalRecursion
 #: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the
 #: damping counts as coupling the modes (Rayleigh and modal damping leave ~1e-14 round-off).
 COUPLING_TOLERANCE = 1e-8
-#: Floats held per batch of runs (modal loads, states, histories): ~160 MB.
-BATCH_FLOATS = 20_000_000
+#: Floats held per batch of runs (modal loads, states, histories): ~16 MB. Larger batches
+#: gain nothing (the IIR and the products run per mode or per run anyway) and pay for fresh
+#: pages: 160 MB batches made a cold 57-speed HSLM sweep 2.4x slower.
+BATCH_FLOATS = 2_000_000
 
 
 @dataclass(frozen=True)
@@ -123,6 +125,8 @@ class MovingLoadModel:
         self.deck_dofs = np.unique(free)  # (n_dd,) free DOFs the axles load
         loc = np.searchsorted(self.deck_dofs, np.where(deck.dofs >= 0, deck.dofs, self.deck_dofs[0]))
         self._loc = np.where(deck.dofs >= 0, loc, -1)  # (n_el, 4) into deck_dofs, −1: fixed
+        self._free = (self._loc >= 0).astype(float)
+        self._loc_free = np.maximum(self._loc, 0)
         self._le = np.diff(deck.x_start)
         self.basis_deck = np.asarray(reduced.basis[self.deck_dofs])  # (n_dd, r)
         R = model.output_matrix(self.outputs)
@@ -169,29 +173,31 @@ class MovingLoadModel:
         k = np.repeat(np.arange(n_t), counts)
         a = np.repeat(a0 - (np.cumsum(counts) - counts), counts) + np.arange(total)
         x = front[k] - s[a]
-        on = self.deck.on_deck(x)
-        w = np.zeros((total, 4))
-        loc = np.zeros((total, 4), dtype=np.int64)
-        if np.any(on):
-            xo = np.clip(x[on], 0.0, L)
-            e = np.clip(np.searchsorted(self.deck.x_start, xo, side="right") - 1, 0, self._le.size - 1)
-            le = self._le[e]
-            xi = (xo - self.deck.x_start[e]) / le
-            # Hermite functions of `fe_frame.fem.elements.hermite` (values only: the derivatives
-            # it also returns are not needed and would triple the cost of this, the hot loop).
-            xi2 = xi * xi
-            xi3 = xi2 * xi
-            mP = -P[a[on]]  # downward force on an upward-positive deck
-            w[on] = np.stack([1 - 3 * xi2 + 2 * xi3, le * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, le * (xi3 - xi2)],
-                             axis=-1) * mP[:, None]
-            loc[on] = self._loc[e]
-        w[loc < 0] = 0.0
+        # An axle in the slack but off the deck weighs 0; its clipped position keeps the indices valid.
+        mP = np.where(self.deck.on_deck(x), -P[a], 0.0)  # downward force on an upward-positive deck
+        xo = np.clip(x, 0.0, L)
+        e = np.clip(np.searchsorted(self.deck.x_start, xo, side="right") - 1, 0, self._le.size - 1)
+        le = self._le[e]
+        xi = (xo - self.deck.x_start[e]) / le
+        # Hermite functions of `fe_frame.fem.elements.hermite` (values only: the derivatives
+        # it also returns are not needed and would triple the cost of this, the hot loop).
+        xi2 = xi * xi
+        xi3 = xi2 * xi
+        h3 = 3 * xi2 - 2 * xi3
+        mP = mP[:, None] * self._free[e]  # (total, 4): 0 at fixed DOFs
+        w = np.empty((total, 4))
+        w[:, 0] = mP[:, 0] * (1 - h3)
+        w[:, 1] = mP[:, 1] * le * (xi - 2 * xi2 + xi3)
+        w[:, 2] = mP[:, 2] * h3
+        w[:, 3] = mP[:, 3] * le * (xi3 - xi2)
         indptr = np.concatenate([[0], np.cumsum(4 * counts)])
-        return sp.csr_matrix((w.ravel(), np.maximum(loc, 0).ravel(), indptr), shape=(n_t, self.deck_dofs.size))
+        return sp.csr_matrix((w.ravel(), self._loc_free[e].ravel(), indptr), shape=(n_t, self.deck_dofs.size))
 
     # -- runs -------------------------------------------------------------------------------
     def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float, *,
                   f_cut: float | None = None, filtered: np.ndarray | None = None,
+                  displacement: np.ndarray | None = None, velocity: np.ndarray | None = None,
+                  acceleration: np.ndarray | None = None,
                   ) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]]:
         """Output-point histories of moving-force runs, computed in batches.
 
@@ -207,39 +213,53 @@ class MovingLoadModel:
             all) at ``f_cut`` [Hz] with `fe_frame.post.filters.lowpass`, each run on its own
             record. The filter is linear, so it runs on whichever is fewer, the modal
             accelerations or the points' (equal to round-off).
+        displacement, velocity, acceleration : ndarray of int, optional
+            Indices of the output points whose histories of that quantity are computed
+            (default all; an empty array: none). Only the displacement points get the static
+            correction.
 
         Yields
         ------
-        (i, u, v, a, a_f) : int, three ndarrays of shape (n_p, n_t_i), and ndarray (n_f, n_t_i) or None
+        (i, u, v, a, a_f) : int, ndarrays of shapes (n_u, n_t_i), (n_v, n_t_i), (n_a, n_t_i), and (n_f, n_t_i) or None
             Run index into ``runs`` and its displacement (static correction included when
-            enabled), velocity and acceleration at the output points [m, m/s, m/s²], and the
+            enabled), velocity and acceleration at the chosen points [m, m/s, m/s²], and the
             filtered accelerations (None without ``f_cut``). Runs come in batches of
             similar length, not in the order given.
         """
         rec = self.recursion(dt)
         r, n_p = self.n_modes, len(self.outputs)
-        filt = np.arange(n_p) if filtered is None else np.asarray(filtered, dtype=int)
-        rows_f = self.rows[filt]
-        # Modal loads and static corrections from the deck-DOF loads in one product.
-        T = np.hstack([self.basis_deck, self.residual.T])  # (n_dd, r + n_p)
+
+        def chosen(idx: np.ndarray | None) -> np.ndarray:
+            return np.arange(n_p) if idx is None else np.asarray(idx, dtype=int).ravel()
+
+        filt, iu, iv, ia = (chosen(k) for k in (filtered, displacement, velocity, acceleration))
+        rows_f, rows_u, rows_v, rows_a = (self.rows[k] for k in (filt, iu, iv, ia))
+        n_u = iu.size if self.static_correction else 0
+        # Modal loads and the displacement points' static corrections from the deck-DOF loads in one product.
+        T = np.hstack([self.basis_deck, self.residual[iu].T]) if n_u else self.basis_deck  # (n_dd, r + n_u)
         order = np.argsort([run[3] for run in runs], kind="stable")[::-1]
-        per_sample = 2 * (r + n_p) + 6 * r + 3 * n_p
+        per_sample = 5 * r + n_u + iu.size + iv.size + ia.size
         i = 0
         while i < order.size:
             n_max = int(runs[order[i]][3])
             size = max(1, min(order.size - i, BATCH_FLOATS // max(per_sample * n_max, 1)))
             batch = order[i:i + size]
-            PS = np.zeros((size, n_max, r + n_p))
+            p = np.zeros((size, r, n_max))
+            corr = np.zeros((size, n_u, n_max)) if n_u else None
             for b, j in enumerate(batch):
                 axles, V, x0, n_t = runs[j]
-                PS[b, :int(n_t)] = self.deck_loads(axles, V, x0, int(n_t), dt) @ T
-            p = np.ascontiguousarray(PS[:, :, :r].transpose(0, 2, 1))  # (size, r, n_max)
-            q, qd, qdd = rec.integrate(p)
-            u = self.rows @ q  # (n_p, r) @ (size, r, n_max) -> (size, n_p, n_max)
-            if self.static_correction:
-                u += PS[:, :, r:].transpose(0, 2, 1)
-            v = self.rows @ qd
-            a = self.rows @ qdd
+                n_t = int(n_t)
+                PS = (self.deck_loads(axles, V, x0, n_t, dt) @ T).T  # (r + n_u, n_t)
+                p[b, :, :n_t] = PS[:r]
+                if n_u:
+                    corr[b, :, :n_t] = PS[r:]
+            q, qd, qdd = rec.integrate(p, velocity=bool(iv.size))
+            del p
+            u = rows_u @ q  # (n_u, r) @ (size, r, n_max) -> (size, n_u, n_max)
+            if n_u:
+                u += corr
+            v = rows_v @ qd if iv.size else np.zeros((size, 0, n_max))
+            a = rows_a @ qdd if ia.size else np.zeros((size, 0, n_max))
             for b, j in enumerate(batch):
                 n_t = int(runs[j][3])
                 a_f = None
@@ -247,6 +267,6 @@ class MovingLoadModel:
                     if rows_f.shape[0] > r:
                         a_f = rows_f @ lowpass(qdd[b, :, :n_t], dt, f_cut)
                     else:
-                        a_f = lowpass(a[b][filt, :n_t], dt, f_cut)
+                        a_f = lowpass(rows_f @ qdd[b, :, :n_t], dt, f_cut)
                 yield int(j), u[b, :, :n_t], v[b, :, :n_t], a[b, :, :n_t], a_f
             i += size
