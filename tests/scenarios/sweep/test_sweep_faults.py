@@ -9,13 +9,12 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import REPO
 
 from scenarios import parse_sweep, run_sweep
 from scenarios.cli.main import main
 from scenarios.sweep import engine
 from scenarios.sweep.store import DAMAGED, LOCK_NAME, case_file, read_case, sweep_lock
-
-REPO = Path(__file__).resolve().parents[2]
 
 SWEEP = """
 name = "faults"
