@@ -105,7 +105,7 @@ def main(argv: list[str] | None = None) -> None:
         for dt in STEPS:
             cpu, r = cpu_passage(sweep, dt)
             table[name][dt] = (cpu, errors(r, ref, int(round(dt / DT_REF))),
-                               r.metadata["newton_iterations"] / r.metadata["n_steps"])
+                               r.metadata.extras.newton_iterations / r.metadata.n_steps)
     keys = ("deck u", "deck a", "body a", "force")
     print(f"{'model':<11}{'dt [ms]':>8}{'CPU [s]':>9}{'Newton':>8}" + "".join(f"{k:>10}" for k in keys))
     for name, rows in table.items():

@@ -148,14 +148,14 @@ def overhead(quick: bool) -> None:
             t0 = time.process_time()
             res = sweep.run()
             best_e = min(best_e, time.process_time() - t0)
-            best_s = min(best_s, res.metadata["solve_cpu_s"])
-            n = res.metadata["n_steps"]
-            wall, w = bare_run(sc, model, n_modes, n, res.metadata["n_unknowns"])
+            best_s = min(best_s, res.metadata.extras.solve_cpu_s)
+            n = res.metadata.n_steps
+            wall, w = bare_run(sc, model, n_modes, n, res.metadata.extras.n_unknowns)
             best_b = min(best_b, wall)
         diff = np.max(np.abs(w - res.displacement)) / np.max(np.abs(res.displacement))
         print(f"  {coaches} coach(es), {n_modes:>2} modes, dt {dt * 1e3:.2g} ms {best_b / n * 1e6:8.1f} "
               f"{best_s / n * 1e6:9.1f} {best_s / best_b:6.2f} {best_e / n * 1e6:9.1f} {best_e / best_b:6.2f}   "
-              f"{diff:.1e} of the peak, {res.metadata['n_reseats']} re-seats")
+              f"{diff:.1e} of the peak, {res.metadata.extras.contact.n_reseats} re-seats")
     print("  (solve: SolveDynamic of each; run: the back end's whole run() incl. set-up, rows and the Result)")
 
 
@@ -205,7 +205,7 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
     print(f"\n== 2. {label}: {model.system.dofs.n_free} DOFs, 5 coaches at {SPEED} m/s, dt = {dt} s")
     t_ref, ref = best_of(repeat, lambda: run_reference(sc, model=model))
     p_ref = peaks(ref)
-    print(f"  reference (full FE): {t_ref:.2f} s, {ref.metadata['n_steps']} steps")
+    print(f"  reference (full FE): {t_ref:.2f} s, {ref.metadata.n_steps} steps")
     print(f"  {'model':<26} {'r':>4} {'dt':>7} {'build':>7} {'run':>7} {'ref/run':>8} {'ref/(b+r)':>9}  "
           + "  ".join(f"{k[:21]:>21}" for k in EQUAL_ACCURACY))
     found = {}
@@ -243,13 +243,13 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
         report("CMS", f"CMS per bay, ≤ {f:g} Hz", lambda f=f: cms_model(f, True))
         report("CMS as one body", f"CMS ≤ {f:g} Hz, one body", lambda f=f: cms_model(f, False))
     for kind, (name, t_run, t_build, res) in found.items():
-        m = res.metadata
-        ex = m["exudyn_timers_s"] or {}
+        m, x = res.metadata, res.metadata.extras
+        ex = x.exudyn_timers_s
         print(f"  => equal accuracy with {kind}: {name}: reference/Exudyn = {t_ref / t_run:.2f} (run), "
-              f"{t_ref / (t_run + t_build):.2f} (build + run); {t_run / m['n_steps'] * 1e6:.0f} µs/step, "
-              f"{m['n_unknowns']} unknowns, {m['newton_iterations'] / m['n_steps']:.2f} Newton it./step, "
-              f"{m['n_reseats']} re-seats ({m['python_s']['reseat']:.2f} s)"
-              + (", Exudyn timers [µs/step] " + ", ".join(f"{k} {v / m['n_steps'] * 1e6:.0f}" for k, v in ex.items()
+              f"{t_ref / (t_run + t_build):.2f} (build + run); {t_run / m.n_steps * 1e6:.0f} µs/step, "
+              f"{x.n_unknowns} unknowns, {x.newton_iterations / m.n_steps:.2f} Newton it./step, "
+              f"{x.contact.n_reseats} re-seats ({x.contact.python_s['reseat']:.2f} s)"
+              + (", Exudyn timers [µs/step] " + ", ".join(f"{k} {v / m.n_steps * 1e6:.0f}" for k, v in ex.items()
                                                         if v > 0) if ex else ""))
     if not found:
         print("  no model of the ladders reached equal accuracy (* marks metrics outside 0.5 %)")
@@ -272,7 +272,7 @@ def scaling(quick: bool, repeat: int) -> None:
         sweep = ExudynSweep(sc, model=model, substructures=cms)
         t_build = time.process_time() - t0
         t, res = best_of(repeat, sweep.run)
-        n = res.metadata["n_steps"]
+        n = res.metadata.n_steps
         coupled = max(c.size for c in sweep.structure.body_coords)
         print(f"  {bays:>4} {model.system.dofs.n_free:>6} {cms.reduced.n:>5} {sweep.structure.n_bodies:>6} "
               f"{coupled:>7} {dt:7.4f} {t / 2.0:12.2f} {t / n * 1e6:8.0f} {t_build:6.1f}s")

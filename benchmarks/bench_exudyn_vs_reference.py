@@ -87,10 +87,10 @@ def best_of(repeat: int, fn):  # noqa: ANN001, ANN201
 
 
 def where_time_goes(r: Result) -> str:
-    m = r.metadata
-    ex = m["exudyn_timers_s"]
-    total = ex.get("total", m["solver_time_s"]) or 1e-12
-    py = m["python_s"]
+    m = r.metadata.extras
+    ex = m.exudyn_timers_s
+    total = ex.get("total", m.solver_time_s) or 1e-12
+    py = m.contact.python_s
     parts = {
         "factorisation": ex["factorization"], "Jacobian (ODE2 part)": ex["jacobianODE2"],
         "Jacobian (constraints)": ex["jacobianAE"], "constraint residual + Cqᵀλ": ex["AERHS"] + ex["reactionForces"],
@@ -98,9 +98,9 @@ def where_time_goes(r: Result) -> str:
         "  of which re-seating": py["reseat"],
     }
     rows = [f"      {k:<36} {v:7.3f} s  {v / total:6.1%}" for k, v in parts.items()]
-    n = m["n_steps"]
+    n = r.metadata.n_steps
     head = (f"    Exudyn solver {total:.3f} s = {total / n * 1e6:.0f} µs/step over {n} steps, "
-            f"{m['newton_iterations'] / n:.2f} Newton iterations/step, {m['n_reseats']} wheel re-seats")
+            f"{m.newton_iterations / n:.2f} Newton iterations/step, {m.contact.n_reseats} wheel re-seats")
     return "\n".join([head, *rows])
 
 
@@ -109,8 +109,8 @@ def passage(label: str, sc: Scenario, model: StructureModel, ladder: list[int], 
           f"dt = {sc.dt} s")
     t_ref, ref = best_of(repeat, lambda: run_reference(sc, model=model))
     p_ref = peaks(ref)
-    print(f"  reference (full FE, Newmark): {t_ref:.2f} s per passage, {ref.metadata['n_steps']} steps, "
-          f"{t_ref / ref.metadata['n_steps'] * 1e6:.0f} µs/step")
+    print(f"  reference (full FE, Newmark): {t_ref:.2f} s per passage, {ref.metadata.n_steps} steps, "
+          f"{t_ref / ref.metadata.n_steps * 1e6:.0f} µs/step")
     print(f"  {'modes':>5} {'f_max':>7} {'Exudyn':>8} {'ref/Ex':>7}  " + "  ".join(f"{k[:18]:>18}" for k in p_ref))
     first = None
     for n in ladder:
@@ -145,7 +145,7 @@ def scaling(dt: float, repeat: int, quick: bool) -> None:
     print("  vs modes (20-bay mesh, 1 coach = 4 wheels):")
     for n in (10, 20, 40, 80, 160):
         t, r = best_of(repeat, lambda n=n: ExudynSweep(sc, model=model, n_modes=n).run())
-        print(f"    {n:>4} modes: {t / t_end:7.2f} s per simulated s ({t / r.metadata['n_steps'] * 1e6:6.0f} µs/step)")
+        print(f"    {n:>4} modes: {t / t_end:7.2f} s per simulated s ({t / r.metadata.n_steps * 1e6:6.0f} µs/step)")
     print("  vs wheels (3-bay thesis mesh, 20 modes):")
     structure = structure_by_name("table_4_2_viaduct_3_bay")
     model3 = StructureModel.build(structure, DAMPING)
@@ -153,7 +153,7 @@ def scaling(dt: float, repeat: int, quick: bool) -> None:
         sc3, _ = case(structure, coaches, dt, t_end, f"3-bay, {coaches} coaches", 20)
         t, r = best_of(repeat, lambda sc3=sc3: ExudynSweep(sc3, model=model3, n_modes=20).run())
         print(f"    {4 * coaches:>4} wheels: {t / t_end:7.2f} s per simulated s "
-              f"({t / r.metadata['n_steps'] * 1e6:6.0f} µs/step)")
+              f"({t / r.metadata.n_steps * 1e6:6.0f} µs/step)")
 
 
 def main(argv: list[str] | None = None) -> None:

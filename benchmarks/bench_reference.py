@@ -45,9 +45,9 @@ def time_case(bays: int, element_size: float, t_end: float, repeat: int) -> dict
         c0 = time.perf_counter()
         r = run_reference(sc, model=model)
         best = min(best, time.perf_counter() - c0)
-    n = r.metadata["n_steps"]
+    n = r.metadata.n_steps
     return {"bays": bays, "element": element_size, "dofs": model.system.dofs.n_free, "us_per_step": best / n * 1e6,
-            "column_solves": r.metadata["n_column_solves"], "steps": n}
+            "column_solves": r.metadata.extras.n_column_solves, "steps": n}
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -9,9 +9,10 @@ loaded by the static wheel loads plus the dynamic part, contact force = upward r
 on the wheel including the static load.
 
 The parts: the structure (`modal_body`: one body, or one per substructure of a
-component-mode model), the train (`train_body`: one body), the contact model
-(`contact.ConstraintContact`, the wheel–rail constraints with re-seating), the moving
-forces (`deck_loads`), the solver settings (`settings`). The Jacobian is renewed every
+component-mode model), the train (`train_body`: one body), the contact component of the
+scenario's contact law (`contact_models`: `contact.ConstraintContact`, the wheel–rail
+constraints with re-seating, or `penalty_contact.PenaltyContact`, free wheels on a contact
+spring), the moving forces (`deck_loads`), the solver settings (`settings`). The Jacobian is renewed every
 step: the constraint rows change every step, and with the Jacobian kept Exudyn's modified
 Newton needs ≈5 iterations per step and leaves 0.3 % of the peak in deck-acceleration
 histories, against 1 iteration and 0.006 %. A failed solve raises
@@ -27,21 +28,23 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from exudyn_models.contact import ConstraintContact, ConstraintMode
+from exudyn_models.contact import ConstraintMode
+from exudyn_models.contact_models import ContactComponent, ContactSetup, component_for
 from exudyn_models.deck_loads import MovingLoads
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures
-from exudyn_models.penalty_contact import PenaltyContact
-from exudyn_models.reseat import reseat_nodes
+from exudyn_models.run_info import ExudynExtras, exudyn_timers
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
 from exudyn_models.train_body import add_train_body
+from fe_frame.backend import finish
+from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
+from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
-from fe_frame.solver.reference import SimulationError
 from fe_frame.solver.time_grid import step_count
 
 
@@ -104,6 +107,11 @@ class ExudynSweep:
         How the wheel–rail constraint rows reach Exudyn (`exudyn_models.contact`).
     reseat_every_node : bool
         Re-seat wheels at every deck node instead of only where the rail jumps (for checks).
+
+    Raises
+    ------
+    UnsupportedScenarioError
+        If the scenario's contact law has no Exudyn component (`exudyn_models.contact_models`).
     """
 
     def __init__(
@@ -123,6 +131,7 @@ class ExudynSweep:
             raise ValueError(f"spectral_radius must lie in [0, 1], got {spectral_radius!r}")
         if substructures is not None and (reduced is not None or n_modes is not None):
             raise ValueError("give substructures or reduced/n_modes, not both")
+        component = component_for(scenario.contact)
         if model is None:
             model = StructureModel.build(scenario.structure, scenario.damping)
         self.selection = None
@@ -169,16 +178,9 @@ class ExudynSweep:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        if scenario.contact.model == "constraint":
-            self.train = add_train_body(mbs, scenario.train,
-                                        separate_wheels=ConstraintContact.separate_wheels(st, constraint))
-            self.contact: ConstraintContact | PenaltyContact = ConstraintContact(
-                mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
-                reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
-        else:  # free wheels on contact springs (issue 16)
-            self.train = add_train_body(mbs, scenario.train, separate_wheels=PenaltyContact.separate_wheels(st))
-            self.contact = PenaltyContact(mbs, st, rows, self.train, scenario.irregularity, scenario.contact,
-                                          scenario.train)
+        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node)
+        self.train = add_train_body(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
+        self.contact: ContactComponent = component.build(setup, self.train)
         self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
@@ -235,7 +237,7 @@ class ExudynSweep:
         """Run the template at ``speed`` [m/s] (default: the template's) and return its `Result`.
 
         ``timers`` switches Exudyn's CPU timers on; their shares [s] go to
-        ``metadata["exudyn_timers_s"]`` (where the time goes, for the benchmarks).
+        ``metadata.extras.exudyn_timers_s`` (where the time goes, for the benchmarks).
 
         Raises
         ------
@@ -260,8 +262,8 @@ class ExudynSweep:
         self._dt, self._n, self.error = sc.dt, n, None
         self.loads.configure(sc.speed, x_lead0, sc.dt, n)
         self.contact.configure(sc.speed, x_lead0, sc.dt, n)
-        if isinstance(self.contact, ConstraintContact):
-            # Free wheels (penalty / Hertz) start on the rail from rest by their own rule (PenaltyContact.configure).
+        if self.contact.starts_static:
+            # Free wheels (penalty / Hertz) start on the rail by their own rule (PenaltyContact.configure).
             static_start(self.mbs, self.structure, self.train, self.reduced, sc, x_lead0)
         if not self._assembled:
             mbs.Assemble()
@@ -282,7 +284,7 @@ class ExudynSweep:
         self._solve_wall = time.perf_counter() - t_solve
         self._solve_cpu = time.process_time() - cpu_solve
         solver = mbs.sys["dynamicSolver"]
-        return self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall)
+        return finish(self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall), sc, self.model)
 
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")
@@ -317,12 +319,9 @@ class ExudynSweep:
         out = (R @ q[0], R @ q[1], R @ q[2], z, cf)
         if not all(np.all(np.isfinite(a)) for a in out):
             raise SimulationError(f"scenario {sc.name!r}: Exudyn produced non-finite values")
-        timer = solver.timer
-        meta_timers = {}
-        if timer.useTimer:
-            meta_timers = {k: float(getattr(timer, k)) for k in (
-                "total", "factorization", "newtonIncrement", "integrationFormula", "ODE2RHS", "AERHS", "totalJacobian",
-                "jacobianODE2", "jacobianAE", "massMatrix", "reactionForces", "python", "writeSolution", "overhead")}
+        extras = ExudynExtras(self.spectral_radius, int(solver.it.newtonStepsCount), float(solver.timer.total),
+                              self.contact.info(), st.n_bodies, self.n_unknowns, self._solve_wall, self._solve_cpu,
+                              exudyn_timers(solver.timer))
         return Result(
             t=t, point_names=tuple(p.name for p in sc.outputs),
             displacement=out[0], velocity=out[1], acceleration=out[2],
@@ -330,21 +329,12 @@ class ExudynSweep:
             vehicle_displacement=z[0], vehicle_velocity=z[1], vehicle_acceleration=z[2],
             wheel_names=b.wheel_names, wheel_x=wx, contact_force=cf,
             t_leave=t_leave,
-            metadata={
-                "backend": f"exudyn-{self.reduced.kind}-{self.reduced.n}", "integrator": "generalized-alpha",
-                "spectral_radius": self.spectral_radius, "scenario": sc.name, "dt_s": sc.dt, "speed_m_s": sc.speed,
-                "n_structure_dofs": self.reduced.n, "n_vehicle_dofs": b.n_z, "n_wheels": b.n_w,
-                "n_steps": n, "newton_iterations": int(solver.it.newtonStepsCount),
-                "solver_time_s": float(timer.total), "exudyn_timers_s": meta_timers, **self.contact.metadata(),
-                "contact_model": sc.contact.model,
-                "n_bodies": st.n_bodies, "n_unknowns": self.n_unknowns, "wall_time_s": wall,
-                "solve_wall_s": self._solve_wall, "solve_cpu_s": self._solve_cpu,
-                **({} if self.selection is None else {
-                    "mode_selection_rule": self.selection.rule,
-                    "mode_selection_estimated_error": float(self.selection.estimated_error),
-                    "mode_selection_limited_by_time_step": bool(self.selection.limited_by_time_step),
-                }),
-            },
+            metadata=RunMetadata(
+                backend=f"exudyn-{self.reduced.kind}-{self.reduced.n}", scenario=sc.name,
+                integrator="generalized-alpha", dt_s=sc.dt, speed_m_s=sc.speed, n_structure_dofs=self.reduced.n,
+                n_vehicle_dofs=b.n_z, n_wheels=b.n_w, n_steps=n, wall_time_s=wall, contact_model=sc.contact.model,
+                mode_selection=None if self.selection is None else self.selection.info(), extras=extras,
+            ),
         )
 
 
@@ -379,8 +369,16 @@ def run_exudyn(
     Returns
     -------
     Result
-        Same channels as `fe_frame.solver.reference.run_reference`.
+        Same channels as `fe_frame.solver.reference.run_reference`; its metadata's ``extras`` an
+        `exudyn_models.run_info.ExudynExtras`, its plausibility checked (`fe_frame.backend.finish`).
     """
     sweep = ExudynSweep(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
                         spectral_radius=spectral_radius, constraint=constraint, substructures=substructures)
     return sweep.run(record_every=record_every)
+
+
+class ExudynBackend:
+    """The Exudyn back end in the registry (`scenarios.backends`): `run_exudyn`."""
+
+    name = "exudyn"
+    run = staticmethod(run_exudyn)

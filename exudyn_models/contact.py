@@ -1,11 +1,10 @@
 """Wheel–rail contact model "constraint": every wheel held on the rail by a point constraint.
 
-A contact model is one class with the interface the back end (`exudyn_models.backend`)
-uses: built on the structure bodies, the deck rows and the train body before `Assemble`;
+`ConstraintContact` implements the contact-component protocol of the back end
+(`exudyn_models.contact_models.ContactComponent`, registered there for the law "constraint"):
+built on the structure bodies, the deck rows and the train body before `Assemble`;
 ``configure`` (a run's kinematics and initial states), ``after_assemble``, ``apply``
-(the PreStep of step k), ``contact_force``, ``wheel_x``, ``metadata`` and ``n_c``. Other
-models (e.g. a unilateral penalty contact) can sit beside this one without touching the
-train or structure builders.
+(the PreStep of step k), ``contact_force``, ``wheel_x``, ``info`` and ``n_c``.
 
 Each contact wheel i obeys
 
@@ -46,9 +45,10 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
+from exudyn_models.contact_models import ContactInfo, ContactSetup
 from exudyn_models.deck_rows import DeckRows, deck_branch
 from exudyn_models.modal_body import StructureBodies, matrix_container, zero_jacobian
-from exudyn_models.reseat import Reseater, pieces
+from exudyn_models.reseat import Reseater, pieces, reseat_nodes
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.irregularity import Irregularity
 
@@ -105,16 +105,23 @@ class ConstraintContact:
     """
 
     name = "constraint"
+    starts_static = True  # the run starts in the static equilibrium of structure and train (static_start)
 
-    @staticmethod
-    def separate_wheels(structure: StructureBodies, constraint: ConstraintMode) -> bool:
+    @classmethod
+    def separate_wheels(cls, setup: ContactSetup) -> bool:
         """Whether the train needs one node per wheel (one connector per wheel and substructure)."""
-        return structure.n_bodies > 1 and constraint == "scaling"
+        return setup.structure.n_bodies > 1 and setup.constraint == "scaling"
 
-    def metadata(self) -> dict:
-        """What the contact model did in the last run, for `Result.metadata`."""
-        return {"contact": self.name, "constraint": self.constraint, "n_reseats": self.reseater.n_reseats,
-                "python_s": {"reseat": self.reseater.time_s}}
+    @classmethod
+    def build(cls, setup: ContactSetup, train: TrainBody) -> ConstraintContact:
+        """The constraints of ``train``, re-seated where `exudyn_models.reseat.reseat_nodes` says."""
+        reseat_at = reseat_nodes(setup.model.mesh, setup.rows, setup.reduced.K, every_node=setup.reseat_every_node)
+        return cls(setup.mbs, setup.structure, setup.rows, setup.element_body, train, setup.scenario.irregularity,
+                   reseat_at=reseat_at, constraint=setup.constraint)
+
+    def info(self) -> ContactInfo:
+        """What the contact model did in the last run, for the run's metadata."""
+        return ContactInfo(self.name, self.constraint, self.reseater.n_reseats, {"reseat": self.reseater.time_s})
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
                  train: TrainBody, irregularity: Irregularity | None, *, reseat_at: np.ndarray,

@@ -1,8 +1,9 @@
 """Wheels as free masses on a contact spring: the linear penalty and the unilateral Hertz contact.
 
-Where `exudyn_models.contact.WheelRailContact` holds each wheel on the rail by a
+Where `exudyn_models.contact.ConstraintContact` holds each wheel on the rail by a
 constraint, here each wheel is a free mass pressed on the rail by the contact law of the
-scenario (`fe_frame.track.contact`): with δ_i the compression of wheel i,
+scenario (any `fe_frame.track.contact_law.FreeWheelLaw`; built in: `fe_frame.track.contact`'s
+LinearPenalty and Hertz): with δ_i the compression of wheel i,
 
     δ_i = δ₀_i + G(x_i)·q + r(x_i) − y_i,   δ̇_i = G·q̇ + V·G'·q + V·r'(x_i) − ẏ_i,
 
@@ -35,10 +36,12 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
+from exudyn_models.contact_models import ContactInfo, ContactSetup
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, matrix_container
 from exudyn_models.train_body import TrainBody
-from fe_frame.track.contact import Hertz, LinearPenalty, rail_transition_weight
+from fe_frame.track.contact import rail_transition_weight
+from fe_frame.track.contact_law import FreeWheelLaw
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.train import Train, train_matrices
 
@@ -59,26 +62,35 @@ class PenaltyContact:
     train : TrainBody
         Its contact wheels get a spring each; moving-force axles are `exudyn_models.deck_loads`'.
     irregularity : callable r(x, derivative) or None
-    law : LinearPenalty or Hertz
+    law : FreeWheelLaw
+        E.g. `fe_frame.track.contact.LinearPenalty` or `Hertz`.
     vehicles : Train
         The train ``train`` was built from (its wheel suspension stiffness and damping set the start).
     """
 
     constraint = "none"  # no wheel–rail constraint rows
+    starts_static = False  # `configure` starts each wheel on its spring
 
-    @staticmethod
-    def separate_wheels(structure: StructureBodies) -> bool:
+    @classmethod
+    def separate_wheels(cls, setup: ContactSetup) -> bool:
         """Whether the train needs one node per wheel: no, the springs take one node for all or one each."""
         return False
 
-    def metadata(self) -> dict:
-        """What the contact model did in the last run, for `Result.metadata` (no re-seating: free wheels)."""
-        return {"contact": self.name, "constraint": self.constraint, "n_reseats": 0, "python_s": {}}
+    @classmethod
+    def build(cls, setup: ContactSetup, train: TrainBody) -> PenaltyContact:
+        """The contact springs of ``train`` under the scenario's law."""
+        sc = setup.scenario
+        return cls(setup.mbs, setup.structure, setup.rows, train, sc.irregularity, sc.contact, sc.train)
+
+    def info(self) -> ContactInfo:
+        """What the contact model did in the last run, for the run's metadata (no re-seating: free wheels)."""
+        return ContactInfo(self.name, self.constraint)
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, train: TrainBody,
-                 irregularity: Irregularity | None, law: LinearPenalty | Hertz, vehicles: Train) -> None:
-        if not isinstance(law, (LinearPenalty, Hertz)):
-            raise ValueError(f"PenaltyContact needs a LinearPenalty or Hertz law, got {law!r}")
+                 irregularity: Irregularity | None, law: FreeWheelLaw, vehicles: Train) -> None:
+        if not isinstance(law, FreeWheelLaw):
+            raise ValueError(f"PenaltyContact needs a free-wheel contact law (fe_frame.track.contact_law."
+                             f"FreeWheelLaw: force, tangent, compression, ...), got {law!r}")
         self.mbs, self.structure, self.rows, self.train = mbs, structure, rows, train
         self.irregularity, self.law = irregularity, law
         self.name = f"penalty-{law.model}"

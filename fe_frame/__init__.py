@@ -25,6 +25,7 @@ from fe_frame.codes.en1990 import acceleration_cutoff_hz, comfort_level
 from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
 from fe_frame.codes.en1991_sweep import run_check
 from fe_frame.codes.hslm import HSLM_A, hslm_trains
+from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import Modes, participation, solve_modes
@@ -43,8 +44,9 @@ from fe_frame.reduction.mode_selection import ModeSelection
 from fe_frame.reduction.mode_selection import select as select_reduced_model
 from fe_frame.reduction.reduced_model import ReducedModel, craig_bampton, modal_reduction
 from fe_frame.results import Result
+from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import SimulationError, run_reference
+from fe_frame.solver.reference import run_reference
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.library import NAMES as STRUCTURE_NAMES
 from fe_frame.structure.library import crack_at_point, structure_by_name
@@ -65,9 +67,9 @@ __all__ = [
     "__version__",
     "HSLM_A", "STRUCTURE_NAMES", "VEHICLE_NAMES",
     "BogieCoach", "Cantilever", "CheckResult", "CheckSettings", "Crack", "DippedJoint", "Modal", "ModeSelection",
-    "Modes", "MovingForce", "OutputPoint", "PlaneFrame", "Ramp", "Rayleigh", "ReducedModel", "Result", "Scenario",
-    "Section", "SimplySupportedBeam", "SimulationError", "Sinusoid", "SprungMass", "Step", "Structure",
-    "StructureModel", "Train", "TwoAxleCar",
+    "Modes", "MovingForce", "OutputPoint", "PlaneFrame", "Ramp", "Rayleigh", "ReducedModel", "Result", "RunMetadata",
+    "Scenario", "Section", "SimplySupportedBeam", "SimulationError", "Sinusoid", "SprungMass", "Step", "Structure",
+    "StructureModel", "Train", "TwoAxleCar", "UnsupportedScenarioError",
     "acceleration_cutoff_hz", "cancellation_speeds", "comfort_level", "crack_at_point", "craig_bampton",
     "critical_speeds", "dynamic_magnification_factor", "free_vibration_spectrum", "hslm_trains", "impact_factor",
     "load_train", "lowpass", "max_static_response", "mesh_structure", "modal_reduction", "participation",

@@ -33,7 +33,7 @@ def to_dataframe(result: Any) -> Any:
     """Every history as one column of a ``pandas.DataFrame`` indexed by time ``t`` [s].
 
     Columns are named as in ``histories.csv``; ``df.attrs["units"]`` maps each to its unit
-    and ``df.attrs["metadata"]`` holds the run's metadata.
+    and ``df.attrs["metadata"]`` holds the run's metadata (`RunMetadata.to_dict`, as in summary.json).
     """
     import pandas as pd
 
@@ -41,7 +41,7 @@ def to_dataframe(result: Any) -> Any:
     t = cols.pop("t")
     df = pd.DataFrame(cols, index=pd.Index(t, name="t"))
     df.attrs["units"] = {"t": "s", **{c: column_unit(c) for c in cols}}
-    df.attrs["metadata"] = dict(result.metadata)
+    df.attrs["metadata"] = {} if result.metadata is None else result.metadata.to_dict()
     df.attrs["t_leave_s"] = result.t_leave
     return df
 
@@ -71,6 +71,7 @@ def to_xarray(result: Any) -> Any:
         "vehicle_dof": ("vehicle_dof", list(result.vehicle_dof_names), {"long_name": "vehicle degree of freedom"}),
         "wheel": ("wheel", list(result.wheel_names), {"long_name": "wheel"}),
     })
-    ds.attrs.update({"t_leave_s": result.t_leave, "backend": str(result.metadata.get("backend", "")),
-                     "scenario": str(result.metadata.get("scenario", ""))})
+    meta = result.metadata
+    ds.attrs.update({"t_leave_s": result.t_leave, "backend": "" if meta is None else meta.backend,
+                     "scenario": "" if meta is None else meta.scenario})
     return ds

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import csv
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from fe_frame.run_metadata import RunMetadata
 
 
 @dataclass(frozen=True)
@@ -32,8 +34,9 @@ class Result:
         pulls on the rail (loss of contact under the always-in-contact assumption).
     t_leave : float
         When the last axle leaves the deck [s].
-    metadata : dict
-        Back end, scenario name, counters, wall time.
+    metadata : RunMetadata or None
+        What the back end reports about the run (`fe_frame.run_metadata`); None for a result
+        not made by a back end.
     """
 
     t: np.ndarray
@@ -49,7 +52,7 @@ class Result:
     wheel_x: np.ndarray
     contact_force: np.ndarray
     t_leave: float
-    metadata: dict = field(default_factory=dict)
+    metadata: RunMetadata | None = None
 
     def point(self, name: str, quantity: str = "displacement") -> np.ndarray:
         """History of structure point ``name``; ``quantity`` displacement, velocity or acceleration."""
@@ -123,7 +126,7 @@ class Result:
             w.writerow(list(cols))
             w.writerows(np.column_stack(list(cols.values())).tolist())
         summary = {
-            "metadata": self.metadata,
+            "metadata": {} if self.metadata is None else self.metadata.to_dict(),
             "t_leave_s": self.t_leave,
             "n_steps": int(self.t.size - 1),
             "peaks": self.peaks(),

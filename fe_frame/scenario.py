@@ -11,7 +11,8 @@ from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
 from fe_frame.structure.frames import Structure
-from fe_frame.track.contact import Constraint, ContactLaw, Hertz, LinearPenalty
+from fe_frame.track.contact import Constraint
+from fe_frame.track.contact_law import ContactLaw, check_contact_law
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.train import Train
 
@@ -54,9 +55,11 @@ class Scenario:
     max_frequency_hz : float or None
         Highest structural frequency the run must resolve; dt must give ≥ 10 steps per period.
     name : str
-    contact : Constraint, LinearPenalty or Hertz
-        Wheel–rail contact law (`fe_frame.track.contact`); the default `Constraint` holds every
-        wheel on the rail (the thesis's model, the only one the reference back end runs).
+    contact : ContactLaw
+        Wheel–rail contact law, any registered in `fe_frame.track.contact_law.CONTACT_LAWS`
+        (built in: `fe_frame.track.contact`'s Constraint, LinearPenalty, Hertz); the default
+        `Constraint` holds every wheel on the rail (the thesis's model, the only one the
+        reference back end runs).
     """
 
     structure: Structure
@@ -86,9 +89,7 @@ class Scenario:
             positive("Scenario.t_end", self.t_end)
         if self.integrator not in ("newmark", "wilson"):
             raise ValueError(f"Scenario.integrator must be 'newmark' or 'wilson', got {self.integrator!r}")
-        if not isinstance(self.contact, (Constraint, LinearPenalty, Hertz)):
-            raise ValueError(f"Scenario.contact must be a Constraint, LinearPenalty or Hertz contact law, "
-                             f"got {self.contact!r}")
+        check_contact_law(self.contact, field="Scenario.contact")
         object.__setattr__(self, "outputs", tuple(self.outputs))
         names = [p.name for p in self.outputs]
         if len(set(names)) != len(names):

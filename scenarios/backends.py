@@ -1,6 +1,6 @@
 """One passage on a named back end: the entry point the CLI, the sweep engine and the studies share.
 
-Back ends (`BACKENDS`):
+Back ends (`BACKENDS`, the registry of name → back-end class, `fe_frame.backend.Backend`):
 
 * ``"reference"``: direct Newmark / Wilson-θ integration of the full coupled FE system
   (`fe_frame.solver.reference.run_reference`);
@@ -9,70 +9,70 @@ Back ends (`BACKENDS`):
 * ``"modal"``: the moving-load fast path (`fe_frame.solver.moving_load_run.run_moving_load`):
   the exact modal recursion with the static correction of the truncated modes, for trains of
   moving forces only (a train with mass is refused with the reason); same mode choice.
+
+A back end's classes are imported when it first runs (Exudyn only for ``"exudyn"``). A new one
+registers itself here with one call, ``register_backend("name", "package.module:Class")``; the
+command line, the sweep files and the studies then accept it by name.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
+from fe_frame.backend import Backend, check_options
 from fe_frame.fem.model import StructureModel
+from fe_frame.registry import Registry
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 
-#: Back-end names, the default first.
-BACKENDS: tuple[str, ...] = ("reference", "exudyn", "modal")
+
+def _fits(name: str, backend: object) -> None:
+    if getattr(backend, "name", None) != name or not callable(getattr(backend, "run", None)):
+        raise TypeError(f"back end {name!r} ({backend!r}) must have name = {name!r} and a run function "
+                        "(fe_frame.backend.Backend)")
+
+
+#: Back-end name → back-end class, the default first (iterating gives the names; looking one up
+#: imports its module).
+BACKENDS: Registry[type[Backend]] = Registry("backend", validate=_fits)
+BACKENDS.register("reference", "fe_frame.solver.reference:ReferenceBackend")
+BACKENDS.register("exudyn", "exudyn_models.backend:ExudynBackend")
+BACKENDS.register("modal", "fe_frame.solver.moving_load_run:ModalBackend")
+
+
+def register_backend(name: str, backend: type[Backend] | str, *, replace: bool = False) -> None:
+    """Make ``backend`` (a class, or "package.module:Class") runnable by ``name``."""
+    BACKENDS.register(name, backend, replace=replace)
 
 
 def check_backend(backend: str, *, field: str = "backend") -> str:
     """Return ``backend`` if it names a back end, else raise ValueError naming ``field`` and the value."""
-    if backend not in BACKENDS:
-        raise ValueError(f"{field} must be one of {', '.join(map(repr, BACKENDS))}, got {backend!r}")
-    return backend
+    return BACKENDS.check(backend, field=field)
 
 
-def simulate(scenario: Scenario, backend: str = "reference", *, model: StructureModel | None = None) -> Result:
+def simulate(scenario: Scenario, backend: str = "reference", *, model: StructureModel | None = None,
+             **options: Any) -> Result:  # noqa: ANN401 (each back end types its own options)
     """Run ``scenario`` on ``backend``.
 
     Parameters
     ----------
     scenario : Scenario
     backend : str
-        One of `BACKENDS`.
+        A name of `BACKENDS`.
     model : StructureModel, optional
         The scenario's structure already built (a sweep worker's cache); built here if omitted.
+    **options
+        The back end's own options (the keyword-only parameters of its run function, e.g. the
+        reference's ``keep_coordinates``, Exudyn's ``spectral_radius``, ``constraint``,
+        ``n_modes`` or ``substructures``); an option the back end does not take is a ValueError
+        naming both.
 
-    The result carries ``metadata["plausibility"]`` (`checked`): warnings and the deck
-    accelerations filtered at f_EN; a result no linear model can mean raises SimulationError.
+    The result carries the plausibility check (``metadata.plausibility``, `fe_frame.backend.finish`):
+    warnings and the deck accelerations filtered at f_EN; a result no linear model can mean raises
+    `fe_frame.errors.SimulationError`.
     """
-    check_backend(backend)
+    cls = BACKENDS.resolve(backend, field="backend")
+    check_options(cls, options)
     if model is None:
         model = StructureModel.build(scenario.structure, scenario.damping)
-    if backend == "reference":
-        from fe_frame.solver.reference import run_reference
-
-        result = run_reference(scenario, model=model)
-    elif backend == "modal":
-        from fe_frame.solver.moving_load_run import run_moving_load
-
-        result = run_moving_load(scenario, model=model)
-    else:
-        from exudyn_models.backend import run_exudyn  # Exudyn is imported only when it runs
-
-        result = run_exudyn(scenario, model=model)
-    return checked(result, scenario, model)
-
-
-def checked(result: Result, scenario: Scenario, model: StructureModel) -> Result:
-    """``result`` with the plausibility check of `fe_frame.post.plausibility` in ``metadata["plausibility"]``.
-
-    Raises
-    ------
-    SimulationError
-        If the result is beyond anything a linear model can mean (a deflection beyond the span).
-    """
-    from fe_frame.post.plausibility import assess
-    from fe_frame.solver.reference import SimulationError
-
-    p = assess(result, scenario, model)
-    if p.fatal:
-        raise SimulationError(f"scenario {scenario.name!r}: implausible result: {'; '.join(p.fatal)}")
-    result.metadata["plausibility"] = p.to_dict()
-    return result
+    return cls.run(scenario, model=model, **options)

@@ -6,12 +6,11 @@ rail wavelengths integrate happily to metres of deflection and mega-newton conta
 naming the quantity, its value and the bound; it also gives the deck accelerations filtered at
 f_EN = max(30 Hz, 1.5 f₁, f₃) (EN 1990 A2.4.4.2.1) beside the raw ones. The raw peak carries
 every mode the model holds, up to the full FE model's undamped high modes ringing at the
-Nyquist rate; the code's criterion (3.5 / 5 m/s²) applies to the filtered one.
+Nyquist rate; the code's criterion (3.5 / 5 m/s²) applies to the filtered one. What it finds is
+a `fe_frame.run_metadata.Plausibility`, kept in the run's metadata.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -20,6 +19,7 @@ from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
 from fe_frame.post.filters import lowpass
 from fe_frame.results import Result
+from fe_frame.run_metadata import Plausibility
 from fe_frame.scenario import STEPS_PER_PERIOD, Scenario
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.train import train_matrices
@@ -33,37 +33,6 @@ CONTACT_FACTOR = 5.0
 #: Points of the deck interpolation per irregularity wavelength the mesh must give [-].
 ELEMENTS_PER_WAVELENGTH = 2
 
-#: What summary.json and the console say to read.
-READ_FILTERED = ("read the filtered deck accelerations: EN 1990 A2.4.4.2.1 limits (3.5 m/s² ballasted, 5 m/s² "
-                 "direct fastening) apply to the deck acceleration up to f_EN; the raw peak includes modes above "
-                 "it (for the full FE model, undamped high modes at the step's Nyquist rate)")
-
-
-@dataclass(frozen=True)
-class Plausibility:
-    """What `assess` found.
-
-    Attributes
-    ----------
-    cutoff_hz : float or None
-        f_EN [Hz]; None when fewer than three deck modes were computed.
-    filtered_peaks : dict of str -> float
-        Max |acceleration| of each output point low-passed at f_EN [m/s²] ("<point>.acceleration").
-    warnings : list of str
-        One sentence per implausible result or unresolved input.
-    fatal : list of str
-        Results no linear model can mean (deflection beyond the span itself): the run fails.
-    """
-
-    cutoff_hz: float | None
-    filtered_peaks: dict[str, float] = field(default_factory=dict)
-    warnings: list[str] = field(default_factory=list)
-    fatal: list[str] = field(default_factory=list)
-
-    def to_dict(self) -> dict:
-        return {"acceleration_cutoff_hz": self.cutoff_hz, "acceleration_filtered_peaks": self.filtered_peaks,
-                "read": READ_FILTERED, "warnings": self.warnings}
-
 
 def longest_span(scenario: Scenario) -> float:
     s = scenario.structure
@@ -71,7 +40,8 @@ def longest_span(scenario: Scenario) -> float:
 
 
 def assess(result: Result, scenario: Scenario, model: StructureModel) -> Plausibility:
-    """Check ``result`` of ``scenario`` on ``model`` (format: module docstring)."""
+    """Check ``result`` of ``scenario`` on ``model`` (format: module docstring; `fe_frame.backend.finish`
+    applies it to every back end's result)."""
     warnings: list[str] = []
     fatal: list[str] = []
     span = longest_span(scenario)

@@ -11,6 +11,7 @@ from typing import Literal
 import numpy as np
 
 from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.run_metadata import ModeSelectionInfo
 from fe_frame.scenario import STEPS_PER_PERIOD
 
 #: The ways `fe_frame.reduction.mode_selection.select` can close the static residual.
@@ -96,3 +97,7 @@ class ModeSelection:
     def max_time_step(self) -> float:
         """Largest dt the reduced model admits, 1/(10·`max_frequency_hz`) [s]."""
         return 1.0 / (STEPS_PER_PERIOD * self.max_frequency_hz)
+
+    def info(self) -> ModeSelectionInfo:
+        """What a run's metadata keeps of the choice: the rule, its error estimate, the time-step cap."""
+        return ModeSelectionInfo(self.rule, float(self.estimated_error), bool(self.limited_by_time_step))

@@ -19,15 +19,19 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from fe_frame.backend import finish
+from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
+from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
 from fe_frame.solver.time_grid import step_count
@@ -35,6 +39,32 @@ from fe_frame.vehicles.train import Train, TrainMatrices, train_matrices
 
 #: The name of this back end in metadata and on the command line.
 BACKEND = "modal"
+
+
+@dataclass(frozen=True)
+class ModalExtras:
+    """The modal fast path's own metadata (`fe_frame.run_metadata.RunMetadata.extras`).
+
+    Attributes
+    ----------
+    route : str
+        The method in words.
+    n_modes : int
+        Normal modes integrated.
+    static_correction : bool
+        Whether the truncated modes' static response was added.
+    """
+
+    route: str
+    n_modes: int
+    static_correction: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"route": self.route, "n_modes": self.n_modes, "static_correction": self.static_correction}
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> ModalExtras:
+        return cls(str(values["route"]), int(values["n_modes"]), bool(values["static_correction"]))
 
 
 def is_moving_force_train(train: Train | TrainMatrices) -> bool:
@@ -61,21 +91,19 @@ def axle_set(train: Train | TrainMatrices) -> AxleSet:
 
 def modal_model(
     scenario: Scenario, model: StructureModel, reduced: ReducedModel | None = None, *, static_correction: bool = True
-) -> tuple[MovingLoadModel, dict]:
-    """The `MovingLoadModel` for ``scenario`` and the metadata of its mode choice (module notes)."""
-    info: dict = {}
+) -> tuple[MovingLoadModel, ModeSelectionInfo | None]:
+    """The `MovingLoadModel` for ``scenario`` and how its modes were chosen (None: ``reduced`` given)."""
+    info = None
     if reduced is None:
         if scenario.n_modes is not None:
             reduced = model.reduced(scenario.n_modes)
-            info["mode_selection_rule"] = f"scenario.n_modes = {scenario.n_modes}"
+            info = ModeSelectionInfo(f"scenario.n_modes = {scenario.n_modes}")
         else:
             from fe_frame.reduction.mode_selection import select
 
             sel = select(model, scenario, method="modal", on_time_step_limit="cap")
             reduced = sel.reduced_model
-            info.update({"mode_selection_rule": sel.rule,
-                         "mode_selection_estimated_error": float(sel.estimated_error),
-                         "mode_selection_limited_by_time_step": bool(sel.limited_by_time_step)})
+            info = sel.info()
     return MovingLoadModel(model, reduced, scenario.outputs, static_correction=static_correction), info
 
 
@@ -102,19 +130,28 @@ def run_moving_load(
     modal : MovingLoadModel, optional
         A model already built for these outputs (a sweep's cache); overrides the three above.
 
+    Returns
+    -------
+    Result
+        Its metadata's ``extras`` a `ModalExtras`, its plausibility checked (`fe_frame.backend.finish`).
+
     Raises
     ------
+    UnsupportedScenarioError
+        If the train has mass or springs (`not_applicable_reason`).
     ValueError
-        If the train has mass or springs (`not_applicable_reason`) or the damping couples modes.
+        If the damping couples modes.
+    SimulationError
+        If the result is implausible beyond any linear model.
     """
     t_wall = time.perf_counter()
     reason = not_applicable_reason(scenario)
     if reason is not None:
-        raise ValueError(reason)
-    info: dict = {}
+        raise UnsupportedScenarioError(reason)
+    info = None
+    if model is None:
+        model = modal.model if modal is not None else StructureModel.build(scenario.structure, scenario.damping)
     if modal is None:
-        if model is None:
-            model = StructureModel.build(scenario.structure, scenario.damping)
         modal, info = modal_model(scenario, model, reduced, static_correction=static_correction)
     tm = train_matrices(scenario.train)
     L = modal.deck.length
@@ -123,21 +160,29 @@ def run_moving_load(
     _, u, v, a, _ = next(modal.histories([(axle_set(tm), scenario.speed, scenario.x_lead0, n_t)], scenario.dt))
     wheel_x = scenario.x_lead0 - tm.wheel_s[:, None] + scenario.speed * t[None, :]
     empty = np.zeros((0, n_t))
-    return Result(
+    result = Result(
         t=t, point_names=tuple(p.name for p in scenario.outputs), displacement=u, velocity=v, acceleration=a,
         vehicle_dof_names=(), vehicle_displacement=empty, vehicle_velocity=empty, vehicle_acceleration=empty,
         wheel_names=tm.wheel_names, wheel_x=wheel_x, contact_force=np.repeat(tm.static_loads[:, None], n_t, axis=1),
         t_leave=scenario.leave_time(L),
-        metadata={
-            "backend": f"{BACKEND}-{modal.n_modes}",
-            "route": "moving-load fast path: exact modal recursion (load linear over each step)"
-                     + (", static correction of the truncated modes" if modal.static_correction else ""),
-            "scenario": scenario.name, "dt_s": scenario.dt, "speed_m_s": scenario.speed,
-            "n_modes": modal.n_modes, "static_correction": modal.static_correction,
-            "n_structure_dofs": modal.n_modes, "n_vehicle_dofs": 0, "n_wheels": tm.n_w, "n_steps": n_t - 1,
-            "wall_time_s": time.perf_counter() - t_wall, **info,
-        },
+        metadata=RunMetadata(
+            backend=f"{BACKEND}-{modal.n_modes}", scenario=scenario.name, integrator="modal-recursion",
+            dt_s=scenario.dt, speed_m_s=scenario.speed, n_structure_dofs=modal.n_modes, n_vehicle_dofs=0,
+            n_wheels=tm.n_w, n_steps=n_t - 1, wall_time_s=time.perf_counter() - t_wall,
+            contact_model=scenario.contact.model, mode_selection=info,
+            extras=ModalExtras("moving-load fast path: exact modal recursion (load linear over each step)"
+                               + (", static correction of the truncated modes" if modal.static_correction else ""),
+                               modal.n_modes, modal.static_correction),
+        ),
     )
+    return finish(result, scenario, model)
+
+
+class ModalBackend:
+    """The modal fast path in the back-end registry (`scenarios.backends`): `run_moving_load`."""
+
+    name = BACKEND
+    run = staticmethod(run_moving_load)
 
 
 @dataclass(frozen=True)

@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from fe_frame.backend import finish
+from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
+from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.integrators import INTEGRATORS
@@ -16,8 +22,29 @@ from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
 from fe_frame.vehicles.train import train_matrices
 
 
-class SimulationError(RuntimeError):
-    """A run that failed; the message names the scenario and the step."""
+@dataclass(frozen=True)
+class ReferenceExtras:
+    """The reference back end's own metadata (`fe_frame.run_metadata.RunMetadata.extras`).
+
+    Attributes
+    ----------
+    n_column_solves : int
+        Solves of the structure for the wheels' deck columns (`CoupledSystem.n_column_solves`).
+    coordinates, coordinate_accelerations : ndarray, shape (n_structure_dofs, n_t), or None
+        The structure's own coordinates and their accelerations at the kept steps, with
+        ``keep_coordinates`` (`run_reference`); not written to summary.json.
+    """
+
+    n_column_solves: int
+    coordinates: np.ndarray | None = None
+    coordinate_accelerations: np.ndarray | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"n_column_solves": self.n_column_solves}
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> ReferenceExtras:
+        return cls(int(values["n_column_solves"]))
 
 
 def run_reference(
@@ -42,15 +69,27 @@ def run_reference(
     keep_coordinates : bool
         Also return the structure's own coordinates at the kept steps: the reduced
         coordinates q (modal, or the reduced basis's) of ``reduced``, or the free DOFs u of
-        the full model, as ``metadata["coordinates"]`` and their accelerations as
-        ``metadata["coordinate_accelerations"]``, shape (n_structure_dofs, n_t) each [m, rad
+        the full model, as ``metadata.extras.coordinates`` and their accelerations as
+        ``metadata.extras.coordinate_accelerations``, shape (n_structure_dofs, n_t) each [m, rad
         or the basis's units; per s²]. For modal contributions, which points cannot give.
+
+    Returns
+    -------
+    Result
+        Its metadata's ``extras`` a `ReferenceExtras`, its plausibility checked (`fe_frame.backend.finish`).
+
+    Raises
+    ------
+    SimulationError
+        If a step fails or the result is implausible beyond any linear model.
+    UnsupportedScenarioError
+        For a contact law other than the constraint.
     """
     t_wall = time.perf_counter()
     if scenario.contact.model != "constraint":
         # The reference is the linear check where wheels stay on: a free wheel on a contact
         # spring (and a unilateral one above all) is the Exudyn back end's.
-        raise ValueError(
+        raise UnsupportedScenarioError(
             f"Scenario {scenario.name!r}: contact model {scenario.contact.model!r} is not run by the reference back "
             "end, which holds every wheel on the rail (contact model 'constraint'); run it on the exudyn back end "
             "(vsi run --backend exudyn)"
@@ -108,9 +147,9 @@ def run_reference(
             record(j)
             j += 1
     keep = slice(0, j)
-    extra = {} if coords is None else {"coordinates": coords["d"][:, keep],
-                                       "coordinate_accelerations": coords["a"][:, keep]}
-    return Result(
+    extras = ReferenceExtras(system.n_column_solves, *((None, None) if coords is None else
+                                                        (coords["d"][:, keep], coords["a"][:, keep])))
+    result = Result(
         t=t_hist[keep],
         point_names=tuple(p.name for p in scenario.outputs),
         displacement=hist["d"][:, keep], velocity=hist["v"][:, keep], acceleration=hist["a"][:, keep],
@@ -118,11 +157,18 @@ def run_reference(
         vehicle_displacement=vz["d"][:, keep], vehicle_velocity=vz["v"][:, keep], vehicle_acceleration=vz["a"][:, keep],
         wheel_names=tm.wheel_names, wheel_x=wx[:, keep], contact_force=cf[:, keep],
         t_leave=scenario.leave_time(model.deck.length),
-        metadata={
-            "backend": "reference" if reduced is None else f"reference-reduced-{reduced.kind}-{reduced.n}",
-            "integrator": scenario.integrator, "scenario": scenario.name, "dt_s": scenario.dt,
-            "speed_m_s": scenario.speed, "n_structure_dofs": ns, "n_vehicle_dofs": tm.n_z, "n_wheels": tm.n_w,
-            "n_steps": solver.n_steps, "n_column_solves": system.n_column_solves,
-            "wall_time_s": time.perf_counter() - t_wall, **extra,
-        },
+        metadata=RunMetadata(
+            backend="reference" if reduced is None else f"reference-reduced-{reduced.kind}-{reduced.n}",
+            scenario=scenario.name, integrator=scenario.integrator, dt_s=scenario.dt, speed_m_s=scenario.speed,
+            n_structure_dofs=ns, n_vehicle_dofs=tm.n_z, n_wheels=tm.n_w, n_steps=solver.n_steps,
+            wall_time_s=time.perf_counter() - t_wall, contact_model=scenario.contact.model, extras=extras,
+        ),
     )
+    return finish(result, scenario, model)
+
+
+class ReferenceBackend:
+    """The reference back end in the registry (`scenarios.backends`): `run_reference`."""
+
+    name = "reference"
+    run = staticmethod(run_reference)

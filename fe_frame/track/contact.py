@@ -1,6 +1,6 @@
 """Wheel–rail contact laws: the rigid constraint, a linear penalty, and unilateral Hertz.
 
-A scenario's ``contact`` is one of
+A scenario's ``contact`` is a registered law (`fe_frame.track.contact_law`); the built-in ones are
 
 * `Constraint` — the thesis's model: every wheel is held on the rail (a kinematic
   constraint); its force may turn negative, which then only flags a loss of contact;
@@ -35,17 +35,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 from fe_frame._checks import in_range, non_negative, positive
-
-ContactModelName = Literal["constraint", "linear", "hertz"]
-#: The contact models by their scenario-file name, the default first.
-CONTACT_MODELS: tuple[str, ...] = ("constraint", "linear", "hertz")
+from fe_frame.track.contact_law import check_fields
 
 
 @dataclass(frozen=True)
@@ -58,6 +54,12 @@ class Constraint:
     def exponent(self) -> float:
         """Exponent n of F ∝ δⁿ used to locate contact-loss instants (a constraint force is linear in time)."""
         return 1.0
+
+    @classmethod
+    def from_fields(cls, **fields: float) -> Constraint:
+        """The constraint takes no fields."""
+        check_fields(cls.model, fields, ())
+        return cls()
 
 
 @dataclass(frozen=True)
@@ -88,6 +90,15 @@ class LinearPenalty:
     @property
     def exponent(self) -> float:
         return 1.0
+
+    @classmethod
+    def from_fields(cls, **fields: float) -> LinearPenalty:
+        """``stiffness`` [N/m], optional ``damping`` [N·s/m] and ``rail_transition`` [m]."""
+        check_fields(cls.model, fields, ("stiffness", "damping", "rail_transition"))
+        if "stiffness" not in fields:
+            raise ValueError("contact.stiffness is missing (penalty stiffness [N/m], e.g. 1e10)")
+        return cls(float(fields["stiffness"]), float(fields.get("damping", 0.0)),
+                   float(fields.get("rail_transition", 0.0)))
 
     def static_compression(self, load: np.ndarray | float) -> np.ndarray:
         """δ₀ = W/k [m] for static wheel loads W [N]."""
@@ -146,6 +157,30 @@ class Hertz:
     def exponent(self) -> float:
         return 1.5
 
+    #: The fields giving C_H from the contact's geometry (`from_geometry`).
+    GEOMETRY = ("wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio")
+
+    @classmethod
+    def from_fields(cls, **fields: float) -> Hertz:
+        """``coefficient`` [N/m^{3/2}], or `GEOMETRY` (``wheel_radius``, ``rail_profile_radius`` [m],
+        ``young_modulus`` [Pa], ``poisson_ratio``); optional Hunt–Crossley ``damping`` [s/m] and
+        ``rail_transition`` [m]."""
+        geometry = cls.GEOMETRY
+        check_fields(cls.model, fields, ("coefficient", *geometry, "rail_transition", "damping"))
+        optional = {"rail_transition": float(fields.get("rail_transition", 0.0)),
+                    "damping": float(fields.get("damping", 0.0))}
+        given = [k for k in geometry if k in fields]
+        if "coefficient" in fields:
+            if given:
+                raise ValueError(f"contact: give coefficient or the geometry ({', '.join(geometry)}), not both "
+                                 f"(got coefficient and {given[0]})")
+            return cls(float(fields["coefficient"]), **optional)
+        missing = [k for k in geometry if k not in fields]
+        if missing:
+            raise ValueError(f"contact.{missing[0]} is missing: the hertz model needs coefficient [N/m^1.5] or "
+                             f"all of {', '.join(geometry)}")
+        return cls.from_geometry(**{k: float(fields[k]) for k in geometry}, **optional)
+
     def static_compression(self, load: np.ndarray | float) -> np.ndarray:
         """δ₀ = (W/C_H)^{2/3} [m] for static wheel loads W [N] (≥ 0)."""
         return (np.asarray(load, dtype=float) / self.coefficient) ** (2.0 / 3.0)
@@ -187,9 +222,6 @@ class Hertz:
         return cls(hertz_coefficient(wheel_radius=wheel_radius, rail_profile_radius=rail_profile_radius,
                                      young_modulus=young_modulus, poisson_ratio=poisson_ratio), rail_transition,
                    damping)
-
-
-ContactLaw = Constraint | LinearPenalty | Hertz
 
 
 #: Curvature ratio B/A below which `hertz_coefficient` uses the equivalent sphere.
@@ -245,56 +277,6 @@ def hertz_coefficient(*, wheel_radius: float, rail_profile_radius: float, young_
     m = brentq(curvature_ratio, 1e-12, 1.0 - 1e-15, xtol=1e-15, rtol=1e-14)
     K, Ee = ellipk(m), ellipe(m)
     return float(2.0 / 3.0 * math.pi * e_star * K**-1.5 * math.sqrt((K - Ee) / (A * m)))
-
-
-def contact_law(model: str, **fields: float) -> ContactLaw:
-    """A contact law by its scenario-file name and fields (see `scenarios.files.scenario_file`).
-
-    ``"constraint"`` takes no fields; ``"linear"`` takes ``stiffness`` [N/m] and optional
-    ``damping`` [N·s/m]; ``"hertz"`` takes ``coefficient`` [N/m^{3/2}], or ``wheel_radius``,
-    ``rail_profile_radius`` [m], ``young_modulus`` [Pa] and ``poisson_ratio``, and optional
-    Hunt–Crossley ``damping`` [s/m]; both free-wheel models take an optional
-    ``rail_transition`` [m] (module docstring).
-
-    Raises
-    ------
-    ValueError
-        Naming the field and its value: an unknown model, a missing, unknown or bad field.
-    """
-    allowed = {"constraint": set(), "linear": {"stiffness", "damping", "rail_transition"},
-               "hertz": {"coefficient", "wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio",
-                         "rail_transition", "damping"}}
-    if model not in allowed:
-        raise ValueError(f"contact.model must be one of {', '.join(map(repr, CONTACT_MODELS))}, got {model!r}")
-    extra = sorted(set(fields) - allowed[model])
-    if extra:
-        raise ValueError(f"contact.{extra[0]} is not a field of contact model {model!r}; "
-                         f"allowed: {', '.join(sorted(allowed[model])) or 'none'}")
-    for k, v in fields.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ValueError(f"contact.{k} must be a number, got {v!r}")
-    if model == "constraint":
-        return Constraint()
-    if model == "linear":
-        if "stiffness" not in fields:
-            raise ValueError("contact.stiffness is missing (penalty stiffness [N/m], e.g. 1e10)")
-        return LinearPenalty(float(fields["stiffness"]), float(fields.get("damping", 0.0)),
-                             float(fields.get("rail_transition", 0.0)))
-    geometry = ("wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio")
-    given = [k for k in geometry if k in fields]
-    if "coefficient" in fields:
-        if given:
-            raise ValueError(f"contact: give coefficient or the geometry ({', '.join(geometry)}), not both "
-                             f"(got coefficient and {given[0]})")
-        return Hertz(float(fields["coefficient"]), float(fields.get("rail_transition", 0.0)),
-                     float(fields.get("damping", 0.0)))
-    missing = [k for k in geometry if k not in fields]
-    if missing:
-        raise ValueError(f"contact.{missing[0]} is missing: the hertz model needs coefficient [N/m^1.5] or "
-                         f"all of {', '.join(geometry)}")
-    return Hertz.from_geometry(**{k: float(fields[k]) for k in geometry},
-                               rail_transition=float(fields.get("rail_transition", 0.0)),
-                               damping=float(fields.get("damping", 0.0)))
 
 
 def rail_transition_weight(x: np.ndarray, deck_length: float, length: float) -> tuple[np.ndarray, np.ndarray]:

@@ -74,7 +74,7 @@ def compare_results(reference: Result, exudyn: Result, f_en_hz: float) -> list[R
     rows: list[Row] = []
 
     def peak(r: Result, h: np.ndarray, filtered: bool) -> float:
-        return float(np.max(np.abs(lowpass(h, float(r.metadata["dt_s"]), f_en_hz) if filtered else h)))
+        return float(np.max(np.abs(lowpass(h, r.metadata.dt_s, f_en_hz) if filtered else h)))
 
     for name in reference.point_names:
         rows.append(Row(f"{name} max |deflection|", "mm", 1e3 * peak(reference, reference.point(name), False),
@@ -90,7 +90,7 @@ def compare_results(reference: Result, exudyn: Result, f_en_hz: float) -> list[R
                           for r in (reference, exudyn))))
     for filtered in (False, True):
         tag = f" ≤ {f_en_hz:.3g} Hz" if filtered else ""
-        forces = [lowpass(r.contact_force, float(r.metadata["dt_s"]), f_en_hz) if filtered else r.contact_force
+        forces = [lowpass(r.contact_force, r.metadata.dt_s, f_en_hz) if filtered else r.contact_force
                   for r in (reference, exudyn)]
         rows.append(Row(f"contact force min{tag}", "kN", *(float(f.min()) / 1e3 for f in forces)))
         rows.append(Row(f"contact force max{tag}", "kN", *(float(f.max()) / 1e3 for f in forces)))
@@ -119,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
     f_en = en_cutoff_hz(model)
     rows = compare_results(runs["reference"], runs["exudyn"], f_en)
     print(f"{scenario.name}: {speed_text(scenario.speed)}, dt = {scenario.dt:g} s; "
-          f"back ends {runs['reference'].metadata.get('backend')} vs {runs['exudyn'].metadata.get('backend')}; "
+          f"back ends {runs['reference'].metadata.backend} vs {runs['exudyn'].metadata.backend}; "
           f"f_EN = {f_en:.4g} Hz")
     note = mode_cap_note(runs["exudyn"].metadata)
     if note:

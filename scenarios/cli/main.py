@@ -13,7 +13,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from fe_frame.solver.reference import SimulationError
+from fe_frame.errors import SimulationError
 
 #: Subcommand name -> module path (the module provides HELP, add_arguments, run).
 SUBCOMMANDS: dict[str, str] = {

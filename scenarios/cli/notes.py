@@ -6,9 +6,8 @@ Shared by ``vsi run``, ``vsi sweep`` and ``vsi compare`` so each prints the same
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
-from typing import Any
 
+from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import STEPS_PER_PERIOD
 
 #: km/h per m/s.
@@ -39,19 +38,20 @@ def speed_warning(speed_m_s: float, *, field: str = "speed") -> str | None:
             f"{PLAUSIBLE_MAX_M_S:.0f} m/s, faster than any train: did you mean speed_kmh = {speed_m_s:.4g}?")
 
 
-def mode_cap_note(metadata: Mapping[str, Any]) -> str | None:
+def mode_cap_note(metadata: RunMetadata) -> str | None:
     """What a run's metadata says about modes capped by the time step (Exudyn back end), or None.
 
     The automatic mode selection keeps modes only up to 1/(`STEPS_PER_PERIOD`·dt); when its
-    rule wanted more (``mode_selection_limited_by_time_step``), the response above that
+    rule wanted more (``mode_selection.limited_by_time_step``), the response above that
     frequency is missing, which matters most for deck accelerations and contact forces.
     """
-    if not metadata.get("mode_selection_limited_by_time_step"):
+    sel = metadata.mode_selection
+    if sel is None or not sel.limited_by_time_step:
         return None
-    dt = float(metadata["dt_s"])
+    dt = metadata.dt_s
     cap = 1.0 / (STEPS_PER_PERIOD * dt)
-    wanted = re.search(r"f_cut = ([0-9.eE+-]+) Hz", str(metadata.get("mode_selection_rule", "")))
-    error = float(metadata.get("mode_selection_estimated_error", float("nan")))
+    wanted = re.search(r"f_cut = ([0-9.eE+-]+) Hz", sel.rule)
+    error = float("nan") if sel.estimated_error is None else sel.estimated_error
     text = (f"note: the Exudyn back end kept only the modes up to 1/({STEPS_PER_PERIOD}·dt) = {cap:.3g} Hz "
             f"(dt = {dt:g} s)")
     if wanted:

@@ -96,14 +96,14 @@ def run(args: argparse.Namespace) -> int:
     unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
     out = result.write(args.out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
     peaks = result.peaks()
-    print(f"{scenario.name}: {args.backend} back end, {result.metadata.get('n_steps')} steps, "
-          f"{result.metadata.get('wall_time_s', float('nan')):.2f} s; {speed_text(scenario.speed)}")
+    print(f"{scenario.name}: {args.backend} back end, {result.metadata.n_steps} steps, "
+          f"{result.metadata.wall_time_s:.2f} s; {speed_text(scenario.speed)}")
     note = mode_cap_note(result.metadata)
     if note:
         print(textwrap.fill(note, 100, initial_indent="  ", subsequent_indent="    "))
-    plaus = result.metadata.get("plausibility", {})
-    filtered = plaus.get("acceleration_filtered_peaks", {})
-    f_en = plaus.get("acceleration_cutoff_hz")
+    plaus = result.metadata.plausibility
+    filtered = plaus.filtered_peaks
+    f_en = plaus.cutoff_hz
     for name in result.point_names:
         key = f"{name}.acceleration"
         flt = f"   ≤ f_EN: {filtered[key]:8.4f} m/s²" if key in filtered else ""
@@ -112,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     if filtered:
         print(f"  accelerations ≤ f_EN = {f_en:.1f} Hz are the ones to check against EN 1990 (3.5 / 5 m/s²); "
               "the raw ones include higher modes")
-    for w in plaus.get("warnings", []):
+    for w in plaus.warnings:
         print(f"WARNING: {scenario.name}: {w}", file=sys.stderr)
     bodies = [n for n in result.vehicle_dof_names if n.endswith("body.y")]
     if bodies:

@@ -42,7 +42,8 @@
     young_modulus = 2.1e11      # [Pa]
     poisson_ratio = 0.3
     # model = "linear" with stiffness = 1e10 [N/m] and damping = 0.0 [N·s/m]: bilateral penalty
-    # ("linear" and "hertz" run on the exudyn back end only)
+    # ("linear" and "hertz" run on the exudyn back end only; any law registered in
+    # fe_frame.track.contact_law.CONTACT_LAWS is read by its name)
 
     [[outputs]]                 # structure points: point = N (thesis numbering), deck_x = x [m],
     name = "p2"                 # or member = i with xi = fraction; direction "vertical" or "horizontal"
@@ -60,7 +61,7 @@ from typing import Any
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
 from fe_frame.scenario import Scenario
-from fe_frame.track.contact import ContactLaw, contact_law
+from fe_frame.track.contact_law import CONTACT_LAWS, ContactLaw, contact_law
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import train_by_names, vehicle_by_name
 from fe_frame.vehicles.models import VEHICLE_TYPES
@@ -238,7 +239,7 @@ def _contact(c: Any) -> ContactLaw:
     if not isinstance(c, Mapping):
         raise ValueError(f"[contact] must be a table, got {c!r}")
     if "model" not in c:
-        raise ValueError("contact.model is missing ('constraint', 'linear' or 'hertz')")
+        raise ValueError(f"contact.model is missing (one of {', '.join(map(repr, CONTACT_LAWS))})")
     return contact_law(c["model"], **{k: v for k, v in c.items() if k != "model"})
 
 

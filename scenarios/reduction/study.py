@@ -79,8 +79,8 @@ def modal_contributions(p: PreparedCase, reference: Result) -> list[dict]:
     sel = p.selections["modal"]
     red = sel.reduced_model
     # The coordinates of the same run the rule's rows integrate (run_reference on ``red``).
-    coords = run_reference(p.scenario, model=p.model, reduced=red, keep_coordinates=True).metadata
-    q, a = coords["coordinates"], coords["coordinate_accelerations"]  # (r, n_t) each
+    coords = run_reference(p.scenario, model=p.model, reduced=red, keep_coordinates=True).metadata.extras
+    q, a = coords.coordinates, coords.coordinate_accelerations  # (r, n_t) each
     i_pk = int(np.argmax(np.max(np.abs(reference.displacement), axis=1)))
     x_pk = p.scenario.outputs[i_pk].deck_x
     row = red.deck_rows(x_pk)[0][0]  # (r,)

@@ -105,7 +105,7 @@ def case_row(
         "span_m": span, "Lf_m": lf, "Lf_over_L": lf / span,
         "Sv": float(speed_parameter(scenario.speed, 2 * np.pi * float(freqs[1]), span)),
         "t_leave_s": result.t_leave, "n_steps": int(result.t.size - 1),
-        "backend_run": str(result.metadata.get("backend", "")),
+        "backend_run": result.metadata.backend,
     })
     # Wheel unloading ΔQ/Q₀ = (Q₀ − min Q)/Q₀ over the wheels (> 1: the constraint would pull the wheel down).
     q0 = train_matrices(scenario.train).static_loads

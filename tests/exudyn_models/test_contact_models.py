@@ -185,7 +185,7 @@ def test_linear_penalty_converges_to_the_constraint_as_1_over_k_sprung_mass() ->
         assert np.all(np.abs(order - 1.0) < 0.05), (key, order)
     assert abs(_order([errs[0]["force"], errs[1]["force"]], ks[:2])[0] - 1.0) < 0.05
     assert errs[0]["force"] < 0.02 and errs[2]["force"] < 1e-3
-    assert all(r.metadata["newton_iterations"] == r.metadata["n_steps"] for r in runs)  # linear: one per step
+    assert all(r.metadata.extras.newton_iterations == r.metadata.n_steps for r in runs)  # linear: one per step
 
 
 def test_hertz_converges_to_the_constraint_and_the_reference() -> None:
@@ -255,7 +255,7 @@ def test_damped_linear_penalty_has_an_exact_jacobian() -> None:
     """
     law = LinearPenalty(1e10, damping=2 * 0.1 * math.sqrt(1e10 * 450.0))  # ζ = 10 % on the 450 kg wheel
     _, _, _, (c, r) = _sprung_mass_runs([Constraint(), law])
-    assert r.metadata["newton_iterations"] == r.metadata["n_steps"]
+    assert r.metadata.extras.newton_iterations == r.metadata.n_steps
     window = c.t < c.t_leave - 0.02
     assert _errors(r, c, window)["deck"] < 1e-4
 

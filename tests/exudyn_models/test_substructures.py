@@ -46,7 +46,7 @@ def test_substructured_equals_one_body(coaches) -> None:  # noqa: ANN001
     scenario, model, cms = coaches
     sub = run_exudyn(scenario, model=model, substructures=cms)
     one = run_exudyn(scenario, model=model, reduced=cms.reduced)
-    assert sub.metadata["n_bodies"] == 3 and one.metadata["n_bodies"] == 1
+    assert sub.metadata.extras.n_bodies == 3 and one.metadata.extras.n_bodies == 1
     # Same equations solved to Newton's tolerance (relative 1e-8 of the residual); measured ≤ 2.4e-10.
     errors = history_errors(sub, one)
     assert max(errors.values()) <= 1e-8, errors

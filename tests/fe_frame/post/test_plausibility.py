@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.filters import lowpass
 from fe_frame.post.plausibility import CONTACT_FACTOR, assess
 from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import SimulationError
 from fe_frame.structure.library import structure_by_name
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import vehicle_by_name
@@ -34,14 +34,14 @@ def _scenario(train: Train, **kw) -> Scenario:  # noqa: ANN003
 def test_a_plausible_run_has_no_warning_and_filtered_accelerations() -> None:
     sc = _scenario(Train.of(vehicle_by_name("lou2005_coach"), 1))
     r = simulate(sc)
-    p = r.metadata["plausibility"]
-    assert p["warnings"] == [] and 30.0 <= p["acceleration_cutoff_hz"]
+    p = r.metadata.plausibility
+    assert p.warnings == [] and 30.0 <= p.cutoff_hz
     model = StructureModel.build(sc.structure)
     f_en = assess(r, sc, model).cutoff_hz
     expected = np.max(np.abs(lowpass(r.point("mid", "acceleration"), sc.dt, f_en)))
-    assert p["acceleration_filtered_peaks"]["mid.acceleration"] == pytest.approx(expected, rel=1e-12)
-    assert p["acceleration_filtered_peaks"]["mid.acceleration"] <= r.peaks()["mid.acceleration"] * (1 + 1e-9)
-    assert "filtered" in p["read"]
+    assert p.filtered_peaks["mid.acceleration"] == pytest.approx(expected, rel=1e-12)
+    assert p.filtered_peaks["mid.acceleration"] <= r.peaks()["mid.acceleration"] * (1 + 1e-9)
+    assert "filtered" in p.to_dict()["read"]
 
 
 def test_an_undamped_frame_rings_raw_but_not_filtered() -> None:
@@ -51,7 +51,7 @@ def test_an_undamped_frame_rings_raw_but_not_filtered() -> None:
                   outputs=(OutputPoint("mid", deck_x=15.0),))
     r = simulate(sc)
     raw = r.peaks()["mid.acceleration"]
-    flt = r.metadata["plausibility"]["acceleration_filtered_peaks"]["mid.acceleration"]
+    flt = r.metadata.plausibility.filtered_peaks["mid.acceleration"]
     assert flt < raw
 
 
@@ -65,7 +65,7 @@ def test_a_large_deflection_warns_and_one_beyond_the_span_fails(load: float, ver
         with pytest.raises(SimulationError, match=r"implausible result: point 'mid': max \|u\| = .* exceeds the span"):
             simulate(sc, model=model)
         return
-    w = simulate(sc, model=model).metadata["plausibility"]["warnings"]
+    w = simulate(sc, model=model).metadata.plausibility.warnings
     assert w == [] if verdict == "none" else ("span/100 = 0.32 m" in w[0] and len(w) == 1)
 
 
@@ -73,7 +73,7 @@ def test_contact_force_and_short_wavelength_warn(tmp_path: Path, capsys) -> None
     """A stiff oscillator on a 0.05 m, 5 mm rail wave: contact force many times W, wavelength unresolved."""
     sc = _scenario(Train.of(SprungMass(Mv=1000.0, kv=1e9, mw=500.0), 1), irregularity=Sinusoid(5e-3, 0.05))
     r = simulate(sc)
-    w = r.metadata["plausibility"]["warnings"]
+    w = r.metadata.plausibility.warnings
     assert any(f"exceeds {CONTACT_FACTOR:g} × its static load" in x for x in w)
     assert any("irregularity.wavelength = 0.05 m is passed in" in x for x in w)
     assert any("shorter than 2 deck elements" in x for x in w)

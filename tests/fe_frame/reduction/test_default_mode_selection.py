@@ -17,9 +17,9 @@ def test_runner_uses_the_selection_rule_and_reports_it() -> None:
                   name="auto-modes")
     assert sc.n_modes is None
     ex = backend.run_exudyn(sc)
-    meta = ex.metadata
-    assert "mode_selection_rule" in meta and not meta["mode_selection_limited_by_time_step"]
-    assert meta["mode_selection_estimated_error"] < 0.005
+    sel = ex.metadata.mode_selection
+    assert sel.rule and not sel.limited_by_time_step
+    assert sel.estimated_error < 0.005
     full = run_reference(sc)
     # Deflection and car-body acceleration within the rule's 0.5 % target of the full FE model
     # (the integrators differ by < 0.05 % at this step, so the rest is truncation).

@@ -147,7 +147,7 @@ def test_result_conventions(model: StructureModel) -> None:
     np.testing.assert_allclose(r.contact_force, ref.contact_force)
     assert r.t_leave == ref.t_leave
     assert r.displacement.min() < 0  # a downward load deflects the beam downward (upward positive)
-    assert r.metadata["backend"] == "modal-5" and "exact modal recursion" in r.metadata["route"]
+    assert r.metadata.backend == "modal-5" and "exact modal recursion" in r.metadata.extras.route
 
 
 def test_vehicles_with_mass_and_coupling_damping_are_refused(model: StructureModel) -> None:

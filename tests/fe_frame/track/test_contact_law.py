@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from fe_frame.track.contact import Constraint, Hertz, LinearPenalty, contact_law, hertz_coefficient
+from fe_frame.track.contact import Constraint, Hertz, LinearPenalty, hertz_coefficient
+from fe_frame.track.contact_law import contact_law
 
 STEEL = dict(young_modulus=2.1e11, poisson_ratio=0.3)
 E_STAR = 2.1e11 / (2 * (1 - 0.3**2))

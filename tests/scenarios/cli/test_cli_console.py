@@ -106,10 +106,15 @@ def test_a_run_compared_with_itself_differs_by_nothing(tmp_path: Path) -> None:
 
 
 def test_mode_cap_note_only_when_capped() -> None:
-    assert mode_cap_note({"backend": "reference", "dt_s": 0.01}) is None
-    assert mode_cap_note({"mode_selection_limited_by_time_step": False, "dt_s": 0.01}) is None
-    note = mode_cap_note({"mode_selection_limited_by_time_step": True, "dt_s": 0.002,
-                          "mode_selection_estimated_error": 0.2})
+    from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
+
+    def meta(dt: float, selection: ModeSelectionInfo | None) -> RunMetadata:
+        return RunMetadata("exudyn-modal-5", "s", "generalized-alpha", dt, 50.0, 5, 0, 1, 100, 0.1, "constraint",
+                           mode_selection=selection)
+
+    assert mode_cap_note(meta(0.01, None)) is None
+    assert mode_cap_note(meta(0.01, ModeSelectionInfo("rule", 0.01, False))) is None
+    note = mode_cap_note(meta(0.002, ModeSelectionInfo("rule", 0.2, True)))
     assert "= 50 Hz (dt = 0.002 s)" in note and "estimated error 20%" in note
 
 

@@ -95,7 +95,7 @@ def test_a_non_utf8_file_is_named(tmp_path, capsys) -> None:  # noqa: ANN001
 
 def test_a_failed_simulation_is_one_line(monkeypatch, tmp_path, capsys) -> None:  # noqa: ANN001
     import scenarios.cli.run as run_cli
-    from fe_frame.solver.reference import SimulationError
+    from fe_frame.errors import SimulationError
 
     def fail(*a, **k):  # noqa: ANN002, ANN003, ANN202
         raise SimulationError("scenario 't': non-finite state at step 3")
