@@ -242,8 +242,9 @@ class ExudynSweep:
         Raises
         ------
         SimulationError
-            If Exudyn's solver fails (Newton divergence, singular Jacobian, user-function error)
-            or returns non-finite values; the message names the scenario.
+            If Exudyn's solver fails (Newton divergence, singular Jacobian, user-function error),
+            returns non-finite values or a result no linear model can mean (`fe_frame.backend.finish`);
+            the message names the scenario.
         ValueError
             If dt is too coarse for the highest mode kept or lets an axle skip a deck element.
         """

@@ -8,8 +8,8 @@ whether the train needs one node per wheel (`ContactComponent.separate_wheels`),
 structure bodies, the deck rows and the train body (`ContactComponent.build`, from a `ContactSetup`),
 calls `configure` before each run, `after_assemble` once, `apply` in every PreStep, and reads
 `contact_force`, `wheel_x` and `info` afterwards. A new model registers its law in
-`fe_frame.track.contact_law.CONTACT_LAWS` and its component here (`register_component`), and
-edits nothing else.
+`fe_frame.track.contact_law.CONTACT_LAWS` and its component in `CONTACT_COMPONENTS`, and edits
+nothing else.
 
 The built-in components: ``"constraint"`` → `exudyn_models.contact.ConstraintContact` (every
 wheel held on the rail by a constraint, re-seated where the rail jumps); ``"linear"`` and
@@ -161,25 +161,15 @@ class ContactComponent(Protocol):
         ...
 
 
-def _fits(name: str, component: object) -> None:
-    members = ("separate_wheels", "build", "configure", "after_assemble", "apply", "contact_force", "wheel_x",
-               "info", "starts_static")
-    missing = [m for m in members if not hasattr(component, m)]
-    if missing:
-        raise TypeError(f"contact component {name!r} ({component!r}) lacks {', '.join(missing)} "
-                        "(exudyn_models.contact_models.ContactComponent)")
-
-
-#: Contact law name (`fe_frame.track.contact_law.CONTACT_LAWS`) → its Exudyn component class.
-CONTACT_COMPONENTS: Registry[type[ContactComponent]] = Registry("contact.model", validate=_fits)
+#: Contact law name (`fe_frame.track.contact_law.CONTACT_LAWS`) → its Exudyn component class; a new
+#: one: ``CONTACT_COMPONENTS.register("law name", "package.module:Class")`` (or the class itself).
+CONTACT_COMPONENTS: Registry[type[ContactComponent]] = Registry(
+    "contact component", protocol="exudyn_models.contact_models.ContactComponent",
+    members=("separate_wheels", "build", "configure", "after_assemble", "apply", "contact_force", "wheel_x", "info",
+             "starts_static"))
 CONTACT_COMPONENTS.register("constraint", "exudyn_models.contact:ConstraintContact")
 CONTACT_COMPONENTS.register("linear", "exudyn_models.penalty_contact:PenaltyContact")
 CONTACT_COMPONENTS.register("hertz", "exudyn_models.penalty_contact:PenaltyContact")
-
-
-def register_component(model: str, component: type[ContactComponent] | str, *, replace: bool = False) -> None:
-    """Carry contact law ``model`` out with ``component`` (a class, or "package.module:Class")."""
-    CONTACT_COMPONENTS.register(model, component, replace=replace)
 
 
 def component_for(law: ContactLaw) -> type[ContactComponent]:
@@ -194,5 +184,5 @@ def component_for(law: ContactLaw) -> type[ContactComponent]:
         raise UnsupportedScenarioError(
             f"contact model {law.model!r} has no Exudyn component (components: "
             f"{', '.join(map(repr, CONTACT_COMPONENTS))}); register one with "
-            "exudyn_models.contact_models.register_component")
+            "exudyn_models.contact_models.CONTACT_COMPONENTS")
     return CONTACT_COMPONENTS[law.model]

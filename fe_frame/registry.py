@@ -11,7 +11,7 @@ needs editing.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 from typing import Generic, TypeVar
 
 T = TypeVar("T")
@@ -45,13 +45,20 @@ class Registry(Mapping[str, T], Generic[T]):
     ----------
     field : str
         What the name is called in error messages, e.g. ``"backend"`` or ``"contact.model"``.
-    validate : callable (name, entry) -> None, optional
-        Called once per entry when it is first resolved; raises if the entry does not fit.
+    protocol : str
+        What an entry must be, for error messages (e.g. "fe_frame.backend.Backend").
+    members : tuple of str
+        Attributes every entry must have; checked once per entry when it is first resolved.
+    name_attribute : str, optional
+        An attribute of the entry that must equal its registered name (e.g. a back end's ``name``).
     """
 
-    def __init__(self, field: str, *, validate: Callable[[str, T], None] | None = None) -> None:
+    def __init__(self, field: str, *, protocol: str = "", members: tuple[str, ...] = (),
+                 name_attribute: str | None = None) -> None:
         self.field = field
-        self._validate = validate
+        self.protocol = protocol
+        self.members = tuple(members)
+        self.name_attribute = name_attribute
         self._entries: dict[str, T | str] = {}
         self._resolved: dict[str, T] = {}
 
@@ -101,10 +108,20 @@ class Registry(Mapping[str, T], Generic[T]):
             return self._resolved[name]
         entry = self._entries[name]  # KeyError for an unknown name, as a Mapping should
         obj = import_entry(entry) if isinstance(entry, str) else entry
-        if self._validate is not None:
-            self._validate(name, obj)  # type: ignore[arg-type]
+        self._fits(name, obj)
         self._resolved[name] = obj  # type: ignore[assignment]
         return obj  # type: ignore[return-value]
+
+    def _fits(self, name: str, obj: object) -> None:
+        """Raise TypeError if ``obj`` lacks a required member or carries another name."""
+        what = f" ({self.protocol})" if self.protocol else ""
+        missing = [m for m in self.members if not hasattr(obj, m)]
+        if missing:
+            raise TypeError(f"{self.field} {name!r}: {obj!r} lacks {', '.join(missing)}{what}")
+        own = getattr(obj, self.name_attribute, None) if self.name_attribute else name
+        if own != name:
+            raise TypeError(f"{self.field} {name!r}: {obj!r} has {self.name_attribute} = {own!r}, not the name it "
+                            f"is registered under{what}")
 
     def __contains__(self, name: object) -> bool:
         return name in self._entries

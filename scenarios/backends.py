@@ -11,8 +11,8 @@ Back ends (`BACKENDS`, the registry of name → back-end class, `fe_frame.backen
   moving forces only (a train with mass is refused with the reason); same mode choice.
 
 A back end's classes are imported when it first runs (Exudyn only for ``"exudyn"``). A new one
-registers itself here with one call, ``register_backend("name", "package.module:Class")``; the
-command line, the sweep files and the studies then accept it by name.
+registers itself with one call, ``BACKENDS.register("name", "package.module:Class")`` (or the
+class itself); the command line, the sweep files and the studies then accept it by name.
 """
 
 from __future__ import annotations
@@ -25,24 +25,13 @@ from fe_frame.registry import Registry
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 
-
-def _fits(name: str, backend: object) -> None:
-    if getattr(backend, "name", None) != name or not callable(getattr(backend, "run", None)):
-        raise TypeError(f"back end {name!r} ({backend!r}) must have name = {name!r} and a run function "
-                        "(fe_frame.backend.Backend)")
-
-
 #: Back-end name → back-end class, the default first (iterating gives the names; looking one up
-#: imports its module).
-BACKENDS: Registry[type[Backend]] = Registry("backend", validate=_fits)
+#: imports its module). A new back end: ``BACKENDS.register("name", "package.module:Class")``.
+BACKENDS: Registry[type[Backend]] = Registry("backend", protocol="fe_frame.backend.Backend", members=("name", "run"),
+                                             name_attribute="name")
 BACKENDS.register("reference", "fe_frame.solver.reference:ReferenceBackend")
 BACKENDS.register("exudyn", "exudyn_models.backend:ExudynBackend")
 BACKENDS.register("modal", "fe_frame.solver.moving_load_run:ModalBackend")
-
-
-def register_backend(name: str, backend: type[Backend] | str, *, replace: bool = False) -> None:
-    """Make ``backend`` (a class, or "package.module:Class") runnable by ``name``."""
-    BACKENDS.register(name, backend, replace=replace)
 
 
 def check_backend(backend: str, *, field: str = "backend") -> str:

@@ -128,7 +128,8 @@ def run_moving_load(
     static_correction : bool
         Add the truncated modes' static response to the displacements.
     modal : MovingLoadModel, optional
-        A model already built for these outputs (a sweep's cache); overrides the three above.
+        A model already built for these outputs (a sweep's cache); overrides ``reduced`` and
+        ``static_correction``, and its structure stands for ``model`` when that is None.
 
     Returns
     -------

@@ -77,16 +77,10 @@ class FreeWheelLaw(ContactLaw, Protocol):
         ...
 
 
-def _fits(name: str, law: object) -> None:
-    if getattr(law, "model", None) != name:
-        raise TypeError(f"contact law registered as {name!r} has model = {getattr(law, 'model', None)!r}")
-    if not (isinstance(law, type) and hasattr(law, "from_fields") and hasattr(law, "exponent")):
-        raise TypeError(f"contact law {name!r} ({law!r}) is not a class with from_fields and exponent "
-                        "(fe_frame.track.contact_law.ContactLaw)")
-
-
 #: Contact law name → law class, the default first.
-CONTACT_LAWS: Registry[type[ContactLaw]] = Registry("contact.model", validate=_fits)
+CONTACT_LAWS: Registry[type[ContactLaw]] = Registry("contact.model", protocol="fe_frame.track.contact_law.ContactLaw",
+                                                    members=("model", "exponent", "from_fields"),
+                                                    name_attribute="model")
 CONTACT_LAWS.register("constraint", "fe_frame.track.contact:Constraint")
 CONTACT_LAWS.register("linear", "fe_frame.track.contact:LinearPenalty")
 CONTACT_LAWS.register("hertz", "fe_frame.track.contact:Hertz")
