@@ -6,7 +6,10 @@ heavy"`` is the fast edit-test loop (under two minutes on 2 cores); ``-m slow`` 
 
 from __future__ import annotations
 
+import csv
 import json
+import math
+from collections.abc import Mapping
 from pathlib import Path
 
 import pytest
@@ -23,6 +26,74 @@ def shared_thesis_json() -> dict:
         pytest.skip(f"{SHARED_THESIS_JSON} is absent: this test compares the package's copy of the thesis's numbers "
                     "with the steering repository's file, which lies beside a checkout of the project")
     return json.loads(SHARED_THESIS_JSON.read_text(encoding="utf-8"))
+
+
+# --- sweeps over the Table 2.1 frame ------------------------------------------------------------
+
+
+def frame_sweep_toml(name: str, sweep: str, *, forces: int = 1, free_vibration: float = 0.05, outputs: str = "",
+                     options: str = "") -> str:
+    """A sweep file over the Table 2.1 one-bay steel frame under ``forces`` forces of 50 N, 1 m apart.
+
+    The thesis's §2.3.1.3 set-up with its 1 m steel frame: moving-force cases of a few hundred
+    steps each, so that a sweep test runs in seconds. ``sweep`` is the body of the ``[sweep]``
+    table (its axes), ``options`` that of ``[sweep.options]``, ``outputs`` more ``[[outputs]]``
+    tables after the deck point ``p1`` (thesis point 6, the top-beam centre).
+    """
+    loads = ", ".join(["50.0"] * forces)
+    spacing = "spacing = 1.0\n" if forces > 1 else ""
+    text = (f'name = "{name}"\n[structure]\nname = "table_2_1_frame_1_bay"\n[train]\nloads = [{loads}]\n{spacing}'
+            f"[run]\nspeed = 10.0\ndt = 5e-4\nfree_vibration = {free_vibration}\n"
+            f'[[outputs]]\nname = "p1"\npoint = 6\n{outputs}[sweep]\n{sweep}\n')
+    return text + (f"[sweep.options]\n{options}\n" if options else "")
+
+
+def sweep_rows(out: Path) -> list[dict[str, str]]:
+    """The rows of ``out/sweep.csv`` without ``wall_time_s``, the one column two runs of a case do not share."""
+    with open(out / "sweep.csv", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        r.pop("wall_time_s")
+    return rows
+
+
+def assert_same_tables(a: Path, b: Path) -> None:
+    """The sweep tables in folders ``a`` and ``b`` hold the same cases and numbers.
+
+    Numbers from other processes or threads may differ in the last bits of BLAS sums: 1e-12
+    relative is far below any physical digit, yet catches a different case.
+    """
+    ra, rb = sweep_rows(a), sweep_rows(b)
+    assert [r["case_id"] for r in ra] == [r["case_id"] for r in rb]
+    for x, y in zip(ra, rb):
+        assert x.keys() == y.keys()
+        for k in x:
+            if x[k] != y[k]:
+                assert float(x[k]) == pytest.approx(float(y[k]), rel=1e-12, abs=1e-300), (x["case_id"], k)
+
+
+# --- regression pins ------------------------------------------------------------------------------
+
+
+def at_path(data: object, path: str) -> object:
+    """The value at ``path`` ("a/b/0/c": keys and list indices) inside nested dicts and lists."""
+    for part in path.split("/"):
+        data = data[int(part)] if isinstance(data, (list, tuple)) else data[part]  # type: ignore[index]
+    return data
+
+
+def assert_pins(data: object, pins: Mapping[str, tuple[float, float]], where: str) -> None:
+    """Every ``path: (value, rel)`` of ``pins`` holds in ``data`` to the relative tolerance ``rel``.
+
+    A NaN pin asks for a NaN; every mismatch is reported at once, each with its path.
+    """
+    bad = []
+    for path, (pinned, rel) in pins.items():
+        ours = float(at_path(data, path))  # type: ignore[arg-type]
+        same = math.isnan(ours) if math.isnan(pinned) else ours == pytest.approx(pinned, rel=rel, abs=0.0)
+        if not same:
+            bad.append(f"{where}/{path}: {ours!r}, pinned {pinned!r} (rel {rel:g})")
+    assert not bad, "\n".join(bad)
 
 
 #: Tests of the default suite left out of the fast tier (``-m "not slow and not heavy"``): the

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import frame_sweep_toml
 
 import fe_frame
 from fe_frame.post.filters import lowpass
@@ -141,21 +142,6 @@ def test_vsi_version(capsys: pytest.CaptureFixture) -> None:
 
 def test_vsi_sweep_header_gives_the_speed_range_in_both_units(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     f = tmp_path / "sw.toml"
-    f.write_text("""
-name = "two_speeds"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0]
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.02
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-speed = [40.0, 60.0]
-""")
+    f.write_text(frame_sweep_toml("two_speeds", "speed = [40.0, 60.0]", free_vibration=0.02))
     assert main(["sweep", str(f), "--out", str(tmp_path / "o"), "--workers", "1", "--no-progress"]) == 0
     assert "V = 40 … 60 m/s (144 … 216 km/h, 2 speeds)" in capsys.readouterr().out

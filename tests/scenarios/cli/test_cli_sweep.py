@@ -2,68 +2,27 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import assert_same_tables, frame_sweep_toml, sweep_rows
 
 from scenarios.cli.main import main
 from scenarios.sweep import case as sweep_case
 
-#: 10 forces of 50 N on the Table 2.1 frame (the thesis's §2.3.1.3), 4 speeds × 3 spacings:
+#: 5 forces of 50 N on the Table 2.1 frame (the thesis's §2.3.1.3), 4 speeds × 3 spacings:
 #: 12 moving-force cases in 4 groups (one per speed) on the fast path, each a few hundred steps.
-SWEEP = """
-name = "small_sweep"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0, 50.0, 50.0, 50.0, 50.0]
-spacing = 1.0
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.05
-[[outputs]]
-name = "p1"
-point = 6
-[[outputs]]
-name = "column"
-member = 0
-xi = 0.5
-direction = "horizontal"
-[sweep]
-speed = [40.0, 50.0, 60.0, 70.0]
-spacing = [0.5, 1.0, 1.5]
-[sweep.options]
-histories = ["p1.displacement"]
-spectrum_bins = 64
-"""
+SWEEP = frame_sweep_toml(
+    "small_sweep", "speed = [40.0, 50.0, 60.0, 70.0]\nspacing = [0.5, 1.0, 1.5]", forces=5,
+    outputs='[[outputs]]\nname = "column"\nmember = 0\nxi = 0.5\ndirection = "horizontal"\n',
+    options='histories = ["p1.displacement"]\nspectrum_bins = 64')
 
 #: The same without superposition: each case integrates its own train.
-SWEEP_DIRECT = SWEEP.replace("spectrum_bins = 64", "spectrum_bins = 64\nsuperposition = \"off\"").replace(
-    "spacing = [0.5, 1.0, 1.5]", "cars = [1, 2]").replace("name = \"small_sweep\"", "name = \"direct\"")
-
-
-def _table(out: Path) -> list[dict[str, str]]:
-    with open(out / "sweep.csv", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    for r in rows:
-        r.pop("wall_time_s")  # the only column that differs between two runs of a case
-    return rows
-
-
-def _assert_same_tables(a: Path, b: Path) -> None:
-    ra, rb = _table(a), _table(b)
-    assert [r["case_id"] for r in ra] == [r["case_id"] for r in rb]
-    for x, y in zip(ra, rb):
-        assert x.keys() == y.keys()
-        for k in x:
-            if x[k] == y[k]:
-                continue
-            # Numbers from different processes may differ in the last bits of BLAS sums:
-            # 1e-12 relative is far below any physical digit yet catches a different case.
-            assert float(x[k]) == pytest.approx(float(y[k]), rel=1e-12, abs=1e-300), (x["case_id"], k)
+SWEEP_DIRECT = frame_sweep_toml(
+    "direct", "speed = [40.0, 50.0, 60.0, 70.0]\ncars = [1, 2]", forces=5,
+    outputs='[[outputs]]\nname = "column"\nmember = 0\nxi = 0.5\ndirection = "horizontal"\n',
+    options='histories = ["p1.displacement"]\nspectrum_bins = 64\nsuperposition = "off"')
 
 
 def _interrupt_at(speed: float, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -107,7 +66,7 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_table(
     done_before = {p.stem for p in stored}
     # One fast-path run per missing case (a group is a speed's 3 spacings, stored together).
     assert 60.0 in calls and len(calls) == 12 - 3 * (len(done_before) // 3)
-    _assert_same_tables(full, part)
+    assert_same_tables(full, part)
     # A third run has nothing left to do.
     calls.clear()
     assert main(["sweep", str(f), "--out", str(part), "--workers", "1", "--no-progress"]) == 0
@@ -130,7 +89,7 @@ def test_a_failing_case_is_recorded_and_the_others_complete(
     with monkeypatch.context() as m:
         m.setattr(sweep_case, "simulate_case", failing)
         assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress"]) == 1
-    rows = _table(out)
+    rows = sweep_rows(out)
     assert len(rows) == 8
     bad = [r for r in rows if r["status"] == "error"]
     assert [(r["speed"], r["cars"]) for r in bad] == [("50.0", "2")]
@@ -141,7 +100,7 @@ def test_a_failing_case_is_recorded_and_the_others_complete(
     # Failed cases stay failed on a plain rerun and are run again with --retry-failed.
     assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress"]) == 1
     assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress", "--retry-failed"]) == 0
-    assert all(r["status"] == "ok" for r in _table(out))
+    assert all(r["status"] == "ok" for r in sweep_rows(out))
 
 
 def test_parallel_workers_give_the_serial_table_and_files_beside_it(tmp_path: Path) -> None:
@@ -153,7 +112,7 @@ def test_parallel_workers_give_the_serial_table_and_files_beside_it(tmp_path: Pa
     f.write_text(SWEEP_DIRECT)
     assert main(["sweep", str(f), "--out", str(tmp_path / "serial"), "--workers", "1", "--no-progress"]) == 0
     assert main(["sweep", str(f), "--out", str(tmp_path / "pool"), "--workers", "2", "--no-progress"]) == 0
-    _assert_same_tables(tmp_path / "serial", tmp_path / "pool")
+    assert_same_tables(tmp_path / "serial", tmp_path / "pool")
     out = tmp_path / "pool"
     assert (out / "sweep.toml").read_text() == SWEEP_DIRECT
     manifest = json.loads((out / "manifest.json").read_text())
@@ -163,7 +122,7 @@ def test_parallel_workers_give_the_serial_table_and_files_beside_it(tmp_path: Pa
         assert ds.attrs["scenario_toml"] == SWEEP_DIRECT
         assert json.loads(ds.attrs["software"])["frame_vsi"] == manifest["software"]["frame_vsi"]
         assert ds["spectrum"].dims == ("speed", "cars", "frequency")
-        rows = _table(out)
+        rows = sweep_rows(out)
         assert float(ds["p1.dmf"].sel(speed=60.0, cars=2).item()) == pytest.approx(
             next(float(r["p1.dmf"]) for r in rows if r["speed"] == "60.0" and r["cars"] == "2"), rel=1e-15)
     # Every peak of Result.peaks() is a column; the derived figures too.

@@ -5,26 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from conftest import frame_sweep_toml
 
 from scenarios.cli.main import main
 from scenarios.cli.output import MARKER, claim, default_out, slug
 
-SWEEP = """
-name = "NAME"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0]
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.02
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-speed = [40.0]
-"""
+
+def _sweep(name: str) -> str:
+    return frame_sweep_toml(name, "speed = [40.0]", free_vibration=0.02)
 
 
 @pytest.mark.parametrize("name", ["../../../../X", "/etc/passwd", "..", "a/../../b", "C:\\\\x\\\\..\\\\y", "", "."])
@@ -40,7 +28,7 @@ def test_vsi_sweep_with_a_traversing_name_writes_below_out(tmp_path: Path, monke
     work.mkdir(parents=True)
     monkeypatch.chdir(work)
     toml = work / "s.toml"
-    toml.write_text(SWEEP.replace("NAME", "../../../../X"), encoding="utf-8")
+    toml.write_text(_sweep("../../../../X"), encoding="utf-8")
     assert main(["sweep", str(toml), "--workers", "1", "--no-progress"]) == 0
     assert (work / "out" / "sweep" / "X" / "sweep.csv").exists()
     assert [p.relative_to(tmp_path) for p in tmp_path.rglob("sweep.csv")] == [Path("a/b/work/out/sweep/X/sweep.csv")]
@@ -53,7 +41,7 @@ def test_a_file_the_tool_did_not_write_is_not_overwritten(tmp_path: Path, capsys
     with pytest.raises(ValueError, match="report.md exists and was not written by vsi"):
         claim(mine, ["report.md"])
     toml = tmp_path / "s.toml"
-    toml.write_text(SWEEP.replace("NAME", "n"), encoding="utf-8")
+    toml.write_text(_sweep("n"), encoding="utf-8")
     (mine / "sweep.csv").write_text("mine", encoding="utf-8")
     assert main(["sweep", str(toml), "--out", str(mine), "--workers", "1", "--no-progress"]) == 2
     assert "sweep.csv exists and was not written by vsi" in capsys.readouterr().err

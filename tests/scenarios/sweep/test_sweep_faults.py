@@ -2,43 +2,24 @@
 
 from __future__ import annotations
 
-import csv
 import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-from conftest import REPO
+from conftest import REPO, frame_sweep_toml, sweep_rows
 
 from scenarios import parse_sweep, run_sweep
 from scenarios.cli.main import main
 from scenarios.sweep import engine
 from scenarios.sweep.store import DAMAGED, LOCK_NAME, case_file, read_case, sweep_lock
 
-SWEEP = """
-name = "faults"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0]
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.05
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-speed = [40.0, 55.0, 70.0]
-[sweep.options]
-spectrum_bins = 8
-"""
+SWEEP = frame_sweep_toml("faults", "speed = [40.0, 55.0, 70.0]", options="spectrum_bins = 8")
 
 
 def _statuses(out: Path) -> list[str]:
-    with open(out / "sweep.csv", encoding="utf-8") as fh:
-        return [r["status"] for r in csv.DictReader(fh)]
+    return [r["status"] for r in sweep_rows(out)]
 
 
 @pytest.fixture()

@@ -14,14 +14,17 @@ import json
 import math
 import re
 import tomllib
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import assert_pins, at_path
 
 from fe_frame import cancellation_speeds
 from fe_frame.structure.library import small_frame, storey_frame
 from scenarios.cli.main import main
+from scenarios.data import thesis_numbers
 from scenarios.thesis.bay_frames_force_series import chain_cancellation_sv
 from scenarios.thesis.bay_frames_impact_factor import small_effect_limit
 from scenarios.thesis.compare import (
@@ -274,38 +277,96 @@ def test_vsi_study_lists_and_refuses_unknown_names(capsys: pytest.CaptureFixture
     assert "--studies '7' is unknown" in capsys.readouterr().err
 
 
-# --- the numbers, pinned -------------------------------------------------------------------------
+# --- the numbers: thesis tables, closed forms and invariants; the rest pinned --------------------
 
-#: Every quick study's numbers, comparisons, findings, figure captions and sweeps on the reference
-#: back end, as written by the code before the study modules were reorganised (issue 13): a
-#: refactoring must leave them as they are.
-PINNED = Path(__file__).with_name("data") / "quick_reference_numbers.json"
+#: Frequencies a quick study reports, beside the thesis table that prints them: (study, path in its
+#: numbers, path in thesis.json ``frequencies_hz``).
+FREQUENCY_TABLES = [
+    ("2.3", "series/1_bay/f_hz", "table_2_2_bay_frames_L1_1m/1_bay/present"),  # Table 2.2
+    ("2.4", "1_storey/f_hz", "table_2_4_storey_frames/1_storey/present"),  # Table 2.4
+    ("4", "10dof_1bay", "table_4_3_viaduct_bay_frames/1_bay/present"),  # Table 4.3
+    ("5.1", "1_bay/f_hz", "section_5_1_cracked_frames_crack_at_point_11/1_bay"),  # §5.1
+]
 
 
-def _assert_same(ours, pinned, where: str) -> None:  # noqa: ANN001
-    if isinstance(pinned, dict):
-        assert isinstance(ours, dict) and sorted(ours) == sorted(pinned), where
-        for k in pinned:
-            _assert_same(ours[k], pinned[k], f"{where}/{k}")
-    elif isinstance(pinned, list):
-        assert isinstance(ours, (list, tuple)) and len(ours) == len(pinned), where
-        for i, (a, b) in enumerate(zip(ours, pinned)):
-            _assert_same(a, b, f"{where}[{i}]")
-    elif isinstance(pinned, float) and not isinstance(ours, str):
-        # 1e-9: the same machine and libraries give the same bits; this leaves room for BLAS order only
-        assert (math.isnan(pinned) and math.isnan(ours)) or ours == pytest.approx(pinned, rel=1e-9, abs=1e-12), where
-    else:
-        assert ours == pinned, where
+@pytest.mark.parametrize(("name", "path", "table"), FREQUENCY_TABLES)
+def test_quick_study_frequencies_are_the_thesis_tables(study, name: str, path: str, table: str) -> None:  # noqa: ANN001
+    ours = at_path(study(name).numbers, path)
+    if name == "4":
+        ours = [c["f_hz"] for c in ours]
+    thesis = np.asarray(at_path(thesis_numbers()["frequencies_hz"], table), dtype=float)
+    # The thesis prints 4 decimals and at times truncates (Table 4.3: 0.4714 for 0.47147): within one
+    # unit of the last printed digit (measured ≤ 7.1e-5 Hz).
+    assert np.abs(np.asarray(ours[: thesis.size]) - thesis).max() <= 1e-4
+
+
+def test_quick_study_speeds_follow_their_definitions(study) -> None:  # noqa: ANN001
+    series = study("2.3").numbers["series"]["1_bay"]
+    f2 = series["f_hz"][1]
+    # Sv = πV/(ω₂L1) = V/(2f₂L1) (thesis.json's definition), L1 = 1 m.
+    assert series["cancellation_Sv"] == pytest.approx(series["cancellation_V_m_s"] / (2 * f2), rel=1e-12)
+    comparisons = {c.label: c.ours for c in study("2.3").comparisons}
+    impact = study("2.3").numbers["impact_factor"]
+    assert comparisons["1-bay, L1 = 1.0 m, point 1: V at max I"] == pytest.approx(  # V = 2f₂L1·Sv, kept to 6 decimals
+        impact["1_bay_L1_1.0_point_1"]["sv_at_max_on_beam"] * 2 * f2, abs=5e-7)
+    for c in impact.values():
+        if isinstance(c, dict):
+            # The reading windows nest (the point's beam within the frame within the whole run).
+            assert c["I_max_on_beam"] <= c["I_max_on_frame"] <= c["I_max_whole"]
+            lo, hi = c["sv_within_2pc_of_max"]
+            assert lo <= c["sv_at_max_on_beam"] <= hi
+    p1 = study("2.4").numbers["1_storey"]["points"][0]
+    assert p1["mode_hz"] == study("2.4").numbers["1_storey"]["f_hz"][p1["mode"] - 1]
+    for c in study("4").numbers["10dof_1bay"]:  # eq. 2.20, k = 1: V = f·Lf, Lf = 23.5 m coaches (Table 4.2)
+        assert c["formula_v"] == pytest.approx(c["f_hz"] * 23.5, rel=1e-12)
+    n = study("5.1").numbers["1_bay"]  # eq. 5.1: V = f·Lf, Lf = 26 m between the §5.1 oscillators
+    assert n["formula_m_s"] == pytest.approx([f * 26.0 for f in n["f_hz"][:2]], rel=1e-12)
+
+
+#: The verdicts of each quick study against the thesis's response numbers (thesis.json
+#: ``responses``, at `SPEED_TOLERANCE_M_S` and `RELATIVE_TOLERANCE`). What differs on the coarse
+#: grids: §2.3's 2-bay point 2 peaks at Sv = 0.8 (thesis 0.73, V 91 vs 83.1 m/s) and the least mean
+#: DMF at Lf/L1 = 0.6; §5.2's largest coach-3 body displacement is 7.63 mm (thesis 7.14 mm, 7 %).
+VERDICTS = {
+    "2.3": {"agrees": 7, "differs": 3, "not determined": 2, "input": 3},
+    "2.4": {"agrees": 2, "not determined": 1, "input": 2},
+    "4": {"agrees": 5, "not determined": 3, "input": 2},
+    "5.1": {"agrees": 4, "input": 3},
+    "5.2": {"agrees": 3, "differs": 1, "not determined": 1},
+}
+
+#: Regression pins: the quick studies' response peaks on the reference back end that no thesis
+#: table, closed form or invariant fixes (impact factors, DMFs, amplitudes, the static deflection),
+#: so that a change that moves them is seen. Each is a peak of displacements from direct
+#: integration; their spread over BLAS kernels (OPENBLAS_CORETYPE = Haswell, Sandybridge,
+#: Nehalem) and over the machines these pins were written on was at most 5e-11 relative: 1e-9.
+#: Speeds read on the quick grids are grid values: exact.
+PINNED: dict[str, dict[str, tuple[float, float]]] = {
+    "2.3": {
+        "impact_factor/1_bay_L1_1.0_point_1/I_max_on_beam": (0.5634539412003892, 1e-9),
+        "impact_factor/1_bay_L1_1.0_point_1/I_max_whole": (0.5935263567577691, 1e-9),
+        "impact_factor/2_bay_L1_1.0_point_1/I_max_on_beam": (0.5463532500193404, 1e-9),
+        "impact_factor/2_bay_L1_1.0_point_1/I_max_whole": (1.4986833771861634, 1e-9),
+        "impact_factor/2_bay_L1_1.0_point_2/I_max_on_beam": (1.457892471212599, 1e-9),
+        "impact_factor/2_bay_L1_1.0_point_2/I_max_whole": (1.5795325416898005, 1e-9),
+        "impact_factor/1_bay_L1_1.0_point_1/sv_at_max_whole": (0.8, 0.0),
+        "series/1_bay/p1_min_mean_dmf": (0.17938585747866995, 1e-9),
+    },
+    "2.4": {"1_storey/points/0/dmf": (3.4156602404805403, 1e-9)},
+    "4": {
+        "10dof_1bay/1/amplitude": (0.003172607031938412, 1e-9),
+        **{f"10dof_1bay/{i}/v_global": (v, 0.0) for i, v in enumerate((39.0, 45.0, 41.0, 39.0))},
+    },
+    "5.2": {
+        "1_storey/static_m": (-0.011558629832578857, 1e-9),
+        "1_storey/dmf_max": (2.9000776709844565, 1e-9),
+        "1_storey/body_max_m": (0.0076254363231759445, 1e-9),
+    },
+}
 
 
 @pytest.mark.parametrize("name", ["2.3", "2.4", "4", "5.1", "5.2"])
-def test_quick_study_numbers_are_pinned(study, name: str) -> None:  # noqa: ANN001
-    from scenarios.thesis.study_files import result_json
-
-    pinned = json.loads(PINNED.read_text(encoding="utf-8"))[name]
-    data = json.loads(json.dumps(result_json(study(name)), default=str))
-    ours = {"numbers": data["numbers"],
-            "comparisons": [[c["key"], c["label"], c["ours"], c["status"]] for c in data["comparisons"]],
-            "findings": data["findings"], "figures": [f["caption"] for f in data["figures"]],
-            "sweeps": [[s["name"], s["n_cases"]] for s in data["sweeps"]]}
-    _assert_same(ours, pinned, name)
+def test_quick_study_verdicts_and_pinned_peaks(study, name: str) -> None:  # noqa: ANN001
+    r = study(name)
+    assert dict(Counter(c.status for c in r.comparisons)) == VERDICTS[name]
+    assert_pins(r.numbers, PINNED.get(name, {}), name)
