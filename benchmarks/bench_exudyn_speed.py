@@ -49,13 +49,13 @@ from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.modal import solve_modes
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.reduced_model import modal_reduction
+from fe_frame.fem.structure_library import VIADUCT_SECTION, structure_by_name
 from fe_frame.reduction.component_modes import component_modes
-from fe_frame.reduction.reduced_model import modal_reduction
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
 from fe_frame.structure.frames import PlaneFrame
-from fe_frame.structure.library import VIADUCT_SECTION, structure_by_name
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.train import Train, train_matrices
 

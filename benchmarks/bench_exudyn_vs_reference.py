@@ -1,7 +1,7 @@
 """Benchmark: the Exudyn modal co-simulation against the full-FE reference back end.
 
 1. Passage. 5 × 10-DOF coaches (Table 4.2 / Lou et al. 2005) at 50 m/s over
-   * the thesis's 3-bay viaduct mesh (fe_frame.structure.library ``table_4_2_viaduct_3_bay``:
+   * the thesis's 3-bay viaduct mesh (fe_frame.fem.structure_library ``table_4_2_viaduct_3_bay``:
      30 m members, 5 m elements, 117 DOFs), and
    * a 20-bay frame of 25 m members with 1 m elements (Table 4.2 section, 3015 DOFs).
    The full-FE reference runs once per case; Exudyn runs with a ladder of mode counts on
@@ -43,7 +43,7 @@ from fe_frame import (
     structure_by_name,
     vehicle_by_name,
 )
-from fe_frame.structure.library import VIADUCT_SECTION
+from fe_frame.fem.structure_library import VIADUCT_SECTION
 
 SPEED = 50.0  # m/s
 DAMPING = Rayleigh(0.02)

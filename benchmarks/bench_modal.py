@@ -20,7 +20,7 @@ import numpy as np
 
 from fe_frame import PlaneFrame, mesh_structure, solve_modes
 from fe_frame.fem.assembly import assemble
-from fe_frame.structure.library import VIADUCT_SECTION
+from fe_frame.fem.structure_library import VIADUCT_SECTION
 
 BAYS, STOREYS, MEMBER = 10, 5, 25.0
 N_MODES = 20

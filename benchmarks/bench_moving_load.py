@@ -33,10 +33,10 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame import HSLM_A, Modal, OutputPoint, Scenario, Section, SimplySupportedBeam, StructureModel
-from fe_frame.codes.en1991_sweep import run_check
+from fe_frame.dynamic_check.en1991_sweep import run_check
 from fe_frame.fem.modal import participation
+from fe_frame.fem.reduced_model import modal_reduction
 from fe_frame.post.filters import lowpass
-from fe_frame.reduction.reduced_model import modal_reduction
 from fe_frame.solver.moving_load import MovingLoadModel
 from fe_frame.solver.moving_load_run import axle_set, sweep_peaks
 from fe_frame.solver.reference import run_reference

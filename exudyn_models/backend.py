@@ -37,8 +37,8 @@ from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
 from exudyn_models.train_body import add_train_body
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.component_modes import ComponentModes
-from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.reference import SimulationError

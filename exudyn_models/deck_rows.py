@@ -12,7 +12,7 @@ import numpy as np
 
 from fe_frame.fem.deck import DeckPath
 from fe_frame.fem.elements import hermite
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 
 
 def deck_branch(deck: DeckPath, x: np.ndarray) -> np.ndarray:

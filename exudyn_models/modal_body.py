@@ -4,7 +4,7 @@ One body for a normal-mode (or single Craig–Bampton) model; for a component-mo
 (`fe_frame.reduction.component_modes`) one body per substructure, sharing the nodes of
 their interface coordinates.
 
-The body carries the reduced M, K, D of a `fe_frame.reduction.reduced_model.ReducedModel` on its r
+The body carries the reduced M, K, D of a `fe_frame.fem.reduced_model.ReducedModel` on its r
 coordinates q (u ≈ Φ q): diagonal for mass-normalised normal modes, full for
 Craig–Bampton; modal or Rayleigh damping comes in through ``ReducedModel.D``. Its
 ``forceVector`` holds the deck loads Φᵀ Nᵀ P of moving forces (`exudyn_models.deck_loads`);
@@ -28,8 +28,8 @@ import exudyn.itemInterface as eii
 import numpy as np
 import scipy.sparse as sp
 
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.component_modes import ComponentModes
-from fe_frame.reduction.reduced_model import ReducedModel
 
 
 def matrix_container(A: np.ndarray) -> exu.MatrixContainer:

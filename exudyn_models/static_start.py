@@ -14,7 +14,7 @@ import numpy as np
 
 from exudyn_models.modal_body import StructureBodies
 from exudyn_models.train_body import TrainBody
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.scenario import Scenario
 from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.structure_operator import ReducedStructure

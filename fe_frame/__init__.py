@@ -23,13 +23,16 @@ files and command line are `scenarios`.
 from fe_frame._version import package_version
 from fe_frame.codes.en1990 import acceleration_cutoff_hz, comfort_level
 from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
-from fe_frame.codes.en1991_sweep import run_check
 from fe_frame.codes.hslm import HSLM_A, hslm_trains
+from fe_frame.dynamic_check.en1991_sweep import run_check
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import Modes, participation, solve_modes
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.reduced_model import ReducedModel, craig_bampton, modal_reduction
+from fe_frame.fem.structure_library import NAMES as STRUCTURE_NAMES
+from fe_frame.fem.structure_library import crack_at_point, structure_by_name
 from fe_frame.post.filters import lowpass
 from fe_frame.post.postprocess import (
     cancellation_speeds,
@@ -41,13 +44,10 @@ from fe_frame.post.postprocess import (
 )
 from fe_frame.reduction.mode_selection import ModeSelection
 from fe_frame.reduction.mode_selection import select as select_reduced_model
-from fe_frame.reduction.reduced_model import ReducedModel, craig_bampton, modal_reduction
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import SimulationError, run_reference
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
-from fe_frame.structure.library import NAMES as STRUCTURE_NAMES
-from fe_frame.structure.library import crack_at_point, structure_by_name
 from fe_frame.structure.section import Section
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.track.profiles import DippedJoint, Ramp, Step, random_profile

@@ -1,4 +1,4 @@
-"""The settings and the result of an EN 1991-2 dynamic check (`fe_frame.codes.en1991_sweep.run_check`).
+"""The settings and the result of an EN 1991-2 dynamic check (`fe_frame.dynamic_check.en1991_sweep.run_check`).
 
 `CheckSettings` holds what the engineer chooses (line speed, bridge type, track form,
 speed grid, time step, damping); `CheckResult` the peaks of every train at every speed and

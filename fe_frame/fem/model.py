@@ -12,7 +12,7 @@ from fe_frame.fem.deck import DeckPath
 from fe_frame.fem.mesh import Mesh, mesh_structure
 from fe_frame.fem.modal import Modes, solve_modes
 from fe_frame.fem.points import OutputPoint, output_matrix
-from fe_frame.reduction.reduced_model import ReducedModel, modal_reduction
+from fe_frame.fem.reduced_model import ReducedModel, modal_reduction
 from fe_frame.structure.frames import Structure
 
 

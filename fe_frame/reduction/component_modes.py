@@ -39,7 +39,7 @@ import scipy.linalg as sla
 
 from fe_frame.fem.assembly import element_matrices
 from fe_frame.fem.model import StructureModel
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 
 #: Relative tolerance on positions [-, of the deck length] when matching interface x to nodes.
 POSITION_TOL = 1e-9

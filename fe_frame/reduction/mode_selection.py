@@ -78,8 +78,8 @@ import numpy as np
 from fe_frame.codes.en1990 import deck_cutoff_hz
 from fe_frame.fem.modal import Modes, participation, solve_modes
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel, craig_bampton, deck_boundary_dofs, modal_reduction
 from fe_frame.post.filters import filter_gain
-from fe_frame.reduction.reduced_model import ReducedModel, craig_bampton, deck_boundary_dofs, modal_reduction
 from fe_frame.reduction.selection_result import Band, Method, ModeSelection
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from fe_frame.scenario import STEPS_PER_PERIOD, Scenario

@@ -10,7 +10,7 @@ from typing import Literal
 
 import numpy as np
 
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.scenario import STEPS_PER_PERIOD
 
 #: The ways `fe_frame.reduction.mode_selection.select` can close the static residual.

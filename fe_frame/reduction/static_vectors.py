@@ -15,8 +15,8 @@ import scipy.sparse.linalg as spla
 
 from fe_frame.fem.modal import Modes
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.fem.static import deck_load_vector
-from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 

@@ -32,8 +32,8 @@ import scipy.sparse.linalg as spla
 
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.post.filters import lowpass
-from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.solver.modal_recursion import ModalRecursion
 
 #: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fe_frame.fem.model import StructureModel
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel

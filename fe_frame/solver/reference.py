@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from fe_frame.fem.model import StructureModel
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.coupled import CoupledSystem

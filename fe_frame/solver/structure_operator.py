@@ -18,7 +18,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from fe_frame.fem.damping import DampingModel
 from fe_frame.fem.deck import DeckPath
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 
 
 @dataclass

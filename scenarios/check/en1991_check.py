@@ -1,6 +1,6 @@
 """An EN 1991-2 dynamic check of one bridge and its one-page report.
 
-`check_scenario` runs `fe_frame.codes.en1991_sweep.run_check` on a scenario's structure with the ten
+`check_scenario` runs `fe_frame.dynamic_check.en1991_sweep.run_check` on a scenario's structure with the ten
 HSLM-A Universal Trains and/or the scenario's own train (and any extra trains), with a
 progress bar; `write_report` writes DIR/report.md (one page: settings, verdict, figures,
 table), DIR/acceleration.png (peak deck acceleration vs speed per train, the HSLM envelope
@@ -21,8 +21,8 @@ import numpy as np
 from fe_frame.codes.en1990 import COMFORT_LEVELS, comfort_level
 from fe_frame.codes.en1991 import DESIGN_SPEED_FACTOR
 from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
-from fe_frame.codes.en1991_sweep import run_check
 from fe_frame.codes.hslm import HSLM_A
+from fe_frame.dynamic_check.en1991_sweep import run_check
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import Train
 from scenarios.data import BUILTIN_DIR, CHECK_BUILTIN_DIR

@@ -19,7 +19,7 @@ from pathlib import Path
 
 from fe_frame.codes.en1991 import BridgeType, TrackForm
 from fe_frame.codes.en1991_settings import CheckSettings
-from fe_frame.codes.en1991_sweep import required_profile_range
+from fe_frame.dynamic_check.en1991_sweep import required_profile_range
 from fe_frame.vehicles.real_trains import real_trains
 from fe_frame.vehicles.train import Train
 from scenarios.check.en1991_check import BUILTIN_CHECKS, DEFAULT_CHECK, check_scenario, select_trains, write_report

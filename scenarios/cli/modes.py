@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.fem.mesh import mesh_structure
-from fe_frame.structure.library import DEFAULT_NAME, NAMES, describe, structure_by_name
+from fe_frame.fem.structure_library import DEFAULT_NAME, NAMES, describe, structure_by_name
 from scenarios.files.structure_file import StructureDescription, load_structure
 from scenarios.modal_analysis import analyse
 from scenarios.plotting.mode_shapes import plot_modes

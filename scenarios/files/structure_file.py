@@ -1,6 +1,6 @@
 """Structure descriptions in TOML.
 
-A file names a thesis structure of `fe_frame.structure.library` (optionally with another element
+A file names a thesis structure of `fe_frame.fem.structure_library` (optionally with another element
 size and extra cracks)::
 
     name = "section_5_1_frame_1_bay"
@@ -43,8 +43,8 @@ from pathlib import Path
 from typing import Any
 
 from fe_frame.fem.mesh import mesh_structure
+from fe_frame.fem.structure_library import crack_at_point, structure_by_name
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
-from fe_frame.structure.library import crack_at_point, structure_by_name
 from fe_frame.structure.section import Section
 from scenarios.files.values import in_physical_range, read_text
 

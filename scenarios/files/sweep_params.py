@@ -13,9 +13,9 @@ from typing import Any
 import numpy as np
 
 from fe_frame.fem.mesh import mesh_structure
+from fe_frame.fem.structure_library import crack_at_point
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import Crack, PlaneFrame, Structure
-from fe_frame.structure.library import crack_at_point
 from fe_frame.vehicles.models import MovingForce, SprungMass
 from fe_frame.vehicles.train import Train
 from scenarios.backends import BACKENDS

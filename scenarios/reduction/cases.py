@@ -23,7 +23,7 @@ class StudyCase:
     key : str
         Short name used in tables and file names.
     structure : str
-        `fe_frame.structure.library` name.
+        `fe_frame.fem.structure_library` name.
     train : str
         "forces:<F>x<n>@<Lf>" (n forces F [N] every Lf [m]), "axle-forces:<vehicle>x<n>"
         (the vehicle's static axle loads as moving forces) or "<vehicle>x<n>" (named vehicles).

@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.component_modes import component_modes
 from fe_frame.reduction.mode_selection import Band
-from fe_frame.reduction.reduced_model import ReducedModel
 
 #: The study's family name of these models.
 FAMILY = "component-modes"

@@ -11,11 +11,11 @@ import numpy as np
 
 from fe_frame.fem.modal import Modes, participation, solve_modes
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel, deck_boundary_dofs, modal_reduction
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.reduction.mode_selection import STEPS_PER_PERIOD, ModeSelection, craig_bampton_up_to, select
-from fe_frame.reduction.reduced_model import ReducedModel, deck_boundary_dofs, modal_reduction
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from fe_frame.scenario import Scenario
-from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.train import train_matrices
 from scenarios.reduction.cases import StudyCase, build_damping, build_train, deck_points
 from scenarios.reduction.cms import cms_variants

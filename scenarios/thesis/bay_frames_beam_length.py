@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from fe_frame.structure.library import SMALL_FRAME_COLUMN, small_frame
+from fe_frame.fem.structure_library import SMALL_FRAME_COLUMN, small_frame
 from scenarios.plotting.thesis_figures import Line, Panel, line_panels
 from scenarios.thesis.bay_frames_parameters import DT, FINE_ELEMENT, FORCE, HISTORY_SWEEP_BINS, Grid, force_outputs
 from scenarios.thesis.sweeps import (

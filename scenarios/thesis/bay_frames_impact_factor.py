@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fe_frame.structure.library import small_frame
+from fe_frame.fem.structure_library import small_frame
 from scenarios.plotting.thesis_figures import Line, Mark, Panel, line_panels
 from scenarios.thesis.bay_frames_parameters import (
     FORCE,

@@ -8,7 +8,7 @@ mode shapes of every structure, and writes PATH as JSON mirroring ``frequencies_
 same keys, and where the thesis lists values (a list, a dict of sources, or one number)
 our first (number listed + 3) frequencies in Hz, ascending.
 
-The structures come from `fe_frame.structure.library` (see its notes for the parameters the
+The structures come from `fe_frame.fem.structure_library` (see its notes for the parameters the
 numbers imply where the thesis's tables leave them out or contradict them).
 """
 
@@ -21,7 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fe_frame.structure.library import describe, structure_by_name
+from fe_frame.fem.structure_library import describe, structure_by_name
 from scenarios.data import thesis_numbers
 from scenarios.modal_analysis import ModalAnalysis, analyse
 from scenarios.plotting.mode_shapes import plot_modes

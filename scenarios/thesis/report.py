@@ -38,11 +38,11 @@ from scenarios.thesis.study_files import (
     study_section,
 )
 
-#: Findings about the thesis's parameters that hold for every study (fe_frame.structure.library's notes).
+#: Findings about the thesis's parameters that hold for every study (fe_frame.fem.structure_library's notes).
 COMMON_ASSUMPTIONS: tuple[str, ...] = (
-    "Structures are those of `fe_frame.structure.library` (Euler–Bernoulli members, 3 DOF per node, consistent mass, "
-    "fixed column bases, rigid joints), with the parameters the thesis's own frequencies imply where its tables leave "
-    "them out or contradict them:",
+    "Structures are those of `fe_frame.fem.structure_library` (Euler–Bernoulli members, 3 DOF per node, consistent "
+    "mass, fixed column bases, rigid joints), with the parameters the thesis's own frequencies imply where its tables "
+    "leave them out or contradict them:",
     "Table 4.2 states 25 m members and no area A for the viaduct frames, but its Table 4.3 frequencies are those of "
     "30 m members (the Table 2.3 geometry) with A = 8.7 m², m = 1.2e4 kg/m, E = 2.87e9 Pa, I = 2.9 m⁴ and 5 m "
     "elements: all 15 values agree to 0.016 %, while 25 m members miss by 43 % whatever A is. The §4 studies use "

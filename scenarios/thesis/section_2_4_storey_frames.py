@@ -24,8 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fe_frame.fem.structure_library import STOREY_FRAME_MEMBER, storey_frame
 from fe_frame.post.postprocess import free_vibration_spectrum
-from fe_frame.structure.library import STOREY_FRAME_MEMBER, storey_frame
 from scenarios.plotting.thesis_figures import Line, Mark, Panel, line_panels, surface_contour
 from scenarios.sweep.post import local_extrema, match_mode
 from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, StudyResult, SweepTiming, compare

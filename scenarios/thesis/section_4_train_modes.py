@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fe_frame.fem.structure_library import VIADUCT_MEMBER_IMPLIED, viaduct_frame
 from fe_frame.post.postprocess import free_vibration_spectrum
-from fe_frame.structure.library import VIADUCT_MEMBER_IMPLIED, viaduct_frame
 from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
 from scenarios.sweep.post import match_mode

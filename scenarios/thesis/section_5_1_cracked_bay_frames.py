@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.codes.en1990 import COMFORT_LEVELS, comfort_level
-from fe_frame.structure.library import cracked_bay_frame
+from fe_frame.fem.structure_library import cracked_bay_frame
 from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
 from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, StudyResult, SweepTiming, compare
@@ -335,7 +335,7 @@ def _study(settings: StudySettings, result: StudyResult) -> None:
         f"Oscillator: Mv = {mass.Mv:.0f} kg, kv = {mass.kv:.4g} N/m (Table 3.1, 'Section 3.2' in the text), "
         f"mw = {mass.mw:.0f} kg, no damper; {N_OSCILLATORS} oscillators {LF} m apart; no rail irregularity.",
         "Frame: 35 m members, m, E, I of Table 3.1, A = 8.7 m² and b × h = 4.35 × 2.0 m (what the thesis's cracked "
-        "frequencies imply, `fe_frame.structure.library`), crack a/h = 0.4, plane strain; no structural damping "
+        "frequencies imply, `fe_frame.fem.structure_library`), crack a/h = 0.4, plane strain; no structural damping "
         "(none given).",
         f"Maximum displacements over the run including {FREE_VIBRATION:.0f} s of free vibration; the sprung mass's "
         "from its static equilibrium.",

@@ -32,8 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fe_frame.fem.structure_library import SECTION_5_2_CRACK_POINTS, VIADUCT_MEMBER_STATED, cracked_storey_frame
 from fe_frame.post.postprocess import bogie_coach_axle_loads
-from fe_frame.structure.library import SECTION_5_2_CRACK_POINTS, VIADUCT_MEMBER_STATED, cracked_storey_frame
 from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
 from scenarios.sweep.post import match_mode

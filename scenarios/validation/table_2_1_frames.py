@@ -24,11 +24,11 @@ from scipy.signal import find_peaks
 
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.structure_library import small_frame
 from fe_frame.post.postprocess import peak_abs
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
-from fe_frame.structure.library import small_frame
 from fe_frame.vehicles.models import MovingForce
 from fe_frame.vehicles.train import Train
 from scenarios.plotting.comparison import Curve, Panel, save_panels

@@ -20,6 +20,7 @@ from pathlib import Path
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.structure_library import YANG_SECTION
 from fe_frame.post.postprocess import (
     critical_speeds,
     dynamic_magnification_factor,
@@ -31,7 +32,6 @@ from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
 from fe_frame.structure.frames import SimplySupportedBeam
-from fe_frame.structure.library import YANG_SECTION
 from fe_frame.vehicles.models import TwoAxleCar
 from fe_frame.vehicles.train import Train
 from scenarios.plotting.comparison import Curve, Panel, save_panels

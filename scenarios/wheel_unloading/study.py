@@ -50,9 +50,9 @@ import numpy as np
 from exudyn_models.backend import ExudynSweep
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.post.wheel_unloading import contact_summary
 from fe_frame.scenario import Scenario
-from fe_frame.structure.library import structure_by_name
 from fe_frame.track.contact import Constraint, Hertz
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import vehicle_by_name

@@ -32,11 +32,11 @@ from exudyn_models.backend import ExudynSweep
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.post.wheel_unloading import wheel_contacts
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
 from fe_frame.structure.frames import Cantilever
-from fe_frame.structure.library import structure_by_name
 from fe_frame.track.contact import Constraint, Hertz, LinearPenalty
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.track.joints import DippedJoint, RailStep

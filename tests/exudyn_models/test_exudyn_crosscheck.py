@@ -49,7 +49,7 @@ from fe_frame import (
     structure_by_name,
     vehicle_by_name,
 )
-from fe_frame.reduction.reduced_model import deck_boundary_dofs
+from fe_frame.fem.reduced_model import deck_boundary_dofs
 from fe_frame.track.irregularity import CallableProfile
 from fe_frame.vehicles.train import train_matrices
 
@@ -80,7 +80,7 @@ TRAINS = {
 #: train's own thesis beam. See the module docstring for the steps.
 STRUCTURES = {
     "beam": (None, None, 3, 0.001),
-    # Table 4.2 viaduct, 30 m members and A = 8.7 m² as fe_frame.structure.library derives them from Table 4.3.
+    # Table 4.2 viaduct, 30 m members and A = 8.7 m² as fe_frame.fem.structure_library derives them from Table 4.3.
     "frame_1_bay": ("table_4_2_viaduct_1_bay", Rayleigh(0.02), 10, 0.001),
     "frame_3_bay": ("table_4_2_viaduct_3_bay", Rayleigh(0.02), 10, 0.001),
     "frame_2_storey": ("section_5_2_storey_frame_2_storey", Rayleigh(0.02), 10, 0.001),

@@ -8,7 +8,7 @@ from exudyn_models.deck_rows import DeckRows
 from exudyn_models.reseat import CURVATURE_JUMP, curvature_jumps, pieces, reseat_nodes
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
-from fe_frame.structure.library import structure_by_name
+from fe_frame.fem.structure_library import structure_by_name
 
 
 def test_full_basis_has_no_curvature_jump() -> None:

@@ -24,11 +24,11 @@ from test_exudyn_crosscheck import (  # pytest puts this directory on sys.path (
 from exudyn_models.backend import ExudynSweep, run_exudyn
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.structure_library import VIADUCT_SECTION
 from fe_frame.reduction.component_modes import component_modes
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
 from fe_frame.structure.frames import PlaneFrame
-from fe_frame.structure.library import VIADUCT_SECTION
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.train import Train
 

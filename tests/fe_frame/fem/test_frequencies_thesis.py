@@ -13,7 +13,7 @@ import pytest
 
 from fe_frame import Crack, PlaneFrame, Section, crack_at_point, mesh_structure, solve_modes, structure_by_name
 from fe_frame.fem.assembly import assemble
-from fe_frame.structure.library import (
+from fe_frame.fem.structure_library import (
     IMPLIED_B_H,
     VIADUCT_MEMBER_STATED,
     cracked_bay_frame,

@@ -10,11 +10,11 @@ import pytest
 
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.post.filters import lowpass
 from fe_frame.post.plausibility import CONTACT_FACTOR, assess
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import SimulationError
-from fe_frame.structure.library import structure_by_name
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.models import MovingForce, SprungMass

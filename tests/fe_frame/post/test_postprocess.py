@@ -20,6 +20,7 @@ from fe_frame import (
     impact_factor,
     max_static_response,
 )
+from fe_frame.fem.structure_library import NEVES_SECTION, small_frame
 from fe_frame.post.postprocess import (
     amplitude_spectrum,
     bogie_coach_axle_loads,
@@ -32,7 +33,6 @@ from fe_frame.post.postprocess import (
     suppression_spacings,
     train_axle_loads,
 )
-from fe_frame.structure.library import NEVES_SECTION, small_frame
 from fe_frame.vehicles.models import GRAVITY
 from scenarios.data import thesis_numbers
 

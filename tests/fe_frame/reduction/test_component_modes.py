@@ -21,9 +21,9 @@ import scipy.sparse.linalg as spla
 
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.reduction.component_modes import component_modes
 from fe_frame.structure.frames import Crack
-from fe_frame.structure.library import structure_by_name
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,7 @@ from fe_frame import (
 from fe_frame.fem.assembly import assemble
 from fe_frame.fem.damping import damping_model, rayleigh_coefficients
 from fe_frame.fem.deck import DeckPath
-from fe_frame.reduction.reduced_model import deck_boundary_dofs, select_modes
+from fe_frame.fem.reduced_model import deck_boundary_dofs, select_modes
 
 N_CHECK = 6  # low modes compared with the full model
 

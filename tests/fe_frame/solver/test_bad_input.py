@@ -20,7 +20,7 @@ from fe_frame import (
     TwoAxleCar,
     run_reference,
 )
-from fe_frame.structure.library import NEVES_SECTION, small_frame
+from fe_frame.fem.structure_library import NEVES_SECTION, small_frame
 
 BEAM = SimplySupportedBeam(25.0, NEVES_SECTION, 1.0)
 FORCE = Train.of(MovingForce(60822.0), 1)

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.scenario import Scenario
-from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.train import Train, train_matrices
 from scenarios.backends import simulate

@@ -29,7 +29,7 @@ from fe_frame import (
     run_reference,
 )
 from fe_frame.fem.static import deck_load_vector
-from fe_frame.structure.library import NEVES_SECTION
+from fe_frame.fem.structure_library import NEVES_SECTION
 
 L = 25.0
 P = 60822.0

@@ -128,7 +128,7 @@ def test_moving_forces_single_and_coincident() -> None:
 def test_axle_reaching_the_deck_start_counts_whatever_the_rounding() -> None:
     from fe_frame.fem.assembly import assemble
     from fe_frame.fem.deck import DeckPath
-    from fe_frame.structure.library import structure_by_name
+    from fe_frame.fem.structure_library import structure_by_name
 
     mesh = mesh_structure(structure_by_name("table_2_1_frame_1_bay"))
     deck = DeckPath.from_mesh(mesh, assemble(mesh).dofs)

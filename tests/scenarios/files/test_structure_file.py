@@ -5,7 +5,7 @@ import pytest
 
 from fe_frame import Cantilever, PlaneFrame, SimplySupportedBeam, mesh_structure, solve_modes, structure_by_name
 from fe_frame.fem.assembly import assemble
-from fe_frame.structure.library import NAMES
+from fe_frame.fem.structure_library import NAMES
 from scenarios import load_structure
 from scenarios.files.structure_file import parse_structure
 

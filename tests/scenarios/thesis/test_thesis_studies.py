@@ -22,7 +22,7 @@ import pytest
 from conftest import assert_pins, at_path
 
 from fe_frame import cancellation_speeds
-from fe_frame.structure.library import small_frame, storey_frame
+from fe_frame.fem.structure_library import small_frame, storey_frame
 from scenarios.cli.main import main
 from scenarios.data import thesis_numbers
 from scenarios.thesis.bay_frames_force_series import chain_cancellation_sv
