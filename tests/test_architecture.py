@@ -1,8 +1,9 @@
-"""The package layout: no import cycle between modules, and dependencies that run one way.
+"""The package layout: no import cycle between modules, dependencies that run one way between the
+packages and, inside `fe_frame`, up through its layers.
 
 Every ``import`` / ``from … import`` of the three packages is read from the source (module level,
 inside functions and under ``TYPE_CHECKING`` alike, since a deferred import is still a dependency),
-so a cycle cannot hide behind a lazy import.
+so neither a cycle nor a layer violation can hide behind a lazy import.
 """
 
 from __future__ import annotations
@@ -102,6 +103,78 @@ def test_dependencies_run_one_way(package, forbidden):
     assert not bad, bad
 
 
+#: The layers of `fe_frame`, lowest first: a module imports its own layer and the layers before it,
+#: never a later one. Each entry names subpackages or top-level modules (``fe_frame.scenario``).
+FE_FRAME_LAYERS: tuple[tuple[str, ...], ...] = (
+    ("_checks", "_version"),  # validation of inputs, the version: no physics
+    ("structure",),  # what a structure is: sections, frames, beams, cracks
+    ("vehicles",),  # what a train is
+    ("track",),  # the rail: irregularities, contact laws
+    ("codes",),  # the EN rules as formulas of structures and trains
+    ("fem",),  # the FE model of a structure: mesh, matrices, modes, reduced bases, named structures
+    ("scenario",),  # one passage: structure, train, speed, time grid, outputs
+    ("result_tables",),  # a result as tables
+    ("results",),  # the result every back end returns
+    ("post",),  # post-processing of any result, whichever back end ran it
+    ("reduction",),  # choosing and judging a reduced structure for a passage
+    ("solver",),  # the reference back end and the moving-load fast path
+    ("dynamic_check",),  # the EN 1991-2 dynamic check, which runs the solver
+)
+
+
+def layer_of(module: str, package: str = "fe_frame") -> str | None:
+    """The subpackage or top-level module of ``package`` that ``module`` belongs to (None: the package itself)."""
+    parts = module.split(".")
+    return parts[1] if parts[0] == package and len(parts) > 1 else None
+
+
+def subpackage_graph(g: dict[str, set[str]], package: str) -> dict[str, set[str]]:
+    """``g`` collapsed onto the subpackages (and top-level modules) of ``package``."""
+    out: dict[str, set[str]] = {}
+    for a, deps in g.items():
+        if (la := layer_of(a, package)) is None:
+            continue
+        out.setdefault(la, set()).update(lb for b in deps if (lb := layer_of(b, package)) not in (None, la))
+    for deps in list(out.values()):
+        for b in deps:
+            out.setdefault(b, set())
+    return out
+
+
+def layer_violations(g: dict[str, set[str]], layers: tuple[tuple[str, ...], ...],
+                     package: str = "fe_frame") -> list[str]:
+    """Every import of ``g`` from a lower layer of ``package`` into a higher one, and every unplaced part."""
+    rank = {name: i for i, names in enumerate(layers) for name in names}
+    parts = set(subpackage_graph(g, package))
+    bad = [f"{name} is in no layer" for name in sorted(parts - set(rank))]
+    bad += sorted(f"{a} -> {b} ({layer_of(a, package)} is below {layer_of(b, package)})" for a, deps in g.items()
+                  if layer_of(a, package) in rank for b in deps
+                  if layer_of(b, package) in rank and rank[layer_of(b, package)] > rank[layer_of(a, package)])
+    return bad
+
+
+def test_fe_frame_imports_only_down_its_layers():
+    bad = layer_violations(graph(), FE_FRAME_LAYERS)
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_no_cycle_between_subpackages(package):
+    cycle = find_cycle(subpackage_graph(graph(), package))
+    assert cycle is None, f"{package}: subpackage cycle " + " -> ".join(cycle)
+
+
+def test_a_layer_violation_is_found_when_there_is_one():
+    layers = (("low",), ("high",))
+    g = {"fe_frame.low.a": set(), "fe_frame.high.b": {"fe_frame.low.a"}}
+    assert layer_violations(g, layers) == []
+    g["fe_frame.low.a"] = {"fe_frame.high.b"}  # the lower layer reaching up
+    assert layer_violations(g, layers) == ["fe_frame.low.a -> fe_frame.high.b (low is below high)"]
+    g["fe_frame.new.c"] = set()
+    assert layer_violations(g, layers)[0] == "new is in no layer"
+    assert find_cycle(subpackage_graph(g, "fe_frame")) == ["high", "low", "high"]
+
+
 def test_modules_stay_small():
     """One concept per module: none longer than 400 lines (the issue's bound)."""
     long = {name: n for name, path in modules().items() if (n := len(path.read_text().splitlines())) > 400}
@@ -114,16 +187,37 @@ MAP_HEADER = """# Architecture: the module map
 
 The data flow is drawn in the README (section *Architecture*). Here every module, package by
 package, with the first paragraph of its docstring. `tests/test_architecture.py` checks that the
-import graph has no cycle, that `fe_frame` imports neither `exudyn_models` nor `scenarios`,
-that `exudyn_models` does not import `scenarios`, that no module exceeds 400 lines, and that
+import graph has no cycle, between modules or between subpackages, that `fe_frame` imports
+neither `exudyn_models` nor `scenarios`, that `exudyn_models` does not import `scenarios`, that
+`fe_frame` imports only down its layers (below), that no module exceeds 400 lines, and that
 this map is current (regenerate it with `python tests/test_architecture.py`). Tests mirror the
 packages under `tests/`.
+
+## The layers of `fe_frame`
+
+A module imports its own layer and those before it, never a later one (`FE_FRAME_LAYERS`):
+
+{layers}
+
+What a thing *is* comes first: structures, trains and the rail, and the EN rules as formulas of
+them (the EN 1990 cut-off frequency, the EN 1991-2 damping and limits, the HSLM-A trains). Then
+the FE model of a structure (with its reduced bases and the thesis's structures, whose cracks
+sit at mesh points), the scenario of one passage, and the result type. Post-processing works on
+a result, whichever back end made it, so it sits below everything that makes results: the
+reduction of a structure for a passage (judged on post-processed peaks), the solvers (which
+filter with it), and on top the EN 1991-2 dynamic check, which runs the solver.
 """
+
+
+def layers_text() -> str:
+    """The layer list of ARCHITECTURE.md, lowest first."""
+    return "\n".join(f"{i}. " + ", ".join(f"`{name}`" for name in names)
+                      for i, names in enumerate(FE_FRAME_LAYERS, start=1))
 
 
 def module_map() -> str:
     """ARCHITECTURE.md as the sources say it should read."""
-    out = [MAP_HEADER]
+    out = [MAP_HEADER.format(layers=layers_text())]
     for pkg in PACKAGES:
         out += [f"## `{pkg}`", ""]
         for name, path in sorted(modules().items()):

@@ -1,3 +1,5 @@
 """The finite-element model: mesh, beam and cracked elements, sparse K and M, modes, damping, static
-response, the deck path and response points, and `StructureModel` that builds them once.
+response, the deck path and response points, reduced bases on them (normal modes, Craig–Bampton:
+`ReducedModel`), `StructureModel` that builds them once, and the thesis's structures by name (their
+cracks sit at thesis points, the centres of mesh elements).
 """
