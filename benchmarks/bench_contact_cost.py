@@ -1,4 +1,4 @@
-"""Cost per passage of Hertz contact against the constraint model at the same accuracy (issue 16 target ≤ 2×).
+"""Cost per passage of Hertz contact against the constraint model at the same accuracy (target: at most 2×).
 
 Case: the thesis's §4.2 passage, five 10-DOF coaches over the 3-bay viaduct at 50 m/s
 (built-in scenario ``coaches_3_bay_viaduct``: Rayleigh 2 %, 20 modes, 3 s free vibration)

@@ -1,4 +1,4 @@
-"""Benchmark: the Exudyn back end's speed (issue 11), three parts printed in one run.
+"""Benchmark: the Exudyn back end's speed, three parts printed in one run.
 
 1. Overhead per step. The back end (`ExudynSweep`) against a *bare* Exudyn model of the
    same equations built here with plain Exudyn calls: the same reduced M, K, D as one

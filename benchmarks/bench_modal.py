@@ -1,6 +1,6 @@
 """Benchmark of the modal analysis: first 20 modes of a 10-bay × 5-storey frame.
 
-The frame has 25 m members (the viaduct section of Table 4.2); the issue's case uses
+The frame has 25 m members (the viaduct section of Table 4.2); the reference case uses
 0.5 m elements, and coarser and finer meshes of the same frame show how the cost grows.
 For each mesh: wall time of meshing + assembly and of the sparse shift-invert eigensolver
 (`fe_frame.fem.modal.solve_modes`, method="sparse"), best of ``--repeat`` runs; the ratio of
@@ -24,7 +24,7 @@ from fe_frame.fem.structure_library import VIADUCT_SECTION
 
 BAYS, STOREYS, MEMBER = 10, 5, 25.0
 N_MODES = 20
-ISSUE_ELEMENT_SIZE = 0.5
+REFERENCE_ELEMENT_SIZE = 0.5
 
 
 def frame(element_size: float) -> PlaneFrame:
@@ -72,7 +72,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f = modes.frequencies_hz
         rows.append((h, system.dofs.n_free, t_asm, t_solve))
         n_el = mesh_structure(frame(h)).n_elements
-        mark = "  <- issue case" if abs(h - ISSUE_ELEMENT_SIZE) < 1e-12 else ""
+        mark = "  <- reference case" if abs(h - REFERENCE_ELEMENT_SIZE) < 1e-12 else ""
         print(f"{h:>6g} {n_el:>8} {system.dofs.n_free:>9} {t_asm:>12.3f} {t_solve:>10.3f} "
               f"{t_solve / t_base:>10.3f} {f[0]:>9.5f} {f[-1]:>9.5f}{mark}")
         if h == sizes[0]:

@@ -1,6 +1,6 @@
 """Benchmark: the moving-load fast path against the reference route, and `vsi check` end to end.
 
-1. HSLM case of issue 12: HSLM-A1 on a 25 m simply supported beam (EI = 35e9 × 1.6961 N·m²,
+1. The HSLM case: HSLM-A1 on a 25 m simply supported beam (EI = 35e9 × 1.6961 N·m²,
    m = 15 t/m, 0.5 m elements), ζ = 1 % (modal), the 3 bending modes (5, 20, 45 Hz),
    Δt = 1 ms, 57 speeds 140 … 420 km/h, deck recorded at 7 points + midspan. The fast path
    runs all 57 speeds in one array call (`sweep_peaks`); the reference back end

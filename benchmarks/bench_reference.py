@@ -2,7 +2,7 @@
 
 Runs 5 × 10-DOF coaches (Table 4.2 / Lou et al. 2005) at 50 m/s over the thesis's 3-bay
 viaduct (5 m elements) and over portal frames of 5 … 40 bays of 25 m members with 1 m
-elements (the issue's 20-bay case among them). Prints wall time per step (the best of
+elements (the 20-bay reference case among them). Prints wall time per step (the best of
 ``--repeat`` runs), its ratio to the 3-bay baseline measured in the same process, the number of
 A0⁻¹ column solves, and the fitted growth exponent of time per step with DOF count.
 

@@ -175,7 +175,7 @@ class ExudynSweep:
             self.contact: ConstraintContact | PenaltyContact = ConstraintContact(
                 mbs, st, rows, element_body, self.train, scenario.irregularity, constraint=constraint,
                 reseat_at=reseat_nodes(model.mesh, rows, reduced.K, every_node=reseat_every_node))
-        else:  # free wheels on contact springs (issue 16)
+        else:  # free wheels on contact springs
             self.train = add_train_body(mbs, scenario.train, separate_wheels=PenaltyContact.separate_wheels(st))
             self.contact = PenaltyContact(mbs, st, rows, self.train, scenario.irregularity, scenario.contact,
                                           scenario.train)
@@ -370,7 +370,8 @@ def run_exudyn(
     reduced : ReducedModel, optional
         The reduced structure (normal modes or Craig–Bampton); by default ``model.reduced(n)``.
     n_modes : int, optional
-        Normal modes kept when ``reduced`` is None (default ``scenario.n_modes``, else 20).
+        Normal modes kept when ``reduced`` is None (default ``scenario.n_modes``, else the automatic
+        rule `fe_frame.reduction.mode_selection.select`).
     record_every : int
         Keep every k-th step in the histories.
     jacobian_per_step, spectral_radius, constraint, substructures

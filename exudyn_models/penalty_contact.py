@@ -1,6 +1,6 @@
 """Wheels as free masses on a contact spring: the linear penalty and the unilateral Hertz contact.
 
-Where `exudyn_models.contact.WheelRailContact` holds each wheel on the rail by a
+Where `exudyn_models.contact.ConstraintContact` holds each wheel on the rail by a
 constraint, here each wheel is a free mass pressed on the rail by the contact law of the
 scenario (`fe_frame.track.contact`): with δ_i the compression of wheel i,
 

@@ -3,7 +3,7 @@
 The reference back end starts a vehicle wheel that stands on the deck at t = 0 from the static
 deflection under the wheel loads, with the vehicles settled on it
 (`fe_frame.solver.coupled.CoupledSystem.initial_state`); starting from an unloaded structure
-would apply the wheel loads suddenly and ring the deck (issue 15: 0.938 W at t = 0 on a frame).
+would apply the wheel loads suddenly and ring the deck (a contact force of 0.938 W at t = 0 on a frame).
 Exudyn starts from the same state, so that both back ends integrate the same problem.
 """
 

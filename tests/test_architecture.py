@@ -176,7 +176,7 @@ def test_a_layer_violation_is_found_when_there_is_one():
 
 
 def test_modules_stay_small():
-    """One concept per module: none longer than 400 lines (the issue's bound)."""
+    """One concept per module: none longer than 400 lines."""
     long = {name: n for name, path in modules().items() if (n := len(path.read_text().splitlines())) > 400}
     assert not long, long
 

@@ -9,7 +9,8 @@
   (direct fastening) of EN 1990 A2.4.4.2.1(4)P, for the modes up to f_EN
   (`fe_frame.codes.en1990`).
 
-The check itself (settings, the speed sweep, its result) is `fe_frame.codes.en1991_check`.
+The check itself is `fe_frame.dynamic_check.en1991_sweep` (the speed sweep) with its settings and
+result in `fe_frame.codes.en1991_settings`.
 """
 
 from __future__ import annotations

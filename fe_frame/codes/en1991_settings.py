@@ -73,7 +73,7 @@ class CheckSettings:
         Time steps per period of the highest mode kept [-]. Newmark's period error
         (ωΔt)²/12 is 0.2 % there at the default 40; against the closed-form modal solution
         of a simply supported beam under HSLM-A the peak accelerations then agree within
-        2 % (7 % at 20 steps, where the third mode's phase drifts; tests/test_en1991.py).
+        2 % (7 % at 20 steps, where the third mode's phase drifts; tests/fe_frame/codes/test_en1991.py).
     points_per_span : int
         Deck points per span where accelerations are recorded (at k/(n+1) of the span).
     static_correction : bool

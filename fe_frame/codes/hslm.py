@@ -13,7 +13,7 @@ Figure 6.12 and Table 6.3; EN 1991-2:2024 Figure 8.12 and Table 8.4). Each has
 all axles carrying the same point force P. That makes 2N + 14 axles and a length
 from the first to the last axle of 2·(17 + 3.525/2) + (N + 2)·D = 37.525 + (N + 2)·D m.
 
-Sources, checked against each other (tests/test_hslm.py):
+Sources, checked against each other (tests/fe_frame/codes/test_hslm.py):
 
 1. EN 1991-2:2003 Table 6.3 (N, D, d, P per train) and Figure 6.12 (geometry).
 2. A. Andersson (KTH), *BeamDyn* (github.com/addeKTH/BeamDyn), ``trainloads.js``: the
@@ -21,7 +21,7 @@ Sources, checked against each other (tests/test_hslm.py):
    above, ported from the KTH MATLAB tool ``TrainLoadHSR.m``. The axle lists built here
    reproduce that code's construction axle by axle.
 
-The table the issue calls "Table E.1" is Table 6.3: Annex E, Table E.1 of EN 1991-2
+The HSLM-A table is Table 6.3 of EN 1991-2, not "Table E.1": Annex E, Table E.1
 holds the *limits of validity* of HSLM (18 ≤ D ≤ 27 m, P ≤ 170 kN for articulated and
 conventional trains, …), not the trains.
 """

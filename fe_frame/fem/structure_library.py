@@ -4,7 +4,7 @@ Every structure the thesis analyses is available from `structure_by_name`; `NAME
 them and `describe` says where each comes from. Parameters are those of the thesis's
 tables; where a table leaves a value out, or states one its own numbers contradict, the
 value used here is the one the thesis's frequencies imply (found by fitting them, see
-the notes below and tests/test_frequencies_thesis.py):
+the notes below and tests/fe_frame/fem/test_frequencies_thesis.py):
 
 * Table 4.2 (viaduct frames) states 25 m members and no area A. Its Table 4.3
   frequencies are those of **30 m** members (the Table 2.3 geometry) with A = 8.7 m²,

@@ -90,7 +90,7 @@ METHODS: tuple[str, ...] = ("modal", "static-correction", "craig-bampton")
 #: The method `select` uses unless told otherwise (see the module notes for why).
 DEFAULT_METHOD: Method = "static-correction"
 
-#: Default tolerance on every metric: 0.5 % (issue 7).
+#: Default tolerance on every metric: 0.5 % of the full-FE reference.
 DEFAULT_TOLERANCE = 0.005
 
 #: κ: every mode up to κ·f_EN is kept (module notes: the measured margin for coupled runs).

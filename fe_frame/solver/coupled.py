@@ -365,7 +365,7 @@ class CoupledSystem:
         the deck, else zeros (undeformed structure at rest, vehicles in their static equilibrium).
 
         Moving forces keep the rest start: a run of them must stay the sum of its time-shifted
-        single-force runs (`scenarios.sweep.superposition`), each arriving on an unloaded structure.
+        single-force runs (a sweep's superposition of moving forces), each arriving on an unloaded structure.
         """
         tr = self.tr
         vehicle = (tr.m_w != 0) | (tr.k_w != 0) | (tr.c_w != 0)

@@ -1,6 +1,7 @@
 """Structure descriptions: plane frames (bays × storeys), simply supported beams, cantilevers.
 
-Each description is a frozen, validated dataclass; ``mesh()`` turns it into a `Mesh`.
+Each description is a frozen, validated dataclass; `fe_frame.fem.mesh.mesh_structure` turns it
+into a `Mesh`.
 Members of a frame are generated in the thesis's point-numbering order (see `Mesh`), so
 element index + 1 is the thesis's element-centre point number.
 """

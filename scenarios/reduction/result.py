@@ -7,7 +7,7 @@ from pathlib import Path
 
 from fe_frame.reduction.mode_selection import BAND_FACTOR
 
-#: The target of issue 7 on every metric [-].
+#: The error target on every metric, relative to the full-FE reference [-].
 TARGET = 0.005
 
 #: κ of the selection rule (every mode up to κ·f_EN is kept).

@@ -3,8 +3,8 @@
 With OpenBLAS's default of one thread per core in each worker, the workers' small dense
 solves wait on each other: a 117-DOF frame's eigenproblem took 30 times its 2 ms on 2
 cores (thesis sweeps) and a 101×101 reduced step's solve 8.7 ms instead of 0.27 ms
-(reduction study). `limit_blas_threads` is the one place that pins them, for forked and
-spawned workers alike.
+(reduction study). `limit_blas_threads` pins them, for forked and spawned workers alike (the
+thesis sweeps and the reduction study call it).
 """
 
 from __future__ import annotations

@@ -1,1 +1,1 @@
-"""Wheel unloading and loss of contact over speed × rail irregularity (issue 16): `study`."""
+"""Wheel unloading and loss of contact over speed × rail irregularity: `study`."""

@@ -45,7 +45,7 @@ from fe_frame.vehicles.models import GRAVITY, SprungMass
 from fe_frame.vehicles.train import Train, train_matrices
 from scenarios.validation.wheel_flight import wheel_flight
 
-#: Flight times and landing forces must agree with the independent model within this (the issue's 1 %).
+#: Flight times and landing forces must agree with the independent model within this (1 %).
 FLIGHT_TOLERANCE = 0.01
 
 #: A wheel under a light body, so that it leaves the rail at a few mm: body 5 t on 1 MN/m over a 1 t wheel.

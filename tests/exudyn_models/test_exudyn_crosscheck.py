@@ -53,7 +53,7 @@ from fe_frame.fem.reduced_model import deck_boundary_dofs
 from fe_frame.track.irregularity import CallableProfile
 from fe_frame.vehicles.train import train_matrices
 
-#: Agreement required of every metric, as a fraction of the reference's peak (the issue's 0.5 %).
+#: Agreement required of every metric, as a fraction of the reference's peak (0.5 %: the reduced back ends' target).
 TOLERANCE = 0.005
 
 #: Agreement required of the dynamic contact force P − W, as a fraction of its own peak. The

@@ -67,7 +67,7 @@ def test_cms_passage_peaks_match_the_full_model(coaches) -> None:  # noqa: ANN00
 
     Measured with 41 coordinates (fixed-interface modes ≤ 30 Hz plus 2 × 3 interface DOFs):
     0.064 %, 0.044 %, 0.007 % (30 global modes: 0.057 %, 0.14 %, 0.060 %); the criterion is the
-    issue's 0.5 %. Histories of deck acceleration and contact force are not compared: the full
+    reduced back ends' 0.5 %. Histories of deck acceleration and contact force are not compared: the full
     FE model's own high modes ring at every wheel entering the deck (test_exudyn_crosscheck).
     """
     scenario, model, cms = coaches

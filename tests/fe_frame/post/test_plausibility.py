@@ -1,4 +1,4 @@
-"""Issue 15, classes 6 and 8: implausible results warn or fail; f_EN-filtered deck accelerations beside raw ones."""
+"""Implausible results warn or fail; f_EN-filtered deck accelerations beside raw ones."""
 
 from __future__ import annotations
 

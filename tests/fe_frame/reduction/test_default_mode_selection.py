@@ -1,4 +1,4 @@
-"""The Exudyn runner picks its modes by the automatic rule when no mode count is given (issue 7)."""
+"""The Exudyn runner picks its modes by the automatic rule when no mode count is given."""
 
 from __future__ import annotations
 

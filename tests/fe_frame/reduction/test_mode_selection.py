@@ -20,7 +20,7 @@ from fe_frame.reduction.mode_selection import BAND_FACTOR, DEFAULT_METHOD, STEPS
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, prepare
 
-TARGET = 0.005  # issue 7: every metric within 0.5 % of the full-FE reference
+TARGET = 0.005  # every metric within 0.5 % of the full-FE reference
 
 
 # --- static residual and static correction ----------------------------------------------

@@ -1,9 +1,9 @@
-"""Issue 15, class 7: a wheel on the deck at t = 0 presses it with its static load, on both back ends.
+"""A wheel on the deck at t = 0 presses it with its static load, on both back ends.
 
-Before the fix the reference started from an unloaded structure at rest, so a wheel standing
-on a frame's first joint (free vertical DOF: column axial) was a load step: 0.938 W at t = 0
+Started from an unloaded structure at rest, a wheel standing on a frame's first joint (free
+vertical DOF: column axial) would be a load step: 0.938 W at t = 0
 for the Lou coach on the 1-bay viaduct (0.842 W for the Yang car on the 3-bay viaduct), then
-ringing above W. A simply supported beam's first node is fixed, so beams never showed it.
+ringing above W. A simply supported beam's first node is fixed, so beams would not show it.
 """
 
 from __future__ import annotations

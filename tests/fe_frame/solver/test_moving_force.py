@@ -116,7 +116,7 @@ def test_fryba_max_deflection(speed: float) -> None:
     t_fine = np.linspace(0.0, t_cross, 40001)
     peak_ex = np.max(np.abs(fryba_series(L / 2, t_fine, speed)))
     err = abs(np.max(np.abs(w_fe)) - peak_ex) / peak_ex
-    # Issue 3: < 0.2 %. 0.5 m elements make the FE part ~1e-5; T1/400 keeps the phase error of
+    # Target: < 0.2 %. 0.5 m elements make the FE part ~1e-5; T1/400 keeps the phase error of
     # mode 1 over the crossing ~1e-4 rad. Measured 0.004 % (100 km/h) and 0.016 % (α = 0.5).
     assert err < 2e-3, f"max deflection off Frýba's series by {err:.2e}"
     # The whole forced history, not only its peak: within 0.1 % of the peak (same error sources,

@@ -56,7 +56,7 @@ def test_vsi_run_prints_the_speed_in_both_units_and_warns_on_km_h_given_as_m_s(
     cap = capsys.readouterr()
     assert "V = 180 m/s (648 km/h)" in cap.out
     assert "run.speed = 180 m/s" in cap.err and "did you mean speed_kmh = 180?" in cap.err
-    f.write_text(CAPPED.format(speed=300.0))  # beyond any railway (issue 15's range): refused, with the hint
+    f.write_text(CAPPED.format(speed=300.0))  # beyond any railway (the speed range): refused, with the hint
     assert main(["run", str(f), "--out", str(tmp_path / "o"), "--no-plots"]) == 2
     err = capsys.readouterr().err
     assert "run.speed must lie in (0, 200] [m/s], got 300.0" in err and "did you mean speed_kmh = 300.0?" in err

@@ -1,4 +1,4 @@
-"""Issue 15, class 1: output folders stay under out/ and never replace a file vsi did not write."""
+"""Output folders stay under out/ and never replace a file vsi did not write."""
 
 from __future__ import annotations
 

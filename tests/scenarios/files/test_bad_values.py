@@ -1,6 +1,6 @@
-"""Issue 15, classes 4 and 5: every bad value names the file, the field and the value; sizes are refused at once.
+"""Every bad value names the file, the field and the value; sizes are refused at once.
 
-The values listed in the issue, each in a real file through ``vsi run`` (one line on stderr,
+Bad values of every kind, each in a real file through ``vsi run`` (one line on stderr,
 exit code 2, no traceback), and a hypothesis fuzz over the scenario schema.
 """
 

@@ -1,4 +1,4 @@
-"""Issue 15, classes 2 and 3: a damaged case store, two sweeps on one folder, a Dask cluster without workers."""
+"""A damaged case store, two sweeps on one folder, a Dask cluster without workers."""
 
 from __future__ import annotations
 
