@@ -48,7 +48,7 @@ import time
 
 import numpy as np
 
-from exudyn_models.backend import ExudynSweep
+from exudyn_models.backend import ExudynSystem
 from fe_frame.results import Result
 from fe_frame.track.contact import Constraint, Hertz
 from fe_frame.track.irregularity import Sinusoid
@@ -82,7 +82,7 @@ def errors(r: Result, ref: Result, every: int) -> dict[str, float]:
     }
 
 
-def cpu_passage(sweep: ExudynSweep, dt: float, repeat: int = 2) -> tuple[float, Result]:
+def cpu_passage(sweep: ExudynSystem, dt: float, repeat: int = 2) -> tuple[float, Result]:
     best, result = np.inf, None
     for _ in range(repeat):
         t0 = time.process_time()
@@ -99,7 +99,7 @@ def main(argv: list[str] | None = None) -> None:
     base = dataclasses.replace(base, irregularity=Sinusoid(0.5e-3, 5.0))
     table: dict[str, dict[float, tuple[float, dict[str, float], float]]] = {}
     for name, law in (("constraint", Constraint()), ("hertz", HERTZ), ("hertz-ζ10%", HERTZ_DAMPED)):
-        sweep = ExudynSweep(dataclasses.replace(base, contact=law))
+        sweep = ExudynSystem(dataclasses.replace(base, contact=law))
         ref = sweep.run(dt=DT_REF)
         table[name] = {}
         for dt in STEPS:

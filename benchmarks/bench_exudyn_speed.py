@@ -1,6 +1,6 @@
 """Benchmark: the Exudyn back end's speed, three parts printed in one run.
 
-1. Overhead per step. The back end (`ExudynSweep`) against a *bare* Exudyn model of the
+1. Overhead per step. The back end (`ExudynSystem`) against a *bare* Exudyn model of the
    same equations built here with plain Exudyn calls: the same reduced M, K, D as one
    body, the same train matrices as one body, one connector whose ``scalingMarker0`` a
    PreStep copies from rows computed before the run, no re-seating, no result
@@ -43,7 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 from threadpoolctl import threadpool_limits
 
-from exudyn_models.backend import ExudynSweep
+from exudyn_models.backend import ExudynSystem
 from exudyn_models.settings import simulation_settings
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.modal import solve_modes
@@ -141,7 +141,7 @@ def overhead(quick: bool) -> None:
         dt = 0.001 / math.ceil(0.001 * 10.0 * f_max)  # 10 steps per period of the highest mode
         sc = Scenario(structure, Train.of(vehicle_by_name("lou2005_coach"), coaches), speed=SPEED, dt=dt,
                       damping=DAMPING, outputs=points, t_end=t_end, name="overhead")
-        sweep = ExudynSweep(sc, model=model, n_modes=n_modes)
+        sweep = ExudynSystem(sc, model=model, n_modes=n_modes)
         sweep.run()
         best_b, best_e, best_s = math.inf, math.inf, math.inf
         for _ in range(3):
@@ -226,7 +226,7 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
     def global_modes(n: int, k: int):  # noqa: ANN202
         # The build includes the eigensolution (the reference needs none), at dt·k when the modes allow it.
         red = modal_reduction(model.system, model.deck, solve_modes(model.system, n), np.arange(n), model.damping)
-        return ExudynSweep(scenario(structure, model, 5, k * dt, t_end), model=model, reduced=red), k * dt
+        return ExudynSystem(scenario(structure, model, 5, k * dt, t_end), model=model, reduced=red), k * dt
 
     for n in ladder:
         f_max = float(model.modes.omega[n - 1]) / (2 * np.pi)
@@ -237,7 +237,7 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
         cms = component_modes(model, max_frequency_hz=f)
         d = cms_dt(dt, cms)
         kw = {"substructures": cms} if bodies else {"reduced": cms.reduced}
-        return ExudynSweep(scenario(structure, model, 5, d, t_end), model=model, **kw), d
+        return ExudynSystem(scenario(structure, model, 5, d, t_end), model=model, **kw), d
 
     for f in cuts:
         report("CMS", f"CMS per bay, ≤ {f:g} Hz", lambda f=f: cms_model(f, True))
@@ -269,7 +269,7 @@ def scaling(quick: bool, repeat: int) -> None:
         cms = component_modes(model, max_frequency_hz=30.0)
         dt = cms_dt(0.002, cms)
         sc = scenario(structure, model, 5, dt, 2.0)
-        sweep = ExudynSweep(sc, model=model, substructures=cms)
+        sweep = ExudynSystem(sc, model=model, substructures=cms)
         t_build = time.process_time() - t0
         t, res = best_of(repeat, sweep.run)
         n = res.metadata["n_steps"]

@@ -30,7 +30,7 @@ import time
 
 import numpy as np
 
-from exudyn_models import ExudynSweep
+from exudyn_models import ExudynSystem
 from fe_frame import (
     OutputPoint,
     PlaneFrame,
@@ -116,7 +116,7 @@ def passage(label: str, sc: Scenario, model: StructureModel, ladder: list[int], 
     for n in ladder:
         reduced = model.reduced(n)
         try:
-            sweep = ExudynSweep(sc, model=model, reduced=reduced)
+            sweep = ExudynSystem(sc, model=model, reduced=reduced)
         except ValueError as exc:
             print(f"  {n:>5} skipped: {exc}")
             continue
@@ -144,14 +144,14 @@ def scaling(dt: float, repeat: int, quick: bool) -> None:
     sc, model = case(twenty_bay(), 1, dt, t_end, "20-bay, 1 coach", 200)
     print("  vs modes (20-bay mesh, 1 coach = 4 wheels):")
     for n in (10, 20, 40, 80, 160):
-        t, r = best_of(repeat, lambda n=n: ExudynSweep(sc, model=model, n_modes=n).run())
+        t, r = best_of(repeat, lambda n=n: ExudynSystem(sc, model=model, n_modes=n).run())
         print(f"    {n:>4} modes: {t / t_end:7.2f} s per simulated s ({t / r.metadata['n_steps'] * 1e6:6.0f} µs/step)")
     print("  vs wheels (3-bay thesis mesh, 20 modes):")
     structure = structure_by_name("table_4_2_viaduct_3_bay")
     model3 = StructureModel.build(structure, DAMPING)
     for coaches in (1, 2, 5, 10):
         sc3, _ = case(structure, coaches, dt, t_end, f"3-bay, {coaches} coaches", 20)
-        t, r = best_of(repeat, lambda sc3=sc3: ExudynSweep(sc3, model=model3, n_modes=20).run())
+        t, r = best_of(repeat, lambda sc3=sc3: ExudynSystem(sc3, model=model3, n_modes=20).run())
         print(f"    {4 * coaches:>4} wheels: {t / t_end:7.2f} s per simulated s "
               f"({t / r.metadata['n_steps'] * 1e6:6.0f} µs/step)")
 

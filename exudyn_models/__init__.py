@@ -2,10 +2,10 @@
 bodies and spring-dampers, the wheels held on the rail by time-varying constraints.
 
 `run_exudyn(scenario)` runs one passage and returns the same `fe_frame.results.Result` as the
-reference back end (`fe_frame.run_reference`); `ExudynSweep` assembles one system and re-runs
+reference back end (`fe_frame.run_reference`); `ExudynSystem` assembles one system and re-runs
 it at other speeds.
 """
 
-from exudyn_models.backend import ExudynSweep, run_exudyn
+from exudyn_models.backend import ExudynSystem, run_exudyn
 
-__all__ = ["ExudynSweep", "run_exudyn"]
+__all__ = ["ExudynSystem", "run_exudyn"]

@@ -1,6 +1,6 @@
 """The Exudyn back end: a scenario as one Exudyn system (structure bodies + train body + contact), run.
 
-`run_exudyn` builds a fresh system per call; `ExudynSweep` builds it once for a
+`run_exudyn` builds a fresh system per call; `ExudynSystem` builds it once for a
 scenario template and re-runs it at other speeds (only the kinematics x_i(t) and the
 wheels' initial velocities depend on V). Both return `fe_frame.results.Result` with the
 reference back end's channels and conventions (fe_frame.solver.coupled): vehicle DOFs from
@@ -75,7 +75,7 @@ def _sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int
     return mbs.AddSensor(item)
 
 
-class ExudynSweep:
+class ExudynSystem:
     """One assembled Exudyn system for a scenario, re-run at any speed.
 
     Parameters
@@ -375,13 +375,13 @@ def run_exudyn(
     record_every : int
         Keep every k-th step in the histories.
     jacobian_per_step, spectral_radius, constraint, substructures
-        See `ExudynSweep`.
+        See `ExudynSystem`.
 
     Returns
     -------
     Result
         Same channels as `fe_frame.solver.reference.run_reference`.
     """
-    sweep = ExudynSweep(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
+    sweep = ExudynSystem(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
                         spectral_radius=spectral_radius, constraint=constraint, substructures=substructures)
     return sweep.run(record_every=record_every)

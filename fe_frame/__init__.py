@@ -34,7 +34,7 @@ from fe_frame.fem.reduced_model import ReducedModel, craig_bampton, modal_reduct
 from fe_frame.fem.structure_library import NAMES as STRUCTURE_NAMES
 from fe_frame.fem.structure_library import crack_at_point, structure_by_name
 from fe_frame.post.filters import lowpass
-from fe_frame.post.postprocess import (
+from fe_frame.post.passage_measures import (
     cancellation_speeds,
     critical_speeds,
     dynamic_magnification_factor,

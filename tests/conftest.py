@@ -100,7 +100,7 @@ def assert_pins(data: object, pins: Mapping[str, tuple[float, float]], where: st
 #: studies and end-to-end commands that take seconds each (measured on 2 idle cores: the default
 #: suite 2.3 min, the fast tier ~1 min). Node-id prefixes, relative to the repository root.
 HEAVY = (
-    "tests/scenarios/reduction/test_reduction_study.py",
+    "tests/scenarios/reduction_study/test_reduction_study.py",
     "tests/scenarios/thesis/test_thesis_studies.py",
     "tests/scenarios/validation/test_validation_scripts.py",
     "tests/scenarios/cli/test_cli_modes.py::test_frequency_tables_command_line_with_plots",

@@ -44,7 +44,7 @@ from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.filters import lowpass
-from fe_frame.post.postprocess import max_static_response
+from fe_frame.post.passage_measures import max_static_response
 from fe_frame.scenario import max_step_for_elements
 from fe_frame.solver.moving_load import MovingLoadModel
 from fe_frame.solver.moving_load_run import axle_set, is_moving_force_train, sweep_peaks
@@ -85,7 +85,7 @@ def modal_basis(structure: Structure) -> ModalBasis:
 
 def static_maximum(model: StructureModel, train: Train, point: OutputPoint, *, step: float = 0.05) -> float:
     """Largest |static response| [m] at ``point`` as ``train``'s static axle loads cross the deck
-    (`fe_frame.post.postprocess.max_static_response` with the front end placed every ``step`` [m])."""
+    (`fe_frame.post.passage_measures.max_static_response` with the front end placed every ``step`` [m])."""
     return abs(max_static_response(model, train, point, resolution=positive("step", step)).value)
 
 

@@ -64,7 +64,7 @@ The estimate
 ``estimated_error = max(ε_s, leakage)``, with leakage the filter gain at the lowest
 normal mode left out. ε_s bounds the quasi-static part of the peak-deflection error; the
 dynamic peak is larger than the static one, so the measured relative errors are smaller
-(``scenarios/reduction/study.py`` reports both). It says nothing about unfiltered deck
+(``scenarios/reduction_study/study.py`` reports both). It says nothing about unfiltered deck
 accelerations and contact forces, which the full model itself does not converge in dt
 (`fe_frame.reduction.error`).
 """

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from fe_frame.post.postprocess import free_vibration_spectrum  # noqa: E402
+from fe_frame.post.passage_measures import free_vibration_spectrum  # noqa: E402
 from fe_frame.results import Result  # noqa: E402
 from scenarios.sweep.post import match_mode  # noqa: E402
 

@@ -26,7 +26,7 @@ from fe_frame.codes.en1990 import worst_comfort
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
-from fe_frame.post.postprocess import (
+from fe_frame.post.passage_measures import (
     dynamic_magnification_factor,
     free_vibration_spectrum,
     max_static_response,

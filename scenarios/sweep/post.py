@@ -1,6 +1,6 @@
-"""Post-processing of sweep cases and sweep tables: the figures `fe_frame.post.postprocess` lacks.
+"""Post-processing of sweep cases and sweep tables: the figures `fe_frame.post.passage_measures` lacks.
 
-`fe_frame.post.postprocess` supplies DMF, impact factor (eq. 2.17), Sv, mean DMF (eq. 2.19),
+`fe_frame.post.passage_measures` supplies DMF, impact factor (eq. 2.17), Sv, mean DMF (eq. 2.19),
 the static references, spectra and the critical / cancellation speed formulas. This
 module adds what a sweep needs on top of them:
 
@@ -22,7 +22,7 @@ import numpy as np
 from fe_frame.codes.en1990 import comfort_level
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
-from fe_frame.post.postprocess import cancellation_speeds, critical_speeds, static_response
+from fe_frame.post.passage_measures import cancellation_speeds, critical_speeds, static_response
 
 
 def car_body_comfort(peaks: dict[str, float]) -> dict[str, tuple[float, str]]:

@@ -251,7 +251,7 @@ def mean_dmf_summary(sweep: SweepFile, cols: dict[str, np.ndarray]) -> list[dict
 
     The mean is over the cases that finished; ``n_speeds`` says how many that was.
     """
-    from fe_frame.post.postprocess import mean_dmf
+    from fe_frame.post.passage_measures import mean_dmf
 
     _, groups = _groups(sweep)
     rows = []

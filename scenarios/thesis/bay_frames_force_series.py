@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.fem.structure_library import small_frame
-from fe_frame.post.postprocess import mean_dmf
+from fe_frame.post.passage_measures import mean_dmf
 from scenarios.plotting.thesis_figures import Line, Mark, Panel, line_panels, surface_contour
 from scenarios.thesis.bay_frames_parameters import (
     CANCELLATION_WINDOW,

@@ -8,7 +8,7 @@ import math
 from pathlib import Path
 
 from fe_frame.fem.structure_library import small_frame
-from fe_frame.post.postprocess import free_vibration_spectrum
+from fe_frame.post.passage_measures import free_vibration_spectrum
 from scenarios.plotting.thesis_figures import Line, Mark, Panel, line_panels
 from scenarios.sweep.post import match_mode
 from scenarios.thesis.bay_frames_force_series import SeriesResult, figure_number

@@ -4,7 +4,7 @@
 the thesis states or reads off its plots; tests check the copy equals the shared file).
 Each study returns `Comparison` rows keyed by the path of the thesis number in that table
 (``"section_5_2_dmf_maxima/1_storey/dmf_max"``; list entries by index), and a
-`StudyResult`; `uncovered` lists the thesis numbers no row compares.
+`ThesisStudyResult`; `uncovered` lists the thesis numbers no row compares.
 
 What "agrees" means (`Comparison.status`):
 
@@ -140,7 +140,7 @@ class SweepTiming:
 
 
 @dataclass(frozen=True)
-class StudyResult:
+class ThesisStudyResult:
     """What a study found.
 
     Attributes

@@ -24,7 +24,7 @@ from scenarios.thesis.compare import (
     RELATIVE_TOLERANCE,
     SPEED_TOLERANCE_M_S,
     THESIS_RESPONSES,
-    StudyResult,
+    ThesisStudyResult,
     numeric_leaves,
     uncovered,
 )
@@ -74,7 +74,7 @@ def _machine() -> str:
     return f"{platform.node() or 'this machine'}, {os.cpu_count()} CPU(s), Python {platform.python_version()}"
 
 
-def report_markdown(results: Sequence[StudyResult], out: Path, *, backend: str, quick: bool, wall_time_s: float,
+def report_markdown(results: Sequence[ThesisStudyResult], out: Path, *, backend: str, quick: bool, wall_time_s: float,
                     responses: Mapping[str, Any] = THESIS_RESPONSES) -> str:
     """The report's Markdown (see the module notes); figure links relative to ``out``."""
     comps = [c for r in results for c in r.comparisons]

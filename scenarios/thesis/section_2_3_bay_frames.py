@@ -40,7 +40,7 @@ from scenarios.thesis.bay_frames_force_series import SeriesResult, series_compar
 from scenarios.thesis.bay_frames_histories import history_figures, history_sweep
 from scenarios.thesis.bay_frames_impact_factor import impact_comparisons, impact_figure, impact_finding, impact_sweep
 from scenarios.thesis.bay_frames_parameters import DT, FULL, QUICK, SMALL_EFFECT, STEPS_PER_PERIOD, Grid
-from scenarios.thesis.compare import Figure, StudyResult, SweepTiming
+from scenarios.thesis.compare import Figure, SweepTiming, ThesisStudyResult
 from scenarios.thesis.sweeps import StudySettings, StudySweep
 from scenarios.thesis.template import study_command, study_runner
 
@@ -48,7 +48,7 @@ KEY = "2.3"
 TITLE = "§2.3 Multi-bay frames under moving forces (Figs 2.8–2.22)"
 
 
-def _study(settings: StudySettings, result: StudyResult) -> None:
+def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     """The §2.3 study's sweeps, numbers and figures into ``result``.
 
     Quick grids: coarse grids (1–2 bays, L1 = 1 m, a few speeds; smoke tests).

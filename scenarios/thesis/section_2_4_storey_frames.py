@@ -25,10 +25,10 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.fem.structure_library import STOREY_FRAME_MEMBER, storey_frame
-from fe_frame.post.postprocess import free_vibration_spectrum
+from fe_frame.post.passage_measures import free_vibration_spectrum
 from scenarios.plotting.thesis_figures import Line, Mark, Panel, line_panels, surface_contour
 from scenarios.sweep.post import local_extrema, match_mode
-from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, StudyResult, SweepTiming, compare
+from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, SweepTiming, ThesisStudyResult, compare
 from scenarios.thesis.sweeps import (
     StudySettings,
     StudySweep,
@@ -317,7 +317,7 @@ def _point_histories(points: dict[int, list[PeakPoint]], f_hz: dict[int, np.ndar
     return sweeps, figs, findings
 
 
-def _study(settings: StudySettings, result: StudyResult) -> None:
+def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     """The §2.4 study's sweeps, numbers and figures into ``result``.
 
     Quick grids: coarse grids (1 storey, Lf/L = 0.5 and 0.7, V = 50 … 75 m/s every 5 m/s, no validation run;

@@ -29,11 +29,11 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.fem.structure_library import VIADUCT_MEMBER_IMPLIED, viaduct_frame
-from fe_frame.post.postprocess import free_vibration_spectrum
+from fe_frame.post.passage_measures import free_vibration_spectrum
 from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
 from scenarios.sweep.post import match_mode
-from scenarios.thesis.compare import Comparison, Figure, StudyResult, SweepTiming, compare
+from scenarios.thesis.compare import Comparison, Figure, SweepTiming, ThesisStudyResult, compare
 from scenarios.thesis.sweeps import (
     StudySettings,
     StudySweep,
@@ -289,7 +289,7 @@ def _history_sweep(train: TrainCase, bays: int, crits: list[CriticalSpeed], sett
                             f"critical speeds (thesis Fig. {fig_no})"), findings
 
 
-def _study(settings: StudySettings, result: StudyResult) -> None:
+def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     """The §4 study's sweeps, numbers and figures into ``result``.
 
     Quick grids: coarse grid (coaches on the 1-bay frame, V = 39 … 49 m/s every 2 m/s; smoke tests).

@@ -31,7 +31,7 @@ from fe_frame.codes.en1990 import COMFORT_LEVELS, comfort_level
 from fe_frame.fem.structure_library import cracked_bay_frame
 from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
-from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, StudyResult, SweepTiming, compare
+from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, SweepTiming, ThesisStudyResult, compare
 from scenarios.thesis.sweeps import (
     StudySettings,
     StudySweep,
@@ -288,7 +288,7 @@ def _histories(r: CriticalRow, settings: StudySettings) -> tuple[StudySweep, lis
     return sw, figs, findings
 
 
-def _study(settings: StudySettings, result: StudyResult) -> None:
+def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     """The §5.1 study's sweeps, numbers and figures into ``result``.
 
     Quick grids: coarse grid (1-bay frame, ±3 m/s around both critical speeds, no surfaces; smoke tests).

@@ -33,11 +33,11 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.fem.structure_library import SECTION_5_2_CRACK_POINTS, VIADUCT_MEMBER_STATED, cracked_storey_frame
-from fe_frame.post.postprocess import bogie_coach_axle_loads
+from fe_frame.post.passage_measures import bogie_coach_axle_loads
 from fe_frame.vehicles.library import vehicle_by_name
 from scenarios.plotting.thesis_figures import Line, MapPanel, Mark, Panel, line_panels, map_panels
 from scenarios.sweep.post import match_mode
-from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, StudyResult, SweepTiming, compare
+from scenarios.thesis.compare import THESIS_RESPONSES, Comparison, Figure, SweepTiming, ThesisStudyResult, compare
 from scenarios.thesis.curve_readings import plateau
 from scenarios.thesis.sweeps import (
     StudySettings,
@@ -320,7 +320,7 @@ def _histories(r: CentreRow, settings: StudySettings) -> tuple[StudySweep, Figur
                             "DMF and of the largest body displacement (thesis Figs 5.22b, 5.23b)"), finding
 
 
-def _study(settings: StudySettings, result: StudyResult) -> None:
+def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     """The §5.2 study's sweeps, numbers and figures into ``result``.
 
     Quick grids: coarse grid (1 storey, V = 52 … 64 m/s every 2 m/s, no crack-location map; smoke tests).

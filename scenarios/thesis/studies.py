@@ -17,7 +17,7 @@ from pathlib import Path
 from types import ModuleType
 
 from scenarios.backends import BACKENDS
-from scenarios.thesis.compare import StudyResult
+from scenarios.thesis.compare import ThesisStudyResult
 from scenarios.thesis.study_files import write_study
 
 #: Study name -> (module, one-line description). Each module provides ``run(out_dir, *, backend, quick, ...)``.
@@ -59,7 +59,7 @@ def add_common_arguments(parser: argparse.ArgumentParser, default_out: str) -> N
 
 
 def run_study(name: str, out: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-              progress: bool = False) -> StudyResult:
+              progress: bool = False) -> ThesisStudyResult:
     """Run study ``name`` into ``out`` and write its ``study.md`` and ``result.json``.
 
     Parameters
@@ -79,14 +79,14 @@ def run_study(name: str, out: str | Path, *, backend: str = "exudyn", quick: boo
 
     Returns
     -------
-    StudyResult
+    ThesisStudyResult
     """
     result = study_module(name).run(Path(out), backend=backend, quick=quick, workers=workers, progress=progress)
     write_study(result, Path(out))
     return result
 
 
-def print_study(result: StudyResult, out: Path) -> None:
+def print_study(result: ThesisStudyResult, out: Path) -> None:
     """One line per compared number of ``result`` and the files written into ``out``, on stdout."""
     print(f"{result.title}: {result.backend} back end, {result.wall_time_s:.1f} s")
     for c in result.comparisons:

@@ -12,7 +12,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from scenarios.thesis.compare import Comparison, StudyResult
+from scenarios.thesis.compare import Comparison, ThesisStudyResult
 
 
 def format_number(v: float, unit: str = "") -> str:
@@ -45,7 +45,7 @@ TABLE_HEAD = ("| thesis key | quantity | thesis | ours | ours − thesis | rel. 
               "| --- | --- | ---: | ---: | ---: | ---: | --- | --- |")
 
 
-def study_section(result: StudyResult, base: Path, *, level: int = 2) -> str:
+def study_section(result: ThesisStudyResult, base: Path, *, level: int = 2) -> str:
     """Markdown of one study: table, disagreements explained, findings, figures, assumptions, timing.
 
     Figure links are relative to ``base`` (the folder of the Markdown file).
@@ -78,7 +78,7 @@ def study_section(result: StudyResult, base: Path, *, level: int = 2) -> str:
     return "\n".join(lines)
 
 
-def result_json(result: StudyResult) -> dict[str, Any]:
+def result_json(result: ThesisStudyResult) -> dict[str, Any]:
     """``result`` as JSON-ready data (comparisons with their status and differences)."""
     comps = []
     for c in result.comparisons:
@@ -100,7 +100,7 @@ def json_default(x: Any) -> Any:
     raise TypeError(f"cannot write {type(x).__name__} as JSON")
 
 
-def write_study(result: StudyResult, out: Path) -> Path:
+def write_study(result: ThesisStudyResult, out: Path) -> Path:
     """Write ``out/study.md`` and ``out/result.json`` for one study; returns the Markdown path."""
     out.mkdir(parents=True, exist_ok=True)
     md = out / "study.md"

@@ -27,7 +27,7 @@ import numpy as np
 
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
-from fe_frame.post.postprocess import influence_line
+from fe_frame.post.passage_measures import influence_line
 from fe_frame.structure.frames import Structure
 from scenarios.backends import check_backend
 from scenarios.sweep.blas_threads import limit_blas_threads

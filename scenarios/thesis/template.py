@@ -1,4 +1,4 @@
-"""The template every thesis study follows: settings in, one `StudyResult` out, timed; one command line.
+"""The template every thesis study follows: settings in, one `ThesisStudyResult` out, timed; one command line.
 
 A study module keeps only its science, a *body* ``body(settings, result)`` that runs its
 sweeps (`scenarios.thesis.sweeps.run_study_sweep`) and fills ``result`` (comparisons,
@@ -16,18 +16,18 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Protocol
 
-from scenarios.thesis.compare import StudyResult
+from scenarios.thesis.compare import ThesisStudyResult
 from scenarios.thesis.sweeps import StudySettings
 
 #: A study's science: runs with ``settings`` and fills the ``result`` it is given.
-StudyBody = Callable[[StudySettings, StudyResult], None]
+StudyBody = Callable[[StudySettings, ThesisStudyResult], None]
 
 
 class StudyRun(Protocol):
     """The ``run`` of a study module."""
 
     def __call__(self, out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-                 progress: bool = False) -> StudyResult: ...
+                 progress: bool = False) -> ThesisStudyResult: ...
 
 
 def study_runner(key: str, title: str, body: StudyBody) -> StudyRun:
@@ -46,15 +46,15 @@ def study_runner(key: str, title: str, body: StudyBody) -> StudyRun:
     Returns
     -------
     callable
-        ``run(out_dir, *, backend="exudyn", quick=False, workers=2, progress=False) -> StudyResult``,
+        ``run(out_dir, *, backend="exudyn", quick=False, workers=2, progress=False) -> ThesisStudyResult``,
         with ``wall_time_s`` the wall time of the whole study [s].
     """
 
     def run(out_dir: str | Path, *, backend: str = "exudyn", quick: bool = False, workers: int = 2,
-            progress: bool = False) -> StudyResult:
+            progress: bool = False) -> ThesisStudyResult:
         t0 = time.perf_counter()
         settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
-        result = StudyResult(key, title, backend)
+        result = ThesisStudyResult(key, title, backend)
         body(settings, result)
         return replace(result, wall_time_s=time.perf_counter() - t0)
 
@@ -77,7 +77,7 @@ def study_runner(key: str, title: str, body: StudyBody) -> StudyRun:
 
     Returns
     -------
-    StudyResult
+    ThesisStudyResult
     """
     run.__name__ = run.__qualname__ = "run"
     return run

@@ -25,7 +25,7 @@ from scipy.signal import find_peaks
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.structure_library import small_frame
-from fe_frame.post.postprocess import peak_abs
+from fe_frame.post.passage_measures import peak_abs
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference

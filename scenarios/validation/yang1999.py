@@ -21,7 +21,7 @@ from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.structure_library import YANG_SECTION
-from fe_frame.post.postprocess import (
+from fe_frame.post.passage_measures import (
     critical_speeds,
     dynamic_magnification_factor,
     max_static_response,

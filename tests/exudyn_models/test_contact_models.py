@@ -28,7 +28,7 @@ import math
 import numpy as np
 import pytest
 
-from exudyn_models.backend import ExudynSweep
+from exudyn_models.backend import ExudynSystem
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
@@ -72,7 +72,7 @@ def rigid_rail_run(profile, dt: float, t_end: float = 0.1, law: Hertz = HERTZ): 
     model = _model("neves_beam")
     sc = Scenario(model.structure, Train.of(WHEEL, 1), speed=V, dt=dt, irregularity=profile, entry=ENTRY,
                   t_end=t_end, contact=law, name="wheel over a rail joint")
-    sweep = ExudynSweep(sc, model=model, reduced=model.reduced(3))
+    sweep = ExudynSystem(sc, model=model, reduced=model.reduced(3))
     return sweep, sweep.run()
 
 
@@ -148,7 +148,7 @@ def _sprung_mass_runs(laws: list) -> tuple:  # noqa: ANN001
                   dt=1e-4, outputs=(OutputPoint("mid", deck_x=L / 2), OutputPoint("quarter", deck_x=L / 4)),
                   name="sprung mass on the Neves beam")
     reduced = model.reduced(3)
-    runs = [ExudynSweep(dataclasses.replace(sc, contact=law), model=model, reduced=reduced).run() for law in laws]
+    runs = [ExudynSystem(dataclasses.replace(sc, contact=law), model=model, reduced=reduced).run() for law in laws]
     return sc, model, reduced, runs
 
 
@@ -236,7 +236,7 @@ def test_penalty_coach_converges_to_the_constraint_as_1_over_k(kind: str) -> Non
     else:
         laws = [Hertz(C) for C in (1e11, 1e12, 1e13)]
         k = [float(law.linearised_stiffness(W)) for law in laws]
-    c, *runs = [ExudynSweep(dataclasses.replace(sc, contact=law), model=model, reduced=reduced).run()
+    c, *runs = [ExudynSystem(dataclasses.replace(sc, contact=law), model=model, reduced=reduced).run()
                 for law in [Constraint()] + laws]
     window = np.ones(c.t.size, dtype=bool)
     errs = [_errors(r, c, window) for r in runs]
@@ -274,7 +274,7 @@ def test_start_on_a_curved_rail_is_consistent() -> None:
     sc = Scenario(model.structure, Train.of(vehicle, 1), speed=40.0, dt=1e-4,
                   irregularity=Sinusoid(1e-3, 5.0, math.pi / 2), entry=-20.0, t_end=0.4, name="crest start")
     reduced = model.reduced(3)
-    c, *runs = [ExudynSweep(dataclasses.replace(sc, contact=law), model=model, reduced=reduced).run()
+    c, *runs = [ExudynSystem(dataclasses.replace(sc, contact=law), model=model, reduced=reduced).run()
                 for law in (Constraint(), Hertz(1e11), Hertz(1e12))]
     W = (vehicle.Mv + vehicle.mw) * GRAVITY
     r2 = -1e-3 * (2 * math.pi / 5.0) ** 2  # r'' at the crest

@@ -34,7 +34,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from exudyn_models import ExudynSweep, run_exudyn
+from exudyn_models import ExudynSystem, run_exudyn
 from fe_frame import (
     Modal,
     OutputPoint,
@@ -200,7 +200,7 @@ def test_constraint_modes_agree() -> None:
 def test_sweep_reuse_equals_fresh_build() -> None:
     """One assembled system run at 3 speeds gives what a fresh system gives at the last one."""
     scenario, model, reduced = build("cars5", "frame_1_bay")
-    sweep = ExudynSweep(scenario, model=model, reduced=reduced)
+    sweep = ExudynSystem(scenario, model=model, reduced=reduced)
     sweep.run(30.0)
     sweep.run(45.0)
     reused = sweep.run(38.0)

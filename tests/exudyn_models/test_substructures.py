@@ -21,7 +21,7 @@ from test_exudyn_crosscheck import (  # pytest puts this directory on sys.path (
     history_errors,
 )
 
-from exudyn_models.backend import ExudynSweep, run_exudyn
+from exudyn_models.backend import ExudynSystem, run_exudyn
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.structure_library import VIADUCT_SECTION
@@ -93,7 +93,7 @@ def test_moving_forces_load_each_substructure_once() -> None:
 def test_sweep_reuse_equals_fresh_build(coaches) -> None:  # noqa: ANN001
     scenario, model, cms = coaches
     scenario = dataclasses.replace(scenario, train=Train.of(vehicle_by_name("lou2005_coach"), 2))
-    sweep = ExudynSweep(scenario, model=model, substructures=cms)
+    sweep = ExudynSystem(scenario, model=model, substructures=cms)
     sweep.run(40.0)
     reused = sweep.run(45.0)
     fresh = run_exudyn(dataclasses.replace(scenario, speed=45.0), model=model, substructures=cms)
@@ -110,7 +110,7 @@ def test_a_wheel_couples_to_one_bay_whatever_the_length() -> None:
         model = StructureModel.build(frame, Rayleigh(0.02))
         sc = Scenario(frame, Train.of(vehicle_by_name("lou2005_coach"), 1), speed=50.0, dt=0.001,
                       damping=Rayleigh(0.02), name=f"{bays} bays")
-        sweep = ExudynSweep(sc, model=model, substructures=component_modes(model, max_frequency_hz=F_CUT))
+        sweep = ExudynSystem(sc, model=model, substructures=component_modes(model, max_frequency_hz=F_CUT))
         st = sweep.structure
         assert st.n_bodies == bays
         sizes[bays] = max(c.size for c in st.body_coords)
@@ -123,7 +123,7 @@ def test_substructures_exclude_reduced() -> None:
     scenario, model, _ = build("force", "frame_1_bay")
     cms = component_modes(model, max_frequency_hz=F_CUT)
     with pytest.raises(ValueError, match="give substructures or reduced/n_modes, not both"):
-        ExudynSweep(scenario, model=model, substructures=cms, n_modes=5)
+        ExudynSystem(scenario, model=model, substructures=cms, n_modes=5)
 
 
 def test_both_constraint_routes_agree(coaches) -> None:  # noqa: ANN001

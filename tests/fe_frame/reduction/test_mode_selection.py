@@ -18,7 +18,7 @@ from fe_frame import (
 from fe_frame.reduction.error import passage_metrics, relative_errors
 from fe_frame.reduction.mode_selection import BAND_FACTOR, DEFAULT_METHOD, STEPS_PER_PERIOD, select
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
-from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, prepare
+from scenarios.reduction_study.study import CASES, QUICK_KEYS, case_by_key, prepare
 
 TARGET = 0.005  # every metric within 0.5 % of the full-FE reference
 

@@ -36,7 +36,7 @@ from fe_frame import (
 )
 from fe_frame.fem.static import deck_load_vector
 from fe_frame.fem.structure_library import NEVES_SECTION, small_frame
-from fe_frame.post.postprocess import bogie_coach_axle_loads, influence_line
+from fe_frame.post.passage_measures import bogie_coach_axle_loads, influence_line
 from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.integrators import INTEGRATORS
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure

@@ -13,7 +13,7 @@ import pytest
 
 from fe_frame import OutputPoint, StructureModel
 from fe_frame.fem.structure_library import LOU_SECTION, YANG_SECTION, small_frame
-from fe_frame.post.postprocess import static_response
+from fe_frame.post.passage_measures import static_response
 from fe_frame.vehicles.models import GRAVITY
 from scenarios.validation import lou2005 as validation_lou2005
 from scenarios.validation import neves as validation_neves

@@ -1,4 +1,4 @@
-"""The reduction study (scenarios.reduction.study): its quick run, its files, and the thesis's N + 1 claim."""
+"""The reduction study (scenarios.reduction_study.study): its quick run, its files, and the thesis's N + 1 claim."""
 
 import csv
 import json
@@ -14,10 +14,10 @@ from fe_frame.reduction.static_vectors import StaticLoadCases
 from fe_frame.solver.moving_load_run import run_moving_load
 from fe_frame.vehicles.train import train_matrices
 from scenarios.data import thesis_numbers
-from scenarios.reduction.cases import build_train
-from scenarios.reduction.result import KAPPA, TARGET
-from scenarios.reduction.study import CASES, QUICK_KEYS, case_by_key, main, run
-from scenarios.reduction.variants import prepare
+from scenarios.reduction_study.cases import build_train
+from scenarios.reduction_study.result import KAPPA, TARGET
+from scenarios.reduction_study.study import CASES, QUICK_KEYS, case_by_key, main, run
+from scenarios.reduction_study.variants import prepare
 
 PNG = b"\x89PNG\r\n\x1a\n"
 

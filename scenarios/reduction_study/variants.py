@@ -17,9 +17,9 @@ from fe_frame.reduction.mode_selection import STEPS_PER_PERIOD, ModeSelection, c
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
-from scenarios.reduction.cases import StudyCase, build_damping, build_train, deck_points
-from scenarios.reduction.cms import cms_variants
-from scenarios.reduction.result import KAPPA
+from scenarios.reduction_study.cases import StudyCase, build_damping, build_train, deck_points
+from scenarios.reduction_study.cms import cms_variants
+from scenarios.reduction_study.result import KAPPA
 
 
 @dataclass

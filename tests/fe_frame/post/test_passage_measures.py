@@ -21,7 +21,7 @@ from fe_frame import (
     max_static_response,
 )
 from fe_frame.fem.structure_library import NEVES_SECTION, small_frame
-from fe_frame.post.postprocess import (
+from fe_frame.post.passage_measures import (
     amplitude_spectrum,
     bogie_coach_axle_loads,
     influence_line,

@@ -1,4 +1,4 @@
-"""Post-processing of moving-load results: DMF, impact factor, static reference, spectra, speeds.
+"""The measures of a passage: DMF, impact factor, static reference, spectra, resonance speeds.
 
 Everything here works on plain arrays or on a `Result` and never knows which back end made
 it. Conventions: displacements upward positive [m]; the static reference response is that

@@ -1,4 +1,5 @@
-"""The wheel-unloading study (scenarios.wheel_unloading.study): its trains, the quick map, the full maps (slow)."""
+"""The wheel-unloading study (scenarios.wheel_unloading_study.study): its trains, the quick map, the full maps
+(slow)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import pytest
 
 from fe_frame.vehicles.models import GRAVITY
 from fe_frame.vehicles.train import Train, train_matrices
-from scenarios.wheel_unloading import study
+from scenarios.wheel_unloading_study import study
 
 
 def test_hslm_like_train_repeats_the_hslm_a1_axle_pattern() -> None:

@@ -1,4 +1,5 @@
-"""The reduction study's result (`StudyResult`) and its vocabulary: the error target and the variant families."""
+"""The reduction study's result (`ReductionStudyResult`) and its vocabulary: the error target and the variant
+families."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "component-mode
 
 
 @dataclass
-class StudyResult:
+class ReductionStudyResult:
     """All cases of one study run, and the files written."""
 
     cases: list[dict]

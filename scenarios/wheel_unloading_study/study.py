@@ -23,7 +23,7 @@ whether any wheel flies and the largest landing force (cells with flights re-run
 tenth of the step, `REFINE`), and the constraint model's max ΔQ/Q₀ and its loss-of-contact
 flag (a negative contact force).
 
-Run ``python -m scenarios.wheel_unloading [--quick] [--out DIR]``; figures and
+Run ``python -m scenarios.wheel_unloading_study [--quick] [--out DIR]``; figures and
 ``wheel_unloading.json`` go to DIR.
 
 Found (full maps, speeds 30/40–110/120 m/s × amplitudes 0–6 mm): the two models agree on where
@@ -47,7 +47,7 @@ from pathlib import Path
 
 import numpy as np
 
-from exudyn_models.backend import ExudynSweep
+from exudyn_models.backend import ExudynSystem
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.structure_library import structure_by_name
@@ -131,8 +131,8 @@ def run_map(case: str, grid: Grid, *, quick: bool = False) -> dict:
     refined = np.zeros((n_v, n_a), dtype=bool)
     for j, a in enumerate(grid.amplitudes):
         sc = dataclasses.replace(template, irregularity=Sinusoid(a, WAVELENGTH) if a > 0 else None)
-        hertz = ExudynSweep(dataclasses.replace(sc, contact=HERTZ), model=model)
-        constraint = ExudynSweep(dataclasses.replace(sc, contact=Constraint()), model=model, reduced=hertz.reduced)
+        hertz = ExudynSystem(dataclasses.replace(sc, contact=HERTZ), model=model)
+        constraint = ExudynSystem(dataclasses.replace(sc, contact=Constraint()), model=model, reduced=hertz.reduced)
         for i, v in enumerate(grid.speeds):
             rh = hertz.run(v)
             s = contact_summary(rh, q0, HERTZ.exponent)
@@ -225,7 +225,7 @@ def describe(results: dict) -> str:
 def main(argv: list[str] | None = None) -> int:
     import argparse
 
-    ap = argparse.ArgumentParser(prog="python -m scenarios.wheel_unloading", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m scenarios.wheel_unloading_study", description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a 2 × 2 map of one coach on the viaduct")
     ap.add_argument("--out", default="out/wheel_unloading", help="output folder")
     args = ap.parse_args(argv)

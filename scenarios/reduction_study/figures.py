@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.reduction.error import METRICS
-from scenarios.reduction.result import FAMILIES, KAPPA, TARGET
+from scenarios.reduction_study.result import FAMILIES, KAPPA, TARGET
 
 MARKERS = {"first-n": "o-", "deck-share": "s", "cut-off": "^", "craig-bampton": "D", "component-modes": "v",
            "static-correction": "P", "rule": "*", "exudyn": "X"}

@@ -1,6 +1,6 @@
 """The reduction study's component-mode strategy: one Craig–Bampton substructure per bay.
 
-`cms_variants` gives the study (`scenarios.reduction.study`) the component-mode models of a
+`cms_variants` gives the study (`scenarios.reduction_study.study`) the component-mode models of a
 case beside its global-mode ones: the frame split at its interior column joints
 (`fe_frame.reduction.component_modes`), every substructure keeping its fixed-interface modes
 up to f_EN = max(30 Hz, 1.5·f₁, f₃) and up to the selection rule's cut-off f_cut

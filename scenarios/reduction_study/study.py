@@ -13,7 +13,7 @@ the *same* equations on reduced structures (`fe_frame.solver.reference.run_refer
 * ``craig-bampton``: u_y of 3 or of all deck nodes as boundary + fixed-interface modes
   up to f_EN;
 * ``component-modes``: one Craig–Bampton substructure per bay, fixed-interface modes up to
-  f_EN or up to the rule's cut-off (`scenarios.reduction.cms`);
+  f_EN or up to the rule's cut-off (`scenarios.reduction_study.cms`);
 * ``static-correction``: the f_EN band or the first N + 1 modes, plus static residual
   vectors of the train's axle loads (`fe_frame.reduction.mode_selection`);
 * ``rule``: `fe_frame.reduction.mode_selection.select` with its "modal" and "static-correction" methods.
@@ -27,7 +27,7 @@ in each metric. Outputs (in ``--out``): ``report.md`` with tables and figures,
 ``metric_convergence.png`` (each metric against the highest kept frequency) and
 ``storey_modes.png`` (the N + 1 claim).
 
-Run ``python -m scenarios.reduction.study --out out/reduction`` (about 10 minutes on two
+Run ``python -m scenarios.reduction_study.study --out out/reduction`` (about 10 minutes on two
 cores) or ``--quick`` (three cases, coarse grids, for tests).
 """
 
@@ -51,10 +51,10 @@ from fe_frame.results import Result
 from fe_frame.solver.reference import run_reference
 from fe_frame.solver.time_grid import step_count
 from fe_frame.vehicles.train import train_matrices
-from scenarios.reduction.cases import CASES, QUICK_KEYS, StudyCase, case_by_key
-from scenarios.reduction.report import write_report
-from scenarios.reduction.result import StudyResult
-from scenarios.reduction.variants import PreparedCase, prepare, variants
+from scenarios.reduction_study.cases import CASES, QUICK_KEYS, StudyCase, case_by_key
+from scenarios.reduction_study.report import write_report
+from scenarios.reduction_study.result import ReductionStudyResult
+from scenarios.reduction_study.variants import PreparedCase, prepare, variants
 from scenarios.sweep.blas_threads import limit_blas_threads
 
 # --- running a case ---------------------------------------------------------------------
@@ -177,7 +177,7 @@ def run(
     processes: int | None = None,
     exudyn: bool = False,
     progress: bool = False,
-) -> StudyResult:
+) -> ReductionStudyResult:
     """Run the study; write the report, tables and figures to ``out`` if given.
 
     Parameters
@@ -224,14 +224,14 @@ def run(
             for fut in as_completed([pool.submit(_run_case_job, j) for j in jobs]):
                 report(fut.result())
     results = [done[k] for k in keys]
-    study = StudyResult(results, wall_time_s=time.perf_counter() - t0)
+    study = ReductionStudyResult(results, wall_time_s=time.perf_counter() - t0)
     if out is not None:
         study.files = write_report(study, Path(out))
     return study
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m scenarios.reduction.study", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m scenarios.reduction_study.study", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out/reduction_study", help="output directory (default: %(default)s)")
     ap.add_argument("--quick", action="store_true", help="three cases, coarse grids (for tests)")
     ap.add_argument("--cases", nargs="*", metavar="KEY", help="case keys (default: all); --list shows them")
