@@ -1,6 +1,6 @@
 """Benchmark: the moving-load fast path against the reference route, and `vsi check` end to end.
 
-1. HSLM case of issue 12: HSLM-A1 on a 25 m simply supported beam (EI = 35e9 × 1.6961 N·m²,
+1. The HSLM case: HSLM-A1 on a 25 m simply supported beam (EI = 35e9 × 1.6961 N·m²,
    m = 15 t/m, 0.5 m elements), ζ = 1 % (modal), the 3 bending modes (5, 20, 45 Hz),
    Δt = 1 ms, 57 speeds 140 … 420 km/h, deck recorded at 7 points + midspan. The fast path
    runs all 57 speeds in one array call (`sweep_peaks`); the reference back end
@@ -33,10 +33,10 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame import HSLM_A, Modal, OutputPoint, Scenario, Section, SimplySupportedBeam, StructureModel
-from fe_frame.codes.en1991_sweep import run_check
+from fe_frame.dynamic_check.en1991_sweep import run_check
 from fe_frame.fem.modal import participation
+from fe_frame.fem.reduced_model import modal_reduction
 from fe_frame.post.filters import lowpass
-from fe_frame.reduction.reduced_model import modal_reduction
 from fe_frame.solver.moving_load import MovingLoadModel
 from fe_frame.solver.moving_load_run import axle_set, sweep_peaks
 from fe_frame.solver.reference import run_reference

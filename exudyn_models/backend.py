@@ -1,6 +1,6 @@
 """The Exudyn back end: a scenario as one Exudyn system (structure bodies + train body + contact), run.
 
-`run_exudyn` builds a fresh system per call; `ExudynSweep` builds it once for a
+`run_exudyn` builds a fresh system per call; `ExudynSystem` builds it once for a
 scenario template and re-runs it at other speeds (only the kinematics x_i(t) and the
 wheels' initial velocities depend on V). Both return `fe_frame.results.Result` with the
 reference back end's channels and conventions (fe_frame.solver.coupled): vehicle DOFs from
@@ -40,8 +40,8 @@ from exudyn_models.train_body import add_train_body
 from fe_frame.backend import finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.component_modes import ComponentModes
-from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
@@ -78,7 +78,7 @@ def _sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int
     return mbs.AddSensor(item)
 
 
-class ExudynSweep:
+class ExudynSystem:
     """One assembled Exudyn system for a scenario, re-run at any speed.
 
     Parameters
@@ -361,11 +361,12 @@ def run_exudyn(
     reduced : ReducedModel, optional
         The reduced structure (normal modes or Craig–Bampton); by default ``model.reduced(n)``.
     n_modes : int, optional
-        Normal modes kept when ``reduced`` is None (default ``scenario.n_modes``, else 20).
+        Normal modes kept when ``reduced`` is None (default ``scenario.n_modes``, else the automatic
+        rule `fe_frame.reduction.mode_selection.select`).
     record_every : int
         Keep every k-th step in the histories.
     jacobian_per_step, spectral_radius, constraint, substructures
-        See `ExudynSweep`.
+        See `ExudynSystem`.
 
     Returns
     -------
@@ -373,7 +374,7 @@ def run_exudyn(
         Same channels as `fe_frame.solver.reference.run_reference`; its metadata's ``extras`` an
         `exudyn_models.run_info.ExudynExtras`, its plausibility checked (`fe_frame.backend.finish`).
     """
-    sweep = ExudynSweep(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
+    sweep = ExudynSystem(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
                         spectral_radius=spectral_radius, constraint=constraint, substructures=substructures)
     return sweep.run(record_every=record_every)
 

@@ -3,7 +3,7 @@
 A scenario's contact law (`fe_frame.track.contact_law.ContactLaw`, by its ``model`` name) is
 carried out in Exudyn by a *contact component*: a class implementing `ContactComponent`,
 registered in `CONTACT_COMPONENTS` under the law's name. The back end
-(`exudyn_models.backend.ExudynSweep`) knows only this protocol: it asks the component class
+(`exudyn_models.backend.ExudynSystem`) knows only this protocol: it asks the component class
 whether the train needs one node per wheel (`ContactComponent.separate_wheels`), builds it on the
 structure bodies, the deck rows and the train body (`ContactComponent.build`, from a `ContactSetup`),
 calls `configure` before each run, `after_assemble` once, `apply` in every PreStep, and reads
@@ -31,7 +31,7 @@ from exudyn_models.modal_body import StructureBodies
 from exudyn_models.train_body import TrainBody
 from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.registry import Registry
 from fe_frame.scenario import Scenario
 from fe_frame.track.contact_law import ContactLaw
@@ -110,7 +110,7 @@ class ContactSetup:
 
 
 class ContactComponent(Protocol):
-    """The Exudyn side of a contact model, as `exudyn_models.backend.ExudynSweep` uses it.
+    """The Exudyn side of a contact model, as `exudyn_models.backend.ExudynSystem` uses it.
 
     Attributes
     ----------

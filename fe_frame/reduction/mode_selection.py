@@ -64,7 +64,7 @@ The estimate
 ``estimated_error = max(ε_s, leakage)``, with leakage the filter gain at the lowest
 normal mode left out. ε_s bounds the quasi-static part of the peak-deflection error; the
 dynamic peak is larger than the static one, so the measured relative errors are smaller
-(``scenarios/reduction/study.py`` reports both). It says nothing about unfiltered deck
+(``scenarios/reduction_study/study.py`` reports both). It says nothing about unfiltered deck
 accelerations and contact forces, which the full model itself does not converge in dt
 (`fe_frame.reduction.error`).
 """
@@ -78,8 +78,8 @@ import numpy as np
 from fe_frame.codes.en1990 import deck_cutoff_hz
 from fe_frame.fem.modal import Modes, participation, solve_modes
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel, craig_bampton, deck_boundary_dofs, modal_reduction
 from fe_frame.post.filters import filter_gain
-from fe_frame.reduction.reduced_model import ReducedModel, craig_bampton, deck_boundary_dofs, modal_reduction
 from fe_frame.reduction.selection_result import Band, Method, ModeSelection
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from fe_frame.scenario import STEPS_PER_PERIOD, Scenario
@@ -90,7 +90,7 @@ METHODS: tuple[str, ...] = ("modal", "static-correction", "craig-bampton")
 #: The method `select` uses unless told otherwise (see the module notes for why).
 DEFAULT_METHOD: Method = "static-correction"
 
-#: Default tolerance on every metric: 0.5 % (issue 7).
+#: Default tolerance on every metric: 0.5 % of the full-FE reference.
 DEFAULT_TOLERANCE = 0.005
 
 #: κ: every mode up to κ·f_EN is kept (module notes: the measured margin for coupled runs).

@@ -29,7 +29,7 @@ import numpy as np
 from fe_frame.backend import finish
 from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
-from fe_frame.reduction.reduced_model import ReducedModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
 from fe_frame.scenario import Scenario

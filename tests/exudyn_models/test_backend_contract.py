@@ -10,16 +10,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exudyn_models.backend import ExudynSweep, run_exudyn
+from exudyn_models.backend import ExudynSystem, run_exudyn
 from exudyn_models.contact_models import ContactInfo
 from exudyn_models.run_info import ExudynExtras
 from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.post.filters import lowpass
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario
-from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.models import MovingForce
 from fe_frame.vehicles.train import Train
@@ -60,9 +60,9 @@ def test_metadata_is_typed_and_round_trips_through_summary_json(model: Structure
 
 
 def test_direct_calls_carry_the_plausibility_check(model: StructureModel) -> None:
-    """run_exudyn and a re-used ExudynSweep alike; the filtered peak is the EN low-pass of the run's history."""
+    """run_exudyn and a re-used ExudynSystem alike; the filtered peak is the EN low-pass of the run's history."""
     sc = _coach(n_modes=4)
-    sweep = ExudynSweep(sc, model=model)
+    sweep = ExudynSystem(sc, model=model)
     for r in (run_exudyn(sc, model=model), sweep.run(), sweep.run(25.0)):
         p = r.metadata.plausibility
         assert p is not None and p.warnings == []

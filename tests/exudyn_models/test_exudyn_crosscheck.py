@@ -34,7 +34,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from exudyn_models import ExudynSweep, run_exudyn
+from exudyn_models import ExudynSystem, run_exudyn
 from fe_frame import (
     Modal,
     OutputPoint,
@@ -49,11 +49,11 @@ from fe_frame import (
     structure_by_name,
     vehicle_by_name,
 )
-from fe_frame.reduction.reduced_model import deck_boundary_dofs
+from fe_frame.fem.reduced_model import deck_boundary_dofs
 from fe_frame.track.irregularity import CallableProfile
 from fe_frame.vehicles.train import train_matrices
 
-#: Agreement required of every metric, as a fraction of the reference's peak (the issue's 0.5 %).
+#: Agreement required of every metric, as a fraction of the reference's peak (0.5 %: the reduced back ends' target).
 TOLERANCE = 0.005
 
 #: Agreement required of the dynamic contact force P − W, as a fraction of its own peak. The
@@ -80,7 +80,7 @@ TRAINS = {
 #: train's own thesis beam. See the module docstring for the steps.
 STRUCTURES = {
     "beam": (None, None, 3, 0.001),
-    # Table 4.2 viaduct, 30 m members and A = 8.7 m² as fe_frame.structure.library derives them from Table 4.3.
+    # Table 4.2 viaduct, 30 m members and A = 8.7 m² as fe_frame.fem.structure_library derives them from Table 4.3.
     "frame_1_bay": ("table_4_2_viaduct_1_bay", Rayleigh(0.02), 10, 0.001),
     "frame_3_bay": ("table_4_2_viaduct_3_bay", Rayleigh(0.02), 10, 0.001),
     "frame_2_storey": ("section_5_2_storey_frame_2_storey", Rayleigh(0.02), 10, 0.001),
@@ -200,7 +200,7 @@ def test_constraint_modes_agree() -> None:
 def test_sweep_reuse_equals_fresh_build() -> None:
     """One assembled system run at 3 speeds gives what a fresh system gives at the last one."""
     scenario, model, reduced = build("cars5", "frame_1_bay")
-    sweep = ExudynSweep(scenario, model=model, reduced=reduced)
+    sweep = ExudynSystem(scenario, model=model, reduced=reduced)
     sweep.run(30.0)
     sweep.run(45.0)
     reused = sweep.run(38.0)

@@ -13,6 +13,7 @@ import fe_frame
 from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.post.filters import lowpass
 from fe_frame.post.plausibility import assess
 from fe_frame.results import Result
@@ -20,7 +21,6 @@ from fe_frame.run_metadata import ModeSelectionInfo, Plausibility, RunMetadata, 
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load_run import ModalExtras, run_moving_load
 from fe_frame.solver.reference import ReferenceExtras, run_reference
-from fe_frame.structure.library import structure_by_name
 from fe_frame.track.contact import Hertz
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.models import MovingForce

@@ -11,9 +11,9 @@ import pytest
 
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
+from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
-from fe_frame.structure.library import structure_by_name
 from fe_frame.vehicles.models import MovingForce
 from fe_frame.vehicles.train import Train
 from scenarios.backends import BACKENDS, check_backend, simulate

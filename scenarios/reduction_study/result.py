@@ -1,4 +1,5 @@
-"""The reduction study's result (`StudyResult`) and its vocabulary: the error target and the variant families."""
+"""The reduction study's result (`ReductionStudyResult`) and its vocabulary: the error target and the variant
+families."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from pathlib import Path
 
 from fe_frame.reduction.mode_selection import BAND_FACTOR
 
-#: The target of issue 7 on every metric [-].
+#: The error target on every metric, relative to the full-FE reference [-].
 TARGET = 0.005
 
 #: κ of the selection rule (every mode up to κ·f_EN is kept).
@@ -18,7 +19,7 @@ FAMILIES = ("first-n", "deck-share", "cut-off", "craig-bampton", "component-mode
 
 
 @dataclass
-class StudyResult:
+class ReductionStudyResult:
     """All cases of one study run, and the files written."""
 
     cases: list[dict]
