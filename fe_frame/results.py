@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from fe_frame.io_safety import check_target, make_folder, write_file, write_text
 
 
 @dataclass(frozen=True)
@@ -114,14 +117,25 @@ class Result:
         """Write ``histories.csv`` (one column per channel, SI units) and ``summary.json``.
 
         ``extra``: further JSON-ready entries of the summary (e.g. the wheel-unloading summary).
+        Each file is written to a temporary file and renamed into place (`fe_frame.io_safety`):
+        a symbolic link in ``directory`` (or ``directory`` itself a link) is refused, not followed.
+
+        Raises
+        ------
+        ValueError
+            If ``directory`` is a file (naming it), a link, or holds a link where a file goes.
         """
         d = Path(directory)
-        d.mkdir(parents=True, exist_ok=True)
+        if os.path.lexists(d) and not d.is_symlink() and not d.is_dir():
+            raise ValueError(f"Result.write: directory = {str(d)!r} is a file, not a folder")
+        make_folder(d)
         cols = self.columns()
-        with open(d / "histories.csv", "w", newline="") as fh:
+
+        def histories(fh) -> None:  # noqa: ANN001
             w = csv.writer(fh)
             w.writerow(list(cols))
             w.writerows(np.column_stack(list(cols.values())).tolist())
+
         summary = {
             "metadata": self.metadata,
             "t_leave_s": self.t_leave,
@@ -130,5 +144,7 @@ class Result:
             "loss_of_contact": [{"wheel": w_, "t_s": t_} for w_, t_ in self.loss_of_contact()],
             **(extra or {}),
         }
-        (d / "summary.json").write_text(json.dumps(summary, indent=2))
+        check_target(d / "summary.json")  # refuse a link before the long histories are written
+        write_file(d / "histories.csv", histories, text=True)
+        write_text(d / "summary.json", json.dumps(summary, indent=2))
         return d

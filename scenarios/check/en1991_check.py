@@ -23,6 +23,7 @@ from fe_frame.codes.en1991 import DESIGN_SPEED_FACTOR
 from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
 from fe_frame.codes.en1991_sweep import run_check
 from fe_frame.codes.hslm import HSLM_A
+from fe_frame.io_safety import make_folder, save_figure, write_text
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import Train
 from scenarios.data import BUILTIN_DIR, CHECK_BUILTIN_DIR
@@ -139,7 +140,7 @@ def _plots(result: CheckResult, out: Path, title: str) -> tuple[Path, Path]:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     acc_png = out / "acceleration.png"
-    fig.savefig(acc_png, dpi=130)
+    save_figure(fig, acc_png, dpi=130)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
@@ -155,7 +156,7 @@ def _plots(result: CheckResult, out: Path, title: str) -> tuple[Path, Path]:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     dyn_png = out / "dynamic_factor.png"
-    fig.savefig(dyn_png, dpi=130)
+    save_figure(fig, dyn_png, dpi=130)
     plt.close(fig)
     return acc_png, dyn_png
 
@@ -241,11 +242,10 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
 
 def write_report(result: CheckResult, out: str | Path, *, title: str, description: str, structure=None) -> Path:  # noqa: ANN001
     """Write report.md, acceleration.png, dynamic_factor.png and check.json into ``out``; returns report.md."""
-    d = Path(out)
-    d.mkdir(parents=True, exist_ok=True)
+    d = make_folder(out)
     acc_png, dyn_png = _plots(result, d, title)
     md = report_markdown(result, title=title, description=description, acc_png=acc_png.name, dyn_png=dyn_png.name,
                          structure=structure)
-    (d / "report.md").write_text(md, encoding="utf-8")
-    (d / "check.json").write_text(json.dumps(result.to_dict(), indent=1), encoding="utf-8")
+    write_text(d / "check.json", json.dumps(result.to_dict(), indent=1))
+    write_text(d / "report.md", md)
     return d / "report.md"

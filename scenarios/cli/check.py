@@ -23,7 +23,7 @@ from fe_frame.codes.en1991_sweep import required_profile_range
 from fe_frame.vehicles.real_trains import real_trains
 from fe_frame.vehicles.train import Train
 from scenarios.check.en1991_check import BUILTIN_CHECKS, DEFAULT_CHECK, check_scenario, select_trains, write_report
-from scenarios.cli.output import claim, default_out
+from scenarios.cli.output import claim, default_out, out_arg
 from scenarios.files.scenario_file import load_scenario
 
 HELP = "EN 1991-2 dynamic check (HSLM-A, deck acceleration, dynamic factor, comfort) with a report"
@@ -127,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
         description += f"; rail profile {spectrum.name}, seed {args.seed}"
     if scenario.damping is not None:
         description += " (the scenario's own damping is replaced by EN 1991-2's)"
-    out = claim(args.out or default_out("check", scenario.name),
+    out = claim(out_arg(args.out, default_out("check", scenario.name)),
                 ("report.md", "check.json", "acceleration.png", "dynamic_factor.png"))
     print(f"vsi check {scenario.name}: speeds {settings.speeds_kmh[0]:g} … {settings.speeds_kmh[-1]:g} km/h, "
           f"{settings.bridge_type.value}, {settings.track.value} track (limit {settings.acceleration_limit:g} m/s²)")

@@ -17,17 +17,18 @@ import json
 import math
 import textwrap
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 
 from fe_frame.codes.en1990 import deck_cutoff_hz
 from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
+from fe_frame.io_safety import write_text
 from fe_frame.post.filters import lowpass
 from fe_frame.reduction.mode_selection import modes_up_to
 from fe_frame.results import Result
 from scenarios.cli.notes import mode_cap_note, speed_text
+from scenarios.cli.output import out_arg
 from scenarios.cli.run import DEFAULT_SCENARIO, resolve
 
 HELP = "run one passage on both back ends and print their peaks side by side"
@@ -126,10 +127,9 @@ def run(args: argparse.Namespace) -> int:
         print(textwrap.fill(note, 100))
     print(format_table(rows))
     if args.json:
-        path = Path(args.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
+        path = out_arg(args.json, "out/compare.json", option="--json")
         record = {"scenario": scenario.name, "speed_m_s": scenario.speed, "f_en_hz": f_en,
                   "rows": [asdict(r) | {"difference": r.difference} for r in rows]}
-        path.write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8")
+        write_text(path, json.dumps(record, indent=2) + "\n")
         print(f"json: {path}")
     return 0

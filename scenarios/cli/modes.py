@@ -18,7 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.fem.mesh import mesh_structure
+from fe_frame.io_safety import write_text
 from fe_frame.structure.library import DEFAULT_NAME, NAMES, describe, structure_by_name
+from scenarios.cli.output import claim, out_arg
 from scenarios.files.structure_file import StructureDescription, load_structure
 from scenarios.modal_analysis import analyse
 from scenarios.plotting.mode_shapes import plot_modes
@@ -38,7 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--n-modes", type=int, default=DEFAULT_N_MODES, metavar="N",
                         help=f"number of modes (default {DEFAULT_N_MODES})")
     parser.add_argument("--json", metavar="PATH", help="write frequencies and participation as JSON")
-    parser.add_argument("--out", metavar="DIR", default=DEFAULT_OUT,
+    parser.add_argument("--out", metavar="DIR", default=None,
                         help=f"folder for the mode-shape PNG (default {DEFAULT_OUT})")
     parser.add_argument("--no-plots", action="store_true", help="do not draw the mode shapes")
     parser.add_argument("--numbering", action="store_true",
@@ -83,6 +85,11 @@ def run(args: argparse.Namespace) -> int:
     n_free = mesh.n_dofs - mesh.fixed_dofs.size
     if args.n_modes > n_free:
         raise ValueError(f"--n-modes = {args.n_modes} exceeds the {n_free} free DOFs of {desc.label}")
+    out = Path()
+    pngs = ([] if args.no_plots else [f"{desc.label}_modes.png"]) + ([f"{desc.label}_numbering.png"]
+                                                                     if args.numbering else [])
+    if pngs:  # before the analysis: a PNG vsi did not write is refused at once
+        out = claim(out_arg(args.out, DEFAULT_OUT), pngs)
     study = analyse(desc.structure, args.n_modes, label=desc.label, mass=args.mass, method=args.method)
     about = describe(desc.label) if desc.label in NAMES else f"from {args.structure}"
     print(f"{desc.label}: {about}")
@@ -98,20 +105,18 @@ def run(args: argparse.Namespace) -> int:
     record = study.record()
     record["cracks"] = cracks
     if not args.no_plots:
-        png = plot_modes(study.mesh, study.system, study.modes, Path(args.out) / f"{desc.label}_modes.png",
+        png = plot_modes(study.mesh, study.system, study.modes, out / f"{desc.label}_modes.png",
                          title=f"{desc.label}: {about}", participation=study.participation)
         record["plot"] = str(png)
         print(f"\nmode shapes: {png}")
     if args.numbering:
         from scenarios.plotting.numbering import plot_numbering
 
-        png = plot_numbering(mesh, Path(args.out) / f"{desc.label}_numbering.png",
+        png = plot_numbering(mesh, out / f"{desc.label}_numbering.png",
                              title=f"{desc.label}: member indices and thesis point numbers")
         record["numbering_plot"] = str(png)
         print(f"numbering: {png}")
-    if args.json:
-        path = Path(args.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8")
+    if args.json is not None:
+        path = write_text(out_arg(args.json, "out/modes.json", option="--json"), json.dumps(record, indent=2) + "\n")
         print(f"json: {path}")
     return 0

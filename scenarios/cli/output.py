@@ -2,28 +2,40 @@
 
 A scenario's ``name`` is free text; used as a folder name unchanged, ``"../../../../X"`` or an
 absolute name writes anywhere. `default_out` turns it into one path component of letters,
-digits, ``.``, ``_`` and ``-`` under ``out/<command>/``. `claim` marks a folder the tool
-writes with a `MARKER` file and refuses to write into an existing folder that holds one of
-the tool's file names without the marker: that file is someone else's.
+digits, ``.``, ``_`` and ``-`` under ``out/<command>/``; a name that had to be changed gets
+a short hash of itself appended, so that two names (``..`` and ``...``) never share a
+folder. `claim` marks a folder the tool writes with a `MARKER` file: only a folder holding
+the marker is the tool's. It refuses an existing folder without the marker that holds one of
+the tool's file names (someone else's file), a folder that is a link, and a folder whose
+files (or ``cases/``) are links: the files are written by `fe_frame.io_safety`, which never
+follows a link.
 """
 
 from __future__ import annotations
 
+import hashlib
 import re
-from collections.abc import Iterable
 from pathlib import Path
 
-#: Written into every output folder of the CLI: the files beside it are the tool's to replace.
-MARKER = ".vsi-output"
+from fe_frame.io_safety import MARKER, claim
+
+__all__ = ["MARKER", "claim", "default_out", "out_arg", "slug"]
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
 
 
 def slug(name: str) -> str:
-    """``name`` as one safe path component: separators and other characters become "_", no leading dots."""
-    s = re.sub(r"\.{2,}", "_", _UNSAFE.sub("_", str(name)))  # no ".."
-    s = re.sub(r"_+", "_", s).strip("._-")  # no hidden folder, no empty name
-    return s[:100] or "scenario"
+    """``name`` as one safe path component: separators and other characters become "_", no leading dots.
+
+    A name that is changed on the way (or cut to 100 characters) gets ``-`` and 8 hex digits of
+    its SHA-256 appended: distinct names give distinct folders.
+    """
+    text = str(name)
+    s = re.sub(r"\.{2,}", "_", _UNSAFE.sub("_", text))  # no ".."
+    s = re.sub(r"_+", "_", s).strip("._-")[:100]  # no hidden folder, no empty name
+    if s and s == text:
+        return s
+    return f"{s or 'scenario'}-{hashlib.sha256(text.encode('utf-8', 'surrogatepass')).hexdigest()[:8]}"
 
 
 def default_out(command: str, name: str) -> Path:
@@ -31,25 +43,13 @@ def default_out(command: str, name: str) -> Path:
     return Path("out") / command / slug(name)
 
 
-def claim(out: str | Path, files: Iterable[str], *, written_by_tool: Iterable[str] = ()) -> Path:
-    """Create ``out`` (if needed) for the tool's ``files`` and mark it, or refuse.
+def out_arg(value: str | None, default: str | Path, *, option: str = "--out") -> Path:
+    """The path of an ``--out`` (or ``--json``) option: ``default`` when not given; an empty value is refused.
 
-    Raises
-    ------
-    ValueError
-        If ``out`` exists without `MARKER` (and without any of ``written_by_tool``, files only
-        the tool writes, e.g. a sweep's manifest.json from before the marker) and holds one
-        of ``files``: writing would replace a file the tool did not write.
+    An empty ``--out ''`` would be the working folder, which the tool would then mark as its own.
     """
-    d = Path(out)
-    if d.exists() and not d.is_dir():
-        raise ValueError(f"output folder {d} is a file, not a folder; give another --out")
-    if d.is_dir() and not (d / MARKER).exists() and not any((d / f).exists() for f in written_by_tool):
-        clash = [f for f in files if (d / f).exists()]
-        if clash:
-            raise ValueError(f"{d / clash[0]} exists and was not written by vsi; not overwriting it. "
-                             "Move it, or give another --out")
-    d.mkdir(parents=True, exist_ok=True)
-    (d / MARKER).write_text("written by vsi; the files of this folder may be replaced by the next run\n",
-                            encoding="utf-8")
-    return d
+    if value is None:
+        return Path(default)
+    if not str(value).strip():
+        raise ValueError(f"{option} {value!r} names no path; give one (e.g. {option} {default})")
+    return Path(value)

@@ -15,10 +15,19 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import json
+import re
 from pathlib import Path
 
 import numpy as np
+
+from scenarios.cli.output import claim, out_arg
+
+#: A case id: the hexadecimal digest `scenarios.files.sweep_file.case_id` names each case by.
+_CASE_ID = re.compile(r"[0-9a-f]{1,64}")
+#: What `vsi plot` writes into its folder: a folder without the marker holding such a file is not the tool's.
+_PLOT_FILES = ("*.png", "*.gif")
 
 HELP = "draw the maps of a sweep (contours, surfaces, spectra, comfort; one case's animation)"
 
@@ -48,7 +57,8 @@ def run(args: argparse.Namespace) -> int:
 
     d = Path(args.dir)
     ds = read_table(d)
-    out = Path(args.out) if args.out else d / "plots"
+    case_id = _case_arg(ds, args.case) if args.case else None  # refused before anything is drawn
+    out = claim(out_arg(args.out, d / "plots"), _PLOT_FILES)
     axes = sm.axes_of(ds)
     wrote: list[Path] = []
     if args.quantity:
@@ -89,8 +99,8 @@ def run(args: argparse.Namespace) -> int:
     hist = _stored_histories(d, ds, quantities[0] if quantities else None)
     if hist:
         wrote.append(sm.plot_stored_histories(hist, out / "kept_histories.png"))
-    if args.case:
-        wrote += _replot_case(d, ds, args, out)
+    if case_id is not None:
+        wrote += _replot_case(d, ds, case_id, args, out)
     for p in wrote:
         print(f"  wrote {p}")
     if not wrote:
@@ -99,10 +109,15 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _read_rows(path: Path) -> list[dict[str, str]]:
-    if not path.exists():
+    from fe_frame.io_safety import read_regular
+
+    try:
+        text = read_regular(path).decode("utf-8")
+    except FileNotFoundError:
         return []
-    with open(path, encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path} is not UTF-8 text ({exc}); rerun `vsi sweep` to write it again") from None
+    return list(csv.DictReader(io.StringIO(text)))
 
 
 def _marks(rows: list[dict[str, str]], z: str) -> dict[str, list[float]]:
@@ -143,8 +158,8 @@ def _stored_histories(d: Path, ds, z: str | None):  # noqa: ANN001, ANN202
     series = []
     for label, k in (("largest", int(np.nanargmax(vals))), ("smallest", int(np.nanargmin(vals)))):
         rec = read_case(d, str(ids[k]), arrays=True)
-        if not rec or "t" not in rec.get("arrays", {}):
-            return []
+        if not rec or rec.get("status") != "ok" or "t" not in rec.get("arrays", {}):
+            return []  # not stored, failed or damaged: nothing to draw
         arrays = dict(rec["arrays"])
         t = arrays.pop("t")
         arrays.pop("spectrum", None)
@@ -153,7 +168,26 @@ def _stored_histories(d: Path, ds, z: str | None):  # noqa: ANN001, ANN202
     return series
 
 
-def _replot_case(d: Path, ds, args: argparse.Namespace, out: Path) -> list[Path]:  # noqa: ANN001
+def _case_arg(ds, value: str) -> str:  # noqa: ANN001
+    """The case id ``--case`` names: "peak" (the case of the largest DMF) or one of the table's case ids."""
+    ids = [str(i) for i in np.asarray(ds["case_id"].values).ravel()] if "case_id" in ds else []
+    if value == "peak":
+        z = _first_dmf(ds)
+        if z is None:
+            raise ValueError("--case peak needs DMF points in the table; give a case id instead")
+        vals = np.asarray(ds[z].values, dtype=float).ravel()
+        if not np.any(np.isfinite(vals)):
+            raise ValueError(f"--case peak: no case of the table has a finite {z}")
+        return ids[int(np.nanargmax(vals))]
+    if not _CASE_ID.fullmatch(value):
+        raise ValueError(f"--case {value!r} is not a case id (hexadecimal digits, as in cases/index.csv) nor "
+                         "\"peak\"")
+    if value not in ids:
+        raise ValueError(f"--case {value!r} is not a case of this sweep; cases/index.csv lists them")
+    return value
+
+
+def _replot_case(d: Path, ds, case_id: str, args: argparse.Namespace, out: Path) -> list[Path]:  # noqa: ANN001
     from scenarios.files.sweep_file import load_sweep
     from scenarios.plotting.histories import plot_histories
     from scenarios.plotting.spectra import plot_spectrum
@@ -165,19 +199,18 @@ def _replot_case(d: Path, ds, args: argparse.Namespace, out: Path) -> list[Path]
     for k, v in constants.items():
         if k not in sweep.constants:
             sweep = sweep.with_constant(k, v)  # e.g. the --backend the sweep was run with
-    case_id = args.case
-    if case_id == "peak":
-        z = _first_dmf(ds)
-        if z is None:
-            raise ValueError("--case peak needs DMF points in the table; give a case id instead")
-        vals = np.asarray(ds[z].values, dtype=float).ravel()
-        case_id = str(np.asarray(ds["case_id"].values).ravel()[int(np.nanargmax(vals))])
-    rec = read_case(d, case_id)
+    case = next((c for c in sweep.cases() if c.case_id == case_id), None)
+    if case is None:
+        raise ValueError(f"--case {case_id!r} is not a case of {d / 'sweep.toml'}; the table and the sweep file "
+                         "disagree: rerun `vsi sweep`")
+    rec = read_case(d, case_id, params=case.params)
     if rec is None:
-        raise ValueError(f"--case {case_id!r} is not stored in {d}/cases")
-    scenario = sweep.case_scenario(rec["params"])
-    backend = sweep.backend_of(rec["params"])
-    label = ", ".join(f"{k} = {v}" for k, v in rec["params"].items())
+        raise ValueError(f"--case {case_id!r} is not stored in {d / 'cases'}")
+    if rec["status"] == "damaged":
+        raise ValueError(f"--case {case_id!r}: {rec['error']}; rerun `vsi sweep` to recompute it")
+    scenario = sweep.case_scenario(case.params)
+    backend = sweep.backend_of(case.params)
+    label = ", ".join(f"{k} = {v}" for k, v in case.params.items())
     print(f"  case {case_id} ({label}): running it again on {backend} ...", flush=True)
     result = simulate_case(scenario, backend)
     model = structure_model(scenario.structure, scenario.damping)

@@ -11,6 +11,7 @@ and "hertz" ([contact] in the scenario) run on the exudyn back end only.
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import textwrap
 
@@ -19,13 +20,16 @@ from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
 from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
-from scenarios.cli.output import claim
+from scenarios.cli.output import claim, out_arg
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
 
 HELP = "simulate one train passage (reference or Exudyn back end)"
 
 DEFAULT_SCENARIO = "coaches_3_bay_viaduct"
+DEFAULT_OUT = "out/run"
+
+_NAME = re.compile(r"[A-Za-z0-9_-]+")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -36,12 +40,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     which.add_argument("--list", action="store_true", help="list the built-in scenarios and exit")
     parser.add_argument("--backend", choices=BACKENDS, default="reference",
                         help="full-FE direct integration (default) or the Exudyn modal co-simulation")
-    parser.add_argument("--out", metavar="DIR", default="out/run", help="output folder (default out/run)")
+    parser.add_argument("--out", metavar="DIR", default=None, help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--no-plots", action="store_true", help="do not draw the histories")
 
 
 def builtin_names() -> list[str]:
-    return sorted(p.stem for p in BUILTIN_DIR.glob("*.toml"))
+    """The built-in scenarios' names: the stems of ``BUILTIN_DIR/*.toml`` made of letters, digits, ``_``, ``-``."""
+    return sorted(p.stem for p in BUILTIN_DIR.glob("*.toml") if _NAME.fullmatch(p.stem))
 
 
 def description(path) -> str:  # noqa: ANN001
@@ -57,11 +62,10 @@ def description(path) -> str:  # noqa: ANN001
 def resolve(args: argparse.Namespace) -> Scenario:
     if args.scenario:
         return load_scenario(args.scenario)
-    name = args.builtin or DEFAULT_SCENARIO
-    path = BUILTIN_DIR / f"{name}.toml"
-    if not path.exists():
+    name = DEFAULT_SCENARIO if args.builtin is None else args.builtin
+    if name not in builtin_names():  # a name, never a path: "../examples/my_frame" is refused
         raise ValueError(f"--builtin {name!r} is unknown; built-in scenarios: {', '.join(builtin_names())}")
-    return load_scenario(path)
+    return load_scenario(BUILTIN_DIR / f"{name}.toml")
 
 
 def _print_unloading(model: str, s: dict) -> None:
@@ -91,10 +95,10 @@ def run(args: argparse.Namespace) -> int:
     warning = speed_warning(scenario.speed, field="run.speed")
     if warning:
         print(warning, file=sys.stderr)
-    claim(args.out, ("histories.csv", "summary.json", "histories.png"))  # before the run: refuse at once
+    out = claim(out_arg(args.out, DEFAULT_OUT), ("histories.csv", "summary.json", "histories.png"))  # refuse at once
     result = simulate(scenario, args.backend)
     unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
-    out = result.write(args.out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
+    out = result.write(out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.get('n_steps')} steps, "
           f"{result.metadata.get('wall_time_s', float('nan')):.2f} s; {speed_text(scenario.speed)}")

@@ -19,7 +19,7 @@ import sys
 
 from scenarios.backends import BACKENDS
 from scenarios.cli.notes import speed_range_text, speed_warning
-from scenarios.cli.output import claim, default_out
+from scenarios.cli.output import claim, default_out, out_arg
 from scenarios.files.sweep_file import load_sweep
 
 HELP = "run a scenario over a grid of parameters (resumable; local processes or Dask)"
@@ -41,13 +41,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Carry out ``vsi sweep``; returns the exit code (130 when interrupted)."""
-    from scenarios.sweep.engine import run_sweep
+    from scenarios.sweep.engine import SWEEP_FILES, run_sweep
 
     sweep = load_sweep(args.sweep)
     if args.backend is not None:
         sweep = sweep.with_constant("backend", args.backend)
-    out = claim(args.out or default_out("sweep", sweep.scenario.name), _SWEEP_FILES,
-                written_by_tool=("manifest.json",))
+    out = claim(out_arg(args.out, default_out("sweep", sweep.scenario.name)), SWEEP_FILES)  # refused at once
     axes = " × ".join(f"{a.name}[{len(a.values)}]" for a in sweep.axes) or "one case"
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
     print(f"{sweep.scenario.name}: {sweep.n_cases} cases ({axes}) on {where} -> {out}")
@@ -106,7 +105,5 @@ def _print_speeds(path) -> None:  # noqa: ANN001
               f"critical {crit or '-'}; cancellation {canc or '-'}")
 
 
-#: What `vsi sweep` writes into its folder (besides cases/).
-_SWEEP_FILES = ("sweep.csv", "sweep.nc", "speeds.csv", "mean_dmf.csv", "sweep.toml", "manifest.json")
 _SPEED_FIELDS = {"point", "mode", "f_hz", "Lf_m", "L_m", "max_dmf", "speed_at_max_dmf"}
 _SPEED_PREFIX = ("peak", "trough", "critical", "cancellation")

@@ -22,6 +22,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 
 from fe_frame.fem.model import StructureModel  # noqa: E402
 from fe_frame.fem.points import OutputPoint  # noqa: E402
+from fe_frame.io_safety import check_target, write_by_name
 from fe_frame.results import Result  # noqa: E402
 from fe_frame.scenario import Scenario  # noqa: E402
 
@@ -103,8 +104,7 @@ def animate_crossing(
 
     if frames < 2:
         raise ValueError(f"frames must be >= 2, got {frames!r}")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    path = check_target(Path(path))  # refused before the run, not after it
     model = model or structure_model(scenario.structure, scenario.damping)
     result = simulate_case(with_shape_points(scenario, model), backend)
     members = member_histories(model, result)
@@ -183,6 +183,7 @@ def animate_crossing(
     from tqdm import tqdm
 
     with tqdm(total=steps.size, desc=f"{Path(path).name}", unit="frame", disable=not progress) as bar:
-        anim.save(path, writer=PillowWriter(fps=fps), progress_callback=lambda i, n: bar.update(1))
+        write_by_name(path, lambda tmp: anim.save(tmp, writer=PillowWriter(fps=fps),
+                                                  progress_callback=lambda i, n: bar.update(1)))
     plt.close(fig)
     return path

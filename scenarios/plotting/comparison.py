@@ -13,6 +13,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from fe_frame.io_safety import save_figure
+
 _VLINE_COLOURS = ("0.25", "#8e44ad", "0.55", "#c0392b")  # marker lines, apart from the default cycle
 
 
@@ -62,7 +64,6 @@ def save_panels(path: str | Path, panels: Sequence[Panel], *, suptitle: str = ""
     if len(panels) == 0:
         raise ValueError("save_panels needs at least one panel")
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     nrows = -(-len(panels) // ncols)
     fig = Figure(figsize=(panel_size[0] * ncols, panel_size[1] * nrows + (0.4 if suptitle else 0.0)),
                  layout="constrained")
@@ -82,5 +83,5 @@ def save_panels(path: str | Path, panels: Sequence[Panel], *, suptitle: str = ""
         ax.set_visible(False)
     if suptitle:
         fig.suptitle(suptitle, fontsize=11)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     return path

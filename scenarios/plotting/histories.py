@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from fe_frame.io_safety import save_figure
 from fe_frame.results import Result  # noqa: E402
 from scenarios.plotting.styles import line_style  # noqa: E402
 
@@ -21,7 +22,6 @@ def plot_histories(result: Result, path: str | Path, *, title: str = "") -> Path
     [mm], and wheel contact forces [kN]. Returns the PNG path.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     tt = result.t
     fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True, constrained_layout=True)
     panels = [
@@ -57,6 +57,6 @@ def plot_histories(result: Result, path: str | Path, *, title: str = "") -> Path
         if 0 < tf < float(np.max(tt)):
             a.axvspan(tf, float(np.max(tt)), color="0.92", zorder=0)
     axes[0].set_title(title or "time histories")
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path

@@ -21,6 +21,7 @@ from fe_frame.fem.assembly import Assembled
 from fe_frame.fem.elements import hermite
 from fe_frame.fem.mesh import Mesh
 from fe_frame.fem.modal import Modes, Participation
+from fe_frame.io_safety import save_figure
 
 #: Largest drawn displacement as a fraction of the structure's larger extent.
 DEFAULT_AMPLITUDE = 0.12
@@ -162,6 +163,5 @@ def plot_modes(
     else:
         fig.tight_layout()
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
+    save_figure(fig, out)
     return out

@@ -15,6 +15,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from fe_frame.fem.mesh import Mesh
+from fe_frame.io_safety import save_figure
 
 #: Member colours by kind (the mode-shape figure draws the deck heavier, as here).
 _KIND = {"beam": "#1a5276", "column": "0.35"}
@@ -84,6 +85,5 @@ def plot_numbering(mesh: Mesh, path: str | Path, *, title: str = "") -> Path:
     ax.set_title(title or "member and point numbering", fontsize=11)
     ax.grid(alpha=0.2)
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110, bbox_inches="tight")  # the legend below the axes stays in the file
+    save_figure(fig, out, dpi=110, bbox_inches="tight")  # the legend below the axes stays in the file
     return out

@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from fe_frame.io_safety import save_figure
 from fe_frame.post.postprocess import free_vibration_spectrum  # noqa: E402
 from fe_frame.results import Result  # noqa: E402
 from scenarios.sweep.post import match_mode  # noqa: E402
@@ -32,7 +33,6 @@ def plot_spectrum(result: Result, points: list[str], path: str | Path, *, mode_f
         Upper frequency shown [Hz]; default 1.25 × the 6th mode.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fm = np.asarray(mode_frequencies, dtype=float)
     top = f_max if f_max is not None else 1.25 * fm[min(5, fm.size - 1)]
     fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
@@ -53,6 +53,6 @@ def plot_spectrum(result: Result, points: list[str], path: str | Path, *, mode_f
     ax.set_title(title or "free vibration after the last axle leaves")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path

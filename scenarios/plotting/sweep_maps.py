@@ -19,6 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from fe_frame.codes.en1990 import COMFORT_LEVELS  # noqa: E402
+from fe_frame.io_safety import save_figure
 from scenarios.plotting.styles import line_style  # noqa: E402
 
 #: Axis labels with units.
@@ -94,8 +95,7 @@ def slice_at_max(ds: Any, z: str, keep: list[str]) -> tuple[Any, str]:
 
 
 def _finish(fig: Any, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path
 

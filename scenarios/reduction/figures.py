@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fe_frame.io_safety import save_figure
 from fe_frame.reduction.error import METRICS
 from scenarios.reduction.result import FAMILIES, KAPPA, TARGET
 
@@ -50,7 +51,7 @@ def plot_fronts(cases: Sequence[dict], path: Path, *, x: str) -> Path:
         ax.axis("off")
     axes.ravel()[0].legend(fontsize=6)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    save_figure(fig, path, dpi=90)
     plt.close(fig)
     return path
 
@@ -78,7 +79,7 @@ def plot_metric_convergence(cases: Sequence[dict], path: Path) -> Path:
         ax.set_ylabel("relative error", fontsize=8)
     axes[0, 0].legend(fontsize=5, ncol=2)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    save_figure(fig, path, dpi=90)
     plt.close(fig)
     return path
 
@@ -109,7 +110,7 @@ def plot_storey_modes(cases: Sequence[dict], path: Path) -> Path:
     ax.set_title("N-storey frames: error of the first n modes (dotted: n = N + 1)", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    save_figure(fig, path, dpi=90)
     plt.close(fig)
     return path
 

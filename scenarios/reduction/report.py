@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fe_frame.io_safety import make_folder, write_file, write_text
 from fe_frame.reduction.error import METRICS
 from scenarios.reduction.figures import plot_fronts, plot_metric_convergence, plot_storey_modes, storey_cases
 from scenarios.reduction.result import FAMILIES, KAPPA, TARGET, StudyResult
@@ -35,11 +36,13 @@ def write_csv(cases: Sequence[dict], path: Path) -> Path:
     keys: list[str] = []
     for r in rows:
         keys += [k for k in r if k not in keys]
-    with open(path, "w", newline="") as fh:
+
+    def write(fh) -> None:  # noqa: ANN001
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)
-    return path
+
+    return write_file(path, write, text=True)
 
 
 def _smallest(rows: Sequence[dict], key: str = "worst", target: float = TARGET) -> dict | None:
@@ -305,7 +308,7 @@ def _worst_metric(r: dict) -> str:
 
 def write_report(study: StudyResult, out: Path) -> dict[str, Path]:
     """Write report.md, errors.csv, cases.json and the figures into ``out``; their paths."""
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     files = {
         "csv": write_csv(study.cases, out / "errors.csv"),
         "fronts_dofs": plot_fronts(study.cases, out / "fronts_dofs.png", x="n"),
@@ -313,8 +316,8 @@ def write_report(study: StudyResult, out: Path) -> dict[str, Path]:
         "metric_convergence": plot_metric_convergence(study.cases, out / "metric_convergence.png"),
         "storey_modes": plot_storey_modes(study.cases, out / "storey_modes.png"),
     }
-    (out / "cases.json").write_text(json.dumps(study.cases, indent=1, default=float))
+    write_text(out / "cases.json", json.dumps(study.cases, indent=1, default=float))
     files["json"] = out / "cases.json"
-    (out / "report.md").write_text(markdown(study, files))
+    write_text(out / "report.md", markdown(study, files))
     files["report"] = out / "report.md"
     return files

@@ -30,6 +30,7 @@ from itertools import product
 from pathlib import Path
 from typing import Any
 
+from fe_frame.io_safety import claim, make_folder, write_text
 from fe_frame.vehicles.models import MovingForce
 from scenarios.files.sweep_file import Case, SweepFile
 from scenarios.files.sweep_params import STRUCTURE_AXES, TRAIN_ONLY
@@ -38,7 +39,6 @@ from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.store import (
     DAMAGED,
     ERROR,
-    atomic_write,
     read_case,
     software_version,
     stored_status,
@@ -49,6 +49,11 @@ from scenarios.sweep.store import (
 #: Tasks kept in flight per worker: enough to hide the hand-over latency, few enough that
 #: pending work (and its memory) stays bounded.
 IN_FLIGHT_PER_WORKER = 4
+
+#: What a sweep writes into its folder (`fe_frame.io_safety.claim`): a folder without the tool's marker
+#: holding one of them is someone else's (the lock is refused as a link by `scenarios.sweep.store.sweep_lock`).
+SWEEP_FILES = ("sweep.csv", "sweep.nc", "speeds.csv", "mean_dmf.csv", "sweep.toml", "manifest.json", "cases",
+               "cases/index.csv")
 
 #: With no result for this long [s] the engine asks the executor whether any worker is left.
 WATCHDOG_POLL_S = 5.0
@@ -221,9 +226,11 @@ def run_sweep(
     RuntimeError
         If a worker process died, or a Dask cluster has had no worker for ``no_worker_timeout_s``;
         the cases finished until then are stored.
+    ValueError
+        If ``out`` holds files the tool did not write (no marker, `fe_frame.io_safety.claim`) or links.
     """
-    out = Path(out)
-    (out / "cases").mkdir(parents=True, exist_ok=True)
+    out = claim(out, SWEEP_FILES)  # a folder holding someone else's table, or links, is refused
+    make_folder(out / "cases")
     with sweep_lock(out):
         return _run_locked(sweep, out, workers, scheduler, progress, retry_failed, on_record, no_worker_timeout_s)
 
@@ -236,13 +243,14 @@ def _run_locked(sweep: SweepFile, out: Path, workers: int, scheduler: str | None
     from scenarios.sweep.table import write_table
 
     t0 = time.perf_counter()
-    (out / "sweep.toml").write_text(sweep.text, encoding="utf-8")
+    write_text(out / "sweep.toml", sweep.text)
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
 
     # Read every stored case once: a file that does not read back whole is recomputed, not skipped.
-    status = {c.case_id: stored_status(out, c.case_id) for c in sweep.cases()}
-    damaged = tuple(f"{cid}: {rec['error']}" for cid in status if status[cid] == DAMAGED
-                    for rec in [read_case(out, cid)] if rec is not None)
+    bins = sweep.options.spectrum_bins
+    status = {c.case_id: stored_status(out, c.case_id, params=c.params, spectrum_bins=bins) for c in sweep.cases()}
+    damaged = tuple(f"{c.case_id}: {rec['error']}" for c in sweep.cases() if status[c.case_id] == DAMAGED
+                    for rec in [read_case(out, c.case_id, params=c.params, spectrum_bins=bins)] if rec is not None)
 
     def pending(case: Case) -> bool:
         s = status[case.case_id]
@@ -348,4 +356,4 @@ def _write_manifest(out: Path, sweep: SweepFile, started: str, wall: float, n_ru
         "superposition": uses_superposition(sweep),
         "last_run": {"started": started, "wall_time_s": wall, "cases_run": n_run, "interrupted": interrupted},
     }
-    atomic_write(out / "manifest.json", lambda p: p.write_text(json.dumps(manifest, indent=2)))
+    write_text(out / "manifest.json", json.dumps(manifest, indent=2))

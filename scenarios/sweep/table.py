@@ -30,6 +30,7 @@ netCDF4, MATLAB, ncdump and ParaView alike.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 from itertools import product
@@ -38,11 +39,15 @@ from typing import Any
 
 import numpy as np
 
+from fe_frame.io_safety import read_regular, write_bytes, write_file
 from scenarios.files.sweep_file import SweepFile
 from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.cf_attrs import cf_attrs
 from scenarios.sweep.post import compare_speeds
 from scenarios.sweep.store import OK, read_case, software_version
+
+#: A ``sweep.nc`` larger than this [bytes] is not read: a table of 10⁵ cases × 200 columns is 160 MB.
+MAX_TABLE_BYTES = 2**31
 
 #: Columns that lead every row, in this order (then the axes, the figures, and "error" last).
 LEAD = ("case_id", "status")
@@ -75,7 +80,7 @@ def collect(sweep: SweepFile, out: Path) -> tuple[dict[str, np.ndarray], np.ndar
         cols["case_id"][i] = case.case_id
         for k, v in case.params.items():
             cols[k][i] = v
-        rec = read_case(out, case.case_id, arrays=bool(bins))
+        rec = read_case(out, case.case_id, arrays=bool(bins), params=case.params, spectrum_bins=bins)
         if rec is None:
             continue
         cols["status"][i] = rec["status"]
@@ -129,26 +134,30 @@ def _fmt(v: Any) -> Any:
 
 def _write_csv(path: Path, cols: dict[str, np.ndarray]) -> Path:
     names = list(cols)
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+
+    def write(fh) -> None:  # noqa: ANN001
         w = csv.writer(fh)
         w.writerow(names)
         n = len(cols["case_id"])
         for i in range(n):
             w.writerow([_fmt(cols[k][i].item() if isinstance(cols[k][i], np.generic) else cols[k][i])
                         for k in names])
-    return path
+
+    return write_file(path, write, text=True)
 
 
 def _write_rows(path: Path, rows: list[dict[str, Any]]) -> Path:
     names: list[str] = []
     for r in rows:
         names += [k for k in r if k not in names]
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+
+    def write(fh) -> None:  # noqa: ANN001
         w = csv.DictWriter(fh, fieldnames=names)
         w.writeheader()
         for r in rows:
             w.writerow({k: _fmt(v) for k, v in r.items()})
-    return path
+
+    return write_file(path, write, text=True)
 
 
 def _write_netcdf(path: Path, sweep: SweepFile, cols: dict[str, np.ndarray], spectra: np.ndarray | None) -> Path:
@@ -182,10 +191,7 @@ def _write_netcdf(path: Path, sweep: SweepFile, cols: dict[str, np.ndarray], spe
                                for k, v in sweep.options.__dict__.items()}),
         "axes": json.dumps(list(sweep.axis_names)),
     })
-    tmp = path.with_name(path.name + ".tmp")
-    ds.to_netcdf(tmp, engine="scipy")
-    tmp.replace(path)
-    return path
+    return write_bytes(path, bytes(ds.to_netcdf(engine="scipy")))
 
 
 def _groups(sweep: SweepFile) -> tuple[int, list[tuple[dict[str, Any], np.ndarray]]]:
@@ -273,10 +279,16 @@ def read_table(out: str | Path):  # noqa: ANN201 (xarray is imported lazily)
     import xarray as xr
 
     path = Path(out) / "sweep.nc"
-    if not path.exists():
-        raise ValueError(f"{path} does not exist: run `vsi sweep` into {out} first")
-    with xr.open_dataset(path, engine="scipy") as ds:
-        return ds.load()
+    try:
+        data = read_regular(path, limit=MAX_TABLE_BYTES)
+    except FileNotFoundError:
+        raise ValueError(f"{path} does not exist: run `vsi sweep` into {out} first") from None
+    try:
+        with xr.open_dataset(io.BytesIO(data), engine="scipy") as ds:
+            return ds.load()
+    except Exception as exc:  # scipy's reader raises TypeError/ValueError/IndexError… on a damaged file
+        raise ValueError(f"{path} does not read back ({type(exc).__name__}: {exc}); rerun `vsi sweep` into {out} "
+                         "to write the table again") from None
 
 
 def stored_case_ids(out: str | Path) -> list[str]:

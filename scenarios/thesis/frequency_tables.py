@@ -21,6 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from fe_frame.io_safety import write_text
 from fe_frame.structure.library import describe, structure_by_name
 from scenarios.data import thesis_numbers
 from scenarios.modal_analysis import ModalAnalysis, analyse
@@ -191,9 +192,7 @@ def run(
             + (f", {100 * result.max_relative('ansys'):.4f} % to ANSYS" if _has(comparisons, "ansys") else "")
         )
     if json_path is not None:
-        path = Path(json_path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(ours, indent=2) + "\n", encoding="utf-8")
+        write_text(Path(json_path), json.dumps(ours, indent=2) + "\n")
     return result
 
 

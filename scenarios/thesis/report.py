@@ -20,6 +20,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from fe_frame.io_safety import write_text
 from scenarios.thesis.compare import (
     RELATIVE_TOLERANCE,
     SPEED_TOLERANCE_M_S,
@@ -150,9 +151,9 @@ def run_report(out: str | Path, *, backend: str = "exudyn", quick: bool = False,
                                  progress=progress))
     wall = time.perf_counter() - t0
     md = out / "thesis_report.md"
-    md.write_text(report_markdown(results, out, backend=backend, quick=quick, wall_time_s=wall), encoding="utf-8")
+    write_text(md, report_markdown(results, out, backend=backend, quick=quick, wall_time_s=wall))
     data = {"backend": backend, "quick": quick, "wall_time_s": wall, "machine": _machine(),
             "studies": [result_json(r) for r in results],
             "uncovered": uncovered([c for r in results for c in r.comparisons])}
-    (out / "thesis_report.json").write_text(json.dumps(data, indent=1, default=json_default), encoding="utf-8")
+    write_text(out / "thesis_report.json", json.dumps(data, indent=1, default=json_default))
     return md

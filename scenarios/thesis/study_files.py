@@ -12,6 +12,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from fe_frame.io_safety import make_folder, write_text
 from scenarios.thesis.compare import Comparison, StudyResult
 
 
@@ -102,9 +103,7 @@ def json_default(x: Any) -> Any:
 
 def write_study(result: StudyResult, out: Path) -> Path:
     """Write ``out/study.md`` and ``out/result.json`` for one study; returns the Markdown path."""
-    out.mkdir(parents=True, exist_ok=True)
-    md = out / "study.md"
-    md.write_text(study_section(result, out, level=1) + "\n", encoding="utf-8")
-    (out / "result.json").write_text(json.dumps(result_json(result), indent=1, default=json_default),
-                                     encoding="utf-8")
+    make_folder(out)
+    md = write_text(out / "study.md", study_section(result, out, level=1) + "\n")
+    write_text(out / "result.json", json.dumps(result_json(result), indent=1, default=json_default))
     return md

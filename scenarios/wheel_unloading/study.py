@@ -50,6 +50,7 @@ import numpy as np
 from exudyn_models.backend import ExudynSweep
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
+from fe_frame.io_safety import make_folder, save_figure, write_text
 from fe_frame.post.wheel_unloading import contact_summary
 from fe_frame.scenario import Scenario
 from fe_frame.structure.library import structure_by_name
@@ -183,8 +184,7 @@ def plot_map(result: dict, path: Path) -> Path:
     n = result['n_cars']
     fig.suptitle(f"wheel unloading: {result['case']} ({n} car{'s' if n > 1 else ''})")
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     return path
 
 
@@ -192,12 +192,12 @@ def run(out: str | Path = "out/wheel_unloading", *, quick: bool = False) -> dict
     """Run the maps (``quick``: a 2 × 2 map of one coach on the viaduct), save JSON and PNGs in ``out``."""
     d = Path(out)
     grids = QUICK if quick else FULL
-    d.mkdir(parents=True, exist_ok=True)
+    make_folder(d)
     results = {}
     for case, grid in grids.items():  # each case saved as soon as it is done
         res = results[case] = run_map(case, grid, quick=quick)
         res["figure"] = str(plot_map(res, d / f"wheel_unloading_{case}.png"))
-        (d / "wheel_unloading.json").write_text(json.dumps(results, indent=1, allow_nan=True))
+        write_text(d / "wheel_unloading.json", json.dumps(results, indent=1, allow_nan=True))
     return results
 
 

@@ -42,8 +42,8 @@ def test_vsi_sweep_with_a_traversing_name_writes_below_out(tmp_path: Path, monke
     toml = work / "s.toml"
     toml.write_text(SWEEP.replace("NAME", "../../../../X"), encoding="utf-8")
     assert main(["sweep", str(toml), "--workers", "1", "--no-progress"]) == 0
-    assert (work / "out" / "sweep" / "X" / "sweep.csv").exists()
-    assert [p.relative_to(tmp_path) for p in tmp_path.rglob("sweep.csv")] == [Path("a/b/work/out/sweep/X/sweep.csv")]
+    (written,) = tmp_path.rglob("sweep.csv")
+    assert written.relative_to(work).parts[:2] == ("out", "sweep") and written.parent.name.startswith("X-")
 
 
 def test_a_file_the_tool_did_not_write_is_not_overwritten(tmp_path: Path, capsys) -> None:  # noqa: ANN001
