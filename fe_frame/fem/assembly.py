@@ -8,7 +8,7 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
-from fe_frame.fem.cracked import cracked_local_stiffness
+from fe_frame.fem.cracked import multi_crack_local_stiffness
 from fe_frame.fem.elements import local_mass, local_stiffness, rotation, to_global
 from fe_frame.fem.mesh import Mesh
 
@@ -51,13 +51,13 @@ def element_matrices(mesh: Mesh, e: int, *, mass: Literal["consistent", "lumped"
     dx, dy = mesh.nodes[b] - mesh.nodes[a]
     L = float(np.hypot(dx, dy))
     sec = mesh.element_section(e)
-    crack = mesh.cracks.get(e)
-    if crack is None:
+    cracks = mesh.cracks.get(e, ())
+    if not cracks:
         k = local_stiffness(sec.E * sec.A, sec.E * sec.I, L)
     else:
-        k = cracked_local_stiffness(
-            E=sec.E, A=sec.A, I=sec.I, L=L, b=sec.b, h=sec.h, xi=crack.xi,
-            depth_ratio=crack.depth_ratio, nu=sec.nu, plane=crack.plane,
+        k = multi_crack_local_stiffness(
+            E=sec.E, A=sec.A, I=sec.I, L=L, b=sec.b, h=sec.h,
+            cracks=[(c.xi, c.depth_ratio, c.plane) for c in cracks], nu=sec.nu,
         )
     m = local_mass(sec.mass_per_length, L, kind=mass)  # a crack leaves the mass unchanged (§3.4)
     T = rotation(dx, dy)

@@ -6,10 +6,18 @@ by shear P1, moment P2 and axial force P3. Its flexibility is the intact one (eq
 and mode-II stress-intensity factors (eq. 3.62–3.64); equilibrium (eq. 3.68–3.69) then
 gives the free–free stiffness Kc = T C⁻¹ Tᵀ (eq. 3.70). The axial force does not open
 the crack in this model (as in the thesis), so the axial flexibility is the intact one.
+
+Several cracks in one element: each crack's flexibility is that of a local rotational and
+shear compliance at its section, loaded by the section's moment P1·lc + P2 and shear P1. In
+the statically determinate cantilever these depend on the crack's own lc only, so the
+strain energies of separate cracks add (Castigliano), and so do their flexibilities C⁽¹⁾
+(`multi_crack_local_stiffness`). As in Qian's single-crack element, the cracks are taken
+not to interact (their stress fields apart: more than about a section depth h).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -62,6 +70,41 @@ def crack_flexibility(
     return np.array([[c11, c12], [c12, c22]])
 
 
+def multi_crack_local_stiffness(
+    *,
+    E: float,
+    A: float,
+    I: float,  # noqa: E741
+    L: float,
+    b: float,
+    h: float,
+    cracks: Sequence[tuple[float, float, Literal["strain", "stress"]]],
+    nu: float = 0.3,
+) -> np.ndarray:
+    """Stiffness of a beam element with cracks ``(xi, depth_ratio, plane)`` at ξ = xi from its first node.
+
+    The flexibility is the intact one plus the sum of the cracks' (eq. 3.60–3.66, see the
+    module docstring), then Kc = T C⁻¹ Tᵀ (eq. 3.70). Local DOF order (u, w, θ) × 2, as
+    `fe_frame.fem.elements.local_stiffness`; shape (6, 6).
+    """
+    positive("L", L)
+    if len(cracks) == 0:
+        raise ValueError("cracks must hold at least one (xi, depth_ratio, plane), got none")
+    C = np.zeros((3, 3))
+    C[:2, :2] = np.array([[L**3 / (3 * E * I), L**2 / (2 * E * I)], [L**2 / (2 * E * I), L / (E * I)]])
+    for k, (xi, depth_ratio, plane) in enumerate(cracks):
+        in_range(f"cracks[{k}] xi", xi, 0.0, 1.0)
+        in_range(f"cracks[{k}] depth_ratio", depth_ratio, 0.0, 0.95)
+        lc = (1.0 - xi) * L  # distance from the loaded end (node 2)
+        C[:2, :2] += crack_flexibility(E=E, b=b, h=h, depth_ratio=depth_ratio, lc=lc, nu=nu, plane=plane)
+    C[2, 2] = L / (E * A)
+    # Nodal forces (u1, w1, θ1, u2, w2, θ2) in terms of (P1 shear, P2 moment, P3 axial) at node 2.
+    T = np.zeros((6, 3))
+    T[1, 0], T[2, 0], T[2, 1], T[0, 2] = -1.0, -L, -1.0, -1.0
+    T[4, 0], T[5, 1], T[3, 2] = 1.0, 1.0, 1.0
+    return T @ np.linalg.solve(C, T.T)
+
+
 def cracked_local_stiffness(
     *,
     E: float,
@@ -79,16 +122,4 @@ def cracked_local_stiffness(
 
     Local DOF order (u, w, θ) × 2, as `fe_frame.fem.elements.local_stiffness`; shape (6, 6).
     """
-    positive("L", L)
-    in_range("crack xi", xi, 0.0, 1.0)
-    in_range("crack depth_ratio", depth_ratio, 0.0, 0.95)
-    lc = (1.0 - xi) * L  # distance from the loaded end (node 2)
-    C = np.zeros((3, 3))
-    C[:2, :2] = np.array([[L**3 / (3 * E * I), L**2 / (2 * E * I)], [L**2 / (2 * E * I), L / (E * I)]])
-    C[:2, :2] += crack_flexibility(E=E, b=b, h=h, depth_ratio=depth_ratio, lc=lc, nu=nu, plane=plane)
-    C[2, 2] = L / (E * A)
-    # Nodal forces (u1, w1, θ1, u2, w2, θ2) in terms of (P1 shear, P2 moment, P3 axial) at node 2.
-    T = np.zeros((6, 3))
-    T[1, 0], T[2, 0], T[2, 1], T[0, 2] = -1.0, -L, -1.0, -1.0
-    T[4, 0], T[5, 1], T[3, 2] = 1.0, 1.0, 1.0
-    return T @ np.linalg.solve(C, T.T)
+    return multi_crack_local_stiffness(E=E, A=A, I=I, L=L, b=b, h=h, cracks=((xi, depth_ratio, plane),), nu=nu)

@@ -67,8 +67,9 @@ class Mesh:
         per bay the beam left to right and the column at its right end top to bottom).
     fixed_dofs : ndarray of int
         Global DOFs held at zero.
-    cracks : dict[int, ElementCrack]
-        Cracked elements.
+    cracks : dict[int, tuple[ElementCrack, ...]]
+        Cracked elements and their cracks, in the order the structure lists them (an element
+        may hold several: `fe_frame.fem.cracked.multi_crack_local_stiffness`).
     deck_elements : ndarray of int
         The ordered chain of elements the train runs on, left to right.
     """
@@ -168,9 +169,11 @@ class _MeshBuilder:
 
     def finish(self, fixed_nodes_dofs, cracks, deck_elements) -> Mesh:
         members = tuple(self.members)
-        element_cracks: dict[int, ElementCrack] = {}
+        _refuse_coincident(cracks)
+        element_cracks: dict[int, tuple[ElementCrack, ...]] = {}
         for i, c in enumerate(cracks):
-            element_cracks.update(_place_crack(members, c, i))
+            e, crack = _place_crack(members, c, i)
+            element_cracks[e] = element_cracks.get(e, ()) + (crack,)  # a second crack adds, never replaces
         return Mesh(
             nodes=np.asarray(self.coords, dtype=float),
             elements=np.asarray(self.elements, dtype=int),
@@ -182,7 +185,20 @@ class _MeshBuilder:
         )
 
 
-def _place_crack(members: tuple[Member, ...], crack: Crack, i: int) -> dict[int, ElementCrack]:
+def _refuse_coincident(cracks: tuple[Crack, ...]) -> None:
+    """Two cracks at one section of one member are refused, naming both: their flexibilities do not add
+    (one section holds one crack; give it the combined depth)."""
+    seen: dict[tuple[int, float], int] = {}
+    for i, c in enumerate(cracks):
+        key = (int(c.member), float(c.position))
+        if key in seen:
+            j = seen[key]
+            raise ValueError(f"cracks[{j}] and cracks[{i}] both lie at position = {c.position} m on member {c.member}; "
+                             "one section holds one crack: give a single crack of the combined depth")
+        seen[key] = i
+
+
+def _place_crack(members: tuple[Member, ...], crack: Crack, i: int) -> tuple[int, ElementCrack]:
     if crack.member >= len(members):
         raise ValueError(
             f"cracks[{i}].member = {crack.member} does not exist (the structure has {len(members)} members)"
@@ -200,7 +216,7 @@ def _place_crack(members: tuple[Member, ...], crack: Crack, i: int) -> dict[int,
     n = len(m.elements)
     s = min(crack.position / m.length, 1.0) * n
     k = min(int(s), n - 1)
-    return {m.elements[k]: ElementCrack(xi=s - k, depth_ratio=crack.depth_ratio, plane=crack.plane)}
+    return m.elements[k], ElementCrack(xi=s - k, depth_ratio=crack.depth_ratio, plane=crack.plane)
 
 
 def mesh_plane_frame(frame: PlaneFrame) -> Mesh:

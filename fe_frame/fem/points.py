@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Literal
 
@@ -14,6 +15,9 @@ from fe_frame.fem.deck import DeckPath
 from fe_frame.fem.elements import hermite, rotation
 from fe_frame.fem.mesh import Mesh
 
+#: Output-point names refused: the train's channel prefix ``car<N>.`` (vehicle DOFs and wheels) and the time ``t``.
+RESERVED_NAME = re.compile(r"t|car\d+\..*", re.DOTALL)
+
 
 @dataclass(frozen=True)
 class OutputPoint:
@@ -21,6 +25,10 @@ class OutputPoint:
     number (1-based), a ``member`` with fraction ``xi`` along it, or a ``deck_x`` [m].
 
     ``direction`` is "vertical" (u_y, upward) or "horizontal" (u_x, rightward).
+
+    ``name`` becomes the channel prefix ``<name>.displacement`` …; a name of the train's
+    channels (``car<N>.…``: ``car1.body.y``, ``car1.wheel1``) or the time column ``t`` is refused,
+    since its columns would replace the vehicle's in the histories and the sweep table.
     """
 
     name: str
@@ -31,6 +39,12 @@ class OutputPoint:
     deck_x: float | None = None
 
     def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise ValueError(f"OutputPoint.name must be a non-empty text, got {self.name!r}")
+        if RESERVED_NAME.fullmatch(self.name):
+            raise ValueError(f"OutputPoint {self.name!r}: the name is taken by the train's channels (car<N>.…, e.g. "
+                             "car1.body.y, car1.wheel1) or the time column t, whose histories it would replace; "
+                             "rename the point")
         if self.direction not in ("vertical", "horizontal"):
             raise ValueError(f"OutputPoint.direction must be 'vertical' or 'horizontal', got {self.direction!r}")
         given = [self.point is not None, self.member is not None, self.deck_x is not None]

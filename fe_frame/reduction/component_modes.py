@@ -142,7 +142,7 @@ def interface_nodes(model: StructureModel, interfaces: Sequence[float] | None = 
 def _check_cracks(model: StructureModel, iface: np.ndarray) -> None:
     mesh = model.mesh
     on = set(iface.tolist())
-    for e, crack in mesh.cracks.items():
+    for e, crack in ((e, c) for e, cs in mesh.cracks.items() for c in cs):
         for end, at in ((0, crack.xi <= POSITION_TOL), (1, crack.xi >= 1.0 - POSITION_TOL)):
             node = int(mesh.elements[e, end])
             if at and node in on:

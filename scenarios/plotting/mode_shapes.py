@@ -139,7 +139,7 @@ def plot_modes(
         colour = _KIND_COLOURS.get(kind, "#1a5276")
         curves = element_curves(mesh, u, scale)
         ax.add_collection(LineCollection(curves, colors=colour, linewidths=widths, capstyle="round", zorder=3))
-        for e, crack in mesh.cracks.items():
+        for e, crack in ((e, c) for e, cs in mesh.cracks.items() for c in cs):
             seg = curves[e]
             s_ = np.linspace(0.0, 1.0, seg.shape[0])
             ax.plot(np.interp(crack.xi, s_, seg[:, 0]), np.interp(crack.xi, s_, seg[:, 1]), marker="X",

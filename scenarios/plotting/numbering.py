@@ -62,7 +62,7 @@ def plot_numbering(mesh: Mesh, path: str | Path, *, title: str = "") -> Path:
             ax.text(*(c + off * extent), str(e + 1), fontsize=6.5, color="#7b241c", zorder=4,
                     ha="left" if vertical else "center", va="center" if vertical else "bottom")
             ax.plot(*c, ".", color="#7b241c", ms=2.5, zorder=3)
-    for e, crack in mesh.cracks.items():
+    for e, crack in ((e, c) for e, cs in mesh.cracks.items() for c in cs):
         a, b = mesh.nodes[mesh.elements[e]]
         p = a + crack.xi * (b - a)
         ax.plot(*p, marker="X", color="#e67e22", ms=11, mec="k", mew=0.7, zorder=6,

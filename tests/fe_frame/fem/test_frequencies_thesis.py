@@ -165,7 +165,7 @@ def test_section_5_1_point_11_is_the_top_beam_centre():
     frame = cracked_bay_frame(2)
     mesh = mesh_structure(frame)
     (e,) = mesh.cracks
-    assert e == 10 and mesh.cracks[e].xi == pytest.approx(0.5)
+    assert e == 10 and [c.xi for c in mesh.cracks[e]] == [pytest.approx(0.5)]
     beam = mesh.members[int(mesh.element_member[e])]
     assert beam.kind == "beam" and frame.cracks[0].position == pytest.approx(beam.length / 2)
 
