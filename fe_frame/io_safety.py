@@ -205,8 +205,9 @@ def _discard(tmp: str) -> None:
         pass  # already gone: nothing left behind
 
 
-def read_regular(path: str | Path, *, limit: int = DEFAULT_READ_LIMIT) -> bytes:
-    """The bytes of regular file ``path``, read without following a link and without blocking.
+def read_regular(path: str | Path, *, limit: int = DEFAULT_READ_LIMIT, follow_links: bool = False) -> bytes:
+    """The bytes of regular file ``path``, read without following a link (unless ``follow_links``: a file the
+    user names) and without blocking.
 
     Raises
     ------
@@ -219,11 +220,11 @@ def read_regular(path: str | Path, *, limit: int = DEFAULT_READ_LIMIT) -> bytes:
     """
     path = Path(path)
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | (0 if follow_links else os.O_NOFOLLOW))
     except FileNotFoundError:
         raise
     except OSError as exc:
-        if os.path.islink(path):
+        if not follow_links and os.path.islink(path):
             _refuse_link(path, "read")
         raise OSError(exc.errno, f"cannot read {path}: {exc.strerror or exc}") from exc
     try:
@@ -242,6 +243,23 @@ def read_regular(path: str | Path, *, limit: int = DEFAULT_READ_LIMIT) -> bytes:
         raise ValueError(f"{path} holds more than the {limit} bytes expected of it")
     return data
 
+
+
+def read_utf8(path: str | Path, *, limit: int = DEFAULT_READ_LIMIT) -> str:
+    """The text of the UTF-8 file ``path`` a user names (links followed, FIFOs and devices refused).
+
+    Raises
+    ------
+    ValueError
+        For a file in another encoding, naming the file, the byte and its line; or as `read_regular`.
+    """
+    data = read_regular(path, limit=limit, follow_links=True)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise ValueError(f"{path}: not a UTF-8 text file (byte {data[exc.start:exc.start + 1]!r} at line {line}); "
+                         "save it as UTF-8") from None
 
 def claim(out: str | Path, files: Iterable[str]) -> Path:
     """Create ``out`` (if needed) for the tool's ``files`` and mark it, or refuse.

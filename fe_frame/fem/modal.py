@@ -79,6 +79,9 @@ def lowest_eigenpairs(
         raise ValueError(f"method must be 'auto', 'dense' or 'sparse', got {method!r}")
     if method == "auto":
         method = "dense" if n <= DENSE_LIMIT or n_modes >= n_dyn - 1 else "sparse"
+    elif method == "sparse" and n_modes >= n_dyn:  # ARPACK finds fewer eigenpairs than the dimension
+        raise ValueError(f"method = 'sparse' (ARPACK) finds at most {n_dyn - 1} modes of these {n_dyn} DOFs, got "
+                         f"n_modes = {n_modes}; use method 'dense' for all of them")
     if massless.size == 0:
         if method == "dense":
             return sla.eigh(K.toarray(), M.toarray(), subset_by_index=[0, n_modes - 1])

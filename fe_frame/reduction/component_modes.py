@@ -122,6 +122,8 @@ def interface_nodes(model: StructureModel, interfaces: Sequence[float] | None = 
     """
     nodes, x = _deck_nodes(model)
     L = model.deck.length
+    if interfaces is not None:
+        _check_interfaces(interfaces)
     if interfaces is None:
         deck_set = set(np.asarray(model.deck.elements).tolist())
         touching = np.zeros(model.mesh.n_nodes, dtype=bool)
@@ -137,6 +139,21 @@ def interface_nodes(model: StructureModel, interfaces: Sequence[float] | None = 
                              f"(deck nodes lie at 0, {x[1]:.6g}, … {L:.6g} m)")
         out.append(nodes[j])
     return np.unique(np.asarray(out, dtype=int))
+
+
+def _check_interfaces(interfaces: Sequence[float]) -> None:
+    """Refuse an interface list that is not a non-empty sequence of distinct numbers, naming the entry."""
+    if isinstance(interfaces, (str, bytes)) or not isinstance(interfaces, Sequence | np.ndarray):
+        raise ValueError(f"interfaces must be a sequence of deck x [m] (or None), got {interfaces!r}")
+    values = list(interfaces)
+    if not values:
+        raise ValueError("interfaces = [] names no interface; give deck x [m], or None for one substructure per bay")
+    for i, xi in enumerate(values):
+        if isinstance(xi, (bool, np.bool_)) or not isinstance(xi, (int, float, np.integer, np.floating)):
+            raise ValueError(f"interfaces[{i}] must be a deck x [m], got {xi!r} ({type(xi).__name__})")
+    for i, xi in enumerate(values):
+        if values.index(xi) != i:
+            raise ValueError(f"interfaces[{i}] = {xi!r} m repeats interfaces[{values.index(xi)}]")
 
 
 def _check_cracks(model: StructureModel, iface: np.ndarray) -> None:
@@ -237,7 +254,7 @@ def component_modes(
     iface_dofs = [d[d >= 0] for d in iface_dofs]
     parts = _components(model, iface)
     lam_max = (2 * np.pi * max_frequency_hz) ** 2
-    locals_, n_modes = [], []
+    locals_, n_modes, lowest_hz = [], [], []
     for els in parts:
         nodes = np.unique(mesh.elements[els])
         free = index[(3 * nodes[:, None] + np.arange(3)).ravel()]
@@ -251,6 +268,9 @@ def component_modes(
         Kii, Kib, Mii = K[:ni, :ni], K[:ni, ni:], M[:ni, :ni]
         # Only the modes below the cut-off (the interior DOFs all carry mass: consistent beam mass).
         lam, phi = sla.eigh(Kii, Mii, subset_by_value=(-np.inf, lam_max), driver="gvx")
+        if lam.size == 0:
+            lam1 = sla.eigh(Kii, Mii, subset_by_index=[0, 0], eigvals_only=True)[0]
+            lowest_hz.append(float(np.sqrt(max(lam1, 0.0)) / (2 * np.pi)))
         keep = np.ones(lam.size, dtype=bool)
         T = np.zeros((order.size, int(keep.sum()) + b.size))
         T[:ni, : keep.sum()] = phi[:, keep]
@@ -258,6 +278,9 @@ def component_modes(
         T[ni:, keep.sum():] = np.eye(b.size)
         locals_.append((els, order, mine, T.T @ M @ T, T.T @ K @ T, T, np.sqrt(lam[keep]) / (2 * np.pi)))
         n_modes.append(int(keep.sum()))
+    if sum(n_modes) == 0:  # constraint modes alone: a static (Guyan) condensation, not a modal model
+        raise ValueError(f"max_frequency_hz = {max_frequency_hz!r} Hz lies below every fixed-interface mode (the "
+                         f"lowest is {min(lowest_hz):.4g} Hz): no substructure keeps a mode; raise the cut-off")
     # Global coordinates: every component's modes, then the interface DOFs node by node.
     start = np.r_[0, np.cumsum(n_modes)]
     mode_groups = [np.arange(start[s], start[s + 1]) for s in range(len(parts))]

@@ -77,7 +77,8 @@ def select_modes(
     if sum(rules) != 1:
         raise ValueError("give exactly one of count, max_frequency_hz, min_deck_share")
     if count is not None:
-        if int(count) != count or not 1 <= count <= modes.n_modes:
+        if (isinstance(count, bool) or not isinstance(count, (int, float, np.integer, np.floating))
+                or not np.isfinite(count) or int(count) != count or not 1 <= count <= modes.n_modes):
             raise ValueError(f"count must be an integer in [1, {modes.n_modes}], got {count!r}")
         return np.arange(int(count))
     if max_frequency_hz is not None:
@@ -120,9 +121,13 @@ def craig_bampton(
     Coordinates are ordered (fixed-interface modal amplitudes, boundary DOF values).
     """
     n = system.dofs.n_free
-    b = np.unique(np.asarray(boundary, dtype=int))
+    given = list(boundary)
+    bad = [v for v in given if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer))]
+    if bad:  # 3.7 would silently be DOF 3
+        raise ValueError(f"boundary must hold integer free-DOF indices, got {bad[0]!r} in {given!r}")
+    b = np.unique(np.asarray(given, dtype=int))
     if b.size == 0 or b.min() < 0 or b.max() >= n:
-        raise ValueError(f"boundary must hold free-DOF indices in [0, {n - 1}], got {list(boundary)!r}")
+        raise ValueError(f"boundary must hold free-DOF indices in [0, {n - 1}], got {given!r}")
     if isinstance(n_fixed_interface, bool) or int(n_fixed_interface) != n_fixed_interface or n_fixed_interface < 0:
         raise ValueError(f"n_fixed_interface must be an integer >= 0, got {n_fixed_interface!r}")
     interior = np.setdiff1d(np.arange(n), b)

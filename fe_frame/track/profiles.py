@@ -83,8 +83,8 @@ def random_profile(
     """
     if not np.isfinite(x_min) or not np.isfinite(x_max) or x_max <= x_min:
         raise ValueError(f"random_profile needs x_min < x_max (finite), got x_min={x_min!r}, x_max={x_max!r}")
-    if isinstance(seed, bool) or int(seed) != seed:
-        raise ValueError(f"random_profile seed must be an integer, got {seed!r}")
+    if isinstance(seed, bool) or int(seed) != seed or seed < 0:  # numpy's generators take seeds >= 0
+        raise ValueError(f"random_profile seed must be an integer >= 0, got {seed!r}")
     lam_lo, lam_hi = spectrum.band
     h = lam_lo / 16 if dx is None else positive("random_profile dx", dx)
     if h > lam_lo / 4:

@@ -29,12 +29,14 @@ Every mistake raises ValueError naming the file, the field (or row and column) a
 from __future__ import annotations
 
 import csv
+import io
 import math
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from fe_frame.io_safety import read_utf8
 from fe_frame.vehicles.models import VEHICLE_TYPES
 from fe_frame.vehicles.train import Train
 
@@ -46,7 +48,7 @@ def load_train(path: str | Path) -> tuple[str, Train]:
         return p.stem, read_axle_csv(p)
     if p.suffix.lower() == ".toml":
         try:
-            data = tomllib.loads(p.read_text(encoding="utf-8"))
+            data = tomllib.loads(read_utf8(p))
         except tomllib.TOMLDecodeError as exc:
             raise ValueError(f"{p}: not valid TOML: {exc}") from None
         try:
@@ -59,8 +61,8 @@ def load_train(path: str | Path) -> tuple[str, Train]:
 def read_axle_csv(path: str | Path) -> Train:
     """Moving forces from a CSV file with columns ``s`` [m] and ``P`` [N] (or ``P_kN``)."""
     p = Path(path)
-    with open(p, newline="", encoding="utf-8") as fh:
-        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    rows = [r for r in csv.reader(io.StringIO(read_utf8(p), newline=""))
+            if r and not r[0].lstrip().startswith("#")]
     if not rows:
         raise ValueError(f"{p}: empty file; expected a header 's,P' and one row per axle")
     header = [h.strip() for h in rows[0]]

@@ -11,7 +11,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any, TextIO
 
 from fe_frame.solver.reference import SimulationError
 
@@ -53,20 +55,62 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``vsi`` with ``argv`` (default: the process arguments); returns the exit code.
 
-    Input errors (ValueError, OSError) are reported on stderr as one line ``vsi COMMAND: error: ...``
-    with exit code 2, failed runs (`SimulationError`) as ``vsi COMMAND: simulation failed: ...``
-    with exit code 3, never as a traceback; argparse usage errors exit with 2 as usual.
+    Everything printed shows control characters as escapes (`printable_console`): names from
+    user files never reach the terminal as escape sequences. Input errors (ValueError, OSError)
+    are reported on stderr as one line ``vsi COMMAND: error: ...`` with exit code 2, failed runs
+    (`SimulationError`) as ``vsi COMMAND: simulation failed: ...`` with exit code 3, never as a
+    traceback; argparse usage errors exit with 2 as usual.
     """
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    with printable_console():
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        try:
+            return int(args._run(args) or 0)
+        except (ValueError, OSError) as exc:
+            print(f"vsi {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+            return 2
+        except SimulationError as exc:  # a run that failed (diverged, non-finite): its message names the scenario
+            print(f"vsi {args.command}: simulation failed: {_one_line(exc)}", file=sys.stderr)
+            return 3
+
+
+def _escapes(keep: str) -> dict[int, str]:
+    """str.translate table: control characters (C0 but ``keep``, DEL, C1) and bidirectional overrides as escapes."""
+    codes = [*range(0x20), 0x7F, *range(0x80, 0xA0), *range(0x202A, 0x202F), *range(0x2066, 0x206A)]
+    return {c: (f"\\x{c:02x}" if c < 0x100 else f"\\u{c:04x}") for c in codes if chr(c) not in keep}
+
+
+class _Printable:
+    """A text stream that writes control characters as visible escapes (``\\x1b``), delegating the rest.
+
+    Names come from user files (a scenario called ``"\\x1b]0;pwned\\x07"``): echoed raw, an escape
+    sequence would retitle the terminal, hide text or move the cursor.
+    """
+
+    def __init__(self, stream: TextIO, keep: str) -> None:
+        self._stream = stream
+        self._table = _escapes(keep)
+
+    def write(self, text: str) -> int:
+        self._stream.write(text.translate(self._table))
+        return len(text)
+
+    def __getattr__(self, name: str) -> Any:  # flush, isatty, encoding, fileno, ...
+        return getattr(self._stream, name)
+
+
+@contextmanager
+def printable_console() -> Iterator[None]:
+    """While the block runs, ``sys.stdout`` and ``sys.stderr`` show control characters as escapes.
+
+    Newlines and tabs pass; so does the carriage return on stderr, which progress bars redraw with.
+    """
+    saved = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = _Printable(saved[0], "\n\t"), _Printable(saved[1], "\n\t\r")
     try:
-        return int(args._run(args) or 0)
-    except (ValueError, OSError) as exc:
-        print(f"vsi {args.command}: error: {_one_line(exc)}", file=sys.stderr)
-        return 2
-    except SimulationError as exc:  # a run that failed (diverged, non-finite): its message names the scenario
-        print(f"vsi {args.command}: simulation failed: {_one_line(exc)}", file=sys.stderr)
-        return 3
+        yield
+    finally:
+        sys.stdout, sys.stderr = saved
 
 
 def _one_line(exc: BaseException) -> str:

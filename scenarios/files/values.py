@@ -17,6 +17,8 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from fe_frame.io_safety import read_utf8
+
 #: quantity -> (lowest, highest, unit) accepted; the README states the same table.
 RANGES: dict[str, tuple[float, float, str]] = {
     "speed": (0.0, 200.0, "m/s"),  # 720 km/h, above any railway (maglev record 168 m/s)
@@ -44,15 +46,9 @@ VEHICLE_FIELDS: dict[str, str] = {
 
 
 def read_text(path: str | Path) -> str:
-    """The text of a UTF-8 file; a file in another encoding is refused naming the file and the byte."""
-    p = Path(path)
-    data = p.read_bytes()
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data[: exc.start].count(b"\n") + 1
-        raise ValueError(f"{p}: not a UTF-8 text file (byte {data[exc.start:exc.start + 1]!r} at line {line}); "
-                         "save it as UTF-8") from None
+    """The text of a UTF-8 file (`fe_frame.io_safety.read_utf8`); another encoding, a FIFO or a device is
+    refused naming the file."""
+    return read_utf8(Path(path))
 
 
 def real(field: str, value: Any, *, lo: float = -math.inf, hi: float = math.inf, lo_open: bool = False,
