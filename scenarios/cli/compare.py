@@ -114,6 +114,7 @@ def run(args: argparse.Namespace) -> int:
     from scenarios.sweep.case import structure_model
 
     args.list = False  # `resolve` is shared with `vsi run`, which also has --list
+    json_path = None if args.json is None else out_arg(args.json, "out/compare.json", option="--json")
     scenario = resolve(args)
     model = structure_model(scenario.structure, scenario.damping)
     runs = {b: simulate(scenario, b, model=model) for b in ("reference", "exudyn")}
@@ -126,8 +127,8 @@ def run(args: argparse.Namespace) -> int:
     if note:
         print(textwrap.fill(note, 100))
     print(format_table(rows))
-    if args.json:
-        path = out_arg(args.json, "out/compare.json", option="--json")
+    if json_path is not None:
+        path = json_path
         record = {"scenario": scenario.name, "speed_m_s": scenario.speed, "f_en_hz": f_en,
                   "rows": [asdict(r) | {"difference": r.difference} for r in rows]}
         write_text(path, json.dumps(record, indent=2) + "\n")

@@ -80,6 +80,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.n_modes < 1:
         raise ValueError(f"--n-modes must be an integer >= 1, got {args.n_modes}")
+    json_path = None if args.json is None else out_arg(args.json, "out/modes.json", option="--json")
     desc = _resolve(args)
     mesh = mesh_structure(desc.structure)
     n_free = mesh.n_dofs - mesh.fixed_dofs.size
@@ -116,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
                              title=f"{desc.label}: member indices and thesis point numbers")
         record["numbering_plot"] = str(png)
         print(f"numbering: {png}")
-    if args.json is not None:
-        path = write_text(out_arg(args.json, "out/modes.json", option="--json"), json.dumps(record, indent=2) + "\n")
+    if json_path is not None:
+        path = write_text(json_path, json.dumps(record, indent=2) + "\n")
         print(f"json: {path}")
     return 0
