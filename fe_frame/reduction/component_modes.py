@@ -232,8 +232,10 @@ def component_modes(
     max_frequency_hz : float
         Each substructure keeps its fixed-interface modes up to this frequency [Hz]
         (the selection rule's cut-off, `fe_frame.reduction.mode_selection.Band.cutoff_hz`).
+        0 keeps none: the constraint modes alone, a static condensation on the interfaces. A
+        positive cut-off below every fixed-interface mode is refused (it gives the same).
     interfaces : sequence of float, optional
-        Deck x [m] of the interface nodes; default every interior deck node with a column.
+        Deck x [m] of the interface nodes, distinct; default every interior deck node with a column.
 
     Raises
     ------
@@ -241,8 +243,9 @@ def component_modes(
         For modal damping, a non-positive cut-off, an interface off the deck nodes, or a
         crack on an interface node.
     """
-    if not np.isfinite(max_frequency_hz) or max_frequency_hz <= 0:
-        raise ValueError(f"max_frequency_hz must be a positive frequency [Hz], got {max_frequency_hz!r}")
+    if (isinstance(max_frequency_hz, bool) or not isinstance(max_frequency_hz, (int, float, np.integer, np.floating))
+            or not np.isfinite(max_frequency_hz) or max_frequency_hz < 0):
+        raise ValueError(f"max_frequency_hz must be a frequency >= 0 [Hz], got {max_frequency_hz!r}")
     damping = model.damping
     if damping.d.size:
         raise ValueError("component-mode synthesis needs Rayleigh damping or none (C = αM + βK assembles by "
@@ -268,7 +271,7 @@ def component_modes(
         Kii, Kib, Mii = K[:ni, :ni], K[:ni, ni:], M[:ni, :ni]
         # Only the modes below the cut-off (the interior DOFs all carry mass: consistent beam mass).
         lam, phi = sla.eigh(Kii, Mii, subset_by_value=(-np.inf, lam_max), driver="gvx")
-        if lam.size == 0:
+        if lam.size == 0 and max_frequency_hz > 0:
             lam1 = sla.eigh(Kii, Mii, subset_by_index=[0, 0], eigvals_only=True)[0]
             lowest_hz.append(float(np.sqrt(max(lam1, 0.0)) / (2 * np.pi)))
         keep = np.ones(lam.size, dtype=bool)
@@ -278,7 +281,7 @@ def component_modes(
         T[ni:, keep.sum():] = np.eye(b.size)
         locals_.append((els, order, mine, T.T @ M @ T, T.T @ K @ T, T, np.sqrt(lam[keep]) / (2 * np.pi)))
         n_modes.append(int(keep.sum()))
-    if sum(n_modes) == 0:  # constraint modes alone: a static (Guyan) condensation, not a modal model
+    if sum(n_modes) == 0 and max_frequency_hz > 0:  # constraint modes alone: asked for with 0, else a mistake
         raise ValueError(f"max_frequency_hz = {max_frequency_hz!r} Hz lies below every fixed-interface mode (the "
                          f"lowest is {min(lowest_hz):.4g} Hz): no substructure keeps a mode; raise the cut-off")
     # Global coordinates: every component's modes, then the interface DOFs node by node.

@@ -75,7 +75,7 @@ def test_frequencies_converge_to_the_full_model_from_above(viaduct: StructureMod
 
 def test_interface_load_is_static_exact(viaduct: StructureModel) -> None:
     """A load on an interface DOF: constraint modes reproduce K⁻¹F exactly, even without any mode."""
-    cms = component_modes(viaduct, max_frequency_hz=1.0)  # below every fixed-interface mode
+    cms = component_modes(viaduct, max_frequency_hz=0.0)  # no fixed-interface mode: constraint modes alone
     assert all(c.n_modes == 0 for c in cms.components)
     dof = viaduct.system.dofs.index[3 * cms.interface_nodes[0] + 1]  # u_y of the first joint
     F = np.zeros(viaduct.system.dofs.n_free)
@@ -105,8 +105,8 @@ def test_bad_splits_are_refused(viaduct: StructureModel) -> None:
         component_modes(viaduct, max_frequency_hz=30.0, interfaces=[31.0])
     with pytest.raises(ValueError, match=r"interfaces\[1\] = 0.0 m is not an interior deck node"):
         component_modes(viaduct, max_frequency_hz=30.0, interfaces=[30.0, 0.0])
-    with pytest.raises(ValueError, match="max_frequency_hz must be a positive frequency"):
-        component_modes(viaduct, max_frequency_hz=0.0)
+    with pytest.raises(ValueError, match="max_frequency_hz must be a frequency >= 0"):
+        component_modes(viaduct, max_frequency_hz=-1.0)
     modal = StructureModel.build(viaduct.structure, Modal(0.02))
     with pytest.raises(ValueError, match="needs Rayleigh damping or none"):
         component_modes(modal, max_frequency_hz=30.0)

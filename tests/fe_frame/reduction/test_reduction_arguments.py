@@ -55,6 +55,11 @@ def test_component_modes_refuses_a_cut_off_below_every_mode(viaduct: StructureMo
     with pytest.raises(ValueError, match=r"max_frequency_hz = 0.01 Hz lies below every fixed-interface mode "
                                          r"\(the lowest is [0-9.]+ Hz\)"):
         component_modes(viaduct, max_frequency_hz=0.01)
+    static = component_modes(viaduct, max_frequency_hz=0.0)  # asked for explicitly: no mode, interfaces only
+    assert [c.n_modes for c in static.components] == [0, 0, 0] and static.reduced.n == 6
+    for bad in (math.nan, -1.0, "30", True):
+        with pytest.raises(ValueError, match=r"max_frequency_hz must be a frequency >= 0 \[Hz\], got"):
+            component_modes(viaduct, max_frequency_hz=bad)
 
 
 @pytest.mark.parametrize(("interfaces", "message"), [
