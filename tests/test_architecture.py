@@ -106,7 +106,7 @@ def test_dependencies_run_one_way(package, forbidden):
 #: The layers of `fe_frame`, lowest first: a module imports its own layer and the layers before it,
 #: never a later one. Each entry names subpackages or top-level modules (``fe_frame.scenario``).
 FE_FRAME_LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_checks", "_version", "errors", "registry"),  # validation of inputs, the version, shared exceptions, registries
+    ("_checks", "_version", "errors", "registry", "io_safety"),  # input checks, version, exceptions, registries, safe writes
     ("structure",),  # what a structure is: sections, frames, beams, cracks
     ("vehicles",),  # what a train is
     ("track",),  # the rail: irregularities, contact laws

@@ -21,6 +21,7 @@ from fe_frame.fem.assembly import Assembled
 from fe_frame.fem.elements import hermite
 from fe_frame.fem.mesh import Mesh
 from fe_frame.fem.modal import Modes, Participation
+from fe_frame.io_safety import save_figure
 
 #: Largest drawn displacement as a fraction of the structure's larger extent.
 DEFAULT_AMPLITUDE = 0.12
@@ -138,7 +139,7 @@ def plot_modes(
         colour = _KIND_COLOURS.get(kind, "#1a5276")
         curves = element_curves(mesh, u, scale)
         ax.add_collection(LineCollection(curves, colors=colour, linewidths=widths, capstyle="round", zorder=3))
-        for e, crack in mesh.cracks.items():
+        for e, crack in ((e, c) for e, cs in mesh.cracks.items() for c in cs):
             seg = curves[e]
             s_ = np.linspace(0.0, 1.0, seg.shape[0])
             ax.plot(np.interp(crack.xi, s_, seg[:, 0]), np.interp(crack.xi, s_, seg[:, 1]), marker="X",
@@ -162,6 +163,5 @@ def plot_modes(
     else:
         fig.tight_layout()
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
+    save_figure(fig, out)
     return out
