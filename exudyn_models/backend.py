@@ -42,7 +42,7 @@ from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.reference import SimulationError
-from fe_frame.solver.time_grid import step_count
+from fe_frame.solver.time_grid import step_count, step_times
 
 
 def check_reduced(reduced: ReducedModel, name: str) -> None:
@@ -251,18 +251,16 @@ class ExudynSweep:
             raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
         check_time_step(sc.dt, float(self.reduced.omega.max()) / (2 * np.pi), "the highest mode kept")
         check_element_crossing(sc, self.model.min_deck_element())
-        # Scenario's kinematics each rebuild the train matrices: ask once per run.
         L = self.model.deck.length
-        t_leave, x_lead0 = sc.leave_time(L), sc.x_lead0
-        t_end = sc.t_end if sc.t_end is not None else t_leave + sc.free_vibration  # Scenario.duration
-        n = step_count(t_end, sc.dt)
+        t_leave = sc.leave_time(L)
+        n = step_count(sc.duration(L), sc.dt)
         mbs = self.mbs
         self._dt, self._n, self.error = sc.dt, n, None
-        self.loads.configure(sc.speed, x_lead0, sc.dt, n)
-        self.contact.configure(sc.speed, x_lead0, sc.dt, n)
+        self.loads.configure(sc.motion, sc.dt, n)
+        self.contact.configure(sc.motion, sc.dt, n)
         if isinstance(self.contact, ConstraintContact):
             # Free wheels (penalty / Hertz) start on the rail from rest by their own rule (PenaltyContact.configure).
-            static_start(self.mbs, self.structure, self.train, self.reduced, sc, x_lead0)
+            static_start(self.mbs, self.structure, self.train, self.reduced, sc)
         if not self._assembled:
             mbs.Assemble()
             self.contact.after_assemble()
@@ -302,7 +300,7 @@ class ExudynSweep:
         if t.size != expected or not np.allclose(t, np.arange(expected) * record_every * sc.dt, rtol=0, atol=1e-9):
             raise SimulationError(f"scenario {sc.name!r}: Exudyn stored {t.size} samples, expected {expected} "
                                   f"at k·{record_every}·{sc.dt} s")
-        t = np.arange(expected) * record_every * sc.dt  # exact grid, as the reference
+        t = step_times(n, sc.dt, record_every)  # exact grid, as the reference
         q = np.zeros((3, st.n, t.size))
         for coords, data in zip(st.node_coords, stored):
             for j in range(3):

@@ -9,10 +9,11 @@ train or structure builders.
 
 Each contact wheel i obeys
 
-    y_i − G(x_i(t))·q − r(x_i(t)) = 0,      x_i(t) = x_lead0 + V·t − s_i,
+    y_i − G(x_i(t))·q − r(x_i(t)) = 0,      x_i(t) = x_lead(t) − s_i,
 
-with G the deck interpolation rows (`exudyn_models.deck_rows`; zero off the deck: the
-rigid approach track) and r the rail irregularity. The rows and offsets of every step
+with x_i(t) from the train's motion (`fe_frame.vehicles.wheel_kinematics`), G the deck
+interpolation rows there (`exudyn_models.deck_rows`; zero off the deck: the rigid approach
+track) and r the rail irregularity. The rows and offsets of every step
 are computed up front, in blocks of steps, before the solver reaches them; the PreStep
 (`ConstraintContact.apply`) only copies step k's rows into Exudyn. The static wheel
 loads sit on the wheel coordinates (`exudyn_models.train_body`), so −λ_i is the whole
@@ -46,11 +47,13 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from exudyn_models.deck_rows import DeckRows, deck_branch
+from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, matrix_container, zero_jacobian
 from exudyn_models.reseat import Reseater, pieces
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.irregularity import Irregularity
+from fe_frame.vehicles.motion import TrainMotion, constant_speed
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
 #: "auto" picks "scaling" for one body while n_c·r² (wheels × coordinates²) stays below this,
 #: else "user-function". Exudyn's reaction forces of ``scalingMarker0`` cost O(n_c·r²), the user
@@ -58,9 +61,6 @@ from fe_frame.track.irregularity import Irregularity
 #: function): 4 wheels, r = 5: 11.2 / 23.0; 20 wheels, r = 5: 55.5 / 66.5; 4 wheels, r = 25:
 #: 36.5 / 49.0; 20 wheels, r = 25: 130 / 109; 20 wheels, r = 40: 186 / 118.
 SCALING_MAX_WORK = 6000
-
-#: Floats of precomputed rows held at once (n_steps × n_c × n_loc); beyond it, blocks of steps.
-ROW_BUFFER = 2**22
 
 ConstraintMode = Literal["auto", "scaling", "user-function"]
 CONSTRAINT_MODES: tuple[str, ...] = ("auto", "scaling", "user-function")
@@ -131,7 +131,8 @@ class ConstraintContact:
         self.reseater = Reseater(rows, irregularity, train.wheel_mass)
         self.irregularity = irregularity
         self.connectors: np.ndarray = np.zeros((self.n_c, 0), dtype=int)  # (n_c, n_bodies), or (1, 1) for one body
-        self.speed = self.x_lead0 = 0.0
+        self.kinematics: WheelKinematics | None = None  # of the contact wheels, set by `configure`
+        self._all_wheels: WheelKinematics | None = None
         self.dt, self.n_steps = 1.0, 0
         if self.n_c:
             self._build()
@@ -199,25 +200,22 @@ class ConstraintContact:
     # -- precomputed rows -----------------------------------------------------------------
     def wheel_x(self, t: np.ndarray | float) -> np.ndarray:
         """Positions [m] of all wheels, shape (n_t, n_w), at times t (n_t,)."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        return self.x_lead0 + self.speed * t[:, None] - self.train.wheel_s[None, :]
+        return self._all_wheels.positions(t)
 
     def _fill(self, block: int) -> None:
         """Rows, offsets, bodies and re-seats of the steps of ``block`` (and the step before it)."""
         b = self._block_size
         k = np.arange(max(block * b - 1, 0), min((block + 1) * b, self.n_steps + 1))
-        x = self.wheel_x(k * self.dt)[:, self.wheels]  # (n_k, n_c)
-        branch = deck_branch(self.rows.deck, x)
+        wheels = self.kinematics.block(k * self.dt, derivatives=0)
+        x, branch, on = wheels.x, wheels.branch, wheels.on  # (n_k, n_c)
         piece = pieces(branch, self.reseat_at, self.rows.deck.elements.size)
         change = np.zeros_like(branch, dtype=bool)
         change[1:] = piece[1:] != piece[:-1]
+        rows = np.zeros(x.shape + (self.rows.n_loc,))
+        rows[wheels.step, wheels.wheel] = self.rows.values(wheels.points)
         if block > 0:  # row 0 is the previous block's last step
             self._prev_block_end = (x[0], branch[0])
-            k, x, branch, change = k[1:], x[1:], branch[1:], change[1:]
-        on = (branch >= 0) & (branch < self.rows.deck.elements.size)
-        rows = np.zeros(x.shape + (self.rows.n_loc,))
-        if np.any(on):
-            rows[on] = self.rows.values(x[on])[0]
+            x, branch, on, change, rows = x[1:], branch[1:], on[1:], change[1:], rows[1:]
         self._block = block
         self._x, self._branch, self._on, self._change = x, branch, on, change
         # Python lists: the per-step tests in `apply` are then list look-ups, not numpy calls.
@@ -272,19 +270,22 @@ class ConstraintContact:
         self._active, self._was_on = body.copy(), self._on[j].copy()
 
     # -- run ------------------------------------------------------------------------------
-    def configure(self, speed: float, x_lead0: float, dt: float, n_steps: int) -> None:
-        """Set a run's kinematics, write the t = 0 rows and the wheels' initial states.
+    def configure(self, motion: TrainMotion, dt: float, n_steps: int) -> None:
+        """Set a run's motion and time grid, write the t = 0 rows and the wheels' initial states.
 
         Call before `Assemble` (first run) or before `AssembleInitializeSystemCoordinates`
         (re-used system): Exudyn computes the initial accelerations from the parameters
         and node initial values present when the solver starts.
         """
-        self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
-        self.reseater.reset(self.speed, self.dt)
+        self.kinematics = WheelKinematics(self.rows.deck, motion, self.train.wheel_s[self.wheels])
+        self._all_wheels = WheelKinematics(self.rows.deck, motion, self.train.wheel_s)
+        self.dt, self.n_steps = float(dt), int(n_steps)
+        speed = constant_speed(motion, "re-seating of the constraint contact")
+        self.reseater.reset(speed, self.dt)
         if not self.n_c:
             return
         self._several = self.per_body
-        self._block_size = max(1, min(self.n_steps + 1, ROW_BUFFER // max(1, self.n_c * self.rows.n_loc)))
+        self._block_size = block_length(self.n_steps + 1, self.n_c * self.rows.n_loc)
         self._block = -1
         self._lam: list[np.ndarray] = []
         if self.per_body:
@@ -299,7 +300,7 @@ class ConstraintContact:
         self._write(self._step(0))
         x0 = self._x[0]
         # The structure starts undeformed at rest (q = q̇ = 0): each wheel is at r(x), moving with V·r'(x).
-        y0, v0 = self.reseater.rail(x0, 0), self.speed * self.reseater.rail(x0, 1)
+        y0, v0 = self.reseater.rail(x0, 0), speed * self.reseater.rail(x0, 1)
         tb = self.train
         if len(tb.wheel_nodes) == 1:
             self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates", y0.tolist())

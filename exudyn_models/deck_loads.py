@@ -1,8 +1,9 @@
 """Moving forces on the deck: axle loads without a body, as generalised forces on the structure.
 
 A moving force P at x(t) on the deck loads the reduced structure with −P·G(x)ᵀ (G the
-deck rows, downward P). The loads of every step are computed in blocks before the solver
-reaches them and copied into the bodies' ``forceVector`` in the PreStep; a body is
+deck rows, downward P): the moving axle loads of `fe_frame.vehicles.wheel_kinematics`
+(`step_loads`) on the rows of each body. The loads of every step are computed in blocks
+before the solver reaches them and copied into the bodies' ``forceVector`` in the PreStep; a body is
 written only while a force is on it or has just left it. Static wheel loads of vehicles
 with bodies are not here: they are constant loads on the wheel coordinates
 (`exudyn_models.train_body`).
@@ -16,9 +17,8 @@ import numpy as np
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies
 from exudyn_models.train_body import TrainBody
-
-#: Floats of precomputed loads held at once (steps × r).
-LOAD_BUFFER = 2**22
+from fe_frame.vehicles.motion import TrainMotion
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length, step_loads
 
 
 class MovingLoads:
@@ -41,16 +41,16 @@ class MovingLoads:
         self.axles = np.flatnonzero(~train.contact)
         self.loads = train.static_loads[self.axles]
         self.s = train.wheel_s[self.axles]
-        self.speed = self.x_lead0 = 0.0
+        self.kinematics: WheelKinematics | None = None
         self.dt, self.n_steps = 1.0, 0
 
-    def configure(self, speed: float, x_lead0: float, dt: float, n_steps: int) -> None:
-        """Set a run's kinematics and write the t = 0 loads (before `Assemble` or a re-run)."""
-        self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
+    def configure(self, motion: TrainMotion, dt: float, n_steps: int) -> None:
+        """Set a run's motion and time grid and write the t = 0 loads (before `Assemble` or a re-run)."""
+        self.kinematics = WheelKinematics(self.rows.deck, motion, self.s)
+        self.dt, self.n_steps = float(dt), int(n_steps)
         if not self.axles.size:
             return
-        per_step = max(1, self.structure.n_bodies * self.rows.n_loc)
-        self._block_size = max(1, min(self.n_steps + 1, LOAD_BUFFER // per_step))
+        self._block_size = block_length(self.n_steps + 1, self.structure.n_bodies * self.rows.n_loc)
         self._block = -1
         self._loaded = np.ones(self.structure.n_bodies, dtype=bool)  # write every body at t = 0
         self.apply(self.mbs, 0)
@@ -58,19 +58,15 @@ class MovingLoads:
     def _fill(self, block: int) -> None:
         b = self._block_size
         k = np.arange(block * b, min((block + 1) * b, self.n_steps + 1))
-        x = self.x_lead0 + self.speed * (k * self.dt)[:, None] - self.s[None, :]  # (n_k, n_a)
-        on = self.rows.deck.on_deck(x)
+        wheels = self.kinematics.block(k * self.dt, derivatives=0)
         # Per body, on its own coordinates: a shared interface coordinate is loaded once,
         # by the body whose element carries the force.
-        f = np.zeros((k.size, self.structure.n_bodies, self.rows.n_loc))
-        if np.any(on):
-            rows, _ = self.rows(x[on], 1)
-            element = np.clip(np.searchsorted(self.rows.deck.x_start, x[on], side="right") - 1, 0,
-                              self.element_body.size - 1)
-            steps = np.broadcast_to(np.arange(k.size)[:, None], x.shape)[on]
-            P = np.broadcast_to(self.loads, x.shape)[on]
-            np.add.at(f, (steps, self.element_body[element]), -P[:, None] * rows[0])
-        self._block, self._f = block, f
+        n_loc, n_bodies = self.rows.n_loc, self.structure.n_bodies
+        body = self.element_body[wheels.points.element]
+        columns = body[:, None] * n_loc + np.arange(n_loc)
+        f = step_loads(wheels.step, -self.loads[wheels.wheel], columns, self.rows.values(wheels.points), k.size,
+                       n_bodies * n_loc)
+        self._block, self._f = block, f.toarray().reshape(k.size, n_bodies, n_loc)
 
     def apply(self, mbs: exu.MainSystem, k: int) -> None:
         """Write step k's loads into the bodies' force vectors (PreStep of step k)."""

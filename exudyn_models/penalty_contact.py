@@ -4,10 +4,11 @@ Where `exudyn_models.contact.WheelRailContact` holds each wheel on the rail by a
 constraint, here each wheel is a free mass pressed on the rail by the contact law of the
 scenario (`fe_frame.track.contact`): with δ_i the compression of wheel i,
 
-    δ_i = δ₀_i + G(x_i)·q + r(x_i) − y_i,   δ̇_i = G·q̇ + V·G'·q + V·r'(x_i) − ẏ_i,
+    δ_i = δ₀_i + G(x_i)·q + r(x_i) − y_i,   δ̇_i = G·q̇ + v·G'·q + v·r'(x_i) − ẏ_i,
 
 the upward force F_i = F(δ_i, δ̇_i) acts on the wheel and −F_i on the deck at x_i
-(generalised force −G(x_i)ᵀ F_i on the modal coordinates); G is the deck interpolation row
+(generalised force −G(x_i)ᵀ F_i on the modal coordinates); x_i(t) and the train's velocity v(t)
+come from its motion (`fe_frame.vehicles.wheel_kinematics`), G is the deck interpolation row
 (zero off the deck: the rigid approach track), r the rail profile, δ₀ the static compression
 under the static wheel load W_i, which acts on the wheel as a constant load −W_i (the
 suspension pre-load plus the wheel's weight: `exudyn_models.train_body` puts it there for
@@ -40,10 +41,9 @@ from exudyn_models.modal_body import StructureBodies, matrix_container
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.contact import Hertz, LinearPenalty, rail_transition_weight
 from fe_frame.track.irregularity import Irregularity
+from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.train import Train, train_matrices
-
-#: Floats of precomputed rows held at once (steps × wheels × r, for G and G').
-ROW_BUFFER = 2**22
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
 
 class PenaltyContact:
@@ -109,14 +109,14 @@ class PenaltyContact:
                     for v in (ovt.Coordinates, ovt.Coordinates_t)))
         self._f = np.zeros(r + n)
         self._jac = np.zeros((r + n, r + n))
-        self.speed = self.x_lead0 = 0.0
+        self.kinematics: WheelKinematics | None = None  # of all wheels, set by `configure`
         self.dt, self.n_steps = 1.0, 0
+        self._vk = 0.0
 
     # -- kinematics ---------------------------------------------------------------------
     def wheel_x(self, t: np.ndarray | float) -> np.ndarray:
         """Wheel positions along the deck [m], shape (n_t, n_w) for times t (n_t,)."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        return self.x_lead0 + self.speed * t[:, None] - self.train.wheel_s[None, :]
+        return self.kinematics.positions(t)
 
     def _rail(self, x: np.ndarray, derivative: int) -> np.ndarray:
         if self.irregularity is None:
@@ -142,10 +142,8 @@ class PenaltyContact:
             s, ds = near.astype(float), np.zeros(x.size)
         if np.any(near):
             xs = x[near]
-            element = None
-            if ell > 0.0:
-                n_e = deck.elements.size
-                element = np.clip(np.searchsorted(deck.x_start, xs, side="right") - 1, 0, n_e - 1)
+            # Near the ends the end element's cubic continues beyond the deck (off it by `branch`).
+            element = np.clip(deck.branch(xs), 0, deck.elements.size - 1) if ell > 0.0 else None
             local, coords = self.rows(xs, 2, element=element)  # (2, p, n_loc), (p, n_loc)
             local = np.stack([s[near][:, None] * local[0], ds[near][:, None] * local[0] + s[near][:, None] * local[1]])
             p = np.broadcast_to(np.flatnonzero(near)[:, None], coords.shape)
@@ -157,12 +155,15 @@ class PenaltyContact:
     def _fill(self, block: int) -> None:
         b = self._block_size
         k = np.arange(block * b, min((block + 1) * b, self.n_steps + 1))
-        x = self.wheel_x(k * self.dt)[:, self.wheels]  # (n_k, n)
+        t = k * self.dt
+        x = self.kinematics.positions(t)[:, self.wheels]  # (n_k, n)
+        v = self.kinematics.motion.velocity(t)  # (n_k,)
         G, Gx = self.deck_rows(x)
         shape = x.shape + (self.structure.n,)
         self._G, self._Gx = G.reshape(shape), Gx.reshape(shape)
         self._offsets = self.delta0 + self._rail(x, 0)
-        self._offset_rates = self.speed * self._rail(x, 1)
+        self._offset_rates = v[:, None] * self._rail(x, 1)
+        self._v = v.tolist()  # per-step look-ups in `apply` without numpy calls
         self._block = block
 
     def apply(self, mbs: exu.MainSystem, k: int) -> None:
@@ -171,7 +172,7 @@ class PenaltyContact:
         if block != self._block:
             self._fill(block)
         self._Gk, self._Gxk = self._G[j], self._Gx[j]
-        self._offk, self._ratek = self._offsets[j], self._offset_rates[j]
+        self._offk, self._ratek, self._vk = self._offsets[j], self._offset_rates[j], self._v[j]
 
     # -- the contact law in Exudyn ---------------------------------------------------------
     # Kept lean: these run once per Newton iteration (force) and once per step (Jacobian), and
@@ -185,7 +186,7 @@ class PenaltyContact:
         delta = self._offk + self._Gk @ X[:r] - X[r:]
         if not self.damped or Xd is None:
             return delta, 0.0
-        return delta, self._ratek + self._Gk @ Xd[:r] - Xd[r:] + self.speed * (self._Gxk @ X[:r])
+        return delta, self._ratek + self._Gk @ Xd[:r] - Xd[r:] + self._vk * (self._Gxk @ X[:r])
 
     def _force_uf(self, mbs, t, item, q, q_t):  # noqa: ANN001, ANN202
         """Generalised contact forces [−Gᵀ F; F] (Exudyn forceUserFunction of the spring object)."""
@@ -217,14 +218,15 @@ class PenaltyContact:
         J[:r, r:] = -KG.T
         J[r:, r:] = np.diag(k)
         if self.damped:  # δ̇ also depends on q through V·G'·q
-            CG = (f_q * self.speed * ct)[:, None] * self._Gxk
+            CG = (f_q * self._vk * ct)[:, None] * self._Gxk
             J[:r, :r] += self._Gk.T @ CG
             J[r:, :r] -= CG
         return J
 
     # -- run set-up -----------------------------------------------------------------------
-    def configure(self, speed: float, x_lead0: float, dt: float, n_steps: int) -> None:
-        """Set a run's kinematics, the t = 0 rows and the wheels' initial states (before `Assemble` or a re-run).
+    def configure(self, motion: TrainMotion, dt: float, n_steps: int) -> None:
+        """Set a run's motion and time grid, the t = 0 rows and the wheels' initial states (before `Assemble` or a
+        re-run).
 
         The structure starts undeformed at rest, the car bodies at rest in static equilibrium
         (z = 0), and each wheel moving with the rail, ẏ = V·r'(x), compressed so that its spring
@@ -236,17 +238,19 @@ class PenaltyContact:
         damping removes (measured for a sprung mass starting on a 1 mm crest of a 5 m wave:
         0.38 of the dynamic contact force, for every C_H from 1e11 to 1e13).
         """
-        self.speed, self.x_lead0, self.dt, self.n_steps = float(speed), float(x_lead0), float(dt), int(n_steps)
+        self.kinematics = WheelKinematics(self.rows.deck, motion, self.train.wheel_s)
+        self.dt, self.n_steps = float(dt), int(n_steps)
         if not self.n_c:
             return
-        self._block_size = max(1, min(self.n_steps + 1, ROW_BUFFER // max(1, 2 * self.n_c * self.structure.n)))
+        self._block_size = block_length(self.n_steps + 1, 2 * self.n_c * self.structure.n)
         self._block = -1
         self.apply(self.mbs, 0)
         x0 = self.wheel_x(0.0)[0, self.wheels]
-        r0, v0 = self._rail(x0, 0), self.speed * self._rail(x0, 1)
+        speed = float(motion.velocity(0.0))
+        r0, v0 = self._rail(x0, 0), speed * self._rail(x0, 1)
         # The force the rail must give each wheel at t = 0: its static load, its inertia on the
         # rail's curvature, and its suspension, stretched by y (the bodies start at rest at z = 0).
-        inertia = self.train.wheel_mass * self.speed**2 * self._rail(x0, 2) + self.wheel_damping * v0
+        inertia = self.train.wheel_mass * speed**2 * self._rail(x0, 2) + self.wheel_damping * v0
         y0 = r0.copy()
         for _ in range(4):  # y and the suspension force depend on each other weakly (k_w ≪ contact stiffness)
             force = self.static_loads + inertia + self.wheel_stiffness * y0
@@ -290,11 +294,13 @@ class PenaltyContact:
             return cf
         X, Xd = self.states(keep.size)
         r = self.structure.n
-        x = self.wheel_x(keep * self.dt)[:, self.wheels]  # (n_keep, n)
+        t = keep * self.dt
+        x = self.wheel_x(t)[:, self.wheels]  # (n_keep, n)
+        v = self.kinematics.motion.velocity(t)  # (n_keep,)
         G, Gx = (a.reshape(x.shape + (r,)) for a in self.deck_rows(x))
         delta = self.delta0[:, None] + self._rail(x, 0).T + np.einsum("tnr,rt->nt", G, X[:r]) - X[r:]
-        rate = self.speed * self._rail(x, 1).T + np.einsum("tnr,rt->nt", G, Xd[:r]) - Xd[r:]
+        rate = v * self._rail(x, 1).T + np.einsum("tnr,rt->nt", G, Xd[:r]) - Xd[r:]
         if self.damped:
-            rate = rate + self.speed * np.einsum("tnr,rt->nt", Gx, X[:r])
+            rate = rate + v * np.einsum("tnr,rt->nt", Gx, X[:r])
         cf[self.wheels] = np.asarray(self.law.force(delta, rate), dtype=float)
         return cf

@@ -83,7 +83,8 @@ def reseat_nodes(mesh: Mesh, rows: DeckRows, K: np.ndarray, *, every_node: bool 
 
 
 def pieces(branch: np.ndarray, nodes: np.ndarray, n_elements: int) -> np.ndarray:
-    """The smooth rail piece of each branch (`deck_branch`): -1, 0 … len(nodes), or len(nodes) + 1 past the deck."""
+    """The smooth rail piece of each branch (`fe_frame.fem.deck.DeckPath.branch`): -1, 0 … len(nodes), or
+    len(nodes) + 1 past the deck."""
     p = np.searchsorted(nodes, branch, side="right")
     return np.where(branch < 0, -1, np.where(branch >= n_elements, nodes.size + 1, p))
 
@@ -135,17 +136,16 @@ class Reseater:
         """
         out = np.zeros((4, x.size))
         rows, V = self.rows, self.speed
-        n_e = rows.deck.elements.size
+        on = np.flatnonzero((branch >= 0) & (branch < rows.deck.elements.size))
+        if not on.size:
+            return out
+        # The deck operator (w to its third derivative) of each piece's element, continued to x.
+        pts = rows.deck.points(x[on], derivatives=3, element=branch[on])
         q3 = np.stack(state, axis=1)  # (r, 3): q, q̇, q̈
-        for p in np.flatnonzero((branch >= 0) & (branch < n_e)):  # a few wheels: a loop of small products
+        for i, p in enumerate(on):  # a few wheels: a loop of small products
             e = int(branch[p])
-            L = rows.length[e]
-            t = (x[p] - rows.deck.x_start[e]) / L
-            # (ξ^p)^(d)/L^d for d = 0 … 3, powers p = 0 … 3
-            D = np.array([[1.0, t, t * t, t**3], [0.0, 1.0 / L, 2 * t / L, 3 * t * t / L],
-                          [0.0, 0.0, 2 / L**2, 6 * t / L**2], [0.0, 0.0, 0.0, 6 / L**3]])
             c = rows.element_coords[e]
-            W = D @ (rows.power_basis[e][:, c >= 0] @ q3[c[c >= 0]])  # (4 derivatives, 3 states)
+            W = pts.weights[:, i] @ (rows.local_basis[e][:, c >= 0] @ q3[c[c >= 0]])  # (4 derivatives, 3 states)
             out[0, p] = W[0, 0]
             out[1, p] = W[0, 1] + V * W[1, 0]
             out[2, p] = W[0, 2] + 2 * V * W[1, 1] + V**2 * W[2, 0]

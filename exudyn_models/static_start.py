@@ -22,11 +22,11 @@ from fe_frame.vehicles.train import train_matrices
 
 
 def static_start(mbs: exu.MainSystem, structure: StructureBodies, train: TrainBody, reduced: ReducedModel,
-                 scenario: Scenario, x_lead0: float) -> None:
+                 scenario: Scenario) -> None:
     """Set the initial coordinates of ``structure`` and ``train`` in ``mbs`` to the static state at t = 0
     (zeros when no vehicle wheel is on the deck then); the wheels also get the rail's vertical
     velocity V·(G'u₀ + r') under them. Call before `Assemble` / `AssembleInitializeSystemCoordinates`."""
-    system = CoupledSystem(ReducedStructure(reduced), train_matrices(scenario.train), scenario.speed, x_lead0,
+    system = CoupledSystem(ReducedStructure(reduced), train_matrices(scenario.train), scenario.motion,
                            scenario.irregularity)
     r = reduced.n
     X0 = system.initial_state(0.0)  # (r + n_z,): structure q, then the vehicle bodies z

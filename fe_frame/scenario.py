@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -13,7 +14,8 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint, ContactLaw, Hertz, LinearPenalty
 from fe_frame.track.irregularity import Irregularity
-from fe_frame.vehicles.train import Train
+from fe_frame.vehicles.motion import ConstantSpeed, leave_time, run_duration
+from fe_frame.vehicles.train import Train, train_matrices
 
 #: A run of more steps than this is refused: it would take hours and its histories would
 #: not fit in memory; split it or coarsen the step.
@@ -117,23 +119,39 @@ class Scenario:
         s = self.structure
         return float(sum(s.bay_lengths)) if hasattr(s, "bay_lengths") else float(s.length)
 
+    @cached_property
+    def wheel_s(self) -> np.ndarray:
+        """Positions s of the train's wheels (and moving-force axles) behind its front end [m], shape (n_w,).
+
+        Computed once per scenario (from the train's stacked matrices) and read-only.
+        """
+        s = np.array(train_matrices(self.train).wheel_s, dtype=float)
+        s.flags.writeable = False
+        return s
+
+    @property
+    def train_span(self) -> float:
+        """First to last wheel [m]."""
+        return float(self.wheel_s.max() - self.wheel_s.min())
+
     @property
     def x_lead0(self) -> float:
         """Position of the train's front end (s = 0) at t = 0 [m]."""
-        from fe_frame.vehicles.train import train_matrices
+        return self.entry + float(np.min(self.wheel_s))
 
-        s_first = float(np.min(train_matrices(self.train).wheel_s))
-        return self.entry + s_first
+    @cached_property
+    def motion(self) -> ConstantSpeed:
+        """The train's prescribed motion: its front end at x_lead0 + speed·t (`fe_frame.vehicles.motion`)."""
+        return ConstantSpeed(self.x_lead0, self.speed)
 
     def leave_time(self, deck_length: float) -> float:
         """t at which the last axle leaves the deck [s]."""
-        from fe_frame.vehicles.train import train_matrices
-
-        s = train_matrices(self.train).wheel_s
-        return (deck_length - self.entry + float(s.max() - s.min())) / self.speed
+        return leave_time(self.motion, deck_length, self.entry, self.train_span)
 
     def duration(self, deck_length: float) -> float:
-        return self.t_end if self.t_end is not None else self.leave_time(deck_length) + self.free_vibration
+        """End time of the run [s]: ``t_end``, or `leave_time` + ``free_vibration``."""
+        return run_duration(self.motion, deck_length, self.entry, self.train_span,
+                            free_vibration=self.free_vibration, t_end=self.t_end)
 
 
 def max_step_for_elements(speed: float, min_element: float) -> float:

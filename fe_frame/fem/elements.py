@@ -81,22 +81,35 @@ def to_global(k_local: np.ndarray, T: np.ndarray) -> np.ndarray:
     return T.T @ k_local @ T
 
 
-def hermite(xi: np.ndarray | float, L: np.ndarray | float) -> np.ndarray:
+def hermite(xi: np.ndarray | float, L: np.ndarray | float, derivatives: int = 2) -> np.ndarray:
     """Bending shape functions on (w1, θ1, w2, θ2) and their x-derivatives at ξ = x/L.
 
-    ``xi`` and the element length(s) ``L`` [m] broadcast against each other.
+    ``xi`` and the element length(s) ``L`` [m] broadcast against each other; ξ outside [0, 1]
+    continues the element's cubics.
+
+    Parameters
+    ----------
+    derivatives : {0, 1, 2, 3}
+        Highest x-derivative returned (values only cost a third of values and two derivatives).
 
     Returns
     -------
-    ndarray, shape (3, 4) or (3, n, 4)
-        Rows: N, dN/dx, d²N/dx² (eq. 2.6 with the rotations scaled by L, eq. 2.15).
+    ndarray, shape (derivatives + 1, 4) or (derivatives + 1, n, 4)
+        Rows: N, dN/dx, d²N/dx², d³N/dx³ (eq. 2.6 with the rotations scaled by L, eq. 2.15).
     """
+    if derivatives not in (0, 1, 2, 3):
+        raise ValueError(f"derivatives must be 0, 1, 2 or 3, got {derivatives!r}")
     xi, L = np.broadcast_arrays(np.asarray(xi, dtype=float), np.asarray(L, dtype=float))
-    N = np.stack(
+    rows = [np.stack(
         [1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (-(xi**2) + xi**3)], -1
-    )
-    dN = np.stack(
-        [(-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2], -1
-    )
-    ddN = np.stack([(-6 + 12 * xi) / L**2, (-4 + 6 * xi) / L, (6 - 12 * xi) / L**2, (-2 + 6 * xi) / L], -1)
-    return np.stack([N, dN, ddN])
+    )]
+    if derivatives >= 1:
+        rows.append(np.stack(
+            [(-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2], -1
+        ))
+    if derivatives >= 2:
+        rows.append(np.stack([(-6 + 12 * xi) / L**2, (-4 + 6 * xi) / L, (6 - 12 * xi) / L**2, (-2 + 6 * xi) / L], -1))
+    if derivatives == 3:
+        one = np.ones_like(xi)
+        rows.append(np.stack([12 * one / L**3, 6 * one / L**2, -12 * one / L**3, 6 * one / L**2], -1))
+    return np.stack(rows)

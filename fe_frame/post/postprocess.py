@@ -20,14 +20,14 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import scipy.sparse.linalg as spla
+import scipy.sparse as sp
 
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
-from fe_frame.fem.static import static_deflection
+from fe_frame.fem.static import static_response as static_response_rows
 from fe_frame.results import Result
 from fe_frame.vehicles.models import GRAVITY, BogieCoach
-from fe_frame.vehicles.train import Train, train_matrices
+from fe_frame.vehicles.train import Train, static_axle_loads
 
 # --- magnification ---------------------------------------------------------------------
 
@@ -120,24 +120,17 @@ def bogie_coach_axle_loads(coach: BogieCoach, g: float = GRAVITY) -> tuple[float
 
 
 def train_axle_loads(train: Train, g: float = GRAVITY) -> tuple[np.ndarray, np.ndarray]:
-    """Static axle loads of a train on a level rigid track.
-
-    Returns
-    -------
-    s : ndarray, shape (n_w,)
-        Axle positions behind the train's front end [m].
-    W : ndarray, shape (n_w,)
-        Downward static axle loads [N] (for coaches they equal eq. 5.2–5.3).
-    """
-    tm = train_matrices(train, g)
-    return tm.wheel_s.copy(), tm.static_loads.copy()
+    """Static axle loads (s [m] behind the front, downward W [N]) of a train on a level rigid track,
+    sorted by s: `fe_frame.vehicles.train.static_axle_loads` (for coaches W equals eq. 5.2–5.3)."""
+    return static_axle_loads(train, g)
 
 
 def influence_line(model: StructureModel, point: OutputPoint, x: np.ndarray) -> np.ndarray:
     """Static response at ``point`` to a unit downward force at deck positions ``x``.
 
-    By Maxwell–Betti reciprocity this is the deck deflection under the point's unit
-    "load" rᵀ (r = the point's output row): one sparse solve for all x.
+    `fe_frame.fem.static.static_response` with one unit load case per position: by
+    Maxwell–Betti reciprocity the deck deflection under the point's unit "load" rᵀ (r = the
+    point's output row), one sparse solve for all x.
 
     Parameters
     ----------
@@ -152,15 +145,24 @@ def influence_line(model: StructureModel, point: OutputPoint, x: np.ndarray) -> 
     ndarray, shape (n_x,)
         Response [m/N] (negative: downward for a vertical point under the load).
     """
-    r = np.asarray(model.output_matrix((point,)).toarray()).ravel()
-    g = spla.spsolve(model.system.K.tocsc(), r)
-    return -model.deck.deflection(g, np.asarray(x, dtype=float))
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    unit = sp.identity(x.size, format="csr")
+    return static_response_of(model, x, unit, (point,))[:, 0]
+
+
+def static_response_of(model: StructureModel, x: np.ndarray, loads: np.ndarray | sp.spmatrix,
+                       points: tuple[OutputPoint, ...]) -> np.ndarray:
+    """Static responses [m] at ``points`` of ``model`` to load cases ``loads`` (n_cases, n_x) [N, downward]
+    at deck positions ``x`` (n_x,): `fe_frame.fem.static.static_response`, shape (n_cases, n_points)."""
+    return static_response_rows(model.system, model.deck, x, loads, model.output_matrix(points))
 
 
 def static_response(model: StructureModel, point: OutputPoint, loads: list[tuple[float, float]]) -> float:
     """Static response at ``point`` [m] to downward deck point loads [(x [m], P [N]), ...]."""
-    u = static_deflection(model.system, model.deck, loads)
-    return float((model.output_matrix((point,)) @ u)[0])
+    if not loads:
+        return 0.0
+    x = np.array([p[0] for p in loads], dtype=float)
+    return float(static_response_of(model, x, np.array([[p[1] for p in loads]], dtype=float), (point,))[0, 0])
 
 
 @dataclass(frozen=True)
@@ -205,7 +207,7 @@ def max_static_response(
     g : float
         Gravity [m/s²].
     """
-    s, W = train_axle_loads(train, g)
+    s, W = static_axle_loads(train, g)
     L = model.deck.length
     h = resolution if resolution is not None else 0.1 * model.min_deck_element()
     if h <= 0:
@@ -219,12 +221,11 @@ def max_static_response(
     )
     lead = np.unique(lead[(lead >= s.min()) & (lead <= L + s.max())])
     x = lead[:, None] - s[None, :]  # (n_lead, n_w) axle positions
-    on = (x >= 0.0) & (x <= L)
+    on = model.deck.on_deck(x)
     xs = np.unique(x[on])
-    eta = influence_line(model, point, xs)
-    resp = np.zeros(x.shape)
-    resp[on] = W[np.nonzero(on)[1]] * eta[np.searchsorted(xs, x[on])]
-    total = resp.sum(axis=1)
+    placement, axle = np.nonzero(on)
+    cases = sp.csr_matrix((W[axle], (placement, np.searchsorted(xs, x[on]))), shape=(lead.size, xs.size))
+    total = static_response_of(model, xs, cases, (point,))[:, 0]
     k = int(np.argmax(np.abs(total)))
     on_k = on[k]
     loads = tuple((float(xi), float(w)) for xi, w in zip(x[k][on_k], W[on_k]))

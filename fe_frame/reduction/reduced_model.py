@@ -17,7 +17,7 @@ import scipy.sparse.linalg as spla
 
 from fe_frame.fem.assembly import Assembled, DofMap
 from fe_frame.fem.damping import DampingModel
-from fe_frame.fem.deck import DeckPath
+from fe_frame.fem.deck import DeckPath, DeckPoints
 from fe_frame.fem.modal import Modes, Participation, lowest_eigenpairs
 
 
@@ -55,9 +55,12 @@ class ReducedModel:
         return int(self.M.shape[0])
 
     def deck_rows(self, x: np.ndarray | float) -> np.ndarray:
-        """Rows R with w^(k)(x) = R[k] @ q for k = 0, 1, 2; shape (3, n_points, r)."""
-        d, v = self.deck.shape_rows(x)
-        return np.einsum("kpj,pjr->kpr", v, self.basis[d])
+        """Rows R with w^(k)(x) = R[k] @ q for k = 0, 1, 2 at points x on the deck; shape (3, n_points, r)."""
+        return self.rows(self.deck.points(x, strict=True))
+
+    def rows(self, points: DeckPoints) -> np.ndarray:
+        """The deck operator at ``points`` on the reduced coordinates, shape (n_derivatives, n_points, r)."""
+        return np.einsum("kpj,pjr->kpr", points.weights, self.basis[points.columns])
 
 
 def select_modes(

@@ -3,7 +3,8 @@
 Unknowns X = (u, z): structure DOFs u (full FE or reduced) and the free vehicle DOFs z.
 Each wheel follows the deck: y_i = G_i(t)·u + r(x_i), where G_i holds the deck
 interpolation at the wheel's position x_i(t) = x_lead(t) − s_i (zero off the deck: rigid
-approach track). With ẋ_i = V,
+approach track), both from the one wheel kinematics (`fe_frame.vehicles.wheel_kinematics`)
+of the train's prescribed motion. With ẋ_i = V (a constant speed),
 
     ẏ = G u̇ + V G' u + V r',      ÿ = G ü + 2V G' u̇ + V² G'' u + V² r'',
 
@@ -29,9 +30,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fe_frame.fem.deck import transpose_rows
 from fe_frame.solver.structure_operator import FullStructure, StructureOperator
 from fe_frame.track.irregularity import Irregularity
+from fe_frame.vehicles.motion import ConstantSpeed, TrainMotion, constant_speed
 from fe_frame.vehicles.train import TrainMatrices
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
 
 @dataclass
@@ -56,26 +60,19 @@ class CoupledSystem:
     ----------
     structure : FullStructure or ReducedStructure
     train : TrainMatrices
-    speed : float
-        V [m/s].
-    x_lead0 : float
-        Position of the train's front end (s = 0) at t = 0 [m].
+    motion : TrainMotion
+        The train's prescribed motion (`fe_frame.vehicles.motion`), at a constant speed V.
     irregularity : callable or None
         r(x, derivative) [m]; None for a smooth rail.
     """
 
-    def __init__(
-        self,
-        structure: StructureOperator,
-        train: TrainMatrices,
-        speed: float,
-        x_lead0: float,
-        irregularity: Irregularity | None = None,
-    ) -> None:
+    def __init__(self, structure: StructureOperator, train: TrainMatrices, motion: TrainMotion,
+                 irregularity: Irregularity | None = None) -> None:
         self.s = structure
         self.tr = train
-        self.V = float(speed)
-        self.x_lead0 = float(x_lead0)
+        self.motion = motion
+        self.V = constant_speed(motion, "the coupled system (its convective terms hold V fixed)")
+        self.wheels = WheelKinematics(structure.deck, motion, train.wheel_s)
         self.irr = irregularity
         self.n_s = structure.n
         self.n_z = train.n_z
@@ -83,21 +80,18 @@ class CoupledSystem:
         self._coeffs: tuple[float, float] | None = None
         self.n_column_solves = 0
         self._kin_cache: tuple[float, Kinematics] | None = None
-        self._grid: tuple[float, float, tuple[float, ...]] | None = None
+        self._grid: tuple[float, float, tuple[float, ...], int] | None = None
         self._blocks: dict[float, tuple[int, list[Kinematics]]] = {}
 
     # -- kinematics ---------------------------------------------------------------------
-    #: Time-grid points whose kinematics are computed together (vectorised) ahead of use.
-    KINEMATICS_BLOCK = 256
+    def set_time_grid(self, t0: float, dt: float, phases: tuple[float, ...], n_steps: int) -> None:
+        """Announce that kinematics will be asked at t0 + (k + phase)·dt, k = 0 … ``n_steps``.
 
-    def set_time_grid(self, t0: float, dt: float, phases: tuple[float, ...] = (0.0,)) -> None:
-        """Announce that kinematics will be asked at t0 + (k + phase)·dt, k = 0, 1, …
-
-        They are then computed in vectorised blocks of `KINEMATICS_BLOCK` times, which
-        removes most of the per-step Python cost of locating wheels and evaluating rows.
-        Any other time still works (computed on its own).
+        They are then computed in vectorised blocks of steps (`block_length`), which removes
+        most of the per-step Python cost of locating wheels and evaluating rows. Any other
+        time still works (computed on its own).
         """
-        self._grid = (float(t0), float(dt), tuple(float(p) for p in phases))
+        self._grid = (float(t0), float(dt), tuple(float(p) for p in phases), int(n_steps))
         self._blocks = {}
 
     def kinematics(self, t: float) -> Kinematics:
@@ -113,7 +107,7 @@ class CoupledSystem:
     def _from_grid(self, t: float) -> Kinematics | None:
         if self._grid is None:
             return None
-        t0, dt, phases = self._grid
+        t0, dt, phases, n_steps = self._grid
         for ph in phases:
             kf = (t - t0) / dt - ph
             k = int(round(kf))
@@ -121,7 +115,10 @@ class CoupledSystem:
                 continue
             start, block = self._blocks.get(ph, (0, []))
             if not start <= k < start + len(block):
-                times = t0 + (k + ph + np.arange(self.KINEMATICS_BLOCK)) * dt
+                # Per wheel: 4 numbers (3 derivatives, an index) per row entry, and r, r', r'', x.
+                per_wheel = 4 * self.n_s + 4 if self.s.dense else 20
+                size = block_length(max(n_steps + 1 - k, 1), self.tr.n_w * per_wheel)
+                times = t0 + (k + ph + np.arange(size)) * dt
                 block = self._kinematics_many(times)
                 start = k
                 self._blocks[ph] = (start, block)
@@ -130,11 +127,10 @@ class CoupledSystem:
 
     def _kinematics_many(self, times: np.ndarray) -> list[Kinematics]:
         """Kinematics at each of ``times`` (n_t,), computed in one vectorised pass."""
-        x = self.x_lead0 + self.V * times[:, None] - self.tr.wheel_s[None, :]  # (n_t, n_w)
-        on = self.s.deck.on_deck(x)
-        counts = on.sum(1)
-        if counts.any():
-            idx_all, G_all = self.s.deck_rows(x[on])  # rows in time-major order
+        blk = self.wheels.block(times)
+        x, on, counts = blk.x, blk.on, blk.counts
+        if blk.step.size:
+            idx_all, G_all = self.s.deck_rows(blk.points)  # rows in time-major order
         else:
             idx_all, G_all = np.zeros((0, 4), dtype=int), np.zeros((3, 0, 4))
         if self.irr is None:
@@ -154,7 +150,7 @@ class CoupledSystem:
 
     def _gt(self, kin: Kinematics, w: np.ndarray) -> np.ndarray:
         """Gᵀ w for on-deck wheel forces w (p,), shape (n_s,)."""
-        return np.bincount(kin.idx.ravel(), weights=(kin.G[0] * w[:, None]).ravel(), minlength=self.n_s)
+        return transpose_rows(kin.idx, kin.G[0], w, self.n_s)
 
     def wheel_motion(self, kin: Kinematics, u, v, a=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # noqa: ANN001
         """(y, ẏ, ÿ) of every wheel, each (n_w,), from the structure state (u, v, a); a = None: ü = 0."""
@@ -383,7 +379,7 @@ class CoupledSystem:
         below the static load and unresolved stiff modes ring. Solved with V = 0: A = K of the
         coupled system (no inertia, no convective terms).
         """
-        at_rest = CoupledSystem(self.s, self.tr, 0.0, self.x_lead0 + self.V * t, self.irr)
+        at_rest = CoupledSystem(self.s, self.tr, ConstantSpeed(float(self.motion.position(t)), 0.0), self.irr)
         at_rest.set_coefficients(0.0, 1.0, cm=0.0)
         zero = np.zeros(self.n)
         return at_rest.solve(0.0, at_rest.residual(0.0, zero, zero))

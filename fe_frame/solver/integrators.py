@@ -92,7 +92,7 @@ class Newmark(_ImplicitSolver):
     def _setup(self) -> None:
         self.system.set_coefficients(self.gamma * self.dt, self.beta * self.dt**2)
         if hasattr(self.system, "set_time_grid"):
-            self.system.set_time_grid(self.t0, self.dt, (0.0,))
+            self.system.set_time_grid(self.t0, self.dt, (0.0,), self.n_total)
 
     def _advance(self) -> None:
         h, b, g = self.dt, self.beta, self.gamma
@@ -125,7 +125,7 @@ class WilsonTheta(_ImplicitSolver):
         self.system.set_coefficients(tau / 2.0, tau**2 / 6.0)
         if hasattr(self.system, "set_time_grid"):
             # equilibrium at t + θΔt, states recorded at the step ends
-            self.system.set_time_grid(self.t0, self.dt, (0.0, self.theta % 1.0))
+            self.system.set_time_grid(self.t0, self.dt, (0.0, self.theta % 1.0), self.n_total)
 
     def _advance(self) -> None:
         h, th = self.dt, self.theta

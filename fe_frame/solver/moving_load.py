@@ -3,7 +3,8 @@
 A moving force carries no mass, so the structure stays linear and time invariant and each
 kept mode is an independent oscillator q̈_n + 2ζ_nω_n q̇_n + ω_n² q_n = φ_nᵀ F(t) with
 F(t) = −Σ_a P_a N(x_a(t))ᵀ, the consistent load of the axles on the deck (downward P_a,
-shape functions N of the deck element under axle a, x_a = x_lead0 + V·t − s_a). The
+shape functions N of the deck element under axle a at x_a(t) = x_lead(t) − s_a: the moving
+axle loads of `fe_frame.vehicles.wheel_kinematics.axle_loads`). The
 oscillators are integrated by `fe_frame.solver.modal_recursion.ModalRecursion` (exact for
 the load linear between samples; no period error, no stability limit).
 
@@ -35,6 +36,9 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.post.filters import lowpass
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.solver.modal_recursion import ModalRecursion
+from fe_frame.solver.time_grid import step_times
+from fe_frame.vehicles.motion import TrainMotion
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics, axle_loads
 
 #: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the
 #: damping counts as coupling the modes (Rayleigh and modal damping leave ~1e-14 round-off).
@@ -123,11 +127,6 @@ class MovingLoadModel:
         self.deck = deck
         free = deck.dofs[deck.dofs >= 0]
         self.deck_dofs = np.unique(free)  # (n_dd,) free DOFs the axles load
-        loc = np.searchsorted(self.deck_dofs, np.where(deck.dofs >= 0, deck.dofs, self.deck_dofs[0]))
-        self._loc = np.where(deck.dofs >= 0, loc, -1)  # (n_el, 4) into deck_dofs, −1: fixed
-        self._free = (self._loc >= 0).astype(float)
-        self._loc_free = np.maximum(self._loc, 0)
-        self._le = np.diff(deck.x_start)
         self.basis_deck = np.asarray(reduced.basis[self.deck_dofs])  # (n_dd, r)
         R = model.output_matrix(self.outputs)
         self.rows = np.asarray(R @ reduced.basis)  # (n_p, r)
@@ -151,47 +150,14 @@ class MovingLoadModel:
         return rec
 
     # -- loads ------------------------------------------------------------------------------
-    def deck_loads(self, axles: AxleSet, speed: float, x_lead0: float, n_t: int, dt: float) -> sp.csr_matrix:
-        """Consistent deck-DOF loads F(t_k) [N] of ``axles`` at ``speed`` [m/s], sparse, shape (n_t, n_dd).
+    def deck_loads(self, axles: AxleSet, motion: TrainMotion, n_t: int, dt: float) -> sp.csr_matrix:
+        """Consistent loads F(t_k) [N] of ``axles`` moving by ``motion`` at t_k = k·dt, sparse, shape (n_t, n_free).
 
-        Axle a is at x = x_lead0 + V·k·dt − s_a; it loads the deck while 0 ≤ x ≤ L (the
-        tolerance of `DeckPath.on_deck`, as the reference back end), upward positive. Row k
-        holds the 4 shape-function weights of every axle on the deck at t_k, so a product
-        with it costs 4 × (axles on the deck) per step, not the deck's DOF count.
+        `fe_frame.vehicles.wheel_kinematics.axle_loads`: row k holds the 4 shape-function
+        weights of every axle on the deck at t_k, so a product with it costs 4 × (axles on the
+        deck) per step, not the deck's DOF count.
         """
-        L, V = self.deck.length, float(speed)
-        order = np.argsort(axles.s, kind="stable")
-        s, P = axles.s[order], axles.loads[order]
-        # Axles on the deck at t_k are a contiguous run of the sorted ones: 0 ≤ x0 + V·t − s ≤ L,
-        # widened by one position of slack on each side; `on_deck` decides at its tolerance.
-        front = x_lead0 + V * dt * np.arange(n_t)
-        tol = 1e-6 * max(L, 1.0)
-        a0 = np.searchsorted(s, front - L - tol, side="left")
-        a1 = np.searchsorted(s, front + tol, side="right")
-        counts = a1 - a0
-        total = int(counts.sum())
-        k = np.repeat(np.arange(n_t), counts)
-        a = np.repeat(a0 - (np.cumsum(counts) - counts), counts) + np.arange(total)
-        x = front[k] - s[a]
-        # An axle in the slack but off the deck weighs 0; its clipped position keeps the indices valid.
-        mP = np.where(self.deck.on_deck(x), -P[a], 0.0)  # downward force on an upward-positive deck
-        xo = np.clip(x, 0.0, L)
-        e = np.clip(np.searchsorted(self.deck.x_start, xo, side="right") - 1, 0, self._le.size - 1)
-        le = self._le[e]
-        xi = (xo - self.deck.x_start[e]) / le
-        # Hermite functions of `fe_frame.fem.elements.hermite` (values only: the derivatives
-        # it also returns are not needed and would triple the cost of this, the hot loop).
-        xi2 = xi * xi
-        xi3 = xi2 * xi
-        h3 = 3 * xi2 - 2 * xi3
-        mP = mP[:, None] * self._free[e]  # (total, 4): 0 at fixed DOFs
-        w = np.empty((total, 4))
-        w[:, 0] = mP[:, 0] * (1 - h3)
-        w[:, 1] = mP[:, 1] * le * (xi - 2 * xi2 + xi3)
-        w[:, 2] = mP[:, 2] * h3
-        w[:, 3] = mP[:, 3] * le * (xi3 - xi2)
-        indptr = np.concatenate([[0], np.cumsum(4 * counts)])
-        return sp.csr_matrix((w.ravel(), self._loc_free[e].ravel(), indptr), shape=(n_t, self.deck_dofs.size))
+        return axle_loads(WheelKinematics(self.deck, motion, axles.s), axles.loads, step_times(n_t - 1, dt))
 
     # -- runs -------------------------------------------------------------------------------
     def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float, *,
@@ -203,9 +169,9 @@ class MovingLoadModel:
 
         Parameters
         ----------
-        runs : sequence of (AxleSet, speed [m/s], x_lead0 [m], n_t)
-            Each run: its axles, speed, front-end position at t = 0 and number of samples
-            t_k = k·dt, k < n_t.
+        runs : sequence of (AxleSet, TrainMotion, n_t)
+            Each run: its axles, the train's motion (`fe_frame.vehicles.motion`) and number of
+            samples t_k = k·dt, k < n_t.
         dt : float
             Step [s].
         f_cut : float, optional
@@ -236,20 +202,22 @@ class MovingLoadModel:
         rows_f, rows_u, rows_v, rows_a = (self.rows[k] for k in (filt, iu, iv, ia))
         n_u = iu.size if self.static_correction else 0
         # Modal loads and the displacement points' static corrections from the deck-DOF loads in one product.
-        T = np.hstack([self.basis_deck, self.residual[iu].T]) if n_u else self.basis_deck  # (n_dd, r + n_u)
-        order = np.argsort([run[3] for run in runs], kind="stable")[::-1]
+        T_deck = np.hstack([self.basis_deck, self.residual[iu].T]) if n_u else self.basis_deck  # (n_dd, r + n_u)
+        T = np.zeros((self.deck.n_free, T_deck.shape[1]))  # zero rows off the deck: loads act on deck DOFs only
+        T[self.deck_dofs] = T_deck
+        order = np.argsort([run[2] for run in runs], kind="stable")[::-1]
         per_sample = 5 * r + n_u + iu.size + iv.size + ia.size
         i = 0
         while i < order.size:
-            n_max = int(runs[order[i]][3])
+            n_max = int(runs[order[i]][2])
             size = max(1, min(order.size - i, BATCH_FLOATS // max(per_sample * n_max, 1)))
             batch = order[i:i + size]
             p = np.zeros((size, r, n_max))
             corr = np.zeros((size, n_u, n_max)) if n_u else None
             for b, j in enumerate(batch):
-                axles, V, x0, n_t = runs[j]
+                axles, motion, n_t = runs[j]
                 n_t = int(n_t)
-                PS = (self.deck_loads(axles, V, x0, n_t, dt) @ T).T  # (r + n_u, n_t)
+                PS = (self.deck_loads(axles, motion, n_t, dt) @ T).T  # (r + n_u, n_t)
                 p[b, :, :n_t] = PS[:r]
                 if n_u:
                     corr[b, :, :n_t] = PS[r:]
@@ -261,7 +229,7 @@ class MovingLoadModel:
             v = rows_v @ qd if iv.size else np.zeros((size, 0, n_max))
             a = rows_a @ qdd if ia.size else np.zeros((size, 0, n_max))
             for b, j in enumerate(batch):
-                n_t = int(runs[j][3])
+                n_t = int(runs[j][2])
                 a_f = None
                 if f_cut is not None:
                     if rows_f.shape[0] > r:

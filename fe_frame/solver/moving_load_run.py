@@ -30,8 +30,10 @@ from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
-from fe_frame.solver.time_grid import step_count
-from fe_frame.vehicles.train import Train, TrainMatrices, train_matrices
+from fe_frame.solver.time_grid import sample_times, step_count
+from fe_frame.vehicles.motion import ConstantSpeed, run_duration
+from fe_frame.vehicles.train import Train, TrainMatrices, static_axle_loads, train_matrices
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics
 
 #: The name of this back end in metadata and on the command line.
 BACKEND = "modal"
@@ -43,9 +45,9 @@ def is_moving_force_train(train: Train | TrainMatrices) -> bool:
     return tm.n_z == 0 and not (np.any(tm.m_w) or np.any(tm.c_w) or np.any(tm.k_w))
 
 
-def not_applicable_reason(scenario: Scenario) -> str | None:
-    """Why the fast path cannot run ``scenario`` (None when it can)."""
-    tm = train_matrices(scenario.train)
+def not_applicable_reason(scenario: Scenario, train: TrainMatrices | None = None) -> str | None:
+    """Why the fast path cannot run ``scenario`` (None when it can); ``train``: its train's matrices, if at hand."""
+    tm = train_matrices(scenario.train) if train is None else train
     if not is_moving_force_train(tm):
         kinds = sorted({type(v).__name__ for v in scenario.train.vehicles})
         return (f"scenario {scenario.name!r}: the modal fast path needs a train of moving forces only (no mass, "
@@ -54,9 +56,8 @@ def not_applicable_reason(scenario: Scenario) -> str | None:
 
 
 def axle_set(train: Train | TrainMatrices) -> AxleSet:
-    """The axles (positions behind the front [m], downward loads [N]) of a moving-force train."""
-    tm = train if isinstance(train, TrainMatrices) else train_matrices(train)
-    return AxleSet(tm.wheel_s, tm.static_loads)
+    """The axles (positions behind the front [m], downward loads [N]) of a moving-force train (`static_axle_loads`)."""
+    return AxleSet(*static_axle_loads(train))
 
 
 def modal_model(
@@ -108,7 +109,8 @@ def run_moving_load(
         If the train has mass or springs (`not_applicable_reason`) or the damping couples modes.
     """
     t_wall = time.perf_counter()
-    reason = not_applicable_reason(scenario)
+    tm = train_matrices(scenario.train)
+    reason = not_applicable_reason(scenario, tm)
     if reason is not None:
         raise ValueError(reason)
     info: dict = {}
@@ -116,12 +118,11 @@ def run_moving_load(
         if model is None:
             model = StructureModel.build(scenario.structure, scenario.damping)
         modal, info = modal_model(scenario, model, reduced, static_correction=static_correction)
-    tm = train_matrices(scenario.train)
     L = modal.deck.length
-    n_t = step_count(scenario.duration(L), scenario.dt) + 1
-    t = np.arange(n_t) * scenario.dt
-    _, u, v, a, _ = next(modal.histories([(axle_set(tm), scenario.speed, scenario.x_lead0, n_t)], scenario.dt))
-    wheel_x = scenario.x_lead0 - tm.wheel_s[:, None] + scenario.speed * t[None, :]
+    t = sample_times(scenario.duration(L), scenario.dt)
+    n_t = t.size
+    _, u, v, a, _ = next(modal.histories([(axle_set(tm), scenario.motion, n_t)], scenario.dt))
+    wheel_x = WheelKinematics(modal.deck, scenario.motion, tm.wheel_s).positions(t).T
     empty = np.zeros((0, n_t))
     return Result(
         t=t, point_names=tuple(p.name for p in scenario.outputs), displacement=u, velocity=v, acceleration=a,
@@ -201,15 +202,16 @@ def sweep_peaks(
     runs, where = [], []
     for i, ax in enumerate(trains):
         for j, V in enumerate(speeds):
-            t_end = (L - entry + ax.length) / V + free_vibration
-            runs.append((ax, float(V), entry + float(ax.s.min()), step_count(t_end, dt) + 1))
+            motion = ConstantSpeed(entry + float(ax.s.min()), float(V))  # the first axle at ``entry`` at t = 0
+            t_end = run_duration(motion, L, entry, ax.length, free_vibration=free_vibration)
+            runs.append((ax, motion, step_count(t_end, dt) + 1))
             where.append((i, j))
     n_w = min(int(workers), os.cpu_count() or 1, len(runs))
     if n_w <= 1:
         peaks = _run_peaks(modal, runs, dt, f_cut, pts)
     else:
         # Interleaved by length, so every process gets as many long runs as short ones.
-        order = np.argsort([run[3] for run in runs], kind="stable")
+        order = np.argsort([run[2] for run in runs], kind="stable")
         shares = [order[w::n_w] for w in range(n_w)]
         peaks = np.full((4, len(runs), n_p), np.nan)
         with ProcessPoolExecutor(max_workers=n_w, initializer=_init_worker, initargs=(modal,)) as pool:
@@ -222,7 +224,7 @@ def sweep_peaks(
     for arr, pk in zip((u, v, a, a_f), peaks):
         arr[ij] = pk
     steps = np.zeros(shape[:2], dtype=int)
-    steps[ij] = [run[3] - 1 for run in runs]
+    steps[ij] = [run[2] - 1 for run in runs]
     return SweepPeaks(u, v, a, a_f, steps)
 
 

@@ -66,7 +66,7 @@ def run_reference(
         op = FullStructure(model.system.M, model.system.K, model.damping, model.deck)
         basis = None
     tm = train_matrices(scenario.train)
-    system = CoupledSystem(op, tm, scenario.speed, scenario.x_lead0, scenario.irregularity)
+    system = CoupledSystem(op, tm, scenario.motion, scenario.irregularity)
     t_end = scenario.duration(model.deck.length)
     n = system.n
     # Vehicle wheels on the deck at t = 0 start on its static deflection (CoupledSystem.initial_state).

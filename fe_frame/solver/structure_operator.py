@@ -1,8 +1,9 @@
 """The structure side of a coupled run: full FE (sparse) or reduced (dense), one interface.
 
-Both expose deck interpolation as row blocks: for points x, ``idx`` (p, k) and ``vals``
-(3, p, k) with w^(d)(x_i) = Σ_k vals[d, i, k]·u[idx[i, k]]. For the full FE model k = 4
-(the element's u_y, θ at both nodes); for a reduced model k = r and idx = 0..r-1.
+Both expose the deck operator at points (`fe_frame.fem.deck.DeckPoints`) as row blocks
+``idx`` (p, k) and ``vals`` (3, p, k) with w^(d)(x_i) = Σ_k vals[d, i, k]·u[idx[i, k]]. For the
+full FE model k = 4 (the element's u_y, θ at both nodes); for a reduced model k = r and
+idx = 0..r-1.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from scipy.linalg.lapack import dpbtrs
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from fe_frame.fem.damping import DampingModel
-from fe_frame.fem.deck import DeckPath
+from fe_frame.fem.deck import DeckPath, DeckPoints
 from fe_frame.reduction.reduced_model import ReducedModel
 
 
@@ -35,8 +36,8 @@ class FullStructure:
     def n(self) -> int:
         return int(self.M.shape[0])
 
-    def deck_rows(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return self.deck.shape_rows(x)
+    def deck_rows(self, points: DeckPoints) -> tuple[np.ndarray, np.ndarray]:
+        return points.columns, points.weights
 
     def __post_init__(self) -> None:
         d = self.damping
@@ -160,8 +161,8 @@ class ReducedStructure:
     def deck(self) -> DeckPath:
         return self.model.deck
 
-    def deck_rows(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        vals = self.model.deck_rows(x)
+    def deck_rows(self, points: DeckPoints) -> tuple[np.ndarray, np.ndarray]:
+        vals = self.model.rows(points)
         idx = np.broadcast_to(np.arange(self.n), vals.shape[1:])
         return idx, vals
 

@@ -18,6 +18,11 @@ def step_count(t_end: float, dt: float) -> int:
     return n
 
 
+def step_times(n_steps: int, dt: float, every: int = 1) -> np.ndarray:
+    """The times k·dt [s] of every ``every``-th step k = 0 … ``n_steps``, shape (n_steps // every + 1,)."""
+    return np.arange(0, int(n_steps) + 1, int(every)) * dt
+
+
 def sample_times(t_end: float, dt: float) -> np.ndarray:
     """The sample times n·dt [s], n = 0 … `step_count`, shape (n_steps + 1,)."""
-    return np.arange(step_count(t_end, dt) + 1) * dt
+    return step_times(step_count(t_end, dt), dt)

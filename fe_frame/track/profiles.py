@@ -117,13 +117,14 @@ def random_profile(
 
 
 def wheel_path(scenario) -> tuple[float, float]:  # noqa: ANN001 (Scenario: imported lazily, module stays light)
-    """[x_min, x_max] [m] covered by every wheel of ``scenario`` from t = 0 to its end time."""
-    from fe_frame.vehicles.train import train_matrices
+    """[x_min, x_max] [m] covered by every wheel of ``scenario`` from t = 0 to its end time.
 
-    s = train_matrices(scenario.train).wheel_s
-    t_end = scenario.duration(scenario.deck_length())
-    x_lead0 = scenario.x_lead0
-    return float(x_lead0 - s.max()), float(x_lead0 + scenario.speed * t_end - s.min())
+    The front end never moves backwards (`fe_frame.vehicles.motion`): its path runs from its
+    position at t = 0 to that at the end.
+    """
+    s = scenario.wheel_s
+    start, end = scenario.motion.position(np.array([0.0, scenario.duration(scenario.deck_length())]))
+    return float(start - s.max()), float(end - s.min())
 
 
 def random_profile_for(scenario, spectrum: Spectrum, *, seed: int, dx: float | None = None) -> RandomProfile:  # noqa: ANN001

@@ -26,10 +26,8 @@ identical loads at identical positions.
 
 from __future__ import annotations
 
-import numpy as np
-
 from fe_frame.vehicles.models import BogieCoach
-from fe_frame.vehicles.train import Train, train_matrices
+from fe_frame.vehicles.train import Train, static_axle_loads
 
 # --- ICE 3 / AVE S-103 (Goicolea 2014, via TTB-2D) -----------------------------------------
 # Bogie centres 17.375 m apart (Body.L), bogie axle base 2.5 m (Bogie.L), 7.4/2 = 3.7 m from
@@ -74,13 +72,6 @@ def axle_load_train(train: Train) -> Train:
     """The same train as moving forces: each wheelset's static load at its position."""
     s, P = static_axle_loads(train)
     return Train.moving_forces(P, positions=s - s.min())
-
-
-def static_axle_loads(train: Train) -> tuple[np.ndarray, np.ndarray]:
-    """(s [m] behind the train's front, P [N] downward), each of shape (n_axles,), sorted by s."""
-    tm = train_matrices(train)
-    order = np.argsort(tm.wheel_s, kind="stable")
-    return tm.wheel_s[order].copy(), tm.static_loads[order].copy()
 
 
 def real_trains() -> dict[str, Train]:

@@ -195,3 +195,20 @@ def train_matrices(train: Train, g: float = GRAVITY) -> TrainMatrices:
         z_car=np.asarray(z_car, dtype=int), wheel_car=np.asarray(w_car, dtype=int),
         z_is_translation=np.asarray(z_tr, dtype=bool),
     )
+
+
+def static_axle_loads(train: Train | TrainMatrices, g: float = GRAVITY) -> tuple[np.ndarray, np.ndarray]:
+    """Static axle loads of a train on a level rigid track, sorted by position (stable).
+
+    ``g`` [m/s²] applies to a `Train` (a `TrainMatrices` carries its own loads).
+
+    Returns
+    -------
+    s : ndarray, shape (n_w,)
+        Wheel (or moving-force axle) positions behind the train's front end [m].
+    W : ndarray, shape (n_w,)
+        Downward static loads [N] (for coaches they equal thesis eq. 5.2–5.3).
+    """
+    tm = train if isinstance(train, TrainMatrices) else train_matrices(train, g)
+    order = np.argsort(tm.wheel_s, kind="stable")
+    return tm.wheel_s[order].copy(), tm.static_loads[order].copy()

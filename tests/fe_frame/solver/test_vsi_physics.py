@@ -41,6 +41,7 @@ from fe_frame.solver.integrators import INTEGRATORS
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
 from fe_frame.structure.library import NEVES_SECTION, small_frame
 from fe_frame.vehicles.models import GRAVITY
+from fe_frame.vehicles.motion import ConstantSpeed
 from fe_frame.vehicles.train import TrainMatrices, train_matrices
 
 L = 25.0
@@ -165,7 +166,7 @@ def test_sparse_woodbury_solve_equals_dense_solve(beam_model, damping, integrato
     mid = model.output_matrix(MID)
     hist = []
     for op, R in zip(ops, (mid, mid @ every_mode.basis)):
-        system = CoupledSystem(op, train, 40.0, float(train.wheel_s.min()), irr)
+        system = CoupledSystem(op, train, ConstantSpeed(float(train.wheel_s.min()), 40.0), irr)
         solver = INTEGRATORS[integrator](system, 0.0, np.zeros(system.n), np.zeros(system.n), 1.5, 2e-3)
         h = []
         while solver.status == "running":
@@ -186,13 +187,13 @@ def _drive(model: StructureModel, train: Train, speed: float, dt: float, t_end: 
     tm = train_matrices(train)
     op = FullStructure(model.system.M, model.system.K, model.damping, model.deck)
     x0 = float(tm.wheel_s.min())  # the first axle at x = 0 at t = 0
-    system = CoupledSystem(op, tm, speed, x0, irregularity)
+    system = CoupledSystem(op, tm, ConstantSpeed(x0, speed), irregularity)
     solver = INTEGRATORS["newmark"](system, 0.0, np.zeros(system.n), np.zeros(system.n), t_end, dt)
     states = [(solver.t, solver.X.copy(), solver.Xd.copy(), solver.Xdd.copy())]
     while solver.status == "running":
         assert solver.step() is None
         states.append((solver.t, solver.X.copy(), solver.Xd.copy(), solver.Xdd.copy()))
-    evaluator = CoupledSystem(op, tm, speed, x0, irregularity)
+    evaluator = CoupledSystem(op, tm, ConstantSpeed(x0, speed), irregularity)
     evaluator.set_coefficients(0.0, 0.0)  # solve() then returns Ẍ from M(t)Ẍ = f − CẊ − KX
     return evaluator, tm, states
 
