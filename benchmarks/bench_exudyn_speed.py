@@ -54,10 +54,12 @@ from fe_frame.reduction.reduced_model import modal_reduction
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
+from fe_frame.solver.time_grid import step_times
 from fe_frame.structure.frames import PlaneFrame
 from fe_frame.structure.library import VIADUCT_SECTION, structure_by_name
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.train import Train, train_matrices
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics
 
 SPEED = 50.0  # m/s
 DAMPING = Rayleigh(0.02)
@@ -103,11 +105,9 @@ def bare_run(sc: Scenario, model: StructureModel, n_modes: int, n: int, n_unknow
     mq = mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=nq))
     mw = mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=nwn))
     # Rows of every step before the run: G(x_i(t_k)) on the deck, 0 off it.
-    t = np.arange(n + 1) * sc.dt
-    x = sc.x_lead0 + sc.speed * t[:, None] - tm.wheel_s[None, :]
-    on = model.deck.on_deck(x)
-    G = np.zeros(x.shape + (r,))
-    G[on] = red.deck_rows(x[on])[0]
+    wheels = WheelKinematics(model.deck, sc.motion, tm.wheel_s).block(step_times(n, sc.dt), derivatives=0)
+    G = np.zeros(wheels.x.shape + (r,))
+    G[wheels.on] = red.rows(wheels.points)[0]
     con = mbs.AddObject(eii.ObjectConnectorCoordinateVector(markerNumbers=[mq, mw], scalingMarker0=G[0],
                                                             scalingMarker1=np.eye(nw), offset=np.zeros(nw)))
     dt = sc.dt

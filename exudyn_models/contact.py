@@ -209,18 +209,24 @@ class ConstraintContact:
         wheels = self.kinematics.block(k * self.dt, derivatives=0)
         x, branch, on = wheels.x, wheels.branch, wheels.on  # (n_k, n_c)
         piece = pieces(branch, self.reseat_at, self.rows.deck.elements.size)
-        change = np.zeros_like(branch, dtype=bool)
-        change[1:] = piece[1:] != piece[:-1]
+        # Re-seats: where a wheel's rail piece changes, and every wheel in the first step, each from its
+        # position one step before; the deck weights of both pieces there are computed here, ahead.
+        event = np.zeros_like(branch, dtype=bool)
+        event[1:] = (piece[1:] != piece[:-1]) | (k[1:, None] == 1)
+        row, wheel = np.nonzero(event)
+        x_old, b_old, b_new = x[row - 1, wheel], branch[row - 1, wheel], branch[row, wheel]
+        self._reseats = (wheel, x_old, b_old, b_new, self.reseater.weights(x_old, b_new),
+                         self.reseater.weights(x_old, b_old))
         rows = np.zeros(x.shape + (self.rows.n_loc,))
         rows[wheels.step, wheels.wheel] = self.rows.values(wheels.points)
-        if block > 0:  # row 0 is the previous block's last step
-            self._prev_block_end = (x[0], branch[0])
-            x, branch, on, change, rows = x[1:], branch[1:], on[1:], change[1:], rows[1:]
+        first = 1 if block > 0 else 0  # row 0 is the previous block's last step
+        x, branch, on, rows = x[first:], branch[first:], on[first:], rows[first:]
+        # Steps j of the block hold re-seats _reseats[...][start[j]:start[j + 1]].
+        self._reseat_start = np.searchsorted(row - first, np.arange(x.shape[0] + 1)).tolist()
         self._block = block
-        self._x, self._branch, self._on, self._change = x, branch, on, change
+        self._x, self._branch, self._on = x, branch, on
         # Python lists: the per-step tests in `apply` are then list look-ups, not numpy calls.
         self._on_any = np.any(on, axis=1).tolist()
-        self._change_any = np.any(change, axis=1).tolist()
         self._body = self.element_body[np.clip(branch, 0, self.element_body.size - 1)]
         if self.structure.n_bodies > 1 and not self.per_body:
             # Local rows to the carrier's order (a padding -1 goes to a dropped last column).
@@ -339,13 +345,11 @@ class ConstraintContact:
         if self._several:
             self._record_lambda()
         self._write(j)
-        if self._change_any[j] or k == 1:
-            if j > 0:
-                x_old, b_old = self._x[j - 1], self._branch[j - 1]
-            else:
-                x_old, b_old = self._prev_block_end
-            change = np.arange(self.n_c) if k == 1 else np.flatnonzero(self._change[j])
-            self.reseater.apply(mbs, change, x_old[change], b_old[change], self._branch[j][change], first=k == 1)
+        a, b = self._reseat_start[j], self._reseat_start[j + 1]
+        if b > a:
+            wheel, x_old, b_old, b_new, w_new, w_old = self._reseats
+            self.reseater.apply(mbs, wheel[a:b], x_old[a:b], b_old[a:b], b_new[a:b], first=k == 1,
+                                weights=(w_new[:, a:b], w_old[:, a:b]))
 
     def _record_lambda(self) -> None:
         lam = np.asarray(self.mbs.systemData.GetAECoordinates(configuration=exu.ConfigurationType.Current))

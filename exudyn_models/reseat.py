@@ -123,7 +123,20 @@ class Reseater:
             return np.zeros_like(x)
         return np.asarray(self.irregularity(x, derivative), dtype=float)
 
-    def deck_part(self, x: np.ndarray, branch: np.ndarray, state: tuple[np.ndarray, ...]) -> np.ndarray:
+    def weights(self, x: np.ndarray, branch: np.ndarray) -> np.ndarray:
+        """The deck operator's weights of w … w⁽³⁾ of rail piece ``branch`` at x, shape (4, n, 4).
+
+        The cubic of deck element ``branch`` continued to x; zero off the deck. The contact model
+        computes them in blocks of steps ahead of the solver, so a re-seat costs no deck look-up.
+        """
+        out = np.zeros((4, x.size, 4))
+        on = np.flatnonzero((branch >= 0) & (branch < self.rows.deck.elements.size))
+        if on.size:
+            out[:, on] = self.rows.deck.points(x[on], derivatives=3, element=branch[on]).weights
+        return out
+
+    def deck_part(self, x: np.ndarray, branch: np.ndarray, state: tuple[np.ndarray, ...],
+                  weights: np.ndarray | None = None) -> np.ndarray:
         """Deck part of the prescribed wheel motion on rail piece ``branch`` at x, shape (4, n).
 
         Rows (y, ẏ, ÿ, y⃛) = (G q, G q̇ + V G' q, G q̈ + 2V G' q̇ + V² G'' q,
@@ -132,20 +145,18 @@ class Reseater:
         whole reduced model. The G q⃛ part of y⃛ is left out: q⃛ is not in the state, and
         estimating it from the modes' algorithmic lead (a − q̈)/((α_m − α_f)·h) amplified their
         ringing 2·10⁴ times (contact force of cars on the cracked frame 0.39 % of its peak off
-        the reference instead of 0.011 %); where pieces meet, G q⃛ hardly jumps.
+        the reference instead of 0.011 %); where pieces meet, G q⃛ hardly jumps. ``weights``: those of
+        `weights` at (x, branch), if already at hand.
         """
         out = np.zeros((4, x.size))
         rows, V = self.rows, self.speed
-        on = np.flatnonzero((branch >= 0) & (branch < rows.deck.elements.size))
-        if not on.size:
-            return out
-        # The deck operator (w to its third derivative) of each piece's element, continued to x.
-        pts = rows.deck.points(x[on], derivatives=3, element=branch[on])
+        if weights is None:
+            weights = self.weights(x, branch)
         q3 = np.stack(state, axis=1)  # (r, 3): q, q̇, q̈
-        for i, p in enumerate(on):  # a few wheels: a loop of small products
+        for p in np.flatnonzero((branch >= 0) & (branch < rows.deck.elements.size)):  # a few wheels: small products
             e = int(branch[p])
             c = rows.element_coords[e]
-            W = pts.weights[:, i] @ (rows.local_basis[e][:, c >= 0] @ q3[c[c >= 0]])  # (4 derivatives, 3 states)
+            W = weights[:, p] @ (rows.local_basis[e][:, c >= 0] @ q3[c[c >= 0]])  # (4 derivatives, 3 states)
             out[0, p] = W[0, 0]
             out[1, p] = W[0, 1] + V * W[1, 0]
             out[2, p] = W[0, 2] + 2 * V * W[1, 1] + V**2 * W[2, 0]
@@ -153,8 +164,10 @@ class Reseater:
         return out
 
     def apply(self, mbs: exu.MainSystem, wheels: np.ndarray, x: np.ndarray, old: np.ndarray, new: np.ndarray,
-              first: bool) -> None:
+              first: bool, weights: tuple[np.ndarray, np.ndarray] | None = None) -> None:
         """Move contact wheels ``wheels`` at x (their positions at t_n = t_{k−1}) from piece ``old`` to ``new``.
+
+        ``weights``: `weights` of (x, new) and (x, old), if computed ahead.
 
         On a piece the prescribed motion is smooth; the new piece's, continued back to t_n, is
 
@@ -202,8 +215,9 @@ class Reseater:
         V, h = self.speed, self.dt
         iq, idx = self.q_index, self.wheel_index[wheels]
         state = (X[iq], Xd[iq], Xdd[iq])
+        w_new, w_old = (None, None) if weights is None else weights
         if first:
-            jump = self.deck_part(x, new, state)
+            jump = self.deck_part(x, new, state, w_new)
             rail = np.stack([self.rail(x, 0), V * self.rail(x, 1), V**2 * self.rail(x, 2), np.zeros_like(x)])
             if self.irregularity is not None:
                 e = 0.5 * V * h  # the profiles give derivatives up to 2: r⁽³⁾ by a central difference
@@ -215,7 +229,8 @@ class Reseater:
             # gains m·(ÿ* − ÿ) once the wheels accelerate as the rail demands.
             self.initial_force_correction[wheels] = self.wheel_mass[wheels] * (ydd_t - Xdd[idx])
         else:
-            both = self.deck_part(np.concatenate([x, x]), np.concatenate([new, old]), state)  # one row evaluation
+            both_w = None if weights is None else np.concatenate([w_new, w_old], axis=1)
+            both = self.deck_part(np.concatenate([x, x]), np.concatenate([new, old]), state, both_w)
             jump = both[:, : x.size] - both[:, x.size :]
             y_t, v_t = X[idx] + jump[0], Xd[idx] + jump[1] + C * h**2 * jump[3]
             ydd_t, a_t = Xdd[idx] + jump[2], a_alg[idx] + jump[2] + D * h * jump[3]

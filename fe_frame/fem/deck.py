@@ -150,7 +150,7 @@ class DeckPath:
         """
         x = np.asarray(x, dtype=float)
         n = self.elements.size
-        k = np.clip(np.searchsorted(self.x_start, x, side="right") - 1, 0, n - 1)
+        k = np.minimum(np.maximum(np.searchsorted(self.x_start, x, side="right") - 1, 0), n - 1)
         return np.where(self.on_deck(x), k, np.where(x < 0.5 * self.length, -1, n))
 
     def _check_on(self, x: np.ndarray) -> None:
@@ -171,16 +171,17 @@ class DeckPath:
         if strict:
             self._check_on(x)
         n = self.elements.size
-        branch = self.branch(x)
-        on = (branch >= 0) & (branch < n)
         if element is None:
-            k = np.clip(branch, 0, n - 1)
+            branch = self.branch(x)
+            on = (branch >= 0) & (branch < n)
+            k = np.minimum(np.maximum(branch, 0), n - 1)
             le = self.x_start[k + 1] - self.x_start[k]
-            xi = np.clip((x - self.x_start[k]) / le, 0.0, 1.0)
+            xi = np.minimum(np.maximum((x - self.x_start[k]) / le, 0.0), 1.0)
         else:
-            k = np.broadcast_to(np.asarray(element, dtype=int).ravel(), x.shape)
-            if np.any((k < 0) | (k >= n)):
-                raise ValueError(f"deck elements must lie in 0 … {n - 1}, got {k[(k < 0) | (k >= n)][0]}")
+            on = self.on_deck(x)
+            k = np.asarray(element, dtype=int).ravel()
+            if k.shape != x.shape or np.any((k < 0) | (k >= n)):
+                raise ValueError(f"element must hold one deck element (0 … {n - 1}) per point, got {k}")
             le = self.x_start[k + 1] - self.x_start[k]
             xi = (x - self.x_start[k]) / le
         d = self.dofs[k]

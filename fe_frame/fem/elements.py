@@ -99,17 +99,31 @@ def hermite(xi: np.ndarray | float, L: np.ndarray | float, derivatives: int = 2)
     """
     if derivatives not in (0, 1, 2, 3):
         raise ValueError(f"derivatives must be 0, 1, 2 or 3, got {derivatives!r}")
-    xi, L = np.broadcast_arrays(np.asarray(xi, dtype=float), np.asarray(L, dtype=float))
-    rows = [np.stack(
-        [1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (-(xi**2) + xi**3)], -1
-    )]
+    xi, L = np.asarray(xi, dtype=float), np.asarray(L, dtype=float)
+    out = np.empty((derivatives + 1,) + np.broadcast_shapes(xi.shape, L.shape) + (4,))
+    # Written slot by slot: a few points at a time (re-seating) pay per numpy call, not per number.
+    xi2, xi3 = xi**2, xi**3
+    N = out[0]
+    N[..., 0] = 1 - 3 * xi2 + 2 * xi3
+    N[..., 1] = L * (xi - 2 * xi2 + xi3)
+    N[..., 2] = 3 * xi2 - 2 * xi3
+    N[..., 3] = L * (-xi2 + xi3)
     if derivatives >= 1:
-        rows.append(np.stack(
-            [(-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2], -1
-        ))
+        dN = out[1]
+        dN[..., 0] = (-6 * xi + 6 * xi2) / L
+        dN[..., 1] = 1 - 4 * xi + 3 * xi2
+        dN[..., 2] = (6 * xi - 6 * xi2) / L
+        dN[..., 3] = -2 * xi + 3 * xi2
     if derivatives >= 2:
-        rows.append(np.stack([(-6 + 12 * xi) / L**2, (-4 + 6 * xi) / L, (6 - 12 * xi) / L**2, (-2 + 6 * xi) / L], -1))
+        ddN = out[2]
+        ddN[..., 0] = (-6 + 12 * xi) / L**2
+        ddN[..., 1] = (-4 + 6 * xi) / L
+        ddN[..., 2] = (6 - 12 * xi) / L**2
+        ddN[..., 3] = (-2 + 6 * xi) / L
     if derivatives == 3:
-        one = np.ones_like(xi)
-        rows.append(np.stack([12 * one / L**3, 6 * one / L**2, -12 * one / L**3, 6 * one / L**2], -1))
-    return np.stack(rows)
+        d3N = out[3]
+        d3N[..., 0] = 12 / L**3
+        d3N[..., 1] = 6 / L**2
+        d3N[..., 2] = -12 / L**3
+        d3N[..., 3] = 6 / L**2
+    return out

@@ -18,7 +18,7 @@ from fe_frame.fem.model import StructureModel
 from fe_frame.fem.static import deck_load_vector
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.scenario import Scenario
-from fe_frame.vehicles.train import train_matrices
+from fe_frame.vehicles.train import static_axle_loads
 
 
 class StaticLoadCases:
@@ -36,9 +36,8 @@ class StaticLoadCases:
         if int(positions_per_element) != positions_per_element or positions_per_element < 1:
             raise ValueError(f"positions_per_element must be an integer >= 1, got {positions_per_element!r}")
         deck = model.deck
-        tm = train_matrices(scenario.train)
-        s = tm.wheel_s - tm.wheel_s.min()
-        W = tm.static_loads
+        s, W = static_axle_loads(scenario.train)
+        s = s - s.min()
         step = model.min_deck_element() / positions_per_element
         leads = np.arange(0.0, deck.length + s.max() + step, step)
         cols = []

@@ -70,3 +70,25 @@ def test_superposition_and_reciprocity_on_a_frame():
     f = deck_load_vector(deck, system.dofs.n_free, [(x1, P)])
     vertical = system.dofs.free % 3 == 1
     assert f[vertical].sum() == pytest.approx(-P, rel=1e-12)  # consistent loads keep the resultant
+
+
+def test_static_response_is_the_same_solved_on_either_side():
+    # Loads side (u = K⁻¹f, then R u) and rows side (Maxwell–Betti: K⁻¹Rᵀ at the load points) are the
+    # same numbers to round-off (measured 1.5e-14 here); the function picks the side with fewer right-hand sides.
+    from fe_frame.fem.model import StructureModel
+    from fe_frame.fem.points import OutputPoint
+    from fe_frame.fem.static import static_response
+
+    model = StructureModel.build(structure_by_name("table_4_2_viaduct_3_bay"))
+    rows = model.output_matrix((OutputPoint("a", deck_x=15.0), OutputPoint("b", deck_x=47.0)))
+    x = np.array([3.0, 15.0, 31.7, 62.2])
+    one = np.array([[P, 0.0, 2 * P, P]])  # one case, two rows: solved on the loads side
+    many = np.vstack([one] * 3 + [np.eye(4) * P])  # seven cases: solved on the rows side
+    a = static_response(model.system, model.deck, x, one, rows)
+    b = static_response(model.system, model.deck, x, many, rows)
+    assert a.shape == (1, 2) and b.shape == (7, 2)
+    assert np.allclose(b[:3], a, rtol=1e-9, atol=0)
+    u = static_deflection(model.system, model.deck, list(zip(x, one[0])))
+    assert np.allclose(rows @ u, a[0], rtol=1e-12, atol=0)
+    # superposition over the unit-position cases
+    assert np.allclose(one[0] @ (b[3:] / P), a[0], rtol=1e-9, atol=0)
