@@ -65,8 +65,8 @@ class DeckRows:
         Returns ``(rows, coords)``, shapes (n_derivatives, n_points, n_loc) and (n_points, n_loc):
         w^(d)(x_p) = rows[d, p] @ q[coords[p]].
         """
-        return (np.einsum("dpj,pjr->dpr", points.weights, self.local_basis[points.element]),
-                self.element_coords[points.element])
+        return (np.einsum("dpj,pjr->dpr", points.weights, np.take(self.local_basis, points.element, axis=0)),
+                np.take(self.element_coords, points.element, axis=0))
 
     def __call__(self, x: np.ndarray, n_derivatives: int = 3,
                  element: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -16,6 +16,7 @@ deck", "which element" and "which rail piece" have one answer.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -51,8 +52,8 @@ class DeckPoints:
         Local coordinate in that element (outside [0, 1] for an element's cubic continued).
     on : ndarray of bool, shape (n,)
         Points on the deck (`DeckPath.on_deck`).
-    dofs : ndarray of int, shape (n, 4)
-        Free DOF of each weight (u_y1, θ1, u_y2, θ2), -1 where the DOF is fixed.
+    columns : ndarray of int, shape (n, 4)
+        Free DOF of each weight (u_y1, θ1, u_y2, θ2); a fixed DOF is sent to 0 with a zero weight.
     weights : ndarray, shape (n_derivatives, n, 4)
         Weights of w, w', w'', … [1, 1/m, 1/m², 1/m³]: zero at fixed DOFs, and off the deck
         unless the element was given (`DeckPath.points`).
@@ -64,14 +65,9 @@ class DeckPoints:
     element: np.ndarray
     xi: np.ndarray
     on: np.ndarray
-    dofs: np.ndarray
+    columns: np.ndarray
     weights: np.ndarray
     n_free: int
-
-    @property
-    def columns(self) -> np.ndarray:
-        """Free DOF of each weight with fixed DOFs sent to 0 (their weights are 0), shape (n, 4)."""
-        return np.where(self.dofs >= 0, self.dofs, 0)
 
     def matrix(self, derivative: int = 0) -> sp.csr_matrix:
         """G^(derivative): the sparse (n, n_free) matrix with w^(d)(x_p) = (G u)[p]."""
@@ -132,6 +128,16 @@ class DeckPath:
     def _tolerance(self) -> float:
         return ROUND_OFF * max(self.length, 1.0)
 
+    @cached_property
+    def _columns(self) -> np.ndarray:
+        """`dofs` with fixed DOFs sent to 0 (`DeckPoints.columns`), shape (n, 4)."""
+        return np.where(self.dofs >= 0, self.dofs, 0)
+
+    @cached_property
+    def _free(self) -> np.ndarray:
+        """1.0 at free DOFs, 0.0 at fixed ones, shape (n, 4): the weights' mask."""
+        return (self.dofs >= 0).astype(float)
+
     def on_deck(self, x: np.ndarray | float) -> np.ndarray:
         """Boolean mask: which x lie on the deck (0 ≤ x ≤ length, to a round-off tolerance).
 
@@ -153,11 +159,6 @@ class DeckPath:
         k = np.minimum(np.maximum(np.searchsorted(self.x_start, x, side="right") - 1, 0), n - 1)
         return np.where(self.on_deck(x), k, np.where(x < 0.5 * self.length, -1, n))
 
-    def _check_on(self, x: np.ndarray) -> None:
-        off = ~self.on_deck(x)
-        if np.any(off):
-            raise ValueError(f"x = {x[off][0]} m lies outside the deck [0, {self.length}] m")
-
     def points(self, x: np.ndarray | float, *, derivatives: int = 2, element: np.ndarray | None = None,
                strict: bool = False) -> DeckPoints:
         """The deck operator at points x (n,): element, ξ and the weights of w … w^(derivatives).
@@ -168,26 +169,30 @@ class DeckPath:
         transitions need). ``strict`` refuses points off the deck.
         """
         x = np.atleast_1d(np.asarray(x, dtype=float)).ravel()
-        if strict:
-            self._check_on(x)
+        on = self.on_deck(x)
+        if strict and not on.all():
+            raise ValueError(f"x = {x[~on][0]} m lies outside the deck [0, {self.length}] m")
         n = self.elements.size
         if element is None:
-            branch = self.branch(x)
-            on = (branch >= 0) & (branch < n)
-            k = np.minimum(np.maximum(branch, 0), n - 1)
-            le = self.x_start[k + 1] - self.x_start[k]
-            xi = np.minimum(np.maximum((x - self.x_start[k]) / le, 0.0), 1.0)
+            # The element holding x (`branch`, clipped into the deck), ξ clipped within the tolerance.
+            k = np.searchsorted(self.x_start, x, side="right") - 1
+            np.minimum(np.maximum(k, 0, out=k), n - 1, out=k)
         else:
-            on = self.on_deck(x)
             k = np.asarray(element, dtype=int).ravel()
             if k.shape != x.shape or np.any((k < 0) | (k >= n)):
                 raise ValueError(f"element must hold one deck element (0 … {n - 1}) per point, got {k}")
-            le = self.x_start[k + 1] - self.x_start[k]
-            xi = (x - self.x_start[k]) / le
-        d = self.dofs[k]
-        keep = (d >= 0) if element is not None else (d >= 0) & on[:, None]
-        weights = np.where(keep, hermite(xi, le, derivatives), 0.0)
-        return DeckPoints(x, k, xi, on, d, weights, self.n_free)
+        # np.take: row gathers by index arrays cost a tenth of fancy indexing (the fast path's hot loop).
+        x0 = np.take(self.x_start, k)
+        le = np.take(self.x_start, k + 1) - x0
+        xi = (x - x0) / le
+        if element is None:
+            np.minimum(np.maximum(xi, 0.0, out=xi), 1.0, out=xi)
+        weights = hermite(xi, le, derivatives)
+        mask = np.take(self._free, k, axis=0)
+        if element is None and not on.all():
+            mask *= on[:, None]
+        weights *= mask  # zero at fixed DOFs (and off the deck)
+        return DeckPoints(x, k, xi, on, np.take(self._columns, k, axis=0), weights, self.n_free)
 
     def probes(self, x: np.ndarray | float, derivative: int = 0) -> sp.csr_matrix:
         """The sparse (n_points, n_free) matrix evaluating w^(derivative) at x on the deck."""

@@ -102,7 +102,8 @@ def hermite(xi: np.ndarray | float, L: np.ndarray | float, derivatives: int = 2)
     xi, L = np.asarray(xi, dtype=float), np.asarray(L, dtype=float)
     out = np.empty((derivatives + 1,) + np.broadcast_shapes(xi.shape, L.shape) + (4,))
     # Written slot by slot: a few points at a time (re-seating) pay per numpy call, not per number.
-    xi2, xi3 = xi**2, xi**3
+    xi2 = xi * xi
+    xi3 = xi2 * xi  # not xi**3: pow() costs 20× a product
     N = out[0]
     N[..., 0] = 1 - 3 * xi2 + 2 * xi3
     N[..., 1] = L * (xi - 2 * xi2 + xi3)

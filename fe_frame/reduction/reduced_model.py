@@ -60,7 +60,7 @@ class ReducedModel:
 
     def rows(self, points: DeckPoints) -> np.ndarray:
         """The deck operator at ``points`` on the reduced coordinates, shape (n_derivatives, n_points, r)."""
-        return np.einsum("kpj,pjr->kpr", points.weights, self.basis[points.columns])
+        return np.einsum("kpj,pjr->kpr", points.weights, np.take(self.basis, points.columns, axis=0))
 
 
 def select_modes(
