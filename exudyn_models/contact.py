@@ -224,7 +224,7 @@ class ConstraintContact:
         # Steps j of the block hold re-seats _reseats[...][start[j]:start[j + 1]].
         self._reseat_start = np.searchsorted(row - first, np.arange(x.shape[0] + 1)).tolist()
         self._block = block
-        self._x, self._branch, self._on = x, branch, on
+        self._x, self._on = x, on
         # Python lists: the per-step tests in `apply` are then list look-ups, not numpy calls.
         self._on_any = np.any(on, axis=1).tolist()
         self._body = self.element_body[np.clip(branch, 0, self.element_body.size - 1)]

@@ -3,8 +3,8 @@
 A moving force P at x(t) on the deck loads the reduced structure with −P·G(x)ᵀ (G the
 deck rows, downward P): the moving axle loads of `fe_frame.vehicles.wheel_kinematics`
 (`step_loads`) on the rows of each body. The loads of every step are computed in blocks
-before the solver reaches them and copied into the bodies' ``forceVector`` in the PreStep; a body is
-written only while a force is on it or has just left it. Static wheel loads of vehicles
+before the solver reaches them and copied into the bodies' ``forceVector`` in the PreStep;
+a body is written only while a force is on it or has just left it. Static wheel loads of vehicles
 with bodies are not here: they are constant loads on the wheel coordinates
 (`exudyn_models.train_body`).
 """

@@ -142,7 +142,7 @@ class PenaltyContact:
             s, ds = near.astype(float), np.zeros(x.size)
         if np.any(near):
             xs = x[near]
-            # Near the ends the end element's cubic continues beyond the deck (off it by `branch`).
+            # Beyond the deck ends the end element's cubic continues: the branch clipped into the deck.
             element = np.clip(deck.branch(xs), 0, deck.elements.size - 1) if ell > 0.0 else None
             local, coords = self.rows(xs, 2, element=element)  # (2, p, n_loc), (p, n_loc)
             local = np.stack([s[near][:, None] * local[0], ds[near][:, None] * local[0] + s[near][:, None] * local[1]])

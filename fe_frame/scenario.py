@@ -28,7 +28,8 @@ class Scenario:
 
     Time t = 0 when the train's first axle is at x = ``entry`` (0: the deck's left end;
     negative: on the approach track before the deck). The run ends at ``t_end`` if given,
-    else ``free_vibration`` seconds after the last axle has left the deck.
+    else ``free_vibration`` seconds after the last axle has left the deck. Both back ends move
+    the wheels by `motion` (`fe_frame.vehicles.motion`) from their places `wheel_s`.
 
     Parameters
     ----------

@@ -160,7 +160,7 @@ class MovingLoadModel:
         return axle_loads(WheelKinematics(self.deck, motion, axles.s), axles.loads, step_times(n_t - 1, dt))
 
     # -- runs -------------------------------------------------------------------------------
-    def histories(self, runs: Sequence[tuple[AxleSet, float, float, int]], dt: float, *,
+    def histories(self, runs: Sequence[tuple[AxleSet, TrainMotion, int]], dt: float, *,
                   f_cut: float | None = None, filtered: np.ndarray | None = None,
                   displacement: np.ndarray | None = None, velocity: np.ndarray | None = None,
                   acceleration: np.ndarray | None = None,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as sla
@@ -159,7 +160,24 @@ class TrainMatrices:
 
 
 def train_matrices(train: Train, g: float = GRAVITY) -> TrainMatrices:
-    """Stack the vehicles' matrices; raise if a wheel is coupled directly to another wheel."""
+    """Stack the vehicles' matrices; raise if a wheel is coupled directly to another wheel.
+
+    Built once per (train, g) and shared (`TRAIN_CACHE_SIZE` trains are kept): the arrays are
+    read-only. A train of HSLM forces has dozens of vehicles, and its matrices cost more than
+    the modal recursion of its passage.
+    """
+    try:
+        return _stacked_matrices(train, float(g))
+    except TypeError:  # a vehicle with an unhashable field: built every time
+        return _stacked_matrices.__wrapped__(train, float(g))
+
+
+#: Trains whose stacked matrices `train_matrices` keeps.
+TRAIN_CACHE_SIZE = 128
+
+
+@lru_cache(maxsize=TRAIN_CACHE_SIZE)
+def _stacked_matrices(train: Train, g: float) -> TrainMatrices:
     per: list[VehicleMatrices] = [vehicle_matrices(v.layout(), g) for v in train.vehicles]
     zM, zC, zK, wz_C, wz_K = [], [], [], [], []
     m_w, c_w, k_w, s_w, W = [], [], [], [], []
@@ -185,7 +203,7 @@ def train_matrices(train: Train, g: float = GRAVITY) -> TrainMatrices:
         z_car += [i] * nb
         w_car += [i] * vm.wheel_s.size
         z_tr += [not n.endswith(".theta") for n in names[:nb]]
-    return TrainMatrices(
+    tm = TrainMatrices(
         Mzz=sla.block_diag(*zM) if zM else np.zeros((0, 0)),
         Czz=sla.block_diag(*zC), Kzz=sla.block_diag(*zK),
         Cwz=sla.block_diag(*wz_C), Kwz=sla.block_diag(*wz_K),
@@ -195,6 +213,10 @@ def train_matrices(train: Train, g: float = GRAVITY) -> TrainMatrices:
         z_car=np.asarray(z_car, dtype=int), wheel_car=np.asarray(w_car, dtype=int),
         z_is_translation=np.asarray(z_tr, dtype=bool),
     )
+    for value in vars(tm).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return tm
 
 
 def static_axle_loads(train: Train | TrainMatrices, g: float = GRAVITY) -> tuple[np.ndarray, np.ndarray]:

@@ -63,6 +63,8 @@ def test_scenario_motion_uses_its_wheels_computed_once() -> None:
     np.testing.assert_array_equal(sc.wheel_s, s)
     assert sc.wheel_s is sc.wheel_s and not sc.wheel_s.flags.writeable  # cached, read-only
     assert sc.motion.x0 == sc.x_lead0 == -1.5 + s.min() and sc.motion.speed == 30.0
+    # The train's matrices are built once and shared read-only.
+    assert train_matrices(train) is train_matrices(train) and not train_matrices(train).static_loads.flags.writeable
     # t_leave: the last axle (8 m behind the first) passes x = 20 m
     assert sc.leave_time(20.0) == pytest.approx((20.0 + 1.5 + 8.0) / 30.0, rel=1e-15)
     assert sc.duration(20.0) == pytest.approx(sc.leave_time(20.0) + 0.2, rel=1e-15)
