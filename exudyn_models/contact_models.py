@@ -35,6 +35,7 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.registry import Registry
 from fe_frame.scenario import Scenario
 from fe_frame.track.contact_law import ContactLaw
+from fe_frame.vehicles.motion import TrainMotion
 
 
 @dataclass(frozen=True)
@@ -135,9 +136,9 @@ class ContactComponent(Protocol):
         """Add the component's Exudyn items for ``train`` (its contact wheels ``train.contact``)."""
         ...
 
-    def configure(self, speed: float, x_lead0: float, dt: float, n_steps: int) -> None:
-        """Set a run's kinematics (speed [m/s], front position at t = 0 [m], dt [s], steps) and its
-        initial states; called before `Assemble` (first run) or `AssembleInitializeSystemCoordinates`."""
+    def configure(self, motion: TrainMotion, dt: float, n_steps: int) -> None:
+        """Set a run's kinematics (the train's motion, dt [s], steps) and its initial states; called
+        before `Assemble` (first run) or `AssembleInitializeSystemCoordinates`."""
         ...
 
     def after_assemble(self) -> None:

@@ -106,12 +106,12 @@ def test_dependencies_run_one_way(package, forbidden):
 #: The layers of `fe_frame`, lowest first: a module imports its own layer and the layers before it,
 #: never a later one. Each entry names subpackages or top-level modules (``fe_frame.scenario``).
 FE_FRAME_LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_checks", "_version", "errors", "registry", "io_safety"),  # input checks, version, exceptions, registries, safe writes
+    ("_checks", "_version", "errors", "registry", "io_safety"),  # checks, version, exceptions, registries, writes
     ("structure",),  # what a structure is: sections, frames, beams, cracks
-    ("vehicles",),  # what a train is
+    ("fem",),  # the FE model of a structure: mesh, matrices, modes, reduced bases, named structures, deck operator
+    ("vehicles",),  # what a train is, its prescribed motion and where its wheels are on the deck
     ("track",),  # the rail: irregularities, contact laws
     ("codes",),  # the EN rules as formulas of structures and trains
-    ("fem",),  # the FE model of a structure: mesh, matrices, modes, reduced bases, named structures
     ("scenario",),  # one passage: structure, train, speed, time grid, outputs
     ("run_metadata",),  # what every back end records about a run
     ("result_tables",),  # a result as tables
@@ -201,13 +201,15 @@ A module imports its own layer and those before it, never a later one (`FE_FRAME
 
 {layers}
 
-What a thing *is* comes first: structures, trains and the rail, and the EN rules as formulas of
-them (the EN 1990 cut-off frequency, the EN 1991-2 damping and limits, the HSLM-A trains). Then
-the FE model of a structure (with its reduced bases and the thesis's structures, whose cracks
-sit at mesh points), the scenario of one passage, and the result type. Post-processing works on
-a result, whichever back end made it, so it sits below everything that makes results: the
-reduction of a structure for a passage (judged on post-processed peaks), the solvers (which
-filter with it), and on top the EN 1991-2 dynamic check, which runs the solver.
+What a thing *is* comes first: structures, then their FE model (mesh, matrices, modes, reduced
+bases, the deck operator that evaluates it at points along the deck, and the thesis's structures,
+whose cracks sit at mesh points); trains, with their prescribed motion and where their wheels sit
+on that deck; the rail; and the EN rules as formulas of them (the EN 1990 cut-off frequency, the
+EN 1991-2 damping and limits, the HSLM-A trains). Then the scenario of one passage and the result
+type. Post-processing works on a result, whichever back end made it, so it sits below everything
+that makes results: the reduction of a structure for a passage (judged on post-processed peaks),
+the back-end contract, the solvers (which filter with it), and on top the EN 1991-2 dynamic
+check, which runs the solver.
 """
 
 

@@ -81,22 +81,50 @@ def to_global(k_local: np.ndarray, T: np.ndarray) -> np.ndarray:
     return T.T @ k_local @ T
 
 
-def hermite(xi: np.ndarray | float, L: np.ndarray | float) -> np.ndarray:
+def hermite(xi: np.ndarray | float, L: np.ndarray | float, derivatives: int = 2) -> np.ndarray:
     """Bending shape functions on (w1, θ1, w2, θ2) and their x-derivatives at ξ = x/L.
 
-    ``xi`` and the element length(s) ``L`` [m] broadcast against each other.
+    ``xi`` and the element length(s) ``L`` [m] broadcast against each other; ξ outside [0, 1]
+    continues the element's cubics.
+
+    Parameters
+    ----------
+    derivatives : {0, 1, 2, 3}
+        Highest x-derivative returned (values only cost a third of values and two derivatives).
 
     Returns
     -------
-    ndarray, shape (3, 4) or (3, n, 4)
-        Rows: N, dN/dx, d²N/dx² (eq. 2.6 with the rotations scaled by L, eq. 2.15).
+    ndarray, shape (derivatives + 1, 4) or (derivatives + 1, n, 4)
+        Rows: N, dN/dx, d²N/dx², d³N/dx³ (eq. 2.6 with the rotations scaled by L, eq. 2.15).
     """
-    xi, L = np.broadcast_arrays(np.asarray(xi, dtype=float), np.asarray(L, dtype=float))
-    N = np.stack(
-        [1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (-(xi**2) + xi**3)], -1
-    )
-    dN = np.stack(
-        [(-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2], -1
-    )
-    ddN = np.stack([(-6 + 12 * xi) / L**2, (-4 + 6 * xi) / L, (6 - 12 * xi) / L**2, (-2 + 6 * xi) / L], -1)
-    return np.stack([N, dN, ddN])
+    if derivatives not in (0, 1, 2, 3):
+        raise ValueError(f"derivatives must be 0, 1, 2 or 3, got {derivatives!r}")
+    xi, L = np.asarray(xi, dtype=float), np.asarray(L, dtype=float)
+    out = np.empty((derivatives + 1,) + np.broadcast_shapes(xi.shape, L.shape) + (4,))
+    # Written slot by slot: a few points at a time (re-seating) pay per numpy call, not per number.
+    xi2 = xi * xi
+    xi3 = xi2 * xi  # not xi**3: pow() costs 20× a product
+    N = out[0]
+    N[..., 0] = 1 - 3 * xi2 + 2 * xi3
+    N[..., 1] = L * (xi - 2 * xi2 + xi3)
+    N[..., 2] = 3 * xi2 - 2 * xi3
+    N[..., 3] = L * (-xi2 + xi3)
+    if derivatives >= 1:
+        dN = out[1]
+        dN[..., 0] = (-6 * xi + 6 * xi2) / L
+        dN[..., 1] = 1 - 4 * xi + 3 * xi2
+        dN[..., 2] = (6 * xi - 6 * xi2) / L
+        dN[..., 3] = -2 * xi + 3 * xi2
+    if derivatives >= 2:
+        ddN = out[2]
+        ddN[..., 0] = (-6 + 12 * xi) / L**2
+        ddN[..., 1] = (-4 + 6 * xi) / L
+        ddN[..., 2] = (6 - 12 * xi) / L**2
+        ddN[..., 3] = (-2 + 6 * xi) / L
+    if derivatives == 3:
+        d3N = out[3]
+        d3N[..., 0] = 12 / L**3
+        d3N[..., 1] = 6 / L**2
+        d3N[..., 2] = -12 / L**3
+        d3N[..., 3] = 6 / L**2
+    return out
