@@ -8,6 +8,7 @@ from typing import Literal
 import numpy as np
 
 from fe_frame._checks import non_negative, positive
+from fe_frame.ranges import integer, number, physical
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
 from fe_frame.structure.frames import Structure
@@ -76,19 +77,27 @@ class Scenario:
     contact: ContactLaw = Constraint()
 
     def __post_init__(self) -> None:
-        positive("Scenario.speed", self.speed)
+        physical("Scenario.speed", self.speed, "speed", lo_open=True)
         positive("Scenario.dt", self.dt)
         non_negative("Scenario.free_vibration", self.free_vibration)
-        if self.entry > 0:
+        if number("Scenario.entry", self.entry, unit="m") > 0:
             raise ValueError(f"Scenario.entry must be <= 0 (the first axle starts on or before the deck), "
                              f"got {self.entry!r}")
         if self.t_end is not None:
             positive("Scenario.t_end", self.t_end)
-        if self.integrator not in ("newmark", "wilson"):
+        if self.n_modes is not None:
+            integer("Scenario.n_modes", self.n_modes)
+        if not isinstance(self.integrator, str) or self.integrator not in ("newmark", "wilson"):
             raise ValueError(f"Scenario.integrator must be 'newmark' or 'wilson', got {self.integrator!r}")
+        if self.damping is not None and not isinstance(self.damping, Rayleigh | Modal):
+            raise ValueError(f"Scenario.damping must be Rayleigh, Modal or None, got {self.damping!r}")
+        if not isinstance(self.train, Train):
+            raise ValueError(f"Scenario.train must be a Train, got {self.train!r}")
         if not isinstance(self.contact, (Constraint, LinearPenalty, Hertz)):
             raise ValueError(f"Scenario.contact must be a Constraint, LinearPenalty or Hertz contact law, "
                              f"got {self.contact!r}")
+        if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
+            raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))
         names = [p.name for p in self.outputs]
         if len(set(names)) != len(names):

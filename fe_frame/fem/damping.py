@@ -12,8 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from fe_frame._checks import in_range, positive_int
+from fe_frame._checks import positive_int
 from fe_frame.fem.modal import Modes
+from fe_frame.ranges import physical
 
 
 @dataclass(frozen=True)
@@ -24,7 +25,9 @@ class Rayleigh:
     modes: tuple[int, int] = (1, 2)
 
     def __post_init__(self) -> None:
-        in_range("Rayleigh.zeta", self.zeta, 0.0, 1.0)
+        physical("Rayleigh.zeta", self.zeta, "zeta")
+        if not isinstance(self.modes, tuple | list) or len(self.modes) != 2:
+            raise ValueError(f"Rayleigh.modes must name two modes (i, j), got {self.modes!r}")
         i, j = self.modes
         positive_int("Rayleigh.modes[0]", i)
         positive_int("Rayleigh.modes[1]", j)
@@ -40,7 +43,7 @@ class Modal:
     n_modes: int = 20
 
     def __post_init__(self) -> None:
-        in_range("Modal.zeta", self.zeta, 0.0, 1.0)
+        physical("Modal.zeta", self.zeta, "zeta")
         positive_int("Modal.n_modes", self.n_modes)
 
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from fe_frame._checks import in_range, non_negative, positive, positive_int
-from fe_frame.structure.section import Section
+from fe_frame.structure.section import Section, check_member_length
 
 #: The depth ratios a/h for which the Tada stress-intensity fits of Qian et al. (1990)
 #: are used here. F1 is quoted to 0.5 % for any a/h; the shear fit F2 carries a
@@ -89,6 +89,10 @@ class PlaneFrame:
         for j, v in enumerate(self.storey_heights):
             positive(f"PlaneFrame.storey_heights[{j}]", v)
         positive("PlaneFrame.element_size", self.element_size)
+        for i, v in enumerate(self.bay_lengths):
+            check_member_length(self.beam_section, v, f"PlaneFrame.bay_lengths[{i}]")
+        for j, v in enumerate(self.storey_heights):
+            check_member_length(self.column_section, v, f"PlaneFrame.storey_heights[{j}]")
         shortest = min(self.bay_lengths + self.storey_heights)
         if self.element_size > shortest * (1 + 1e-12):
             raise ValueError(
@@ -142,6 +146,7 @@ class SimplySupportedBeam:
     def __post_init__(self) -> None:
         positive("SimplySupportedBeam.length", self.length)
         positive("SimplySupportedBeam.element_size", self.element_size)
+        check_member_length(self.section, self.length, "SimplySupportedBeam.length")
         object.__setattr__(self, "cracks", tuple(self.cracks))
         if self.element_size > self.length * (1 + 1e-12):
             raise ValueError(
@@ -162,6 +167,7 @@ class Cantilever:
     def __post_init__(self) -> None:
         positive("Cantilever.length", self.length)
         positive("Cantilever.element_size", self.element_size)
+        check_member_length(self.section, self.length, "Cantilever.length")
         object.__setattr__(self, "cracks", tuple(self.cracks))
         if self.element_size > self.length * (1 + 1e-12):
             raise ValueError(

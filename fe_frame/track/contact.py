@@ -41,7 +41,8 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from fe_frame._checks import in_range, non_negative, positive
+from fe_frame._checks import in_range
+from fe_frame.ranges import choice, physical
 
 ContactModelName = Literal["constraint", "linear", "hertz"]
 #: The contact models by their scenario-file name, the default first.
@@ -81,9 +82,9 @@ class LinearPenalty:
     model = "linear"
 
     def __post_init__(self) -> None:
-        positive("contact.stiffness", self.stiffness)
-        non_negative("contact.damping", self.damping)
-        non_negative("contact.rail_transition", self.rail_transition)
+        physical("contact.stiffness", self.stiffness, "contact_stiffness")
+        physical("contact.damping", self.damping, "damper")
+        physical("contact.rail_transition", self.rail_transition, "rail_transition")
 
     @property
     def exponent(self) -> float:
@@ -138,9 +139,9 @@ class Hertz:
     model = "hertz"
 
     def __post_init__(self) -> None:
-        positive("contact.coefficient", self.coefficient)
-        non_negative("contact.rail_transition", self.rail_transition)
-        non_negative("contact.damping", self.damping)
+        physical("contact.coefficient", self.coefficient, "contact_coefficient")
+        physical("contact.rail_transition", self.rail_transition, "rail_transition")
+        physical("contact.damping", self.damping, "hunt_crossley")
 
     @property
     def exponent(self) -> float:
@@ -225,9 +226,9 @@ def hertz_coefficient(*, wheel_radius: float, rail_profile_radius: float, young_
     poisson_ratio : float
         ν, in (−1, 0.5).
     """
-    Rw = positive("contact.wheel_radius", wheel_radius)
-    Rr = positive("contact.rail_profile_radius", rail_profile_radius)
-    E = positive("contact.young_modulus", young_modulus)
+    Rw = physical("contact.wheel_radius", wheel_radius, "contact_radius")
+    Rr = physical("contact.rail_profile_radius", rail_profile_radius, "contact_radius")
+    E = physical("contact.young_modulus", young_modulus, "E")
     nu = in_range("contact.poisson_ratio", poisson_ratio, -1.0, 0.5, closed=False)
     e_star = E / (2.0 * (1.0 - nu**2))
     A, B = sorted((1.0 / (2.0 * Rw), 1.0 / (2.0 * Rr)))
@@ -264,14 +265,13 @@ def contact_law(model: str, **fields: float) -> ContactLaw:
     allowed = {"constraint": set(), "linear": {"stiffness", "damping", "rail_transition"},
                "hertz": {"coefficient", "wheel_radius", "rail_profile_radius", "young_modulus", "poisson_ratio",
                          "rail_transition", "damping"}}
-    if model not in allowed:
-        raise ValueError(f"contact.model must be one of {', '.join(map(repr, CONTACT_MODELS))}, got {model!r}")
+    choice("contact.model", model, CONTACT_MODELS)
     extra = sorted(set(fields) - allowed[model])
     if extra:
         raise ValueError(f"contact.{extra[0]} is not a field of contact model {model!r}; "
                          f"allowed: {', '.join(sorted(allowed[model])) or 'none'}")
     for k, v in fields.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
+        if isinstance(v, bool) or not isinstance(v, int | float):
             raise ValueError(f"contact.{k} must be a number, got {v!r}")
     if model == "constraint":
         return Constraint()

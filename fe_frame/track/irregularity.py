@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from fe_frame._checks import non_negative, positive
+from fe_frame.ranges import number, physical
 
 
 @dataclass(frozen=True)
@@ -23,8 +23,9 @@ class Sinusoid:
     phase: float = 0.0
 
     def __post_init__(self) -> None:
-        non_negative("Sinusoid.amplitude", self.amplitude)
-        positive("Sinusoid.wavelength", self.wavelength)
+        physical("Sinusoid.amplitude", self.amplitude, "amplitude")
+        physical("Sinusoid.wavelength", self.wavelength, "wavelength")
+        number("Sinusoid.phase", self.phase, unit="rad")
 
     def __call__(self, x: np.ndarray, derivative: int = 0) -> np.ndarray:
         k = 2 * np.pi / self.wavelength

@@ -14,13 +14,44 @@ point at s on a body centred at s_c moves y + (s_c − s)·θ.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
-from fe_frame._checks import non_negative, positive
+from fe_frame.ranges import physical
 
 GRAVITY = 9.81  # m/s², as in the thesis (F = 60822 N = 6200 kg · 9.81 m/s²)
+
+#: Vehicle field -> quantity of `fe_frame.ranges.RANGES`, for every vehicle class.
+VEHICLE_FIELDS: dict[str, str] = {
+    "Mv": "mass", "mv": "mass", "mb": "mass", "mw": "mass", "Jv": "inertia", "Jb": "inertia",
+    "kv": "stiffness", "k": "stiffness", "kp": "stiffness", "ks": "stiffness",
+    "cv": "damper", "c": "damper", "cp": "damper", "cs": "damper",
+    "length": "vehicle_length", "Lb": "vehicle_length", "Ld": "vehicle_length",
+    "d1": "vehicle_length", "d2": "vehicle_length", "load": "load",
+}
+
+
+def check_vehicle_fields(values: Mapping[str, Any], where: str, positive: tuple[str, ...] = ()) -> dict[str, Any]:
+    """``values`` with every field of `VEHICLE_FIELDS` checked against its range (`fe_frame.ranges.physical`).
+
+    ``where`` prefixes the field names in messages (``SprungMass`` or ``train.vehicle``); the
+    fields in ``positive`` must be > 0 (their range's lower end excluded); a ``length`` of None
+    (a lone vehicle) passes; fields outside the table pass unchanged (the vehicle class names them).
+    """
+    out = dict(values)
+    for k, v in values.items():
+        q = VEHICLE_FIELDS.get(k)
+        if q is not None and not (k == "length" and v is None):
+            out[k] = physical(f"{where}.{k}", v, q, lo_open=k in positive)
+    return out
+
+
+def _check(vehicle: Any) -> None:
+    check_vehicle_fields({f.name: getattr(vehicle, f.name) for f in fields(vehicle)}, type(vehicle).__name__,
+                         vehicle.POSITIVE)
 
 
 @dataclass(frozen=True)
@@ -70,11 +101,10 @@ class MovingForce:
 
     load: float
     length: float | None = None
+    POSITIVE = ("load",)  # a class attribute (no annotation): the fields that must be > 0
 
     def __post_init__(self) -> None:
-        positive("MovingForce.load", self.load)
-        if self.length is not None:
-            non_negative("MovingForce.length", self.length)
+        _check(self)
 
     def layout(self) -> VehicleLayout:
         return VehicleLayout(self.length or 0.0, (), (), ((0.0, self.load),))
@@ -99,14 +129,10 @@ class SprungMass:
     mw: float = 0.0
     cv: float = 0.0
     length: float | None = None
+    POSITIVE = ("Mv", "kv", "length")
 
     def __post_init__(self) -> None:
-        positive("SprungMass.Mv", self.Mv)
-        positive("SprungMass.kv", self.kv)
-        non_negative("SprungMass.mw", self.mw)
-        non_negative("SprungMass.cv", self.cv)
-        if self.length is not None:
-            positive("SprungMass.length", self.length)
+        _check(self)
 
     def layout(self) -> VehicleLayout:
         return VehicleLayout(
@@ -137,12 +163,10 @@ class TwoAxleCar:
     d1: float
     d2: float
     Ld: float
+    POSITIVE = ("mv", "Jv", "k", "d1", "d2")
 
     def __post_init__(self) -> None:
-        for f in ("mv", "Jv", "k", "d1", "d2"):
-            positive(f"TwoAxleCar.{f}", getattr(self, f))
-        for f in ("mw", "c", "Ld"):
-            non_negative(f"TwoAxleCar.{f}", getattr(self, f))
+        _check(self)
 
     @property
     def length(self) -> float:
@@ -193,12 +217,10 @@ class BogieCoach:
     d2: float
     Lb: float
     Ld: float
+    POSITIVE = ("mv", "Jv", "mb", "Jb", "kp", "ks", "d1", "d2", "Lb")
 
     def __post_init__(self) -> None:
-        for f in ("mv", "Jv", "mb", "Jb", "kp", "ks", "d1", "d2", "Lb"):
-            positive(f"BogieCoach.{f}", getattr(self, f))
-        for f in ("mw", "cp", "cs", "Ld"):
-            non_negative(f"BogieCoach.{f}", getattr(self, f))
+        _check(self)
         if self.Lb > self.Ld:
             raise ValueError(
                 f"BogieCoach.Lb = {self.Lb} m exceeds Ld = {self.Ld} m: the front wheelset would stick out "

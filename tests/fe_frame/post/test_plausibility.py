@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -55,11 +56,15 @@ def test_an_undamped_frame_rings_raw_but_not_filtered() -> None:
     assert flt < raw
 
 
-@pytest.mark.parametrize(("load", "verdict"), [(1.0e7, "none"), (5.0e7, "warn"), (1.2e10, "fail")])
-def test_a_large_deflection_warns_and_one_beyond_the_span_fails(load: float, verdict: str) -> None:
-    """The Lou beam (L = 32 m) under one moving force: 8.7 mm per MN at midspan, so 87 mm, 0.43 m > L/100
-    and 104 m > L."""
-    sc = _scenario(Train.of(MovingForce(load), 1))
+@pytest.mark.parametrize(("softer", "verdict"), [(1.0, "none"), (5.0, "warn"), (1200.0, "fail")])
+def test_a_large_deflection_warns_and_one_beyond_the_span_fails(softer: float, verdict: str) -> None:
+    """The Lou beam (L = 32 m) under one moving force of 10 MN (the largest axle load accepted): 8.7 mm
+    per MN at midspan, so 87 mm; with E and m 5 and 1200 times smaller (the same frequencies, so the
+    same dynamic amplification) 0.43 m > L/100 and 104 m > L."""
+    beam = structure_by_name("lou_beam")
+    sec = beam.section
+    beam = replace(beam, section=replace(sec, E=sec.E / softer, mass_per_length=sec.mass_per_length / softer))
+    sc = _scenario(Train.of(MovingForce(1.0e7), 1), structure=beam)
     model = StructureModel.build(sc.structure)
     if verdict == "fail":
         with pytest.raises(SimulationError, match=r"implausible result: point 'mid': max \|u\| = .* exceeds the span"):

@@ -35,7 +35,8 @@ def _coach(**kw: float) -> BogieCoach:
 
 @pytest.mark.parametrize("speed", [0.0, -27.8, float("nan")])
 def test_speed_must_be_positive(speed: float) -> None:
-    with pytest.raises(ValueError, match=rf"Scenario\.speed must be a finite number > 0, got {speed!r}"):
+    with pytest.raises(ValueError, match=rf"Scenario\.speed must (lie in \(0, 200\]|be a finite number) \[m/s\], "
+                                         rf"got {speed!r}"):
         Scenario(BEAM, FORCE, speed, 1e-3)
 
 
@@ -122,13 +123,14 @@ def test_crack_deeper_than_the_fits_allow_is_refused() -> None:
     ],
 )
 def test_negative_length_is_refused(build, field: str) -> None:  # noqa: ANN001
-    with pytest.raises(ValueError, match=re.escape(field) + r" must be a finite number > 0, got -\d"):
+    with pytest.raises(ValueError, match=re.escape(field) + r" must (be a finite number > 0|lie in \(0, 1000\] \[m\]), "
+                                                            r"got -\d"):
         build()
 
 
 def test_negative_force_spacing_is_refused() -> None:
     # a spacing of 0 is allowed (coincident forces), a negative one is not
-    with pytest.raises(ValueError, match=r"MovingForce\.length must be a finite number >= 0, got -2\.0"):
+    with pytest.raises(ValueError, match=r"MovingForce\.length must lie in \[0, 1000\] \[m\], got -2\.0"):
         MovingForce(50.0, length=-2.0)
 
 

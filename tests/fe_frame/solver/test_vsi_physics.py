@@ -110,20 +110,27 @@ def test_slow_oscillator_gives_the_static_deflection(beam_model) -> None:
 
 
 def test_contact_force_is_static_load_on_rigid_deck() -> None:
-    stiff = replace(NEVES_SECTION, E=NEVES_SECTION.E * 1e6)  # deflections 1e-6 of the real beam
-    beam = SimplySupportedBeam(L, stiff, 1.0)
+    """On ever stiffer decks the contact force tends to the static wheel loads of eq. 5.2–5.3.
+
+    Decks 26, 105 and 418 times stiffer than the real beam (E up to 1.2e12 Pa, the stiffest
+    material accepted): the dynamic part of the contact force is the inertia of deck motions and
+    of the fast modes the wheels excite entering at the supports; measured 5.6e-3, 2.6e-3,
+    7.5e-4 of W, falling by 0.47 and 0.29 per fourfold stiffening. Bounds: below 1e-3 at the
+    stiffest, and at least 1.8 times smaller per fourfold stiffening.
+    """
     coach = _coach(d1=8.0, d2=9.5)  # unequal, so that P1 ≠ P2
     train = Train.coupled([coach, SprungMass(5750.0, 1595e3, mw=450.0, length=4.0)])
-    res = run_reference(Scenario(beam, train, 30.0, 1e-3, outputs=MID))
     p1, p2 = bogie_coach_axle_loads(coach)
     expected = np.array([p1, p1, p2, p2, (5750.0 + 450.0) * GRAVITY])
-    # The wheels ride a deck 1e6 times stiffer: the dynamic part of the contact force is the
-    # inertia of deck motions of ~1e-9 m; measured 1.5e-5 of W (the wheels entering at the
-    # supports excite the stiff beam's fast modes). Bound 1e-4.
-    assert np.max(np.abs(res.contact_force - expected[:, None]) / expected[:, None]) < 1e-4
+    errors = []
+    for E in (1.2e12 / 16, 1.2e12 / 4, 1.2e12):
+        beam = SimplySupportedBeam(L, replace(NEVES_SECTION, E=E), 1.0)
+        res = run_reference(Scenario(beam, train, 30.0, 1e-3, outputs=MID))
+        errors.append(np.max(np.abs(res.contact_force - expected[:, None]) / expected[:, None]))
+        assert res.loss_of_contact() == []
+    assert errors[-1] < 1e-3 and errors[1] < errors[0] / 1.8 and errors[2] < errors[1] / 1.8, errors
     # And the train's static loads are eq. 5.2–5.3 exactly (front bogie carries d1/(d1+d2)).
     assert train_matrices(train).static_loads == pytest.approx(expected, rel=1e-12)
-    assert res.loss_of_contact() == []
 
 
 # --- linearity and the solver's algebra --------------------------------------------------

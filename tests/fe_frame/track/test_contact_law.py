@@ -94,7 +94,7 @@ def test_linear_penalty_law() -> None:
     assert float(law.static_compression(1e5)) == pytest.approx(1e-5)
     assert float(law.force(-1e-5, 0.0)) == pytest.approx(-1e5)  # bilateral: pulls
     assert float(law.force(1e-5, 1.0)) == pytest.approx(1e5 + 2e5)
-    assert law.exponent == 1.0 and Hertz(1.0).exponent == 1.5 and Constraint().exponent == 1.0
+    assert law.exponent == 1.0 and Hertz(1e11).exponent == 1.5 and Constraint().exponent == 1.0
 
 
 def test_contact_law_from_fields() -> None:
@@ -108,7 +108,7 @@ def test_contact_law_from_fields() -> None:
 @pytest.mark.parametrize(("model", "fields", "match"), [
     ("rigid", {}, "contact.model must be one of 'constraint', 'linear', 'hertz', got 'rigid'"),
     ("linear", {}, "contact.stiffness is missing"),
-    ("linear", {"stiffness": -1.0}, "contact.stiffness must be a finite number > 0, got -1.0"),
+    ("linear", {"stiffness": -1.0}, r"contact.stiffness must lie in \[10000, 1e\+13\] \[N/m\], got -1.0"),
     ("linear", {"stiffness": 1e9, "coefficient": 1.0}, "contact.coefficient is not a field of contact model 'linear'"),
     ("linear", {"stiffness": "big"}, "contact.stiffness must be a number, got 'big'"),
     ("hertz", {"wheel_radius": 0.46}, "contact.rail_profile_radius is missing"),
@@ -139,7 +139,7 @@ def test_rail_transition_weight_is_c2_and_its_derivative() -> None:
     assert np.array_equal(s0, ((x >= 0) & (x <= L)).astype(float)) and not np.any(ds0)
     with pytest.raises(ValueError, match="contact.rail_transition = 40.0 m must not exceed the deck length 30.0 m"):
         rail_transition_weight(x, L, 40.0)
-    with pytest.raises(ValueError, match="contact.rail_transition must be a finite number >= 0, got -1.0"):
+    with pytest.raises(ValueError, match=r"contact.rail_transition must lie in \[0, 1000\] \[m\], got -1.0"):
         Hertz(1e11, rail_transition=-1.0)
     assert contact_law("hertz", coefficient=1e11, rail_transition=2.0) == Hertz(1e11, 2.0)
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from fe_frame.solver.reference import run_reference
@@ -39,13 +41,13 @@ def test_linear_and_hertz_tables() -> None:
     ('[contact]\nstiffness = 1e9\n', "contact.model is missing"),
     ('[contact]\nmodel = "penalty"\n', "contact.model must be one of 'constraint', 'linear', 'hertz', got 'penalty'"),
     ('[contact]\nmodel = "linear"\n', "contact.stiffness is missing"),
-    ('[contact]\nmodel = "linear"\nstiffness = 0\n', "contact.stiffness must be a finite number > 0, got 0"),
+    ('[contact]\nmodel = "linear"\nstiffness = 0\n', "contact.stiffness must lie in [10000, 1e+13] [N/m], got 0"),
     ('[contact]\nmodel = "hertz"\ncoefficient = 1e11\nstiffnes = 1\n', "contact.stiffnes is not a field"),
     ('contact = 3\n', "[contact] must be a table, got 3"),
 ])
 def test_bad_contact_tables_name_field_and_value(table: str, match: str) -> None:
     text = table + BASE if table.startswith("contact =") else BASE + table
-    with pytest.raises(ValueError, match=match.replace("[", r"\[").replace("]", r"\]")) as info:
+    with pytest.raises(ValueError, match=re.escape(match)) as info:
         parse_scenario(text, source="s.toml")
     assert str(info.value).startswith("s.toml: ")
 
