@@ -8,9 +8,9 @@ from typing import Literal
 import numpy as np
 
 from fe_frame._checks import non_negative, positive
-from fe_frame.ranges import integer, number, physical
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
+from fe_frame.ranges import integer, number, physical
 from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint, ContactLaw, Hertz, LinearPenalty
 from fe_frame.track.irregularity import Irregularity

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Mapping
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -39,10 +38,11 @@ from fe_frame.codes.en1990 import DECK_MODE_SHARE, acceleration_cutoff_hz, deck_
 from fe_frame.codes.en1991 import design_damping_ratio, spans
 from fe_frame.codes.en1991_settings import CheckResult, CheckSettings, ModalBasis
 from fe_frame.fem.damping import Modal
-from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.model_cache import solved_model
 from fe_frame.fem.points import OutputPoint
+from fe_frame.parallel import process_pool
 from fe_frame.post.filters import lowpass
 from fe_frame.post.postprocess import max_static_response
 from fe_frame.scenario import max_step_for_elements
@@ -53,19 +53,19 @@ from fe_frame.vehicles.train import Train, train_matrices
 
 # --- modal basis up to the cut-off --------------------------------------------------------
 
+#: Modes solved first when searching the EN band (doubled until the band is reached).
+FIRST_MODES = 40
+
 
 def modal_basis(structure: Structure) -> ModalBasis:
     """Compute enough modes of ``structure`` to reach the EN cut-off and decide which to keep."""
-    mesh = mesh_structure(structure)
-    from fe_frame.fem.assembly import assemble
-    from fe_frame.fem.modal import Modes, solve_modes
-
-    system = assemble(mesh)
+    model = solved_model(structure, FIRST_MODES)
+    system = model.system
     n_max = int(system.dofs.n_free - np.count_nonzero(np.asarray(abs(system.M).sum(axis=1)).ravel() == 0))
-    n = min(40, n_max)
+    n = min(FIRST_MODES, n_max)
     while True:
-        modes: Modes = solve_modes(system, n)
-        share = participation(mesh, system, modes).deck_vertical
+        modes = model.lowest_modes(n)
+        share = participation(model.mesh, system, modes).deck_vertical
         deck = deck_mode_indices(share)
         f = modes.frequencies_hz
         if deck.size >= 3:
@@ -123,12 +123,13 @@ _WORKER: dict = {}
 
 
 def _init_worker(
-    structure: Structure, n_keep: int, zetas: tuple[float, float], points: tuple[OutputPoint, ...]
+    model: StructureModel, n_keep: int, zetas: tuple[float, ...], points: tuple[OutputPoint, ...]
 ) -> None:
+    """Hold ``model`` (solved, undamped) with each damping ratio of ``zetas`` on its ``n_keep`` modes."""
     _WORKER.clear()
     for zeta in sorted(set(zetas)):
-        model = StructureModel.build(structure, Modal(zeta, n_keep), n_modes=n_keep)
-        _WORKER[zeta] = (model, model.reduced(n_keep))
+        damped = model.with_damping(Modal(zeta, n_keep))
+        _WORKER[zeta] = (damped, damped.reduced(n_keep))
     _WORKER["points"] = points
 
 
@@ -165,12 +166,12 @@ def _run_vehicles(args: tuple) -> list[tuple]:
     return [(i, j, *_peaks(res.acceleration[:n_acc], res.displacement[n_acc:], dt, f_cut), body)]
 
 
-def _moving_force_peaks(structure: Structure, trains: list[Train], speeds_kmh: np.ndarray, dt: float, zeta: float,
+def _moving_force_peaks(model: StructureModel, trains: list[Train], speeds_kmh: np.ndarray, dt: float,
                         n_keep: int, points: tuple[OutputPoint, ...], n_acc: int, settings: CheckSettings,
                         f_cut: float, workers: int = 1) -> tuple[np.ndarray, ...]:
     """(filtered peak |a|, raw peak |a|, index of the filtered peak's point, peak |u| per midspan) of
-    every moving-force train at every speed, shapes (n_tr, n_v) and (n_tr, n_v, n_s): the fast path."""
-    model = StructureModel.build(structure, Modal(zeta, n_keep), n_modes=n_keep)
+    every moving-force train at every speed on ``model`` (damped on its ``n_keep`` modes), shapes
+    (n_tr, n_v) and (n_tr, n_v, n_s): the fast path."""
     modal = MovingLoadModel(model, model.reduced(n_keep), points, static_correction=settings.static_correction)
     pk = sweep_peaks(modal, [axle_set(t) for t in trains], speeds_kmh / 3.6, dt,
                      free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc),
@@ -239,7 +240,8 @@ def run_check(
     names = tuple(trains)
     is_mf = np.array([_is_moving_forces(trains[n]) for n in names])
 
-    model = StructureModel.build(structure, Modal(z_mf, basis.n_keep), n_modes=basis.n_keep)
+    undamped = solved_model(structure, basis.n_keep)
+    model = undamped.with_damping(Modal(z_mf, basis.n_keep))
     dt = 1.0 / (settings.steps_per_period * f_top)
     # An axle must not cross more than one deck element per step (the reference back end's
     # deck interpolation, used by vehicle-model trains; the same step for every train keeps
@@ -252,7 +254,7 @@ def run_check(
     disp = np.zeros(shape + (mids.size,))
     mf = np.flatnonzero(is_mf)
     if mf.size:
-        af, ar, k, d = _moving_force_peaks(structure, [trains[names[i]] for i in mf], speeds, dt, z_mf, basis.n_keep,
+        af, ar, k, d = _moving_force_peaks(model, [trains[names[i]] for i in mf], speeds, dt, basis.n_keep,
                                            points, x_acc.size, settings, basis.cutoff_hz, workers)
         a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
     tasks = [(i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration, basis.cutoff_hz, x_acc.size,
@@ -268,12 +270,12 @@ def run_check(
             progress(done + int(mf.size > 0), total)
 
     if tasks and workers == 1:
-        _init_worker(structure, basis.n_keep, (z_veh,), points)
+        _init_worker(undamped, basis.n_keep, (z_veh,), points)
         for done, a in enumerate(tasks, start=1):
             collect(_run_vehicles(a), done)
     elif tasks:
-        with ProcessPoolExecutor(max_workers=min(workers, os.cpu_count() or 1, len(tasks)), initializer=_init_worker,
-                                 initargs=(structure, basis.n_keep, (z_veh,), points)) as pool:
+        with process_pool(min(workers, os.cpu_count() or 1, len(tasks)), initializer=_init_worker,
+                          initargs=(undamped, basis.n_keep, (z_veh,), points)) as pool:
             futures = [pool.submit(_run_vehicles, a) for a in tasks]
             for done, fut in enumerate(futures, start=1):
                 collect(fut.result(), done)

@@ -20,12 +20,12 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from fe_frame.fem.model import StructureModel
+from fe_frame.parallel import process_pool
 from fe_frame.reduction.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
@@ -212,7 +212,7 @@ def sweep_peaks(
         order = np.argsort([run[3] for run in runs], kind="stable")
         shares = [order[w::n_w] for w in range(n_w)]
         peaks = np.full((4, len(runs), n_p), np.nan)
-        with ProcessPoolExecutor(max_workers=n_w, initializer=_init_worker, initargs=(modal,)) as pool:
+        with process_pool(n_w, initializer=_init_worker, initargs=(modal,)) as pool:
             futures = [pool.submit(_worker_peaks, [runs[k] for k in share], dt, f_cut, pts) for share in shares]
             for share, fut in zip(shares, futures):
                 peaks[:, share] = fut.result()
@@ -231,10 +231,6 @@ _WORKER: dict = {}
 
 
 def _init_worker(modal: MovingLoadModel) -> None:
-    from threadpoolctl import threadpool_limits
-
-    # The processes share the cores: a BLAS thread pool per process would only oversubscribe them.
-    _WORKER["limits"] = threadpool_limits(1)
     _WORKER["modal"] = modal
 
 

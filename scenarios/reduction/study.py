@@ -34,18 +34,18 @@ cores) or ``--quick`` (three cases, coarse grids, for tests).
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import os
 import sys
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from fe_frame.fem.modal import participation
+from fe_frame.parallel import process_pool
 from fe_frame.reduction.error import PassageMetrics, passage_metrics, relative_errors, worst_error
 from fe_frame.results import Result
 from fe_frame.solver.reference import run_reference
@@ -55,7 +55,6 @@ from scenarios.reduction.cases import CASES, QUICK_KEYS, StudyCase, case_by_key
 from scenarios.reduction.report import write_report
 from scenarios.reduction.result import StudyResult
 from scenarios.reduction.variants import PreparedCase, prepare, variants
-from scenarios.sweep.blas_threads import limit_blas_threads
 
 # --- running a case ---------------------------------------------------------------------
 
@@ -219,8 +218,7 @@ def run(
         # Fresh (spawned) workers with one BLAS thread each: from r ≈ 100 OpenBLAS threads the
         # dense solve of a reduced step, and two workers on two cores then wait on each other
         # (measured 8.7 ms instead of 0.27 ms per 101×101 solve on a busy machine).
-        with ProcessPoolExecutor(max_workers=processes, mp_context=multiprocessing.get_context("spawn"),
-                                 initializer=limit_blas_threads, initargs=(1,)) as pool:
+        with process_pool(processes, start_method="spawn") as pool:
             for fut in as_completed([pool.submit(_run_case_job, j) for j in jobs]):
                 report(fut.result())
     results = [done[k] for k in keys]

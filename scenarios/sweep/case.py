@@ -5,8 +5,9 @@ what comes back is, per case, a row of scalars (the peaks and derived figures) a
 few arrays asked for (histories, the free-vibration spectrum), so the main process and
 the network carry a few kilobytes per case whatever the length of the run.
 
-Structure models (mesh, matrices, modes, damping) and static references are cached per
-process: a speed sweep builds its frame once per worker.
+Structure models (mesh, matrices, modes) and static references are cached per process
+(`fe_frame.fem.model_cache`): a speed sweep builds its frame once per worker, and a sweep over
+the damping ratio solves its eigenproblem once.
 
 Cases whose train is made of moving forces run on the moving-load fast path (back end
 "modal": the exact modal recursion, `fe_frame.solver.moving_load_run`) unless the sweep's
@@ -23,8 +24,7 @@ from typing import Any
 import numpy as np
 
 from fe_frame.codes.en1990 import worst_comfort
-from fe_frame.fem.damping import Modal, Rayleigh
-from fe_frame.fem.model import StructureModel
+from fe_frame.fem.model_cache import structure_model
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.postprocess import (
     dynamic_magnification_factor,
@@ -42,19 +42,11 @@ from scenarios.backends import simulate
 from scenarios.files.sweep_file import Case, SweepFile, SweepOptions
 from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode
 
-#: Cached structure models per worker process; a sweep over crack positions holds one per position.
-MODEL_CACHE_SIZE = 16
-
-
-@lru_cache(maxsize=MODEL_CACHE_SIZE)
-def structure_model(structure: Structure, damping: Rayleigh | Modal | None) -> StructureModel:
-    """The `StructureModel` of ``structure`` with ``damping``, built once per process."""
-    return StructureModel.build(structure, damping)
-
 
 @lru_cache(maxsize=256)
-def _static_crossing(structure: Structure, damping: Any, train: Train, point: OutputPoint) -> float:
-    return max_static_response(structure_model(structure, damping), train, point).value
+def _static_crossing(structure: Structure, train: Train, point: OutputPoint) -> float:
+    # The static response depends on the stiffness only: one per structure whatever the damping.
+    return max_static_response(structure_model(structure), train, point).value
 
 
 def simulate_case(scenario: Scenario, backend: str) -> Result:
@@ -121,7 +113,7 @@ def case_row(
             total = float(np.sum(train_matrices(scenario.train).static_loads))
             rs = lumped_static_response(model, point, total)
         else:
-            rs = _static_crossing(scenario.structure, scenario.damping, scenario.train, point)
+            rs = _static_crossing(scenario.structure, scenario.train, point)
         row[f"{name}.static_m"] = rs
         dmf = float(dynamic_magnification_factor(peaks[f"{name}.displacement"], rs)) if rs != 0 else float("nan")
         row[f"{name}.dmf"] = dmf

@@ -10,7 +10,7 @@ into the output folder:
 * ``sweep.toml`` (the sweep file as given), ``manifest.json`` (software version, git
   commit, axes, counts, times), and the table (`scenarios.sweep.table`).
 
-Cases run in a pool of processes (`concurrent.futures.ProcessPoolExecutor`, 2 by
+Cases run in a pool of processes (`fe_frame.parallel.process_pool`, one BLAS thread each, 2 by
 default), serially in this process for ``workers=1``, or on a Dask cluster given a
 scheduler address (dask.distributed's concurrent.futures interface, so the loop is one).
 At most a few tasks per worker are in flight: memory stays flat however many cases.
@@ -30,6 +30,7 @@ from itertools import product
 from pathlib import Path
 from typing import Any
 
+from fe_frame.parallel import process_pool
 from fe_frame.vehicles.models import MovingForce
 from scenarios.files.sweep_file import Case, SweepFile
 from scenarios.files.sweep_params import STRUCTURE_AXES, TRAIN_ONLY
@@ -173,7 +174,7 @@ def _executor(workers: int, scheduler: str | None) -> tuple[Any, int, Callable[[
         raise ValueError(f"workers must be >= 1, got {workers!r}")
     if workers == 1:
         return _Serial(), 1, lambda: None, None
-    pool = cf.ProcessPoolExecutor(max_workers=workers)
+    pool = process_pool(workers)
     return pool, workers, lambda: pool.shutdown(wait=True, cancel_futures=True), None
 
 

@@ -19,18 +19,17 @@ import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.model_cache import structure_model
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.postprocess import influence_line
 from fe_frame.structure.frames import Structure
 from scenarios.backends import check_backend
-from scenarios.sweep.blas_threads import limit_blas_threads
 
 Backend = Literal["exudyn", "reference"]
 
@@ -185,7 +184,6 @@ def run_study_sweep(name: str, data: Mapping[str, Any], settings: StudySettings)
     sweep = parse_sweep(text, source=f"sweep {name}", default_name=name)
     sweep = sweep.with_constant("backend", settings.backend)
     out = settings.out_dir / "sweeps" / name
-    limit_blas_threads(1)  # the engine's forked workers inherit it
     t0 = time.perf_counter()
     summary = run_sweep(sweep, out, workers=min(settings.workers, sweep.n_cases), progress=settings.progress)
     wall = time.perf_counter() - t0
@@ -214,10 +212,9 @@ def case_record(sweep: StudySweep, **at: float) -> tuple[dict[str, Any], dict[st
     return dict(rec["row"]), dict(rec["arrays"])
 
 
-@lru_cache(maxsize=64)
 def _model(structure: Structure) -> StructureModel:
-    # build() caps the count at the free DOFs of small meshes.
-    return StructureModel.build(structure, None, n_modes=MAX_MODES_COUNTED)
+    # The count is capped at the free DOFs of small meshes.
+    return structure_model(structure, None, n_modes=MAX_MODES_COUNTED)
 
 
 def mode_frequencies_hz(structure: Structure) -> np.ndarray:
