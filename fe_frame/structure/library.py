@@ -35,7 +35,7 @@ from dataclasses import replace
 from typing import Literal
 
 from fe_frame._checks import in_range, positive_int
-from fe_frame.fem.mesh import mesh_structure
+from fe_frame.fem.mesh import Mesh, mesh_structure
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.section import Section
 
@@ -87,7 +87,8 @@ BEAM_ELEMENTS = 10  # chapter 3 beams: the thesis gives no mesh; 10 elements per
 
 
 def crack_at_point(
-    structure: Structure, point: int, depth_ratio: float, plane: Literal["strain", "stress"] = "strain"
+    structure: Structure, point: int, depth_ratio: float, plane: Literal["strain", "stress"] = "strain", *,
+    mesh: Mesh | None = None,
 ) -> Crack:
     """A crack at the centre of the element the thesis numbers ``point`` (1-based).
 
@@ -101,13 +102,15 @@ def crack_at_point(
         a/h [-].
     plane : {"strain", "stress"}
         Crack flexibility model.
+    mesh : Mesh, optional
+        ``structure``'s mesh, if the caller has it (else it is meshed here).
 
     Returns
     -------
     Crack
         Referring to the member, at the element centre's distance from the member start [m].
     """
-    mesh = mesh_structure(structure)
+    mesh = mesh_structure(structure) if mesh is None else mesh
     e, xi = mesh.point(point)
     m = int(mesh.element_member[e])
     k = mesh.members[m].elements.index(e)

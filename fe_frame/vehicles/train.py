@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as sla
@@ -158,8 +159,22 @@ class TrainMatrices:
         return int(self.m_w.size)
 
 
+@lru_cache(maxsize=256)
 def train_matrices(train: Train, g: float = GRAVITY) -> TrainMatrices:
-    """Stack the vehicles' matrices; raise if a wheel is coupled directly to another wheel."""
+    """Stack the vehicles' matrices; raise if a wheel is coupled directly to another wheel.
+
+    Kept per train (trains are frozen and hashed by value: the scenario, the back ends and the
+    checks of a sweep's cases ask for the same train many times); the arrays are read-only.
+    """
+    tm = _stack(train, g)
+    for f in fields(tm):
+        value = getattr(tm, f.name)
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    return tm
+
+
+def _stack(train: Train, g: float) -> TrainMatrices:
     per: list[VehicleMatrices] = [vehicle_matrices(v.layout(), g) for v in train.vehicles]
     zM, zC, zK, wz_C, wz_K = [], [], [], [], []
     m_w, c_w, k_w, s_w, W = [], [], [], [], []

@@ -1,42 +1,136 @@
-"""User trains from files: axle loads from CSV, axle loads or vehicle strings from TOML.
+"""Train descriptions: the one train language of scenario files, train files and sweeps.
 
-CSV: a header row naming the columns, then one axle per row::
+A train is a table: a scenario file's ``[train]``, or a train file's top level::
 
-    s,P            # s: axle position behind the first axle [m]; P: axle load [N]
-    0.0,170000
-    3.0,170000
+    vehicle = "lou2005_coach"     # a named vehicle (fe_frame.vehicles.library) ...
+    count = 5                     # ... repeated, coupled end to end (default 1)
+    # or an inline vehicle, a class of fe_frame.vehicles.models with its fields in SI units:
+    # vehicle = { type = "SprungMass", Mv = 5750.0, kv = 1.595e6, mw = 0.0, length = 26.0 }
 
-``P_kN`` may replace ``P`` (loads in kN); other columns are errors. Rows are sorted by s.
+    vehicles = ["lou2005_coach", "yang1999_car"]   # mixed cars, front to rear (repeated count times);
+    # an item may be an inline vehicle with its own count:  [[vehicles]]  type = "BogieCoach"  count = 8 ...
 
-TOML, either axle loads::
+    loads = [170e3, 170e3]        # moving forces P_i [N] ...
+    spacing = 12.5                # ... every Lf [m] (coincident at 0), or
+    positions = [0.0, 3.0]        # ... at s_i [m] behind the first, non-decreasing
 
-    name = "my train"
-    s = [0.0, 3.0, 14.0, 17.0]        # [m]
-    P = [170e3, 170e3, 170e3, 170e3]  # [N]   (or P_kN = [...])
+A train file (``vsi check --train FILE``) is such a table in TOML with an optional ``name`` and
+``description``, or a CSV axle list: a header naming the columns ``s`` (axle position behind
+the first [m]) and ``P`` (axle load [N]; or ``P_kN`` [kN]), one axle per row, sorted by s.
 
-or a string of vehicles, front to back::
-
-    name = "coaches"
-    [[vehicles]]
-    type = "BogieCoach"               # or "TwoAxleCar", "SprungMass", "MovingForce"
-    count = 8                         # optional, default 1
-    mv = 41750.0                      # ... that class's fields, SI units
-    ...
-
-Every mistake raises ValueError naming the file, the field (or row and column) and its value.
+Every number is checked against the one table of `fe_frame.ranges.RANGES`: vehicle fields by
+`fe_frame.vehicles.models.VEHICLE_FIELDS`, loads as "load", spacings as "vehicle_length";
+booleans, strings and NaN are refused where numbers belong. `retrain` (the sweep parameters
+``cars`` and ``spacing``) applies the same checks. Every mistake raises ValueError naming the
+field and its value (the caller prefixes the file).
 """
 
 from __future__ import annotations
 
 import csv
-import math
-import tomllib
+import io
 from collections.abc import Mapping
+from dataclasses import replace
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from fe_frame.vehicles.models import VEHICLE_TYPES
-from fe_frame.vehicles.train import Train
+import numpy as np
+
+from fe_frame.input_files import parse_toml, read_text
+from fe_frame.ranges import array, integer, number, physical, string
+from fe_frame.vehicles.library import vehicle_by_name
+from fe_frame.vehicles.models import VEHICLE_TYPES, MovingForce, SprungMass, Vehicle, check_vehicle_fields
+from fe_frame.vehicles.train import Train, check_wheel_count, wheel_count
+
+#: The keys of the train language.
+TRAIN_KEYS = ("vehicle", "vehicles", "count", "loads", "spacing", "positions")
+#: Keys of former train files, and what the train language calls them.
+_RENAMED = {"s": "positions [m]", "P": "loads [N]", "P_kN": "loads [N]"}
+
+
+def _field(where: str, key: str) -> str:
+    return f"{where}.{key}" if where else key
+
+
+def _check_keys(data: Any, allowed: tuple[str, ...], where: str) -> None:
+    table = f"[{where}]" if where else "the train file"
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{table} must be a table, got {data!r}")
+    for k in data:
+        if k not in allowed:
+            hint = (f" (the train language calls it {_RENAMED[k]}, as in a scenario's [train])"
+                    if k in _RENAMED else "")
+            raise ValueError(f"unknown key {k!r} in {table}{hint}; allowed: {', '.join(sorted(allowed))}")
+
+
+def train_from_mapping(data: Mapping[str, Any], *, where: str = "train", extra: tuple[str, ...] = ()) -> Train:
+    """The train of a description in the train language (module docstring).
+
+    ``where`` names the table in messages ("train" for a scenario's ``[train]``: fields read
+    ``train.count``; "" for a train file's top level); ``extra`` are further keys the caller reads.
+    """
+    _check_keys(data, TRAIN_KEYS + tuple(extra), where)
+    table = f"[{where}]" if where else "the train file"
+    if "loads" in data:
+        if "vehicle" in data or "vehicles" in data or "count" in data:
+            raise ValueError(f"{table} give either loads (moving forces) or vehicle + count")
+        loads = [physical(f"{_field(where, 'loads')}[{i}]", v, "load", lo_open=True)
+                 for i, v in enumerate(array(_field(where, "loads"), data["loads"]))]
+        check_wheel_count(len(loads))
+        positions = ([number(f"{_field(where, 'positions')}[{i}]", v, lo=0.0, unit="m")
+                      for i, v in enumerate(array(_field(where, "positions"), data["positions"]))]
+                     if "positions" in data else None)
+        spacing = (physical(_field(where, "spacing"), data["spacing"], "vehicle_length")
+                   if "spacing" in data else None)
+        return Train.moving_forces(loads, positions=positions, spacing=spacing)
+    for k in ("spacing", "positions"):
+        if k in data:
+            raise ValueError(f"{_field(where, k)} goes with loads (moving forces); a train of vehicles is "
+                             "coupled end to end (set a point vehicle's length for its spacing)")
+    count = integer(_field(where, "count"), data.get("count", 1))
+    if "vehicles" in data:
+        if "vehicle" in data:
+            raise ValueError(f"{table} give either vehicle (one kind of car) or vehicles (a list), not both")
+        items = array(_field(where, "vehicles"), data["vehicles"])
+        if not items:
+            raise ValueError(f"{_field(where, 'vehicles')} must hold at least one vehicle, got []")
+        sequence = [_vehicle_item(f"{_field(where, 'vehicles')}[{i}]", item) for i, item in enumerate(items)]
+        n_wheels = count * sum(n * wheel_count(v) for v, n in sequence)
+        check_wheel_count(n_wheels, f"count = {count} × {sum(n for _, n in sequence)} vehicles")
+        return Train.coupled([v for v, n in sequence for _ in range(n)] * count)
+    if "vehicle" not in data:
+        raise ValueError(f"{_field(where, 'vehicle')} is missing (a vehicle name or an inline table with a type)"
+                         if where else "give vehicle, vehicles or loads")
+    return Train.of(vehicle_from_mapping(_field(where, "vehicle"), data["vehicle"]), count)
+
+
+def vehicle_from_mapping(where: str, value: Any) -> Vehicle:
+    """A named vehicle (a string) or an inline one (a table with ``type`` and that class's fields)."""
+    if isinstance(value, str):
+        return vehicle_by_name(value)
+    if not isinstance(value, Mapping) or "type" not in value:
+        raise ValueError(f"{where} must be a name or a table with a type, got {value!r}")
+    kind = value["type"]
+    cls = VEHICLE_TYPES.get(kind) if isinstance(kind, str) else None
+    if cls is None:
+        raise ValueError(f"{where}.type must be one of {', '.join(VEHICLE_TYPES)}, got {kind!r}")
+    fields = check_vehicle_fields({k: v for k, v in value.items() if k != "type"}, where, cls.POSITIVE)
+    try:
+        return cls(**fields)
+    except TypeError as exc:  # an unknown or missing field: the class names it
+        raise ValueError(f"{where} ({kind}): {exc}") from None
+
+
+def _vehicle_item(where: str, item: Any) -> tuple[Vehicle, int]:
+    """(vehicle, count) of an item of ``vehicles``: a name, or an inline vehicle with an optional count."""
+    if isinstance(item, Mapping):
+        count = integer(f"{where}.count", item.get("count", 1))
+        return vehicle_from_mapping(where, {k: v for k, v in item.items() if k != "count"}), count
+    return vehicle_from_mapping(where, string(where, item)), 1
+
+
+# --- train files ---------------------------------------------------------------------------
 
 
 def load_train(path: str | Path) -> tuple[str, Train]:
@@ -44,23 +138,23 @@ def load_train(path: str | Path) -> tuple[str, Train]:
     p = Path(path)
     if p.suffix.lower() == ".csv":
         return p.stem, read_axle_csv(p)
-    if p.suffix.lower() == ".toml":
-        try:
-            data = tomllib.loads(p.read_text(encoding="utf-8"))
-        except tomllib.TOMLDecodeError as exc:
-            raise ValueError(f"{p}: not valid TOML: {exc}") from None
-        try:
-            return str(data.get("name", p.stem)), train_from_mapping(data)
-        except (ValueError, TypeError) as exc:
-            raise ValueError(f"{p}: {exc}") from None
-    raise ValueError(f"train file {p}: the suffix must be .csv or .toml, got {p.suffix!r}")
+    if p.suffix.lower() != ".toml":
+        raise ValueError(f"train file {p}: the suffix must be .csv or .toml, got {p.suffix!r}")
+    data = parse_toml(read_text(p), str(p))
+    try:
+        name = string("name", data.get("name", p.stem))
+        if "description" in data:
+            string("description", data["description"])
+        return name, train_from_mapping(data, where="", extra=("name", "description"))
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"{p}: {exc}") from None
 
 
 def read_axle_csv(path: str | Path) -> Train:
-    """Moving forces from a CSV file with columns ``s`` [m] and ``P`` [N] (or ``P_kN``)."""
+    """Moving forces from a CSV file with columns ``s`` [m] and ``P`` [N] (or ``P_kN``), rows sorted by s."""
     p = Path(path)
-    with open(p, newline="", encoding="utf-8") as fh:
-        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    rows = [r for r in csv.reader(io.StringIO(read_text(p), newline=""))
+            if r and not r[0].lstrip().startswith("#")]
     if not rows:
         raise ValueError(f"{p}: empty file; expected a header 's,P' and one row per axle")
     header = [h.strip() for h in rows[0]]
@@ -72,75 +166,76 @@ def read_axle_csv(path: str | Path) -> Train:
     i_s = header.index("s")
     load_col = "P" if "P" in header else "P_kN"
     i_p, scale = header.index(load_col), (1.0 if load_col == "P" else 1e3)
-    s, P = [], []
+    axles = []
     for n, row in enumerate(rows[1:], start=2):
         if len(row) != len(header):
             raise ValueError(f"{p}: row {n} has {len(row)} values for {len(header)} columns: {row}")
-        s.append(_number(f"{p}: row {n}, column 's'", row[i_s], allow_zero=True))
-        P.append(scale * _number(f"{p}: row {n}, column '{load_col}'", row[i_p]))
-    if not s:
+        where = f"{p}: row {n}, column"
+        s = number(f"{where} 's'", _cell(f"{where} 's'", row[i_s]), lo=0.0, unit="m")
+        load = scale * _cell(f"{where} '{load_col}'", row[i_p])
+        axles.append((s, physical(f"{where} '{load_col}'" + (" × 1000" if scale != 1.0 else ""), load, "load",
+                                  lo_open=True)))
+    if not axles:
         raise ValueError(f"{p}: no axle rows after the header")
-    return _axles(s, P, str(p))
+    check_wheel_count(len(axles))
+    axles.sort(key=lambda a: a[0])
+    s0 = axles[0][0]
+    return Train.moving_forces([a[1] for a in axles], positions=[a[0] - s0 for a in axles])
 
 
-def train_from_mapping(data: Mapping[str, Any]) -> Train:
-    """Build a train from a parsed TOML description (format: module docstring)."""
-    allowed = {"name", "description", "s", "P", "P_kN", "vehicles"}
-    for k in data:
-        if k not in allowed:
-            raise ValueError(f"unknown key {k!r}; allowed: {', '.join(sorted(allowed))}")
-    has_axles = "s" in data or "P" in data or "P_kN" in data
-    if has_axles == ("vehicles" in data):
-        raise ValueError("give either axle loads (s with P or P_kN) or [[vehicles]], not both and not neither")
-    if has_axles:
-        if "s" not in data or ("P" in data) == ("P_kN" in data):
-            raise ValueError("axle loads need s [m] and exactly one of P [N] or P_kN [kN]")
-        key, scale = ("P", 1.0) if "P" in data else ("P_kN", 1e3)
-        s_list, p_list = data["s"], data[key]
-        if not isinstance(s_list, list) or not isinstance(p_list, list):
-            raise ValueError(f"s and {key} must be arrays, got {s_list!r} and {p_list!r}")
-        if len(s_list) != len(p_list):
-            raise ValueError(f"s has {len(s_list)} entries but {key} has {len(p_list)}")
-        s = [_number(f"s[{i}]", v, allow_zero=True) for i, v in enumerate(s_list)]
-        P = [scale * _number(f"{key}[{i}]", v) for i, v in enumerate(p_list)]
-        return _axles(s, P, "the axle list")
-    items = data["vehicles"]
-    if not isinstance(items, list) or not items:
-        raise ValueError(f"vehicles must be a non-empty array of tables [[vehicles]], got {items!r}")
-    vehicles = []
-    for i, item in enumerate(items):
-        if not isinstance(item, Mapping) or "type" not in item:
-            raise ValueError(f"vehicles[{i}] must be a table with a type, got {item!r}")
-        cls = VEHICLE_TYPES.get(item["type"])
-        if cls is None:
-            raise ValueError(f"vehicles[{i}].type must be one of {', '.join(VEHICLE_TYPES)}, got {item['type']!r}")
-        count = item.get("count", 1)
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise ValueError(f"vehicles[{i}].count must be an integer >= 1, got {count!r}")
-        fields = {k: v for k, v in item.items() if k not in ("type", "count")}
-        try:
-            vehicle = cls(**fields)
-        except TypeError as exc:
-            raise ValueError(f"vehicles[{i}] ({item['type']}): {exc}") from None
-        vehicles += [vehicle] * count
-    return Train.coupled(vehicles)
-
-
-def _number(field: str, value: Any, *, allow_zero: bool = False) -> float:
+def _cell(where: str, text: str) -> float:
+    """A CSV cell as a number (CSV has no types: the text is the value)."""
     try:
-        v = float(value) if not isinstance(value, bool) else math.nan
-    except (TypeError, ValueError):
-        v = math.nan
-    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        bound = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{field} must be a finite number {bound}, got {value!r}")
-    return v
+        return float(text)
+    except ValueError:
+        raise ValueError(f"{where} must be a number, got {text!r}") from None
 
 
-def _axles(s: list[float], P: list[float], where: str) -> Train:
-    order = sorted(range(len(s)), key=lambda i: s[i])
-    s_sorted = [s[i] for i in order]
-    if len(set(s_sorted)) != len(s_sorted):
-        raise ValueError(f"{where}: two axles share a position s; merge their loads")
-    s0 = s_sorted[0]
-    return Train.moving_forces([P[i] for i in order], positions=[v - s0 for v in s_sorted])
+# --- sweeps: the number of cars and their spacing -------------------------------------------
+
+
+def _uniform_gap(train: Train) -> float | None:
+    gaps = np.diff(train.offsets)
+    if gaps.size and np.allclose(gaps, gaps[0], rtol=1e-12, atol=1e-12):
+        return float(gaps[0])
+    return None
+
+
+@lru_cache(maxsize=1024)
+def retrain(train: Train, *, cars: int | None = None, spacing: float | None = None) -> Train:
+    """``train`` with ``cars`` vehicles (its sequence repeated) at front-end spacing ``spacing`` [m].
+
+    Moving forces and sprung masses take the spacing as their length (what `Train.of`
+    then spaces them by); other vehicles keep their length and must fit in ``spacing``.
+    Moving forces at spacing 0 coincide: they become one force carrying their sum. Kept per
+    argument (trains are frozen): a sweep's cases ask for the same few trains many times.
+    """
+    pattern = train.vehicles
+    n = len(pattern) if cars is None else integer("cars", cars)
+    per = [wheel_count(v) for v in pattern]
+    check_wheel_count(sum(per) * (n // len(per)) + sum(per[: n % len(per)]), f"cars = {n}")
+    vehicles = [pattern[i % len(pattern)] for i in range(n)]
+    if spacing is None:
+        d = _uniform_gap(train)
+        if d is not None or len(pattern) == 1:
+            gap = d if d is not None else pattern[0].layout().length
+            offsets = [i * gap for i in range(n)]
+        else:
+            base_gaps = list(np.diff(train.offsets)) + [pattern[-1].layout().length]
+            offsets = list(np.concatenate([[0.0], np.cumsum([base_gaps[i % len(pattern)] for i in range(n - 1)])]))
+        return Train(tuple(vehicles), tuple(offsets))
+    spacing = physical("spacing", spacing, "vehicle_length")
+    if spacing == 0:
+        if not all(isinstance(v, MovingForce) for v in vehicles):
+            raise ValueError("spacing = 0 is possible for moving forces only (they merge into one)")
+        return Train((MovingForce(float(sum(v.load for v in vehicles)), vehicles[0].length),), (0.0,))
+    out = []
+    for v in vehicles:
+        if isinstance(v, MovingForce | SprungMass):
+            out.append(replace(v, length=float(spacing)))
+        else:
+            if v.layout().length > spacing * (1 + 1e-12):
+                raise ValueError(f"spacing = {spacing!r} m is shorter than a {type(v).__name__} "
+                                 f"({v.layout().length} m long)")
+            out.append(v)
+    return Train(tuple(out), tuple(i * float(spacing) for i in range(n)))

@@ -7,10 +7,10 @@
     [structure]                 # a structure description (scenarios/files/structure_file.py)
     name = "table_4_2_viaduct_3_bay"
 
-    [train]                     # a named vehicle × count ...
+    [train]                     # the train language (fe_frame/vehicles/train_file.py): a named vehicle × count ...
     vehicle = "lou2005_coach"   # fe_frame.vehicles.library names
     count = 5
-    # ... or mixed named cars, front to rear (repeated count times):
+    # ... or mixed cars, front to rear (repeated count times):
     # vehicles = ["lou2005_coach", "yang1999_car"]
     # ... or an inline vehicle: [train.vehicle] type = "BogieCoach" (or "SprungMass",
     # "TwoAxleCar", "MovingForce") with that class's fields; or moving forces:
@@ -62,21 +62,9 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.scenario import Scenario
 from fe_frame.track.contact import ContactLaw, contact_law
 from fe_frame.track.irregularity import Sinusoid
-from fe_frame.vehicles.library import train_by_names, vehicle_by_name
-from fe_frame.vehicles.models import VEHICLE_TYPES
-from fe_frame.vehicles.train import Train
+from fe_frame.vehicles.train_file import train_from_mapping
 from scenarios.files.structure_file import structure_from_mapping
-from scenarios.files.values import (
-    RANGES,
-    VEHICLE_FIELDS,
-    array,
-    in_physical_range,
-    integer,
-    parse_toml,
-    read_text,
-    real,
-    string,
-)
+from scenarios.files.values import RANGES, array, in_physical_range, integer, parse_toml, read_text, real, string
 
 _TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact"}
 _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
@@ -131,8 +119,9 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
         kwargs["n_modes"] = integer("run.n_modes", run["n_modes"])
     if "max_frequency_hz" in run:
         kwargs["max_frequency_hz"] = _num("run.max_frequency_hz", run["max_frequency_hz"])
+    train = train_from_mapping(data["train"], where="train")
     return Scenario(
-        structure=structure, train=_train(data["train"]), speed=speed, damping=_damping(data.get("damping")),
+        structure=structure, train=train, speed=speed, damping=_damping(data.get("damping")),
         irregularity=_irregularity(data.get("irregularity")), outputs=_outputs(data.get("outputs", [])),
         name=name, contact=_contact(data.get("contact")), **kwargs,
     )
@@ -148,53 +137,6 @@ def _keys(table: Any, allowed: set[str], where: str) -> None:
 
 def _num(field: str, value: Any) -> float:
     return real(field, value, lo=0.0, lo_open=True)
-
-
-def _numbers(field: str, value: Any, quantity: str | None = None) -> list[float]:
-    items = array(field, value)
-    if quantity is None:
-        return [real(f"{field}[{i}]", v) for i, v in enumerate(items)]
-    return [in_physical_range(f"{field}[{i}]", v, quantity) for i, v in enumerate(items)]
-
-
-def _train(t: Any) -> Train:
-    _keys(t, {"vehicle", "vehicles", "count", "loads", "spacing", "positions"}, "[train]")
-    if "loads" in t:
-        if "vehicle" in t or "vehicles" in t or "count" in t:
-            raise ValueError("[train] give either loads (moving forces) or vehicle + count")
-        loads = _numbers("train.loads", t["loads"], "load")
-        positions = _numbers("train.positions", t["positions"]) if "positions" in t else None
-        spacing = real("train.spacing", t["spacing"], lo=0.0, unit="m") if "spacing" in t else None
-        return Train.moving_forces(loads, positions=positions, spacing=spacing)
-    if "vehicles" in t:
-        if "vehicle" in t:
-            raise ValueError("[train] give either vehicle (one kind of car) or vehicles (a list of names), not both")
-        names = [string(f"train.vehicles[{i}]", n) for i, n in enumerate(array("train.vehicles", t["vehicles"]))]
-        return train_by_names(names, count=integer("train.count", t.get("count", 1)))
-    if "vehicle" not in t:
-        raise ValueError("train.vehicle is missing (a vehicle name or an inline [train.vehicle] table)")
-    v = t["vehicle"]
-    if isinstance(v, str):
-        vehicle = vehicle_by_name(v)
-    else:
-        if not isinstance(v, Mapping) or "type" not in v:
-            raise ValueError(f"train.vehicle must be a name or a table with a type, got {v!r}")
-        cls = VEHICLE_TYPES.get(v["type"]) if isinstance(v["type"], str) else None
-        if cls is None:
-            raise ValueError(f"train.vehicle.type must be one of {', '.join(VEHICLE_TYPES)}, got {v['type']!r}")
-        fields = {k: _vehicle_field(k, val) for k, val in v.items() if k != "type"}
-        try:
-            vehicle = cls(**fields)
-        except TypeError as exc:
-            raise ValueError(f"train.vehicle ({v['type']}): {exc}") from None
-    return Train.of(vehicle, integer("train.count", t.get("count", 1)))
-
-
-def _vehicle_field(key: str, value: Any) -> float:
-    quantity = VEHICLE_FIELDS.get(key)
-    if quantity is None:  # an unknown field: the vehicle class names it
-        return value
-    return in_physical_range(f"train.vehicle.{key}", value, quantity)
 
 
 def _damping(d: Any) -> Rayleigh | Modal | None:

@@ -35,18 +35,16 @@ naming the file, the field and its value; unknown keys are errors.
 
 from __future__ import annotations
 
-import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from fe_frame.fem.mesh import mesh_structure
+from fe_frame.fem.model_cache import mesh_of
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.library import crack_at_point, structure_by_name
 from fe_frame.structure.section import Section
-from scenarios.files.values import in_physical_range, read_text
+from scenarios.files.values import in_physical_range, integer, parse_toml, read_text, real, string
 
 KINDS = ("frame", "simply_supported_beam", "cantilever")
 _SECTION_KEYS = {"E", "A", "I", "m", "rho", "b", "h", "nu"}
@@ -91,11 +89,7 @@ def load_structure(path: str | Path) -> StructureDescription:
 
 def parse_structure(text: str, *, source: str = "<string>", label: str = "structure") -> StructureDescription:
     """Parse TOML ``text``; ``source`` prefixes error messages, ``label`` names explicit structures."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{source}: not valid TOML: {exc}") from None
-    return structure_from_mapping(data, source=source, label=label)
+    return structure_from_mapping(parse_toml(text, source), source=source, label=label)
 
 
 def structure_from_mapping(
@@ -114,16 +108,14 @@ def structure_from_mapping(
 
 def _named(data: Mapping[str, Any]) -> StructureDescription:
     _check_keys(data, _NAMED_KEYS, "the top level (a named structure takes only name, element_size, cracks)")
-    name = data["name"]
-    if not isinstance(name, str):
-        raise ValueError(f"name must be a string, got {name!r}")
+    name = string("name", data["name"])
     structure = structure_by_name(name)
     if "element_size" in data:
         structure = replace(structure, element_size=_number("element_size", data["element_size"]))
     cracks = _cracks(data.get("cracks", []), structure)
     if cracks:
         structure = replace(structure, cracks=structure.cracks + cracks)
-    mesh_structure(structure)  # places the cracks now, so that their errors surface here
+    mesh_of(structure)  # places the cracks now, so that their errors surface here (and the run reuses the mesh)
     return StructureDescription(name, structure)
 
 
@@ -155,7 +147,7 @@ def _explicit(data: Mapping[str, Any]) -> Structure:
     cracks = _cracks(data.get("cracks", []), structure)
     if cracks:
         structure = replace(structure, cracks=cracks)
-    mesh_structure(structure)
+    mesh_of(structure)
     return structure
 
 
@@ -166,18 +158,7 @@ def _check_keys(table: Mapping[str, Any], allowed: set[str], where: str) -> None
 
 
 def _number(field: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{field} must be a number, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v) or v <= 0.0:
-        raise ValueError(f"{field} must be a finite number > 0, got {value!r}")
-    return v
-
-
-def _integer(field: str, value: Any, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise ValueError(f"{field} must be an integer >= {minimum}, got {value!r}")
-    return value
+    return real(field, value, lo=0.0, lo_open=True)
 
 
 def _lengths(data: Mapping[str, Any], list_key: str, count_key: str, length_key: str) -> tuple[float, ...]:
@@ -194,7 +175,7 @@ def _lengths(data: Mapping[str, Any], list_key: str, count_key: str, length_key:
     if count_key in data or length_key in data:
         if count_key not in data or length_key not in data:
             raise ValueError(f"{count_key} and {length_key} go together; give both or {list_key}")
-        n = _integer(count_key, data[count_key], 1)
+        n = integer(count_key, data[count_key], lo=1)
         return (_number(length_key, data[length_key]),) * n
     raise ValueError(f"{list_key} is missing (or {count_key} and {length_key})")
 
@@ -221,17 +202,17 @@ def _section(table: Any, where: str) -> Section:
     _check_keys(table, _SECTION_KEYS, f"[{where}]")
     if "E" not in table:
         raise ValueError(f"{where}.E is missing (Young's modulus [Pa])")
-    E = in_physical_range(f"{where}.E", _number(f"{where}.E", table["E"]), "E")
+    E = in_physical_range(f"{where}.E", table["E"], "E")
     b = _number(f"{where}.b", table["b"]) if "b" in table else 0.0
     h = _number(f"{where}.h", table["h"]) if "h" in table else 0.0
     if "A" in table:
-        A = _number(f"{where}.A", table["A"])
+        A = in_physical_range(f"{where}.A", table["A"], "area")
     elif b and h:
         A = b * h
     else:
         raise ValueError(f"{where}.A is missing (area [m²]; or give b and h)")
     if "I" in table:
-        I = _number(f"{where}.I", table["I"])  # noqa: E741
+        I = in_physical_range(f"{where}.I", table["I"], "second_moment")  # noqa: E741
     elif b and h:
         I = b * h**3 / 12.0  # noqa: E741
     else:
@@ -242,13 +223,11 @@ def _section(table: Any, where: str) -> Section:
             f"{where} needs exactly one of m (mass per length [kg/m]) and rho (density [kg/m³]), got {given}"
         )
     if "m" in table:
-        m = in_physical_range(f"{where}.m", _number(f"{where}.m", table["m"]), "mass_per_length")
+        m = in_physical_range(f"{where}.m", table["m"], "mass_per_length")
     else:
-        m = in_physical_range(f"{where}.rho", _number(f"{where}.rho", table["rho"]), "rho") * A
-    nu = table.get("nu", 0.3)
-    if isinstance(nu, bool) or not isinstance(nu, (int, float)) or not 0.0 < nu < 0.5:
-        raise ValueError(f"{where}.nu must be a number in (0, 0.5), got {nu!r}")
-    return Section(E=E, A=A, I=I, mass_per_length=m, b=b, h=h, nu=float(nu))
+        m = in_physical_range(f"{where}.rho", table["rho"], "rho") * A
+    nu = real(f"{where}.nu", table.get("nu", 0.3), lo=0.0, hi=0.5, lo_open=True, hi_open=True)
+    return Section(E=E, A=A, I=I, mass_per_length=m, b=b, h=h, nu=nu)
 
 
 def _cracks(items: Any, structure: Structure) -> tuple[Crack, ...]:
@@ -262,9 +241,7 @@ def _cracks(items: Any, structure: Structure) -> tuple[Crack, ...]:
         _check_keys(item, _CRACK_KEYS, f"[[cracks]] number {i}")
         if "depth_ratio" not in item:
             raise ValueError(f"{where}.depth_ratio is missing (a/h)")
-        ratio = item["depth_ratio"]
-        if isinstance(ratio, bool) or not isinstance(ratio, (int, float)):
-            raise ValueError(f"{where}.depth_ratio must be a number, got {ratio!r}")
+        ratio = real(f"{where}.depth_ratio", item["depth_ratio"])
         plane = item.get("plane", "strain")
         if plane not in ("strain", "stress"):
             raise ValueError(f"{where}.plane must be 'strain' or 'stress', got {plane!r}")
@@ -272,14 +249,11 @@ def _cracks(items: Any, structure: Structure) -> tuple[Crack, ...]:
             if "point" in item:
                 if "member" in item or "position" in item:
                     raise ValueError("give either point or member and position, not both")
-                point = _integer("point", item["point"], 1)
-                out.append(crack_at_point(structure, point, float(ratio), plane))
+                point = integer("point", item["point"], lo=1)
+                out.append(crack_at_point(structure, point, ratio, plane, mesh=mesh_of(structure)))
             elif "member" in item and "position" in item:
-                member = _integer("member", item["member"], 0)
-                pos = item["position"]
-                if isinstance(pos, bool) or not isinstance(pos, (int, float)):
-                    raise ValueError(f"position must be a number [m], got {pos!r}")
-                out.append(Crack(member, float(pos), float(ratio), plane))
+                member = integer("member", item["member"], lo=0)
+                out.append(Crack(member, real("position", item["position"], unit="m"), ratio, plane))
             else:
                 raise ValueError("needs point, or member and position")
         except ValueError as exc:

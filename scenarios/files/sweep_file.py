@@ -50,7 +50,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tomllib
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from itertools import product
@@ -59,16 +58,17 @@ from typing import Any, Literal
 
 import numpy as np
 
-from fe_frame.fem.mesh import mesh_structure
 from fe_frame.scenario import Scenario
+from fe_frame.solver.moving_load_run import is_moving_force_train
 from fe_frame.vehicles.models import MovingForce
 from scenarios.files.scenario_file import scenario_from_mapping
+from scenarios.files.sweep_checks import validate_cases
 from scenarios.files.sweep_params import (
     _CHOICES,
     PARAMETERS,
     apply_params,
 )
-from scenarios.files.values import read_text
+from scenarios.files.values import parse_toml, read_text
 
 _OPTION_KEYS = {"dmf_points", "static", "fft_point", "histories", "spectrum_bins", "spectrum_f_max",
                 "superposition", "span", "n_frequencies"}
@@ -209,6 +209,13 @@ class SweepFile:
         """The back end of a case: its parameter, else the sweep's constant, else "reference"."""
         return str(params.get("backend", self.constants.get("backend", "reference")))
 
+    def case_backend(self, scenario: Scenario, params: Mapping[str, Any]) -> str:
+        """The back end a case runs on: "modal" (the moving-load fast path) for moving forces unless the
+        ``superposition`` option is "off", else `backend_of`."""
+        if self.options.superposition != "off" and is_moving_force_train(scenario.train):
+            return "modal"
+        return self.backend_of(params)
+
     def case_scenario(self, params: Mapping[str, Any]) -> Scenario:
         """The scenario of the case with parameters ``params`` (constants applied first)."""
         return apply_params(self.scenario, {**self.constants, **params})
@@ -219,7 +226,9 @@ class SweepFile:
             raise ValueError(f"{name} is an axis of this sweep ({', '.join(self.axis_names)}); "
                              f"it cannot also be fixed to {value!r}")
         constants = {**self.constants, name: _check_value(name, value, f"sweep.{name}")}
-        return replace(self, constants=constants, digest=_digest(self.scenario_data, self.options, constants))
+        sweep = replace(self, constants=constants, digest=_digest(self.scenario_data, self.options, constants))
+        validate_cases(sweep)  # e.g. --backend modal for a train with mass
+        return sweep
 
 
 def case_id(digest: str, params: Mapping[str, Any]) -> str:
@@ -236,10 +245,7 @@ def load_sweep(path: str | Path) -> SweepFile:
 
 def parse_sweep(text: str, *, source: str = "<string>", default_name: str = "sweep") -> SweepFile:
     """Parse sweep TOML ``text``; errors are prefixed by ``source`` and name the field and value."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{source}: not valid TOML: {exc}") from None
+    data = parse_toml(text, source)
     try:
         return sweep_from_mapping(data, text=text, default_name=default_name)
     except (ValueError, TypeError) as exc:
@@ -364,16 +370,7 @@ def _check_value(key: str, value: Any, where: str) -> Any:
 
 
 def _validate(sweep: SweepFile) -> None:
-    """Build the first case and, per axis, the case with its last value: a bad sweep fails now."""
-    first = {a.name: a.values[0] for a in sweep.axes}
-    probes = [first] + [{**first, a.name: a.values[-1]} for a in sweep.axes if len(a.values) > 1]
-    for p in probes:
-        try:
-            s = sweep.case_scenario(p)
-            mesh_structure(s.structure)
-        except ValueError as exc:
-            what = ", ".join(f"{k} = {v!r}" for k, v in p.items()) or "the constants"
-            raise ValueError(f"sweep case with {what}: {exc}") from None
+    """Refuse a sweep with a bad option or a case that cannot run, before any case runs (`validate_cases`)."""
     opts = sweep.options
     names = [o.name for o in sweep.scenario.outputs]
     for key in ("dmf_points",):
@@ -384,6 +381,4 @@ def _validate(sweep: SweepFile) -> None:
         raise ValueError(f"sweep.options.fft_point = {opts.fft_point!r} is not an output; outputs: {names}")
     if opts.superposition == "on" and not all(isinstance(v, MovingForce) for v in sweep.scenario.train.vehicles):
         raise ValueError("sweep.options.superposition = 'on' needs a train of moving forces only")
-
-
-# --- applying parameters --------------------------------------------------------------
+    validate_cases(sweep)

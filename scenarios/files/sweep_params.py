@@ -10,15 +10,16 @@ from collections.abc import Mapping
 from dataclasses import replace
 from typing import Any
 
-import numpy as np
-
-from fe_frame.fem.mesh import mesh_structure
+from fe_frame.fem.assembly import DofMap
+from fe_frame.fem.deck import DeckPath
+from fe_frame.fem.model_cache import mesh_of
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import Crack, PlaneFrame, Structure
 from fe_frame.structure.library import crack_at_point
-from fe_frame.vehicles.models import MovingForce, SprungMass
-from fe_frame.vehicles.train import Train
+from fe_frame.vehicles.train_file import retrain
 from scenarios.backends import BACKENDS
+
+__all__ = ["PARAMETERS", "STRUCTURE_AXES", "TRAIN_ONLY", "apply_params", "retrain"]
 
 #: Sweepable parameters: name -> (value type, description with unit).
 PARAMETERS: dict[str, tuple[type, str]] = {
@@ -45,8 +46,9 @@ _CRACK_KEYS = ("crack_point", "crack_deck_x", "crack_member", "crack_position", 
 #: Parameters that only change a moving-force train: cases differing in them share one
 #: single-force run under superposition.
 TRAIN_ONLY = ("spacing", "cars")
-#: Parameters that change the structure (and so its model: mesh, matrices, modes).
-STRUCTURE_AXES = ("bays", "storeys", *_CRACK_KEYS, "zeta")
+#: Parameters that change the structure (and so its model: mesh, matrices, modes); the damping
+#: ratio ``zeta`` does not (`fe_frame.fem.model.StructureModel.with_damping`).
+STRUCTURE_AXES = ("bays", "storeys", *_CRACK_KEYS)
 
 
 def apply_params(base: Scenario, params: Mapping[str, Any]) -> Scenario:
@@ -109,7 +111,7 @@ def _move_crack(structure: Structure, params: Mapping[str, Any]) -> Structure:
         raise ValueError("give one crack location: crack_point, crack_deck_x, or crack_member + crack_position")
     bare = replace(structure, cracks=keep)
     if "crack_point" in params:
-        new = crack_at_point(bare, int(params["crack_point"]), depth, plane)
+        new = crack_at_point(bare, int(params["crack_point"]), depth, plane, mesh=mesh_of(bare))
     elif "crack_deck_x" in params:
         new = _crack_on_deck(bare, float(params["crack_deck_x"]), depth, plane)
     elif "crack_member" in params or "crack_position" in params:
@@ -126,11 +128,8 @@ def _move_crack(structure: Structure, params: Mapping[str, Any]) -> Structure:
 
 
 def _crack_on_deck(structure: Structure, x: float, depth: float, plane: str) -> Crack:
-    from fe_frame.fem.assembly import assemble
-    from fe_frame.fem.deck import DeckPath
-
-    mesh = mesh_structure(structure)
-    deck = DeckPath.from_mesh(mesh, assemble(mesh).dofs)
+    mesh = mesh_of(structure)
+    deck = DeckPath.from_mesh(mesh, DofMap.from_mesh(mesh))
     if not 0.0 <= x <= deck.length:
         raise ValueError(f"sweep parameter crack_deck_x = {x!r} m is off the deck (0 .. {deck.length} m)")
     k, xi = deck.locate(x)
@@ -138,49 +137,3 @@ def _crack_on_deck(structure: Structure, x: float, depth: float, plane: str) -> 
     m = int(mesh.element_member[e])
     j = mesh.members[m].elements.index(e)
     return Crack(m, (j + float(xi[0])) * mesh.element_length(e), depth, plane)
-
-
-def _uniform_gap(train: Train) -> float | None:
-    gaps = np.diff(train.offsets)
-    if gaps.size and np.allclose(gaps, gaps[0], rtol=1e-12, atol=1e-12):
-        return float(gaps[0])
-    return None
-
-
-def retrain(train: Train, *, cars: int | None = None, spacing: float | None = None) -> Train:
-    """``train`` with ``cars`` vehicles (its sequence repeated) at front-end spacing ``spacing`` [m].
-
-    Moving forces and sprung masses take the spacing as their length (what `Train.of`
-    then spaces them by); other vehicles keep their length and must fit in ``spacing``.
-    Moving forces at spacing 0 coincide: they become one force carrying their sum.
-    """
-    pattern = train.vehicles
-    n = len(pattern) if cars is None else int(cars)
-    if n < 1:
-        raise ValueError(f"sweep parameter cars must be >= 1, got {cars!r}")
-    vehicles = [pattern[i % len(pattern)] for i in range(n)]
-    if spacing is None:
-        d = _uniform_gap(train)
-        if d is not None or len(pattern) == 1:
-            gap = d if d is not None else pattern[0].layout().length
-            offsets = [i * gap for i in range(n)]
-        else:
-            base_gaps = list(np.diff(train.offsets)) + [pattern[-1].layout().length]
-            offsets = list(np.concatenate([[0.0], np.cumsum([base_gaps[i % len(pattern)] for i in range(n - 1)])]))
-        return Train(tuple(vehicles), tuple(offsets))
-    if spacing < 0:
-        raise ValueError(f"sweep parameter spacing must be >= 0 m, got {spacing!r}")
-    if spacing == 0:
-        if not all(isinstance(v, MovingForce) for v in vehicles):
-            raise ValueError("sweep parameter spacing = 0 is possible for moving forces only (they merge into one)")
-        return Train((MovingForce(float(sum(v.load for v in vehicles)), vehicles[0].length),), (0.0,))
-    out = []
-    for v in vehicles:
-        if isinstance(v, (MovingForce, SprungMass)):
-            out.append(replace(v, length=float(spacing)))
-        else:
-            if v.layout().length > spacing * (1 + 1e-12):
-                raise ValueError(f"sweep parameter spacing = {spacing!r} m is shorter than a "
-                                 f"{type(v).__name__} ({v.layout().length} m long)")
-            out.append(v)
-    return Train(tuple(out), tuple(i * float(spacing) for i in range(n)))

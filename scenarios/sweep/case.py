@@ -35,7 +35,6 @@ from fe_frame.post.postprocess import (
 from fe_frame.post.wheel_unloading import unloading_ratio
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
-from fe_frame.solver.moving_load_run import is_moving_force_train
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 from scenarios.backends import simulate
@@ -164,11 +163,8 @@ def _error_text(exc: Exception) -> str:
 
 
 def case_backend(sweep: SweepFile, scenario: Scenario, params: dict[str, Any]) -> str:
-    """The back end a case runs on: "modal" (the fast path) for moving forces unless the sweep's
-    ``superposition`` option is "off", else the sweep's own."""
-    if sweep.options.superposition != "off" and is_moving_force_train(scenario.train):
-        return "modal"
-    return sweep.backend_of(params)
+    """The back end a case runs on (`scenarios.files.sweep_file.SweepFile.case_backend`)."""
+    return sweep.case_backend(scenario, params)
 
 
 def run_task(sweep: SweepFile, cases: tuple[Case, ...], superposed: bool,

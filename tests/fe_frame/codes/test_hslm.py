@@ -125,7 +125,7 @@ def test_user_train_csv(tmp_path: Path) -> None:
     np.testing.assert_allclose(tm.static_loads, [170e3, 200e3, 170e3])
     bad = tmp_path / "bad.csv"
     bad.write_text("s,P\n0.0,170e3\n2.0,-5\n")
-    with pytest.raises(ValueError, match="row 3, column 'P' must be a finite number > 0, got '-5'"):
+    with pytest.raises(ValueError, match=r"row 3, column 'P' must lie in \(0, 1e\+07\] \[N\], got -5.0"):
         read_axle_csv(bad)
     bad.write_text("x,P\n0,1\n")
     with pytest.raises(ValueError, match="must name columns 's' and 'P'"):
@@ -133,19 +133,24 @@ def test_user_train_csv(tmp_path: Path) -> None:
 
 
 def test_user_train_toml(tmp_path: Path) -> None:
+    """A TOML train file is a table in the train language of a scenario's [train]."""
     f = tmp_path / "t.toml"
-    f.write_text('name = "two"\ns = [0.0, 2.5]\nP = [1.5e5, 1.6e5]\n')
+    f.write_text('name = "two"\npositions = [0.0, 2.5]\nloads = [1.5e5, 1.6e5]\n')
     name, train = load_train(f)
     assert name == "two" and train_matrices(train).static_loads.tolist() == [1.5e5, 1.6e5]
     coaches = {"vehicles": [{"type": "BogieCoach", "count": 2, "mv": 32000.0, "Jv": 1.97e6, "mb": 2615.0,
                              "Jb": 1476.0, "mw": 1813.0, "kp": 2.4e6, "cp": 8e3, "ks": 8.6e5, "cs": 4e4,
                              "d1": 9.5, "d2": 9.5, "Lb": 1.28, "Ld": 3.0}]}
-    t = train_from_mapping(coaches)
+    t = train_from_mapping(coaches, where="")
     assert len(t.vehicles) == 2 and t.vehicles[0] == MANCHESTER_COACH
     with pytest.raises(ValueError, match="unknown key 'speed'"):
-        train_from_mapping({"s": [0.0], "P": [1.0], "speed": 3})
+        train_from_mapping({"loads": [1.0], "speed": 3}, where="")
     with pytest.raises(ValueError, match=r"vehicles\[0\].type must be one of"):
-        train_from_mapping({"vehicles": [{"type": "Tram"}]})
-    f.write_text("s = [0.0, 1.0]\nP = [1.0]\n")
-    with pytest.raises(ValueError, match="t.toml: s has 2 entries but P has 1"):
+        train_from_mapping({"vehicles": [{"type": "Tram"}]}, where="")
+    f.write_text("positions = [0.0, 1.0]\nloads = [1.0]\n")
+    with pytest.raises(ValueError, match="t.toml: 1 loads but 2 positions"):
+        load_train(f)
+    f.write_text("s = [0.0]\nP = [1.0e5]\n")  # the former train-file keys are named with their new names
+    with pytest.raises(ValueError, match="t.toml: unknown key 's' in the train file .the train language calls it "
+                                         "positions"):
         load_train(f)
