@@ -17,6 +17,38 @@ SHARED_THESIS_JSON = REPO.parent / "shared" / "reference" / "thesis.json"
 
 
 @pytest.fixture(scope="session")
+def structure_model():  # noqa: ANN201
+    """`fe_frame.fem.model_cache.structure_model`: one solved model per structure for the whole session.
+
+    Call it as ``structure_model(structure, damping, n_modes=...)``; it gives what
+    `StructureModel.build` gives, meshing and solving each structure once.
+    """
+    from fe_frame.fem.model_cache import structure_model
+
+    return structure_model
+
+
+@pytest.fixture()
+def count_eigen_solves(monkeypatch: pytest.MonkeyPatch) -> dict:
+    """Counts the eigenproblems solved (calls of `fe_frame.fem.modal.lowest_eigenpairs`) from an empty
+    model cache: ``count_eigen_solves["n"]``."""
+    import fe_frame.fem.modal as modal
+    from fe_frame.fem import model_cache
+
+    model_cache.clear()
+    counter = {"n": 0}
+    real = modal.lowest_eigenpairs
+
+    def counting(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        counter["n"] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(modal, "lowest_eigenpairs", counting)
+    yield counter
+    model_cache.clear()
+
+
+@pytest.fixture(scope="session")
 def shared_thesis_json() -> dict:
     """``../shared/reference/thesis.json`` parsed; the test is skipped, saying where it looked, when it is absent."""
     if not SHARED_THESIS_JSON.exists():

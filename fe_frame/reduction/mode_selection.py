@@ -76,7 +76,7 @@ from typing import Literal
 import numpy as np
 
 from fe_frame.codes.en1990 import deck_cutoff_hz
-from fe_frame.fem.modal import Modes, participation, solve_modes
+from fe_frame.fem.modal import Modes, participation
 from fe_frame.fem.model import StructureModel
 from fe_frame.post.filters import filter_gain
 from fe_frame.reduction.reduced_model import ReducedModel, craig_bampton, deck_boundary_dofs, modal_reduction
@@ -113,7 +113,7 @@ def modes_up_to(model: StructureModel, f_hz: float) -> Modes:
     n = modes.n_modes
     while modes.frequencies_hz[-1] <= f_hz and n < n_dyn:
         n = min(2 * n, n_dyn)
-        modes = solve_modes(model.system, n)
+        modes = model.lowest_modes(n)  # solved once per count for every model of this eigen-solution
     return modes
 
 

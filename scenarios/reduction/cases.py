@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
-from fe_frame.vehicles.library import vehicle_by_name
-from fe_frame.vehicles.train import Train, train_matrices
+from fe_frame.vehicles.real_trains import axle_load_train
+from fe_frame.vehicles.train import Train
+from fe_frame.vehicles.train_file import train_from_mapping
 
 # --- cases ------------------------------------------------------------------------------
 
@@ -24,9 +27,9 @@ class StudyCase:
         Short name used in tables and file names.
     structure : str
         `fe_frame.structure.library` name.
-    train : str
-        "forces:<F>x<n>@<Lf>" (n forces F [N] every Lf [m]), "axle-forces:<vehicle>x<n>"
-        (the vehicle's static axle loads as moving forces) or "<vehicle>x<n>" (named vehicles).
+    train : mapping
+        The train in the train language of a scenario's ``[train]`` (`fe_frame.vehicles.train_file`),
+        e.g. ``{"loads": [50.0] * 10, "spacing": 0.72}`` or ``{"vehicle": "lou2005_coach", "count": 3}``.
     resonance_length : float
         L_f [m]: the repeat length of the loads; V = f_dom·L_f (k = 1).
     damping : str
@@ -35,46 +38,59 @@ class StudyCase:
         N of the frame (for the N + 1 check).
     source : str
         Where the thesis uses this pairing.
+    axle_loads : bool
+        Run the train's static axle loads as moving forces (`fe_frame.vehicles.real_trains.axle_load_train`).
     """
 
     key: str
     structure: str
-    train: str
+    train: Mapping[str, Any]
     resonance_length: float
     damping: str
     storeys: int
     source: str
+    axle_loads: bool = field(default=False)
+
+
+def _forces(load: float, count: int, spacing: float) -> dict[str, Any]:
+    return {"loads": [load] * count, "spacing": spacing}
+
+
+def _cars(vehicle: str, count: int) -> dict[str, Any]:
+    return {"vehicle": vehicle, "count": count}
 
 
 def _cases() -> tuple[StudyCase, ...]:
     out = []
     # §2.3.1.3: 10 forces of 50 N on the 1 m steel frames; Lf of the thesis's first resonance.
     for n, lf in ((1, 0.72), (2, 1.1), (3, 1.28), (4, 1.28)):
-        out.append(StudyCase(f"steel_{n}bay_forces", f"table_2_1_frame_{n}_bay", f"forces:50x10@{lf}", lf, "none", 1,
+        out.append(StudyCase(f"steel_{n}bay_forces", f"table_2_1_frame_{n}_bay", _forces(50.0, 10, lf), lf, "none", 1,
                              "§2.3.1.3 (10 forces, F = 50 N)"))
     # §2.4: forces F = 60822 N every 15 m (L = 0.5) on the 30 m storey frames, undamped.
     for n in range(1, 5):
-        out.append(StudyCase(f"storey{n}_forces", f"table_2_3_storey_frame_{n}", "forces:60822x5@15", 15.0, "none", n,
-                             "§2.4 (forces every 15 m)"))
+        out.append(StudyCase(f"storey{n}_forces", f"table_2_3_storey_frame_{n}", _forces(60822.0, 5, 15.0), 15.0,
+                             "none", n, "§2.4 (forces every 15 m)"))
     # §5.1: 26 m oscillators on the cracked 35 m bay frames, undamped.
     for n in range(1, 4):
         out.append(StudyCase(f"cracked{n}bay_oscillators", f"section_5_1_cracked_frame_{n}_bay",
-                             "section_5_1_oscillatorx5", 26.0, "none", 1, "§5.1 (oscillators, crack at point 11)"))
+                             _cars("section_5_1_oscillator", 5), 26.0, "none", 1,
+                             "§5.1 (oscillators, crack at point 11)"))
     # §4.2: 10-DOF coaches on the viaducts, Rayleigh 2 %.
     for n in range(1, 4):
-        out.append(StudyCase(f"viaduct{n}bay_coaches", f"table_4_2_viaduct_{n}_bay", "lou2005_coachx3", 23.5,
+        out.append(StudyCase(f"viaduct{n}bay_coaches", f"table_4_2_viaduct_{n}_bay", _cars("lou2005_coach", 3), 23.5,
                              "rayleigh-0.02", 1, "§4.2 (10-DOF coaches)"))
     # §5.2: coaches on the cracked storey frames, modal damping 2 % on every mode.
     for n in range(1, 4):
         out.append(StudyCase(f"cracked{n}storey_coaches", f"section_5_2_cracked_storey_frame_{n}_storey",
-                             "lou2005_coachx3", 23.5, "modal-0.02", n, "§5.2 (10-DOF coaches, crack at the top beam)"))
+                             _cars("lou2005_coach", 3), 23.5, "modal-0.02", n,
+                             "§5.2 (10-DOF coaches, crack at the top beam)"))
     # §4.1 and the other train models on the 3-bay viaduct.
-    out.append(StudyCase("viaduct3bay_cars", "table_4_2_viaduct_3_bay", "yang1999_carx3", 25.0, "rayleigh-0.025", 1,
-                         "§4.1 (4-DOF cars)"))
-    out.append(StudyCase("viaduct3bay_axleforces", "table_4_2_viaduct_3_bay", "axle-forces:lou2005_coachx3", 23.5,
-                         "rayleigh-0.02", 1, "§4.2 train as moving forces"))
-    out.append(StudyCase("viaduct3bay_oscillators", "table_4_2_viaduct_3_bay", "section_5_1_oscillatorx5", 26.0,
-                         "none", 1, "§5.1 oscillators on the §4.2 frame"))
+    out.append(StudyCase("viaduct3bay_cars", "table_4_2_viaduct_3_bay", _cars("yang1999_car", 3), 25.0,
+                         "rayleigh-0.025", 1, "§4.1 (4-DOF cars)"))
+    out.append(StudyCase("viaduct3bay_axleforces", "table_4_2_viaduct_3_bay", _cars("lou2005_coach", 3), 23.5,
+                         "rayleigh-0.02", 1, "§4.2 train as moving forces", axle_loads=True))
+    out.append(StudyCase("viaduct3bay_oscillators", "table_4_2_viaduct_3_bay", _cars("section_5_1_oscillator", 5),
+                         26.0, "none", 1, "§5.1 oscillators on the §4.2 frame"))
     return tuple(out)
 
 
@@ -91,18 +107,19 @@ def case_by_key(key: str) -> StudyCase:
     raise ValueError(f"case {key!r} is unknown; known: {', '.join(c.key for c in CASES)}")
 
 
-def build_train(spec: str) -> Train:
-    """The train of a `StudyCase.train` string."""
-    if spec.startswith("forces:"):
-        load_count, lf = spec[len("forces:"):].split("@")
-        load, count = load_count.split("x")
-        return Train.moving_forces([float(load)] * int(count), spacing=float(lf))
-    if spec.startswith("axle-forces:"):
-        name, count = spec[len("axle-forces:"):].rsplit("x", 1)
-        tm = train_matrices(Train.of(vehicle_by_name(name), int(count)))
-        return Train.moving_forces(list(tm.static_loads), positions=list(tm.wheel_s - tm.wheel_s.min()))
-    name, count = spec.rsplit("x", 1)
-    return Train.of(vehicle_by_name(name), int(count))
+def build_train(case: StudyCase) -> Train:
+    """The train of ``case``: its description read by the train language's one parser."""
+    train = train_from_mapping(case.train, where=f"case {case.key}: train")
+    return axle_load_train(train) if case.axle_loads else train
+
+
+def train_label(train: Mapping[str, Any], axle_loads: bool = False) -> str:
+    """A short name of a case's train description for tables, e.g. "10 × 50 N every 0.72 m", "3 × lou2005_coach"."""
+    if "loads" in train:
+        label = f"{len(train['loads'])} × {train['loads'][0]:g} N every {train['spacing']:g} m"
+    else:
+        label = f"{train.get('count', 1)} × {train['vehicle']}"
+    return label + (" as axle loads" if axle_loads else "")
 
 
 def build_damping(spec: str, n_free: int) -> Rayleigh | Modal | None:

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from fe_frame.reduction.error import METRICS
+from scenarios.reduction.cases import train_label
 from scenarios.reduction.figures import plot_fronts, plot_metric_convergence, plot_storey_modes, storey_cases
 from scenarios.reduction.result import FAMILIES, KAPPA, TARGET, StudyResult
 
@@ -88,7 +89,8 @@ def markdown(study: StudyResult, figures: dict[str, Path]) -> str:
     out.append(_md_table(
         ["case", "structure", "train", "damping", "V [m/s]", "dt [ms]", "f_EN [Hz]", "f_dom [Hz] (mode)",
          "full DOFs", "steps", "ref CPU [s]"],
-        [[c["case"]["key"], c["case"]["structure"], c["case"]["train"], c["case"]["damping"], f"{c['speed_m_s']:.2f}",
+        [[c["case"]["key"], c["case"]["structure"], train_label(c["case"]["train"], c["case"]["axle_loads"]),
+          c["case"]["damping"], f"{c['speed_m_s']:.2f}",
           f"{1e3 * c['dt_s']:.3g}", f"{c['band']['filter_hz']:.3g}",
           f"{c['band']['dominant_hz']:.3g} ({c['band']['dominant_mode']})", c["n_free"], c["n_steps"],
           f"{c['reference']['cpu_time_s']:.2f}"] for c in cases],

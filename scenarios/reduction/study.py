@@ -51,7 +51,7 @@ from fe_frame.results import Result
 from fe_frame.solver.reference import run_reference
 from fe_frame.solver.time_grid import step_count
 from fe_frame.vehicles.train import train_matrices
-from scenarios.reduction.cases import CASES, QUICK_KEYS, StudyCase, case_by_key
+from scenarios.reduction.cases import CASES, QUICK_KEYS, StudyCase, case_by_key, train_label
 from scenarios.reduction.report import write_report
 from scenarios.reduction.result import StudyResult
 from scenarios.reduction.variants import PreparedCase, prepare, variants
@@ -239,7 +239,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.list:
         for c in CASES:
-            print(f"{c.key:28s} {c.structure:44s} {c.train:32s} {c.source}")
+            print(f"{c.key:28s} {c.structure:44s} {train_label(c.train, c.axle_loads):36s} {c.source}")
         return 0
     study = run(args.out, quick=args.quick, keys=args.cases, processes=args.processes, exudyn=args.exudyn,
                 progress=True)

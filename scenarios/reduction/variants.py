@@ -57,7 +57,7 @@ def prepare(case: StudyCase, *, quick: bool = False) -> PreparedCase:
     n_free = StructureModel.build(structure, None, n_modes=2).system.dofs.n_free
     damping = build_damping(case.damping, n_free)
     model = StructureModel.build(structure, damping, n_modes=20)
-    train = build_train(case.train)
+    train = build_train(case)
     points = deck_points(model.deck.length, model.min_deck_element())
     # A first scenario (speed 1 m/s) only to find the band and so the dominant deck mode.
     probe = Scenario(structure, train, speed=1.0, dt=1e-3, damping=damping, outputs=points, name=case.key)

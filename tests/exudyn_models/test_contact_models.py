@@ -31,6 +31,7 @@ import pytest
 from exudyn_models.backend import ExudynSweep
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.model_cache import structure_model
 from fe_frame.fem.points import OutputPoint
 from fe_frame.post.wheel_unloading import wheel_contacts
 from fe_frame.scenario import Scenario
@@ -56,15 +57,11 @@ HERTZ_DAMPED = Hertz(1e11, damping=HERTZ.damping_for_ratio(0.1, 6000.0 * GRAVITY
 V = 40.0
 ENTRY = -20.0  # the wheel runs on the rigid approach track, 20 m before the deck
 
-_MODELS: dict[str, StructureModel] = {}
-
-
 def _model(name: str) -> StructureModel:
-    if name not in _MODELS:
-        structure = (Cantilever(40.0, structure_by_name("lou_beam").section, 2.0) if name == "cantilever"
-                     else structure_by_name(name))
-        _MODELS[name] = StructureModel.build(structure, Rayleigh(0.02) if name == "cantilever" else None)
-    return _MODELS[name]
+    """The structure model of ``name`` from the session's one model cache (`fe_frame.fem.model_cache`)."""
+    structure = (Cantilever(40.0, structure_by_name("lou_beam").section, 2.0) if name == "cantilever"
+                 else structure_by_name(name))
+    return structure_model(structure, Rayleigh(0.02) if name == "cantilever" else None)
 
 
 def rigid_rail_run(profile, dt: float, t_end: float = 0.1, law: Hertz = HERTZ):  # noqa: ANN001, ANN201

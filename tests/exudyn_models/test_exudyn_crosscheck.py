@@ -42,13 +42,13 @@ from fe_frame import (
     Scenario,
     SimulationError,
     Sinusoid,
-    StructureModel,
     Train,
     craig_bampton,
     run_reference,
     structure_by_name,
     vehicle_by_name,
 )
+from fe_frame.fem.model_cache import structure_model
 from fe_frame.reduction.reduced_model import deck_boundary_dofs
 from fe_frame.track.irregularity import CallableProfile
 from fe_frame.vehicles.train import train_matrices
@@ -101,19 +101,13 @@ DEFAULT_CASES = [
 ALL_CASES = [(t, s) for t in TRAINS for s in STRUCTURES]
 SLOW_CASES = [c for c in ALL_CASES if c not in DEFAULT_CASES]
 
-_MODELS: dict[tuple, StructureModel] = {}
-
-
 def build(train_key: str, structure_key: str, *, t_end: float | None = None, n_modes_built: int = 20):
-    """(scenario, model, reduced model) of a case; models are cached across tests."""
+    """(scenario, model, reduced model) of a case; models come from the session's one model cache."""
     make_train, speed, irregularity, beam, beam_damping = TRAINS[train_key]
     name, damping, n_modes, dt = STRUCTURES[structure_key]
     if name is None:
         name, damping = beam, beam_damping
-    key = (name, repr(damping), n_modes_built)
-    if key not in _MODELS:
-        _MODELS[key] = StructureModel.build(structure_by_name(name), damping, n_modes=n_modes_built)
-    model = _MODELS[key]
+    model = structure_model(structure_by_name(name), damping, n_modes=n_modes_built)
     L = model.deck.length
     points = tuple(OutputPoint(f"deck{i}", deck_x=float(x)) for i, x in enumerate(np.linspace(0.0, L, 7)[1:-1]))
     scenario = Scenario(model.structure, make_train(), speed=speed, dt=dt, damping=damping, irregularity=irregularity,

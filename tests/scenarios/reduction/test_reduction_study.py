@@ -92,7 +92,7 @@ def test_cases_are_well_formed():
     assert len(set(keys)) == len(keys)
     for c in CASES:
         structure_by_name(c.structure)
-        assert build_train(c.train).length > 0
+        assert build_train(c).length > 0
     with pytest.raises(ValueError, match="unknown"):
         case_by_key("no_such_case")
 

@@ -22,8 +22,8 @@ OUTPUTS = (OutputPoint("p1", point=6), OutputPoint("column", member=0, xi=0.5, d
 
 
 @pytest.fixture(scope="module")
-def model() -> StructureModel:
-    return StructureModel.build(FRAME, None)
+def model(structure_model) -> StructureModel:  # noqa: ANN001
+    return structure_model(FRAME, None)
 
 
 def _series(n: int, spacing: float, speed: float, dt: float) -> Scenario:

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fe_frame import Scenario, StructureModel, Train, comfort_level, run_reference, structure_by_name, vehicle_by_name
+from fe_frame import Scenario, Train, comfort_level, run_reference, structure_by_name, vehicle_by_name
 from scenarios import parse_sweep, read_table, run_sweep
 from scenarios.plotting.animation import member_histories, with_shape_points
 from scenarios.sweep.table import collect
@@ -64,11 +64,11 @@ def test_speed_by_crack_location_sweep_with_comfort(tmp_path: Path) -> None:
     assert float(ds["Lf_m"].max()) == 26.0
 
 
-def test_shape_samples_of_members_meet_at_the_joints() -> None:
+def test_shape_samples_of_members_meet_at_the_joints(structure_model) -> None:  # noqa: ANN001
     # The GIF draws members from samples at their nodes; samples of the column top and the
     # beam end at a joint are one point and must move together (rigid joint).
     frame = structure_by_name("table_2_1_frame_1_bay")
-    model = StructureModel.build(frame, None)
+    model = structure_model(frame, None)
     s = Scenario(frame, Train.of(vehicle_by_name("neves_force"), 1), speed=20.0, dt=1e-3, free_vibration=0.01)
     result = run_reference(with_shape_points(s, model), model=model)
     members = member_histories(model, result)
