@@ -46,7 +46,7 @@ def read_bytes(path: str | os.PathLike, *, max_bytes: int = MAX_INPUT_BYTES) -> 
     p = _path(path)
     # O_NONBLOCK: opening a FIFO must not wait for a writer before fstat can say what it is.
     fd = os.open(p, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
-    with os.fdopen(fd, "rb") as fh:
+    try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
             kind = ("a directory" if stat.S_ISDIR(st.st_mode) else "a FIFO" if stat.S_ISFIFO(st.st_mode)
@@ -54,6 +54,10 @@ def read_bytes(path: str | os.PathLike, *, max_bytes: int = MAX_INPUT_BYTES) -> 
             raise ValueError(f"{p}: not a regular file ({kind}); give the path of a text file")
         if st.st_size > max_bytes:
             raise ValueError(f"{p}: {st.st_size} bytes, more than the {max_bytes} accepted for an input file")
+    except BaseException:
+        os.close(fd)
+        raise
+    with os.fdopen(fd, "rb") as fh:
         data = fh.read(max_bytes + 1)
     if len(data) > max_bytes:  # it grew while being read
         raise ValueError(f"{p}: more than the {max_bytes} bytes accepted for an input file")
