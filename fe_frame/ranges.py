@@ -76,9 +76,9 @@ def number(field: str, value: Any, *, lo: float = -math.inf, hi: float = math.in
         raise ValueError(f"{field} must be a finite number{u}, got {value!r}")
     if (v <= lo if lo_open else v < lo) or (v >= hi if hi_open else v > hi):
         if math.isinf(hi):
-            bound = f"be {'>' if lo_open else '>='} {_fmt(lo)}"
+            bound = f"be a finite number {'>' if lo_open else '>='} {_fmt(lo)}"
         elif math.isinf(lo):
-            bound = f"be {'<' if hi_open else '<='} {_fmt(hi)}"
+            bound = f"be a finite number {'<' if hi_open else '<='} {_fmt(hi)}"
         else:
             bound = f"lie in {'(' if lo_open else '['}{_fmt(lo)}, {_fmt(hi)}{')' if hi_open else ']'}"
         raise ValueError(f"{field} must {bound}{u}, got {value!r}")

@@ -22,7 +22,7 @@ message names that axis; then every combination of the axes.
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -33,9 +33,6 @@ from fe_frame.scenario import Scenario, check_element_crossing
 from fe_frame.solver.moving_load_run import not_applicable_reason
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import train_matrices
-
-if TYPE_CHECKING:
-    from scenarios.files.sweep_file import SweepFile
 
 QUANTITIES = ("displacement", "velocity", "acceleration")
 
@@ -58,8 +55,9 @@ def _min_deck_element(structure: Structure) -> float:
     return float(np.min(np.diff(DeckPath.from_mesh(mesh, DofMap.from_mesh(mesh)).x_start)))
 
 
-def check_case(sweep: SweepFile, params: dict[str, Any]) -> Scenario:
-    """The scenario of the case with ``params``, or ValueError saying why it cannot run (module docstring)."""
+def check_case(sweep: Any, params: dict[str, Any]) -> Scenario:
+    """The scenario of the case with ``params`` of ``sweep`` (a `scenarios.files.sweep_file.SweepFile`), or
+    ValueError saying why it cannot run (module docstring)."""
     scenario = sweep.case_scenario(params)
     mesh_of(scenario.structure)
     check_element_crossing(scenario, _min_deck_element(scenario.structure))
@@ -79,8 +77,8 @@ def check_case(sweep: SweepFile, params: dict[str, Any]) -> Scenario:
     return scenario
 
 
-def validate_cases(sweep: SweepFile) -> None:
-    """Check every case of ``sweep`` (`check_case`); the first that cannot run is refused by name.
+def validate_cases(sweep: Any) -> None:
+    """Check every case of ``sweep`` (a `SweepFile`, `check_case`); the first that cannot run is refused by name.
 
     Raises
     ------
