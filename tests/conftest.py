@@ -57,6 +57,29 @@ def shared_thesis_json() -> dict:
     return json.loads(SHARED_THESIS_JSON.read_text(encoding="utf-8"))
 
 
+#: A sweep file on the Table 2.1 one-bay frame (point 6: midspan), Rayleigh 2 %, 6 modes; fill in the
+#: ``[train]`` table's lines and the ``[sweep]`` table's lines (axes, constants, ``[sweep.options]``).
+FRAME_SWEEP = """name = "frame_sweep"
+[structure]
+name = "table_2_1_frame_1_bay"
+[train]
+{train}
+[run]
+speed = 10.0
+dt = 5e-4
+free_vibration = 0.05
+n_modes = 6
+[damping]
+type = "rayleigh"
+zeta = 0.02
+[[outputs]]
+name = "p1"
+point = 6
+[sweep]
+{sweep}
+"""
+
+
 #: Tests of the default suite left out of the fast tier (``-m "not slow and not heavy"``): the
 #: studies and end-to-end commands that take seconds each (measured on 2 idle cores: the default
 #: suite 2.3 min, the fast tier ~1 min). Node-id prefixes, relative to the repository root.

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import FRAME_SWEEP
 
 from fe_frame.codes.en1991_settings import CheckSettings
 from fe_frame.codes.en1991_sweep import run_check
@@ -69,30 +70,12 @@ def test_the_cache_keys_on_what_fixes_the_eigen_solution(count_eigen_solves) -> 
     assert a.mesh is mesh_of(FRAME)
 
 
-SWEEP = """name = "zeta"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0, 50.0, 50.0]
-spacing = 0.72
-[run]
-speed = 40.0
-dt = 5e-4
-free_vibration = 0.05
-n_modes = 6
-[damping]
-type = "rayleigh"
-zeta = 0.02
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-zeta = [0.005, 0.02, 0.08]
+SWEEP = FRAME_SWEEP.format(train="loads = [50.0, 50.0, 50.0]\nspacing = 0.72", sweep="""zeta = [0.005, 0.02, 0.08]
 speed = [40.0, 43.0]
 [sweep.options]
 spectrum_bins = 0
 superposition = "{superposition}"
-"""
+""")
 
 
 @pytest.mark.parametrize("superposition", ["auto", "off"])

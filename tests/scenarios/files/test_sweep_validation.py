@@ -10,6 +10,7 @@ import re
 from pathlib import Path
 
 import pytest
+from conftest import FRAME_SWEEP
 
 from fe_frame.fem.model_cache import structure_model
 from fe_frame.solver.reference import run_reference
@@ -17,31 +18,12 @@ from scenarios.cli.main import main
 from scenarios.files.sweep_checks import history_channels
 from scenarios.files.sweep_file import parse_sweep
 
-BASE = """name = "v"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-{train}
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.05
-n_modes = 6
-[damping]
-type = "rayleigh"
-zeta = 0.02
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-{sweep}
-"""
 FORCES = "loads = [50.0, 50.0]\nspacing = 0.5"
 OSCILLATOR = 'vehicle = { type = "SprungMass", Mv = 1.0, kv = 1e3, mw = 0.1, length = 0.5 }'
 
 
 def _text(sweep: str, train: str = FORCES) -> str:
-    return BASE.format(train=train, sweep=sweep)
+    return FRAME_SWEEP.format(train=train, sweep=sweep)
 
 
 @pytest.mark.parametrize(("axis", "field"), [
