@@ -4,8 +4,9 @@ A model's mesh, matrices and modes depend on the structure description (geometry
 cracks, element size), the mass model and the number of modes solved; its damping does not.
 `structure_model` keeps the solved, undamped models (least recently used beyond
 `MODEL_CACHE_SIZE`) and applies each caller's damping to them
-(`fe_frame.fem.model.StructureModel.with_damping`), so a sweep over the damping ratio, or an EN
-check over bridge types, meshes and solves once. `mesh_of` keeps the meshes, so that a file
+(`fe_frame.fem.model.StructureModel.with_damping`), so a sweep over the damping ratio meshes and
+solves once, and an EN check over bridge types solves its two eigenproblems (the band search, the
+kept modes) for the first type only. `mesh_of` keeps the meshes, so that a file
 reader that meshes a structure to check it and the run that follows mesh it once.
 
 Structures are frozen dataclasses, hashed by value: two equal descriptions share one model.
