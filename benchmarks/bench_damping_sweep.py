@@ -24,6 +24,7 @@ import os
 import shutil
 import tempfile
 import time
+from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -73,8 +74,11 @@ def _cpu(fn) -> float:  # noqa: ANN001
     return time.process_time() - t0
 
 
-def models(structure_name: str, zetas: list[float], repeat: int) -> None:
+def models(structure_name: str, zetas: list[float], repeat: int, element_size: float | None = None) -> None:
     structure = structure_by_name(structure_name)
+    if element_size is not None:
+        structure = replace(structure, element_size=element_size)
+        structure_name += f" at {element_size:g} m elements"
     dampings = [Modal(z, 30) for z in zetas] + [Rayleigh(z) for z in zetas]
 
     def rebuilt() -> None:
@@ -129,9 +133,10 @@ def main() -> None:
     zetas = [0.005, 0.01, 0.02, 0.03, 0.05]
     print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
     print(f"1. models (CPU s, best of {repeat})")
-    for name in (("table_2_3_storey_frame_2",) if args.quick else ("table_2_3_storey_frame_2",
-                                                                     "table_4_2_viaduct_3_bay")):
-        models(name, zetas, repeat)
+    models("table_2_3_storey_frame_2", zetas, repeat)
+    if not args.quick:
+        models("table_4_2_viaduct_3_bay", zetas, repeat)
+        models("table_4_2_viaduct_3_bay", zetas, repeat, element_size=0.25)  # 2511 DOFs: the sparse solver
     print(f"2. a sweep over zeta, serially (CPU s, best of {repeat})")
     sweep("table_2_3_storey_frame_2", 4 if args.quick else 10, repeat)
     print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
