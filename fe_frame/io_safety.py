@@ -245,22 +245,6 @@ def read_regular(path: str | Path, *, limit: int = DEFAULT_READ_LIMIT, follow_li
 
 
 
-def read_utf8(path: str | Path, *, limit: int = DEFAULT_READ_LIMIT) -> str:
-    """The text of the UTF-8 file ``path`` a user names (links followed, FIFOs and devices refused).
-
-    Raises
-    ------
-    ValueError
-        For a file in another encoding, naming the file, the byte and its line; or as `read_regular`.
-    """
-    data = read_regular(path, limit=limit, follow_links=True)
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data[: exc.start].count(b"\n") + 1
-        raise ValueError(f"{path}: not a UTF-8 text file (byte {data[exc.start:exc.start + 1]!r} at line {line}); "
-                         "save it as UTF-8") from None
-
 def claim(out: str | Path, files: Iterable[str]) -> Path:
     """Create ``out`` (if needed) for the tool's ``files`` and mark it, or refuse.
 

@@ -106,7 +106,8 @@ def test_dependencies_run_one_way(package, forbidden):
 #: The layers of `fe_frame`, lowest first: a module imports its own layer and the layers before it,
 #: never a later one. Each entry names subpackages or top-level modules (``fe_frame.scenario``).
 FE_FRAME_LAYERS: tuple[tuple[str, ...], ...] = (
-    ("_checks", "_version", "errors", "registry", "io_safety"),  # checks, version, exceptions, registries, writes
+    # input checks and ranges, the version, exceptions, registries, safe files, process pools: no physics
+    ("_checks", "_version", "errors", "registry", "io_safety", "input_files", "ranges", "parallel"),
     ("structure",),  # what a structure is: sections, frames, beams, cracks
     ("fem",),  # the FE model of a structure: mesh, matrices, modes, reduced bases, named structures, deck operator
     ("vehicles",),  # what a train is, its prescribed motion and where its wheels are on the deck

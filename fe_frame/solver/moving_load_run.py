@@ -20,7 +20,6 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,6 +29,7 @@ from fe_frame.backend import finish
 from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
+from fe_frame.parallel import process_pool
 from fe_frame.results import Result
 from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
 from fe_frame.scenario import Scenario
@@ -260,7 +260,7 @@ def sweep_peaks(
         order = np.argsort([run[2] for run in runs], kind="stable")
         shares = [order[w::n_w] for w in range(n_w)]
         peaks = np.full((4, len(runs), n_p), np.nan)
-        with ProcessPoolExecutor(max_workers=n_w, initializer=_init_worker, initargs=(modal,)) as pool:
+        with process_pool(n_w, initializer=_init_worker, initargs=(modal,)) as pool:
             futures = [pool.submit(_worker_peaks, [runs[k] for k in share], dt, f_cut, pts) for share in shares]
             for share, fut in zip(shares, futures):
                 peaks[:, share] = fut.result()
@@ -279,10 +279,6 @@ _WORKER: dict = {}
 
 
 def _init_worker(modal: MovingLoadModel) -> None:
-    from threadpoolctl import threadpool_limits
-
-    # The processes share the cores: a BLAS thread pool per process would only oversubscribe them.
-    _WORKER["limits"] = threadpool_limits(1)
     _WORKER["modal"] = modal
 
 

@@ -40,7 +40,8 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from fe_frame._checks import in_range, non_negative, positive
+from fe_frame._checks import in_range
+from fe_frame.ranges import physical
 from fe_frame.track.contact_law import check_fields
 
 
@@ -83,9 +84,9 @@ class LinearPenalty:
     model = "linear"
 
     def __post_init__(self) -> None:
-        positive("contact.stiffness", self.stiffness)
-        non_negative("contact.damping", self.damping)
-        non_negative("contact.rail_transition", self.rail_transition)
+        physical("contact.stiffness", self.stiffness, "contact_stiffness")
+        physical("contact.damping", self.damping, "damper")
+        physical("contact.rail_transition", self.rail_transition, "rail_transition")
 
     @property
     def exponent(self) -> float:
@@ -149,9 +150,9 @@ class Hertz:
     model = "hertz"
 
     def __post_init__(self) -> None:
-        positive("contact.coefficient", self.coefficient)
-        non_negative("contact.rail_transition", self.rail_transition)
-        non_negative("contact.damping", self.damping)
+        physical("contact.coefficient", self.coefficient, "contact_coefficient")
+        physical("contact.rail_transition", self.rail_transition, "rail_transition")
+        physical("contact.damping", self.damping, "hunt_crossley")
 
     @property
     def exponent(self) -> float:
@@ -257,9 +258,9 @@ def hertz_coefficient(*, wheel_radius: float, rail_profile_radius: float, young_
     poisson_ratio : float
         ν, in (−1, 0.5).
     """
-    Rw = positive("contact.wheel_radius", wheel_radius)
-    Rr = positive("contact.rail_profile_radius", rail_profile_radius)
-    E = positive("contact.young_modulus", young_modulus)
+    Rw = physical("contact.wheel_radius", wheel_radius, "contact_radius")
+    Rr = physical("contact.rail_profile_radius", rail_profile_radius, "contact_radius")
+    E = physical("contact.young_modulus", young_modulus, "E")
     nu = in_range("contact.poisson_ratio", poisson_ratio, -1.0, 0.5, closed=False)
     e_star = E / (2.0 * (1.0 - nu**2))
     A, B = sorted((1.0 / (2.0 * Rw), 1.0 / (2.0 * Rr)))

@@ -34,28 +34,27 @@ cores) or ``--quick`` (three cases, coarse grids, for tests).
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import os
 import sys
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from fe_frame.fem.modal import participation
+from fe_frame.parallel import process_pool
 from fe_frame.reduction.error import PassageMetrics, passage_metrics, relative_errors, worst_error
 from fe_frame.results import Result
 from fe_frame.solver.reference import run_reference
 from fe_frame.solver.time_grid import step_count
 from fe_frame.vehicles.train import train_matrices
-from scenarios.reduction_study.cases import CASES, QUICK_KEYS, StudyCase, case_by_key
+from scenarios.reduction_study.cases import CASES, QUICK_KEYS, StudyCase, case_by_key, train_label
 from scenarios.reduction_study.report import write_report
 from scenarios.reduction_study.result import ReductionStudyResult
 from scenarios.reduction_study.variants import PreparedCase, prepare, variants
-from scenarios.sweep.blas_threads import limit_blas_threads
 
 # --- running a case ---------------------------------------------------------------------
 
@@ -219,8 +218,7 @@ def run(
         # Fresh (spawned) workers with one BLAS thread each: from r ≈ 100 OpenBLAS threads the
         # dense solve of a reduced step, and two workers on two cores then wait on each other
         # (measured 8.7 ms instead of 0.27 ms per 101×101 solve on a busy machine).
-        with ProcessPoolExecutor(max_workers=processes, mp_context=multiprocessing.get_context("spawn"),
-                                 initializer=limit_blas_threads, initargs=(1,)) as pool:
+        with process_pool(processes, start_method="spawn") as pool:
             for fut in as_completed([pool.submit(_run_case_job, j) for j in jobs]):
                 report(fut.result())
     results = [done[k] for k in keys]
@@ -241,7 +239,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.list:
         for c in CASES:
-            print(f"{c.key:28s} {c.structure:44s} {c.train:32s} {c.source}")
+            print(f"{c.key:28s} {c.structure:44s} {train_label(c.train, c.axle_loads):36s} {c.source}")
         return 0
     study = run(args.out, quick=args.quick, keys=args.cases, processes=args.processes, exudyn=args.exudyn,
                 progress=True)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -71,11 +72,14 @@ def test_direct_calls_carry_the_plausibility_check(model: StructureModel) -> Non
 
 
 def test_failing_cases_raise_the_shared_exceptions(model: StructureModel) -> None:
-    """A deflection beyond the span (1.2e10 N: 104 m on L = 32 m) fails as SimulationError; a contact law
-    without an Exudyn component is a scenario the back end does not model."""
-    huge = Scenario(BEAM, Train.of(MovingForce(1.2e10), 1), speed=30.0, dt=0.002, outputs=MID, n_modes=4, name="f")
+    """A deflection beyond the span (1.2e6 N on the beam with E and m divided by 10⁴: 104 m on L = 32 m)
+    fails as SimulationError; a contact law without an Exudyn component is a scenario the back end does
+    not model."""
+    soft = replace(BEAM, section=replace(BEAM.section, E=BEAM.section.E / 1e4,
+                                         mass_per_length=BEAM.section.mass_per_length / 1e4))
+    huge = Scenario(soft, Train.of(MovingForce(1.2e6), 1), speed=30.0, dt=0.002, outputs=MID, n_modes=4, name="f")
     with pytest.raises(SimulationError, match=r"scenario 'f': implausible result: point 'mid'"):
-        run_exudyn(huge, model=model)
+        run_exudyn(huge, model=StructureModel.build(soft))
 
     @dataclasses.dataclass(frozen=True)
     class Glue:

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from fe_frame import io_safety
-from fe_frame.io_safety import make_folder, read_regular, read_utf8, write_file, write_text
+from fe_frame.input_files import read_text
+from fe_frame.io_safety import make_folder, read_regular, write_file, write_text
 from fe_frame.results import Result
 
 
@@ -104,7 +105,7 @@ def test_a_non_utf8_file_is_refused_naming_it_and_the_line(tmp_path: Path) -> No
     p = tmp_path / "train.csv"
     p.write_bytes("s,P\n0,1e5\n# café\n".encode("latin-1"))
     with pytest.raises(ValueError, match=r"train.csv: not a UTF-8 text file \(byte b'\\xe9' at line 3\)"):
-        read_utf8(p)
+        read_text(p)
 
 
 def _result() -> Result:

@@ -4,6 +4,7 @@ carries when called directly, and the shared exceptions (`fe_frame.errors`) they
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -103,11 +104,17 @@ def test_direct_calls_carry_the_plausibility_check(run, model) -> None:  # noqa:
     assert p.filtered_peaks["mid.acceleration"] == pytest.approx(expected, rel=1e-12)
 
 
+#: The Lou beam with E and m divided by 10⁴: the same frequencies, 10⁴ times the static deflection.
+SOFT_BEAM = replace(BEAM, section=replace(BEAM.section, E=BEAM.section.E / 1e4,
+                                          mass_per_length=BEAM.section.mass_per_length / 1e4))
+
+
 @pytest.mark.parametrize("run", [run_reference, run_moving_load], ids=["run_reference", "run_moving_load"])
-def test_a_deflection_beyond_the_span_fails_in_every_back_end(run, model) -> None:  # noqa: ANN001
-    """1.2e10 N on the Lou beam: 8.7 mm per MN at midspan, 104 m > L = 32 m."""
+def test_a_deflection_beyond_the_span_fails_in_every_back_end(run) -> None:  # noqa: ANN001
+    """1.2e6 N on the softened Lou beam: 87 m per MN at midspan, 104 m > L = 32 m."""
+    sc = replace(_scenario(1.2e6), structure=SOFT_BEAM)
     with pytest.raises(SimulationError, match=r"scenario 'force': implausible result: point 'mid': max \|u\|"):
-        run(_scenario(1.2e10), model=model)
+        run(sc, model=StructureModel.build(SOFT_BEAM))
 
 
 def test_scenarios_a_back_end_does_not_model_are_refused_with_one_exception(model) -> None:  # noqa: ANN001

@@ -99,7 +99,7 @@ def test_cases_are_well_formed():
     assert len(set(keys)) == len(keys)
     for c in CASES:
         structure_by_name(c.structure)
-        assert build_train(c.train).length > 0
+        assert build_train(c).length > 0
     with pytest.raises(ValueError, match="unknown"):
         case_by_key("no_such_case")
 
@@ -140,7 +140,7 @@ def test_quick_cases_are_the_thesis_frames_at_their_resonance(quick):
         assert band["dominant_mode"] == storeys + 1, key
         assert band["dominant_hz"] == f[storeys]
         assert c["speed_m_s"] == pytest.approx(thesis[storeys] * lf, abs=1e-4 * lf), key
-        axles = np.sort(train_matrices(build_train(c["case"]["train"])).wheel_s)
+        axles = np.sort(train_matrices(build_train(case_by_key(key))).wheel_s)
         v = c["speed_m_s"]
         assert band["axle_hz"] == pytest.approx(v / np.diff(axles).min() if axles.size > 1 else v / lf, rel=1e-12)
         assert band["element_hz"] == pytest.approx(v / 5.0, rel=1e-12)
