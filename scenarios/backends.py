@@ -21,6 +21,7 @@ from typing import Any
 
 from fe_frame.backend import Backend, check_options
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.model_cache import structure_model
 from fe_frame.registry import Registry
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
@@ -63,5 +64,5 @@ def simulate(scenario: Scenario, backend: str = "reference", *, model: Structure
     cls = BACKENDS.resolve(backend, field="backend")
     check_options(cls, options)
     if model is None:
-        model = StructureModel.build(scenario.structure, scenario.damping)
+        model = structure_model(scenario.structure, scenario.damping)
     return cls.run(scenario, model=model, **options)
