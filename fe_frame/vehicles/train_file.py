@@ -217,6 +217,10 @@ def retrain(train: Train, *, cars: int | None = None, spacing: float | None = No
     vehicles = [pattern[i % len(pattern)] for i in range(n)]
     if spacing is None:
         d = _uniform_gap(train)
+        if d is not None and d > 0 and all(isinstance(v, MovingForce | SprungMass) for v in pattern):
+            # Point vehicles at a uniform gap: the gap is their spacing (the last one's own length is
+            # only the train's tail, which repeating the pattern would make overlap the next car).
+            return retrain(train, cars=n, spacing=d)
         if d is not None or len(pattern) == 1:
             gap = d if d is not None else pattern[0].layout().length
             offsets = [i * gap for i in range(n)]

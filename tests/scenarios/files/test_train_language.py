@@ -104,6 +104,13 @@ def test_retrain_checks_cars_and_spacing_with_the_same_table() -> None:
     assert train_matrices(retrain(base, cars=3, spacing=2.0)).wheel_s.tolist() == [0.0, 2.0, 4.0]
 
 
+def test_more_forces_at_their_uniform_spacing_keep_it() -> None:
+    """Before: 3 cars of two forces 0.5 m apart refused "overlap" (the last force's 1 m tail length)."""
+    forces = retrain(Train.moving_forces([50.0, 60.0], spacing=0.5), cars=5)
+    assert train_matrices(forces).wheel_s.tolist() == [0.0, 0.5, 1.0, 1.5, 2.0]
+    assert [v.load for v in forces.vehicles] == [50.0, 60.0, 50.0, 60.0, 50.0]
+
+
 def test_the_reduction_study_cases_are_read_by_the_one_parser() -> None:
     """Every case's train is a description in the train language (no string language of its own)."""
     for c in CASES:
