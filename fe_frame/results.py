@@ -1,8 +1,7 @@
-"""The result type both back ends return, and its files (CSV histories + summary.json)."""
+"""The result type both back ends return, and its files (histories as CSV, NetCDF or Parquet + summary.json)."""
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 from dataclasses import dataclass
@@ -10,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fe_frame.io_safety import check_target, make_folder, write_file, write_text
+from fe_frame.io_safety import check_target, make_folder, write_text
 from fe_frame.run_metadata import RunMetadata
 
 
@@ -115,38 +114,43 @@ class Result:
 
         return to_xarray(self)
 
-    def write(self, directory: str | Path, extra: dict | None = None) -> Path:
-        """Write ``histories.csv`` (one column per channel, SI units) and ``summary.json``.
+    def write(self, directory: str | Path, extra: dict | None = None, *, record_every: int = 1,
+              format: str = "csv") -> Path:
+        """Write the histories (``histories.csv``, ``.nc`` or ``.parquet``) and ``summary.json``.
 
-        ``extra``: further JSON-ready entries of the summary (e.g. the wheel-unloading summary).
-        Each file is written to a temporary file and renamed into place (`fe_frame.io_safety`):
-        a symbolic link in ``directory`` (or ``directory`` itself a link) is refused, not followed.
+        ``record_every``: every that many-th time step is written to the histories file (its first
+        row is t = 0); the peaks of the summary are taken from every step. ``format``: "csv" (a
+        header ``name [unit]`` per column), "netcdf" (`to_xarray`) or "parquet" (the CSV's columns;
+        needs pyarrow), `fe_frame.result_tables.write_histories`. ``extra``: further JSON-ready entries
+        of the summary (e.g. the wheel-unloading summary). Each file is written to a temporary file
+        and renamed into place (`fe_frame.io_safety`): a symbolic link in ``directory`` (or
+        ``directory`` itself a link) is refused, not followed.
 
         Raises
         ------
         ValueError
-            If ``directory`` is a file (naming it), a link, or holds a link where a file goes.
+            If ``directory`` is a file (naming it), a link, or holds a link where a file goes; for an
+            unknown format or a ``record_every`` that is not an integer >= 1.
         """
+        from fe_frame.result_tables import FORMATS, check_format, check_record_every, write_histories
+
+        check_format(format)
+        check_record_every(record_every)
         d = Path(directory)
         if os.path.lexists(d) and not d.is_symlink() and not d.is_dir():
             raise ValueError(f"Result.write: directory = {str(d)!r} is a file, not a folder")
         make_folder(d)
-        cols = self.columns()
-
-        def histories(fh) -> None:  # noqa: ANN001
-            w = csv.writer(fh)
-            w.writerow(list(cols))
-            w.writerows(np.column_stack(list(cols.values())).tolist())
-
+        name = f"histories{FORMATS[format]}"
         summary = {
             "metadata": {} if self.metadata is None else self.metadata.to_dict(),
             "t_leave_s": self.t_leave,
             "n_steps": int(self.t.size - 1),
+            "histories": {"file": name, "format": format, "record_every": record_every},
             "peaks": self.peaks(),
             "loss_of_contact": [{"wheel": w_, "t_s": t_} for w_, t_ in self.loss_of_contact()],
             **(extra or {}),
         }
         check_target(d / "summary.json")  # refuse a link before the long histories are written
-        write_file(d / "histories.csv", histories, text=True)
+        write_histories(self, d / name, fmt=format, record_every=record_every)
         write_text(d / "summary.json", json.dumps(summary, indent=2))
         return d

@@ -64,6 +64,10 @@ class Scenario:
         (built in: `fe_frame.track.contact`'s Constraint, LinearPenalty, Hertz); the default
         `Constraint` holds every wheel on the rail (the thesis's model, the only one the
         reference back end runs).
+    record_every : int
+        Every ``record_every``-th time step (from t = 0) is written to history files (`Result.write`, the
+        histories a sweep keeps); the run and every peak use each step. (The back ends' own option of
+        that name thins what they record, and so the peaks.)
     """
 
     structure: Structure
@@ -81,8 +85,10 @@ class Scenario:
     max_frequency_hz: float | None = None
     name: str = "scenario"
     contact: ContactLaw = Constraint()
+    record_every: int = 1
 
     def __post_init__(self) -> None:
+        integer("Scenario.record_every", self.record_every)
         physical("Scenario.speed", self.speed, "speed", lo_open=True)
         positive("Scenario.dt", self.dt)
         non_negative("Scenario.free_vibration", self.free_vibration)

@@ -6,7 +6,6 @@ heavy"`` is the fast edit-test loop (under two minutes on 2 cores); ``-m slow`` 
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from collections.abc import Mapping
@@ -82,8 +81,9 @@ def frame_sweep_toml(name: str, sweep: str, *, forces: int = 1, free_vibration: 
 
 def sweep_rows(out: Path) -> list[dict[str, str]]:
     """The rows of ``out/sweep.csv`` without ``wall_time_s``, the one column two runs of a case do not share."""
-    with open(out / "sweep.csv", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
+    from scenarios.sweep.table import read_rows
+
+    rows = read_rows(out / "sweep.csv")
     for r in rows:
         r.pop("wall_time_s")
     return rows

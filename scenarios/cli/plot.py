@@ -52,6 +52,7 @@ def _first_dmf(ds) -> str | None:  # noqa: ANN001
 
 def run(args: argparse.Namespace) -> int:
     """Carry out ``vsi plot``; returns the exit code."""
+    from scenarios.files.sweep_params import SPEED_AXES, speed_axis
     from scenarios.plotting import sweep_maps as sm
     from scenarios.sweep.table import read_table
 
@@ -73,14 +74,16 @@ def run(args: argparse.Namespace) -> int:
         quantities = [str(v) for v in ds.data_vars if str(v).endswith(".displacement")][:4]
     speeds = _read_rows(d / "speeds.csv")
     varying = [a for a in axes if ds.sizes[a] > 1]
+    v = speed_axis(varying)  # "speed" [m/s] or "speed_kmh" [km/h]; speeds.csv is in m/s
     for z in quantities:
         tag = z.replace(".", "_")
-        if "speed" in varying:
-            wrote.append(sm.plot_curves(ds, z, out / f"{tag}_over_speed.png", marks=_marks(speeds, z)))
-            others = [a for a in varying if a != "speed"]
+        if v is not None:
+            marks = {k: [s / SPEED_AXES[v] for s in xs] for k, xs in _marks(speeds, z).items()}
+            wrote.append(sm.plot_curves(ds, z, out / f"{tag}_over_{v}.png", x=v, marks=marks))
+            others = [a for a in varying if a != v]
             for y in others:
-                wrote.append(sm.plot_map(ds, z, out / f"{tag}_map_speed_{y}.png", x="speed", y=y))
-                wrote.append(sm.plot_surface(ds, z, out / f"{tag}_surface_speed_{y}.png", x="speed", y=y))
+                wrote.append(sm.plot_map(ds, z, out / f"{tag}_map_{v}_{y}.png", x=v, y=y))
+                wrote.append(sm.plot_surface(ds, z, out / f"{tag}_surface_{v}_{y}.png", x=v, y=y))
         elif len(varying) >= 2:
             wrote.append(sm.plot_map(ds, z, out / f"{tag}_map.png", x=varying[0], y=varying[1]))
             wrote.append(sm.plot_surface(ds, z, out / f"{tag}_surface.png", x=varying[0], y=varying[1]))
@@ -89,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     mean_rows = _read_rows(d / "mean_dmf.csv")
     if mean_rows and "spacing" in varying:
         wrote.append(sm.plot_mean_dmf(mean_rows, out / "mean_dmf.png"))
-    x = "speed" if "speed" in varying else (varying[0] if varying else None)
+    x = v if v is not None else (varying[0] if varying else None)
     if "spectrum" in ds and x is not None and np.any(np.isfinite(ds["spectrum"].values)):
         fm = _mode_frequencies(ds)
         wrote.append(sm.plot_spectrum_map(ds, out / f"spectrum_map_{x}.png", x=x, mode_frequencies=fm))

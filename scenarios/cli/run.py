@@ -2,7 +2,8 @@
 
 SCENARIO.toml describes the run (format: scenarios/files/scenario_file.py and the README);
 without one, the built-in default (5 coaches over the thesis's 3-bay viaduct at 50 m/s)
-runs. Writes DIR/histories.csv (one column per channel, SI units), DIR/summary.json (the
+runs. Writes DIR/histories.csv (one column per channel headed "name [unit]", SI units; --format netcdf or
+parquet instead, --record-every N every N-th step), DIR/summary.json (the
 peak of every channel, loss-of-contact events, the wheel unloading ΔQ/Q0 with flights and
 landing forces, the run's metadata) and DIR/histories.png. The contact models "linear"
 and "hertz" ([contact] in the scenario) run on the exudyn back end only.
@@ -16,6 +17,7 @@ import sys
 import textwrap
 
 from fe_frame.post.wheel_unloading import contact_summary
+from fe_frame.result_tables import FORMATS, check_format, check_record_every
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
@@ -42,6 +44,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="full-FE direct integration (default) or the Exudyn modal co-simulation")
     parser.add_argument("--out", metavar="DIR", default=None, help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--no-plots", action="store_true", help="do not draw the histories")
+    parser.add_argument("--record-every", type=int, default=None, metavar="N",
+                        help="write every N-th time step to the histories file (default: [run] record_every, "
+                             "else 1); the peaks use every step")
+    parser.add_argument("--format", choices=FORMATS, default="csv",
+                        help="histories file: csv (default), netcdf (histories.nc) or parquet (needs pyarrow)")
 
 
 def builtin_names() -> list[str]:
@@ -95,10 +102,14 @@ def run(args: argparse.Namespace) -> int:
     warning = speed_warning(scenario.speed, field="run.speed")
     if warning:
         print(warning, file=sys.stderr)
-    out = claim(out_arg(args.out, DEFAULT_OUT), ("histories.csv", "summary.json", "histories.png"))  # refuse at once
+    every = check_record_every(scenario.record_every if args.record_every is None else args.record_every,
+                               "--record-every")
+    histories = f"histories{FORMATS[check_format(args.format)]}"  # refused before the run, not after it
+    out = claim(out_arg(args.out, DEFAULT_OUT), (histories, "summary.json", "histories.png"))  # refuse at once
     result = simulate(scenario, args.backend)
     unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
-    out = result.write(out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
+    out = result.write(out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading},
+                       record_every=every, format=args.format)
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.n_steps} steps, "
           f"{result.metadata.wall_time_s:.2f} s; {speed_text(scenario.speed)}")
@@ -131,5 +142,5 @@ def run(args: argparse.Namespace) -> int:
 
         png = plot_histories(result, out / "histories.png", title=f"{scenario.name} ({args.backend})")
         print(f"  plot: {png}")
-    print(f"  wrote {out / 'histories.csv'} and {out / 'summary.json'}")
+    print(f"  wrote {out / histories} and {out / 'summary.json'}")
     return 0

@@ -21,6 +21,7 @@ from scenarios.backends import BACKENDS
 from scenarios.cli.notes import speed_range_text, speed_warning
 from scenarios.cli.output import claim, default_out, out_arg
 from scenarios.files.sweep_file import load_sweep
+from scenarios.files.sweep_params import SPEED_AXES
 
 HELP = "run a scenario over a grid of parameters (resumable; local processes or Dask)"
 
@@ -50,11 +51,11 @@ def run(args: argparse.Namespace) -> int:
     axes = " × ".join(f"{a.name}[{len(a.values)}]" for a in sweep.axes) or "one case"
     where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
     print(f"{sweep.scenario.name}: {sweep.n_cases} cases ({axes}) on {where} -> {out}")
-    speed_axis = next((a for a in sweep.axes if a.name == "speed"), None)
-    speeds = ([float(v) for v in speed_axis.values] if speed_axis
-              else [float(sweep.constants.get("speed", sweep.scenario.speed))])
+    speed_axis = next((a for a in sweep.axes if a.name in SPEED_AXES), None)
+    speeds = ([float(v) * SPEED_AXES[speed_axis.name] for v in speed_axis.values] if speed_axis
+              else [float(sweep.case_scenario({}).speed)])
     print(f"  {speed_range_text(speeds)}")
-    warning = speed_warning(max(speeds), field="sweep.speed" if speed_axis else "run.speed")
+    warning = speed_warning(max(speeds), field=f"sweep.{speed_axis.name}" if speed_axis else "run.speed")
     if warning:
         print(warning, file=sys.stderr)
     try:

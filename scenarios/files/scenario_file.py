@@ -24,6 +24,7 @@
     integrator = "newmark"      # or "wilson" (reference back end)
     n_modes = 20                # modes kept by the Exudyn back end
     max_frequency_hz = 10.0     # optional: refuse a dt that cannot resolve it
+    record_every = 1            # optional: every N-th step written to the histories file (peaks use every step)
 
     [damping]                   # optional
     type = "rayleigh"           # zeta at modes [i, j]  (or "modal": zeta on the first n_modes)
@@ -68,7 +69,8 @@ from scenarios.files.structure_file import structure_from_mapping
 from scenarios.files.values import RANGES, array, in_physical_range, integer, parse_toml, read_text, real, string
 
 _TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact"}
-_RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
+_RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz",
+        "record_every"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
 
 
@@ -120,6 +122,8 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
         kwargs["n_modes"] = integer("run.n_modes", run["n_modes"])
     if "max_frequency_hz" in run:
         kwargs["max_frequency_hz"] = _num("run.max_frequency_hz", run["max_frequency_hz"])
+    if "record_every" in run:
+        kwargs["record_every"] = integer("run.record_every", run["record_every"])
     train = train_from_mapping(data["train"], where="train")
     return Scenario(
         structure=structure, train=train, speed=speed, damping=_damping(data.get("damping")),

@@ -33,7 +33,7 @@
     span = 1.0                  # L₁ of Sv and Lf/L [m] (default: the first bay)
 
 The cases are the product of the axes, in the order the axes are written (the last
-varies fastest). Parameters (`PARAMETERS`): speed, spacing (Lf, distance between the
+varies fastest). Parameters (`PARAMETERS`): speed [m/s] or speed_kmh [km/h], spacing (Lf, distance between the
 front ends of consecutive vehicles or forces), cars (number of vehicles or forces; the
 train's sequence is repeated), crack_point (thesis point number) / crack_deck_x (x on the
 deck) / crack_member + crack_position (member index, distance from its start), crack_depth
@@ -269,6 +269,8 @@ def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name:
             continue
         if key not in PARAMETERS:
             raise ValueError(f"unknown sweep parameter {key!r}; known: {', '.join(PARAMETERS)} (and [sweep.options])")
+        if key == "speed_kmh" and "speed" in table:
+            raise ValueError("[sweep] give speed [m/s] or speed_kmh [km/h], not both")
         if isinstance(spec, list) or isinstance(spec, Mapping):
             values = _axis_values(key, spec)
             axes.append(Axis(key, values))

@@ -19,11 +19,12 @@ from fe_frame.structure.frames import Crack, PlaneFrame, Structure
 from fe_frame.vehicles.train_file import retrain
 from scenarios.backends import BACKENDS
 
-__all__ = ["PARAMETERS", "STRUCTURE_AXES", "TRAIN_ONLY", "apply_params", "retrain"]
+__all__ = ["PARAMETERS", "SPEED_AXES", "STRUCTURE_AXES", "TRAIN_ONLY", "apply_params", "retrain", "speed_axis"]
 
 #: Sweepable parameters: name -> (value type, description with unit).
 PARAMETERS: dict[str, tuple[type, str]] = {
     "speed": (float, "train speed V [m/s]"),
+    "speed_kmh": (float, "train speed V [km/h]"),
     "spacing": (float, "Lf: distance between the front ends of consecutive vehicles / forces [m]"),
     "cars": (int, "number of vehicles (or moving forces) in the train"),
     "crack_point": (int, "thesis point number of the cracked element centre"),
@@ -40,6 +41,9 @@ PARAMETERS: dict[str, tuple[type, str]] = {
     "integrator": (str, "newmark or wilson"),
     "zeta": (float, "structural damping ratio [-]"),
 }
+
+#: The speed parameters and the factor from their unit to m/s: a sweep gives one of them.
+SPEED_AXES = {"speed": 1.0, "speed_kmh": 1.0 / 3.6}
 
 _CHOICES = {"backend": BACKENDS, "integrator": ("newmark", "wilson")}
 _CRACK_KEYS = ("crack_point", "crack_deck_x", "crack_member", "crack_position", "crack_depth")
@@ -74,9 +78,18 @@ def apply_params(base: Scenario, params: Mapping[str, Any]) -> Scenario:
             raise ValueError(f"sweep parameter zeta = {params['zeta']!r} needs a [damping] table in the scenario")
         damping = replace(damping, zeta=float(params["zeta"]))
     run = {k: params[k] for k in ("speed", "dt", "n_modes", "free_vibration", "integrator") if k in params}
+    if "speed_kmh" in params:
+        if "speed" in params:
+            raise ValueError("give sweep parameter speed [m/s] or speed_kmh [km/h], not both")
+        run["speed"] = float(params["speed_kmh"]) * SPEED_AXES["speed_kmh"]
     label = ",".join(f"{k}={params[k]}" for k in params)
     return replace(base, structure=structure, train=train, damping=damping,
                    name=f"{base.name}[{label}]" if label else base.name, **run)
+
+
+def speed_axis(names: Any) -> str | None:
+    """The speed parameter among ``names`` (axis names of a sweep): "speed" [m/s], "speed_kmh" [km/h] or None."""
+    return next((k for k in SPEED_AXES if k in names), None)
 
 
 def _resize(structure: Structure, bays: int | None, storeys: int | None) -> Structure:

@@ -35,6 +35,7 @@ from fe_frame.post.passage_measures import (
 from fe_frame.post.wheel_unloading import unloading_ratio
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
+from fe_frame.solver.moving_load_run import is_moving_force_train
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 from scenarios.backends import simulate
@@ -71,14 +72,16 @@ def case_row(
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """The table row and kept arrays of one finished case.
 
-    Row keys: every `Result.peaks` channel (max |value|, contact-force max/min); ``span_m``,
+    Row keys: every `Result.peaks` channel (max |value|, contact-force max/min but for moving forces,
+    whose contact force is their constant load); ``span_m``,
     ``Lf_m``, ``Lf_over_L``, ``Sv`` (eq. 2.17 with ω₂), ``f1_hz``...; per DMF point
     ``<p>.static_m`` (signed Rs), ``<p>.dmf``, ``<p>.impact_factor``; ``fft.frequency_hz``,
     ``fft.amplitude``, ``fft.mode``, ``fft.mode_frequency_hz`` (free vibration of the FFT
     point); ``<car>.body.comfort`` per car body and ``comfort.worst``, ``comfort.a_max_m_s2``;
     ``t_leave_s``, ``n_steps``, ``backend_run``; ``wheel.max_unloading`` (max ΔQ/Q₀ over the wheels).
 
-    Arrays: ``t`` [s] and each requested history channel, shape (n_t,); ``spectrum``,
+    Arrays: ``t`` [s] and each requested history channel, shape (n_t,), every ``scenario.record_every``-th
+    sample; ``spectrum``,
     shape (spectrum_bins,), the free-vibration amplitude on ``linspace(0, spectrum_f_max, bins)``.
 
     ``spacing`` [m] is the case's swept Lf, reported instead of the train's own (moving
@@ -87,6 +90,8 @@ def case_row(
     model = structure_model(scenario.structure, scenario.damping)
     peaks = result.peaks()
     row: dict[str, Any] = dict(peaks)
+    if is_moving_force_train(scenario.train):  # a moving force's "contact force" is its load: a constant column
+        row = {k: v for k, v in row.items() if ".contact_force." not in k}
     span = options.span if options.span is not None else span_of(scenario.structure)
     freqs = model.modes.frequencies_hz
     for i in range(options.n_frequencies):
@@ -143,9 +148,10 @@ def case_row(
         if missing:
             raise ValueError(f"sweep.options.histories names {missing}, not channels of this case; "
                              f"channels: {list(cols)[:12]}...")
-        arrays["t"] = result.t
+        keep = slice(None, None, scenario.record_every)
+        arrays["t"] = result.t[keep]
         for h in options.histories:
-            arrays[h] = cols[h]
+            arrays[h] = cols[h][keep]
     return row, arrays
 
 

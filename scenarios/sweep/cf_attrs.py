@@ -38,7 +38,7 @@ FIXED: dict[str, tuple[str | None, str]] = {
 
 #: Suffix of a per-point or per-body column -> (units, long_name template with {0} the point / body).
 SUFFIXES: tuple[tuple[str, str | None, str], ...] = (
-    (".static_m", "m", "static response Rs at {0}"),
+    (".static_m", "m", "static response Rs at {0}, signed (upward positive; peaks are magnitudes, DMF = peak/|Rs|)"),
     (".dmf", "1", "dynamic magnification factor at {0}"),
     (".impact_factor", "1", "impact factor (DMF - 1, eq. 2.17) at {0}"),
     (".contact_force.max", "N", "largest contact force of {0}"),

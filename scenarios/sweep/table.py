@@ -5,6 +5,8 @@ Files written into the sweep folder by `write_table`:
 * ``sweep.csv``: one row per case in grid order: ``case_id``, ``status``, the axis
   values, then every peak of `Result.peaks` (max |value| in SI units; contact forces
   ``.max``/``.min``) and the derived figures of `scenarios.sweep.case.case_row`, ``error`` last.
+  Every numeric column is headed ``name [unit]`` with the unit of ``sweep.nc`` (`cf_attrs`; "1"
+  for a pure number), text columns by their name alone; `read_rows` reads it back by name.
 * ``sweep.nc``: the same numbers on the sweep's grid (NetCDF-3 via xarray): one
   dimension per axis with its values as coordinate, one variable per column (NaN / ""
   for failed cases), ``spectrum`` over (axes..., frequency) when spectra are kept;
@@ -14,7 +16,7 @@ Files written into the sweep folder by `write_table`:
   the speeds of the largest DMF peaks and troughs beside the critical speeds f·Lf/k and
   the cancellation speeds 2fL/(2i − 1) of the dominant free-vibration mode.
 * ``mean_dmf.csv`` (sweeps over speed): the mean DMF over the speeds, eq. 2.19.
-* ``cases/index.csv``: ``case_id``, ``status`` and the axis values of every case, beside
+* ``cases/index.csv``: ``case_id``, ``status`` and the axis values (headed as in ``sweep.csv``) of every case, beside
   the case files ``cases/<case_id>.json`` it explains.
 
 Every variable and coordinate of ``sweep.nc`` carries CF ``long_name`` and (numbers)
@@ -40,7 +42,9 @@ from typing import Any
 import numpy as np
 
 from fe_frame.io_safety import read_regular, write_bytes, write_file
+from fe_frame.result_tables import header, split_header
 from scenarios.files.sweep_file import SweepFile
+from scenarios.files.sweep_params import SPEED_AXES, speed_axis
 from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.cf_attrs import cf_attrs
 from scenarios.sweep.post import compare_speeds
@@ -120,7 +124,7 @@ def write_table(sweep: SweepFile, out: str | Path) -> dict[str, Any]:
         # The case files are named by a hash; this index says which axis values each one holds.
         paths["index"] = _write_csv(out / "cases" / "index.csv",
                                     {k: cols[k] for k in (*LEAD, *sweep.axis_names)})
-    if "speed" in sweep.axis_names:
+    if speed_axis(sweep.axis_names):
         paths["speeds"] = _write_rows(out / "speeds.csv", speed_summary(sweep, cols))
         paths["mean_dmf"] = _write_rows(out / "mean_dmf.csv", mean_dmf_summary(sweep, cols))
     return paths
@@ -137,7 +141,7 @@ def _write_csv(path: Path, cols: dict[str, np.ndarray]) -> Path:
 
     def write(fh) -> None:  # noqa: ANN001
         w = csv.writer(fh)
-        w.writerow(names)
+        w.writerow([header(k, cf_attrs(k).get("units")) for k in names])
         n = len(cols["case_id"])
         for i in range(n):
             w.writerow([_fmt(cols[k][i].item() if isinstance(cols[k][i], np.generic) else cols[k][i])
@@ -195,9 +199,10 @@ def _write_netcdf(path: Path, sweep: SweepFile, cols: dict[str, np.ndarray], spe
 
 
 def _groups(sweep: SweepFile) -> tuple[int, list[tuple[dict[str, Any], np.ndarray]]]:
-    """(speed axis position, [(other-axis values, flat case indices along speed)]) in grid order."""
+    """(speed axis position, [(other-axis values, flat case indices along speed)]) in grid order; the speed axis
+    is ``speed`` or ``speed_kmh``."""
     names = sweep.axis_names
-    ks = names.index("speed")
+    ks = names.index(speed_axis(names))
     shape = sweep.shape
     flat = np.arange(sweep.n_cases).reshape(shape)
     others = [i for i in range(len(names)) if i != ks]
@@ -219,11 +224,14 @@ def _dmf_points(cols: dict[str, np.ndarray]) -> list[str]:
 def speed_summary(sweep: SweepFile, cols: dict[str, np.ndarray]) -> list[dict[str, Any]]:
     """Critical / cancellation speeds beside the numerical DMF peaks and troughs (rows of ``speeds.csv``).
 
+    Every speed of ``speeds.csv`` is in m/s, also for a sweep over ``speed_kmh``.
+
     The mode is the one the free vibration's FFT identifies at the largest DMF of the
     group (mode 2, as the thesis, where the FFT is not available).
     """
-    _, groups = _groups(sweep)
-    speeds = np.asarray(sweep.axes[sweep.axis_names.index("speed")].values, dtype=float)
+    ks, groups = _groups(sweep)
+    axis = sweep.axes[ks]
+    speeds = np.asarray(axis.values, dtype=float) * SPEED_AXES[axis.name]  # [m/s] whatever the axis's unit
     rows = []
     for params, idx in groups:
         for p in _dmf_points(cols):
@@ -289,6 +297,15 @@ def read_table(out: str | Path):  # noqa: ANN201 (xarray is imported lazily)
     except Exception as exc:  # scipy's reader raises TypeError/ValueError/IndexError… on a damaged file
         raise ValueError(f"{path} does not read back ({type(exc).__name__}: {exc}); rerun `vsi sweep` into {out} "
                          "to write the table again") from None
+
+
+def read_rows(path: str | Path) -> list[dict[str, str]]:
+    """The rows of a table CSV (``sweep.csv``, ``cases/index.csv``) keyed by column name, the units of the
+    headers (``"p1.dmf [1]"``) taken off: `cf_attrs` gives them."""
+    text = read_regular(Path(path)).decode("utf-8")
+    reader = csv.reader(io.StringIO(text))
+    names = [split_header(h)[0] for h in next(reader, [])]
+    return [dict(zip(names, r)) for r in reader]
 
 
 def stored_case_ids(out: str | Path) -> list[str]:

@@ -129,4 +129,4 @@ def test_result_write_refuses_a_file_path_and_links(tmp_path: Path) -> None:
         _result().write(d)
     assert target.read_text(encoding="utf-8") == "precious" and not (d / "histories.csv").exists()
     out = _result().write(tmp_path / "fresh")
-    assert (out / "histories.csv").read_text(encoding="utf-8").splitlines()[0].startswith("t,mid.displacement")
+    assert (out / "histories.csv").read_text(encoding="utf-8").splitlines()[0].startswith("t [s],mid.displacement [m]")

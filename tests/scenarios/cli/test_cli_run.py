@@ -39,8 +39,8 @@ def test_vsi_run_writes_histories_and_summary(tmp_path: Path, capsys: pytest.Cap
     with open(out / "histories.csv") as fh:
         rows = list(csv.reader(fh))
     header, data = rows[0], np.array(rows[1:], dtype=float)
-    assert header[0] == "t" and "mid.displacement" in header and "car1.wheel.contact_force" in header
-    mid = data[:, header.index("mid.displacement")]
+    assert header[0] == "t [s]" and "mid.displacement [m]" in header and "car1.wheel.contact_force [N]" in header
+    mid = data[:, header.index("mid.displacement [m]")]
     # The CSV holds what summary.json calls the peak.
     assert summary["peaks"]["mid.displacement"] == pytest.approx(np.abs(mid).max(), rel=1e-12)
     # Two 5750 kg bodies on a 25 m beam deflect it by millimetres, downward.

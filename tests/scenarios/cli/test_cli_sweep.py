@@ -125,11 +125,13 @@ def test_parallel_workers_give_the_serial_table_and_files_beside_it(tmp_path: Pa
         rows = sweep_rows(out)
         assert float(ds["p1.dmf"].sel(speed=60.0, cars=2).item()) == pytest.approx(
             next(float(r["p1.dmf"]) for r in rows if r["speed"] == "60.0" and r["cars"] == "2"), rel=1e-15)
-    # Every peak of Result.peaks() is a column; the derived figures too.
+    # Every peak of Result.peaks() is a column, but the moving forces' constant "contact forces"; the derived
+    # figures too.
     cols = rows[0].keys()
     for k in ("p1.displacement", "p1.velocity", "p1.acceleration", "column.displacement",
-              "car1.axle1.contact_force.max", "p1.dmf", "p1.impact_factor", "Sv", "fft.frequency_hz", "fft.mode"):
+              "p1.dmf", "p1.impact_factor", "Sv", "fft.frequency_hz", "fft.mode"):
         assert k in cols
+    assert not [k for k in cols if ".contact_force." in k]
 
 
 def test_vsi_plot_draws_the_maps_and_one_case(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

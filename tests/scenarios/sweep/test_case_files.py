@@ -8,7 +8,6 @@ regular files only.
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 import threading
@@ -20,7 +19,7 @@ import pytest
 from scenarios import parse_sweep, run_sweep
 from scenarios.sweep import store
 from scenarios.sweep.store import DAMAGED, case_file, read_case
-from scenarios.sweep.table import write_table
+from scenarios.sweep.table import read_rows, write_table
 
 SWEEP = """
 name = "case_files"
@@ -43,8 +42,7 @@ spectrum_bins = 8
 
 
 def _rows(out: Path) -> list[dict[str, str]]:
-    with open(out / "sweep.csv", encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
+    return read_rows(out / "sweep.csv")
 
 
 @pytest.fixture()

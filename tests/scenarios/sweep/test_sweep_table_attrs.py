@@ -3,7 +3,6 @@ names the axis values of every hashed case file."""
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +11,7 @@ import xarray as xr
 
 from scenarios.cli.main import main
 from scenarios.sweep.cf_attrs import cf_attrs
+from scenarios.sweep.table import read_rows
 
 #: Two 2-axle cars over a cracked 3-bay viaduct, 2 speeds × 2 crack depths, with spectra and
 #: kept histories: every kind of column the case row writes (peaks, DMF, FFT, comfort).
@@ -73,8 +73,7 @@ def test_an_unknown_column_gets_a_long_name_but_no_invented_unit() -> None:
 
 
 def test_cases_index_gives_the_axis_values_of_every_case_file(sweep_dir: Path) -> None:
-    with open(sweep_dir / "cases" / "index.csv", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
+    rows = read_rows(sweep_dir / "cases" / "index.csv")
     assert [(float(r["speed"]), float(r["crack_depth"])) for r in rows] == [(30.0, 0.1), (30.0, 0.3), (50.0, 0.1),
                                                                          (50.0, 0.3)]
     for r in rows:
