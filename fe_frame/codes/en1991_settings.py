@@ -81,6 +81,10 @@ class CheckSettings:
         moving-force trains (mode-acceleration method), so that y_dyn and the full-model
         y_stat of the dynamic factor see the same stiffness (without it the kept modes
         miss ~0.2 % of the static midspan deflection of a simply supported span).
+    refine_tolerance : float or None
+        The speed grid is bisected around each train's resonance peaks until a level changes
+        the train's peak deck acceleration by less than this (relative;
+        `fe_frame.dynamic_check.speed_refinement`); None: the grid alone.
     """
 
     line_speed_kmh: float
@@ -94,8 +98,11 @@ class CheckSettings:
     steps_per_period: int = 40
     points_per_span: int = 7
     static_correction: bool = True
+    refine_tolerance: float | None = 1e-3
 
     def __post_init__(self) -> None:
+        if self.refine_tolerance is not None:
+            positive("CheckSettings.refine_tolerance", self.refine_tolerance)
         object.__setattr__(self, "bridge_type", bridge_type(self.bridge_type))
         object.__setattr__(self, "track", track_form(self.track))
         design_speeds(self.line_speed_kmh, start_kmh=self.start_kmh, step_kmh=self.step_kmh)
@@ -116,6 +123,37 @@ class CheckSettings:
     @property
     def acceleration_limit(self) -> float:
         return DECK_ACCELERATION_LIMIT[self.track]
+
+
+@dataclass(frozen=True)
+class TrainCurve:
+    """One train's peaks at every speed it ran at: the check's grid and the speeds refined around its peaks.
+
+    Attributes
+    ----------
+    speeds_kmh : ndarray, shape (n,)
+        Ascending speeds [km/h].
+    peak_acceleration, peak_acceleration_unfiltered, peak_acceleration_x, car_body_acceleration : ndarray, shape (n,)
+        As the `CheckResult` arrays of the same names, at these speeds.
+    peak_displacement : ndarray, shape (n, n_s)
+    refined : ndarray of bool, shape (n,)
+        Speeds added by the refinement (not on the check's grid).
+    peak_changes : tuple of float
+        Relative change of the train's peak deck acceleration by each refinement level [-].
+    remaining : float
+        The rise of the parabola through the peak and its neighbours above the peak (relative) [-]:
+        the error estimated to be left (NaN at an end of the speed range or without refinement).
+    """
+
+    speeds_kmh: np.ndarray
+    peak_acceleration: np.ndarray
+    peak_acceleration_unfiltered: np.ndarray
+    peak_acceleration_x: np.ndarray
+    peak_displacement: np.ndarray
+    car_body_acceleration: np.ndarray
+    refined: np.ndarray
+    peak_changes: tuple[float, ...] = ()
+    remaining: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -153,6 +191,9 @@ class CheckResult:
     car_body_acceleration : ndarray, shape (n_tr, n_v)
         Max |vertical car-body acceleration| over the bodies' centres and bogie pivots [m/s²]
         (NaN for moving-force trains).
+    curves : tuple of TrainCurve
+        Per train, the grid's values and those at the speeds refined around its peaks; empty
+        without refinement. The verdict and the maxima (`curve`, `max_acceleration`) read these.
     """
 
     settings: CheckSettings
@@ -173,6 +214,29 @@ class CheckResult:
     static_displacement: np.ndarray
     car_body_acceleration: np.ndarray
     metadata: dict = field(default_factory=dict)
+    curves: tuple[TrainCurve, ...] = ()
+
+    def curve(self, i: int) -> TrainCurve:
+        """Train ``i``'s peaks at every speed it ran at (the grid alone without refinement)."""
+        if self.curves:
+            return self.curves[i]
+        return TrainCurve(self.speeds_kmh, self.peak_acceleration[i], self.peak_acceleration_unfiltered[i],
+                          self.peak_acceleration_x[i], self.peak_displacement[i], self.car_body_acceleration[i],
+                          np.zeros(self.speeds_kmh.size, dtype=bool))
+
+    def curve_dynamic_factor(self, i: int) -> np.ndarray:
+        """max over spans of y_dyn/y_stat of train ``i`` at the speeds of `curve` [-], shape (n,)."""
+        return np.max(self.curve(i).peak_displacement / self.static_displacement[i][None, :], axis=1)
+
+    def max_acceleration(self) -> tuple[float, int, float, float]:
+        """(largest filtered deck acceleration [m/s²], its train's index, speed [km/h], deck x [m]) over every run."""
+        best = (-np.inf, 0, np.nan, np.nan)
+        for i in range(len(self.train_names)):
+            c = self.curve(i)
+            j = int(np.argmax(c.peak_acceleration))
+            if c.peak_acceleration[j] > best[0]:
+                best = (float(c.peak_acceleration[j]), i, float(c.speeds_kmh[j]), float(c.peak_acceleration_x[j]))
+        return best
 
     @property
     def dynamic_factor(self) -> np.ndarray:
@@ -203,7 +267,7 @@ class CheckResult:
 
     def passes_acceleration(self) -> bool:
         """Whether every train at every speed stays within the deck-acceleration limit."""
-        return bool(np.all(self.peak_acceleration <= self.settings.acceleration_limit))
+        return self.max_acceleration()[0] <= self.settings.acceleration_limit
 
     def to_dict(self) -> dict:
         """A JSON-ready summary (SI units, speeds in km/h)."""
@@ -223,5 +287,16 @@ class CheckResult:
             "car_body_acceleration_m_s2": np.where(np.isnan(self.car_body_acceleration), None,
                                                    self.car_body_acceleration).tolist(),
             "passes_acceleration": self.passes_acceleration(),
+            "max_peak_acceleration_m_s2": self.max_acceleration()[0],
+            "refined_speeds": {name: self._refined_dict(i) for i, name in enumerate(self.train_names)
+                               if self.curves},
             "metadata": self.metadata,
         }
+
+    def _refined_dict(self, i: int) -> dict:
+        c = self.curve(i)
+        return {"speeds_kmh": c.speeds_kmh[c.refined].tolist(),
+                "peak_acceleration_m_s2": c.peak_acceleration[c.refined].tolist(),
+                "dynamic_factor": self.curve_dynamic_factor(i)[c.refined].tolist(),
+                "peak_change_per_level": list(c.peak_changes),
+                "remaining_estimate": None if np.isnan(c.remaining) else c.remaining}

@@ -36,7 +36,8 @@ import numpy as np
 from fe_frame._checks import positive, positive_int
 from fe_frame.codes.en1990 import DECK_MODE_SHARE, acceleration_cutoff_hz, deck_mode_indices
 from fe_frame.codes.en1991 import design_damping_ratio, spans
-from fe_frame.codes.en1991_settings import CheckResult, CheckSettings, ModalBasis
+from fe_frame.codes.en1991_settings import CheckResult, CheckSettings, ModalBasis, TrainCurve
+from fe_frame.dynamic_check.speed_refinement import refine
 from fe_frame.fem.damping import Modal
 from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
@@ -166,13 +167,12 @@ def _run_vehicles(args: tuple) -> list[tuple]:
     return [(i, j, *_peaks(res.acceleration[:n_acc], res.displacement[n_acc:], dt, f_cut), body)]
 
 
-def _moving_force_peaks(model: StructureModel, trains: list[Train], speeds_kmh: np.ndarray, dt: float,
-                        n_keep: int, points: tuple[OutputPoint, ...], n_acc: int, settings: CheckSettings,
-                        f_cut: float, workers: int = 1) -> tuple[np.ndarray, ...]:
+def _moving_force_peaks(modal: MovingLoadModel, trains: list[Train], speeds_kmh: np.ndarray, dt: float,
+                        n_acc: int, settings: CheckSettings, f_cut: float, workers: int = 1) -> tuple[np.ndarray, ...]:
     """(filtered peak |a|, raw peak |a|, index of the filtered peak's point, peak |u| per midspan) of
-    every moving-force train at every speed on ``model`` (damped on its ``n_keep`` modes), shapes
-    (n_tr, n_v) and (n_tr, n_v, n_s): the fast path."""
-    modal = MovingLoadModel(model, model.reduced(n_keep), points, static_correction=settings.static_correction)
+    every moving-force train at every speed on ``modal`` (the model's kept modes at the check's points),
+    shapes (n_tr, n_v) and (n_tr, n_v, n_s): the fast path."""
+    points = modal.outputs
     pk = sweep_peaks(modal, [axle_set(t) for t in trains], speeds_kmh / 3.6, dt,
                      free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc),
                      displacement_points=np.arange(n_acc, len(points)), velocity_points=np.arange(0),
@@ -253,9 +253,11 @@ def run_check(
     a_f, a_raw, a_x, body = np.zeros(shape), np.zeros(shape), np.zeros(shape), np.full(shape, np.nan)
     disp = np.zeros(shape + (mids.size,))
     mf = np.flatnonzero(is_mf)
+    modal = (MovingLoadModel(model, model.reduced(basis.n_keep), points, static_correction=settings.static_correction)
+             if mf.size else None)
     if mf.size:
-        af, ar, k, d = _moving_force_peaks(model, [trains[names[i]] for i in mf], speeds, dt, basis.n_keep,
-                                           points, x_acc.size, settings, basis.cutoff_hz, workers)
+        af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt, x_acc.size, settings,
+                                           basis.cutoff_hz, workers)
         a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
     tasks = [(i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration, basis.cutoff_hz, x_acc.size,
               irregularity) for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]
@@ -279,6 +281,13 @@ def run_check(
             futures = [pool.submit(_run_vehicles, a) for a in tasks]
             for done, fut in enumerate(futures, start=1):
                 collect(fut.result(), done)
+    curves: tuple[TrainCurve, ...] = ()
+    if settings.refine_tolerance is not None:
+        jobs = [(i, bool(is_mf[i]), names[i], trains[names[i]], dt, z_veh, settings, basis.cutoff_hz, x_acc.size,
+                 irregularity) for i in range(len(names))]
+        grids = [(speeds, a_f[i], a_raw[i], a_x[i], disp[i], body[i]) for i in range(len(names))]
+        curves = _refined_curves(jobs, grids, settings, x_acc, workers,
+                                 (undamped, basis.n_keep, (z_veh,), points, modal))
     routes = []
     if mf.size:
         routes.append(f"moving forces: modal fast path (exact recursion, {basis.n_keep} normal modes"
@@ -291,5 +300,64 @@ def run_check(
         deck_x=x_acc, midspans=mids, peak_acceleration=a_f, peak_acceleration_unfiltered=a_raw,
         peak_acceleration_x=a_x, peak_displacement=disp, static_displacement=static, car_body_acceleration=body,
         metadata={"backend": "; ".join(routes), "workers": int(workers),
-                  "n_runs": len(tasks) + int(mf.size) * speeds.size, "n_time_stepped_runs": len(tasks)},
+                  "n_runs": len(tasks) + int(mf.size) * speeds.size, "n_time_stepped_runs": len(tasks),
+                  "n_refined_runs": sum(int(c.refined.sum()) for c in curves)},
+        curves=curves,
     )
+
+
+def _init_refine_worker(undamped: StructureModel, n_keep: int, zetas: tuple[float, ...],
+                        points: tuple[OutputPoint, ...], modal: MovingLoadModel | None) -> None:
+    _init_worker(undamped, n_keep, zetas, points)
+    _WORKER["modal"] = modal
+
+
+def _refine_peaks(job: tuple, v_kmh: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(filtered peak |a|, raw peak |a|, index of its point, peak |u| per midspan, car-body peak) of one
+    train at speeds ``v_kmh`` [km/h], in a process set up by `_init_refine_worker`."""
+    i, moving_forces, name, train, dt, z_veh, settings, f_cut, n_acc, irregularity = job
+    if moving_forces:
+        af, ar, k, d = _moving_force_peaks(_WORKER["modal"], [train], v_kmh, dt, n_acc, settings, f_cut)
+        return af[0], ar[0], k[0], d[0], np.full(v_kmh.size, np.nan)
+    outs = [_run_vehicles((i, j, name, train, float(v) / 3.6, dt, z_veh, settings.free_vibration, f_cut, n_acc,
+                           irregularity))[0][2:] for j, v in enumerate(v_kmh)]
+    return tuple(np.array(c) for c in zip(*outs))
+
+
+def _refined_curves(jobs: list[tuple], grids: list[tuple], settings: CheckSettings, x_acc: np.ndarray,
+                    workers: int, initargs: tuple) -> tuple[TrainCurve, ...]:
+    """Every train's `TrainCurve`: its grid values (``grids``) and the speeds `refine` adds around its peaks.
+
+    The trains are refined side by side (a thread each), their runs shared among ``workers`` processes.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    def curve(job: tuple, grid: tuple, run: Callable) -> TrainCurve:
+        def peaks_at(v: np.ndarray) -> tuple[np.ndarray, ...]:
+            af, ar, k, d, b = run(job, v)
+            return af, ar, x_acc[np.asarray(k, dtype=int)], d, b
+
+        return _train_curve(*grid, settings, peaks_at)
+
+    if workers == 1:
+        _init_refine_worker(*initargs)
+        return tuple(curve(j, g, _refine_peaks) for j, g in zip(jobs, grids))
+    with process_pool(min(workers, os.cpu_count() or 1), initializer=_init_refine_worker,
+                      initargs=initargs) as pool, ThreadPoolExecutor(len(jobs)) as threads:
+        def run(job: tuple, v: np.ndarray) -> tuple[np.ndarray, ...]:
+            return pool.submit(_refine_peaks, job, v).result()
+
+        return tuple(f.result() for f in [threads.submit(curve, j, g, run) for j, g in zip(jobs, grids)])
+
+
+def _train_curve(speeds: np.ndarray, a_f: np.ndarray, a_raw: np.ndarray, a_x: np.ndarray, disp: np.ndarray,
+                 body: np.ndarray, settings: CheckSettings, peaks_at: Callable) -> TrainCurve:
+    """One train's grid values and those `refine` adds around its peaks, sorted by speed."""
+    ref = refine(speeds, a_f, peaks_at, step_kmh=settings.step_kmh, rel_tol=float(settings.refine_tolerance))
+    cols = [np.concatenate([grid, added]) for grid, added in
+            zip((speeds, a_f, a_raw, a_x, disp, body), (ref.speeds_kmh, *ref.rows) if ref.rows else
+                (np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, disp.shape[1])), np.zeros(0)))]
+    order = np.argsort(cols[0], kind="stable")
+    refined = np.concatenate([np.zeros(speeds.size, dtype=bool), np.ones(ref.speeds_kmh.size, dtype=bool)])
+    return TrainCurve(*(c[order] for c in cols), refined=refined[order], peak_changes=ref.peak_changes,
+                      remaining=ref.remaining)
