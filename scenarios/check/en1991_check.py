@@ -107,58 +107,82 @@ def check_scenario(
 # --- report --------------------------------------------------------------------------------
 
 
-def _plots(result: CheckResult, out: Path, title: str) -> tuple[Path, Path]:
+def trains_label(result: CheckResult) -> str:
+    """The trains of a check in words: "HSLM-A1…A10", "HSLM-A1…A10 and <train>", or the trains' names."""
+    hslm = [n for n in result.train_names if n in HSLM_A]
+    others = [n for n in result.train_names if n not in HSLM_A]
+    parts = []
+    if len(hslm) == len(HSLM_A):
+        parts.append("HSLM-A1…A10")
+    elif hslm:
+        parts.append(", ".join(hslm))
+    parts += others
+    return " and ".join([", ".join(parts[:-1]), parts[-1]] if len(parts) > 2 else parts)
+
+
+def plot_check(result: CheckResult, out: Path, structure_label: str) -> tuple[Path, Path]:
+    """acceleration.png and dynamic_factor.png of a check: one line per train over the speeds it ran at.
+
+    Each line passes through the grid's speeds and those refined around the train's peaks
+    (`CheckResult.curve`); the HSLM envelope is the upper envelope of the drawn HSLM lines (the
+    largest of them at each speed any of them ran at). The legends stand beside the axes, off the
+    data; the titles name the structure and the trains that ran.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    v = result.speeds_kmh
-    limit = result.settings.acceleration_limit
     from scenarios.plotting.styles import line_style
 
-    fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
-    k = 0
-    for i, name in enumerate(result.train_names):
-        if name in HSLM_A:
-            ax.plot(v, result.peak_acceleration[i], lw=1.1, label=name, **line_style(k))
-            k += 1
+    limit = result.settings.acceleration_limit
+    trains = trains_label(result)
+    paths = []
+    for kind in ("acceleration", "dynamic_factor"):
+        fig, ax = plt.subplots(figsize=(10.5, 5), constrained_layout=True)
+        k = 0
+        hslm_curves = []
+        for i, name in enumerate(result.train_names):
+            c = result.curve(i)
+            y = c.peak_acceleration if kind == "acceleration" else result.curve_dynamic_factor(i)
+            if name in HSLM_A:
+                ax.plot(c.speeds_kmh, y, lw=1.1, label=name, **line_style(k))
+                hslm_curves.append((c.speeds_kmh, y))
+                k += 1
+            else:  # other trains in black, long dashes: apart from the ten coloured HSLM lines
+                ax.plot(c.speeds_kmh, y, lw=1.8, color="k", ls=(0, (8, 3)), label=name)
+        if kind == "acceleration" and hslm_curves:
+            v = np.unique(np.concatenate([x for x, _ in hslm_curves]))
+            env = np.max([np.interp(v, x, y) for x, y in hslm_curves], axis=0)
+            # Wide and pale, under the trains' lines, so the train that sets it stays visible.
+            ax.plot(v, env, color="k", lw=5.0, alpha=0.25, zorder=1, label="HSLM-A envelope")
+        if kind == "acceleration":
+            ax.axhline(limit, color="r", lw=1.5, ls=":", label=f"limit {limit:g} m/s² ({result.settings.track.value})")
+            ax.set_ylim(bottom=0.0)
+            ax.set_ylabel(f"peak deck acceleration [m/s²] (filtered ≤ {result.basis.cutoff_hz:.1f} Hz)")
+            ax.set_title(f"{structure_label}: peak deck acceleration, {trains}", fontsize=10)
         else:
-            # Other trains in black, long dashes: apart from the ten coloured HSLM lines.
-            ax.plot(v, result.peak_acceleration[i], lw=1.8, color="k", ls=(0, (8, 3)), label=name)
-    hslm_rows = tuple(n for n in result.train_names if n in HSLM_A)
-    if hslm_rows:
-        env, _ = result.envelope(hslm_rows)
-        # Wide and pale, under the trains' lines, so the train that sets it stays visible.
-        ax.plot(v, env, color="k", lw=5.0, alpha=0.25, zorder=1, label="HSLM-A envelope")
-    ax.axhline(limit, color="r", lw=1.5, ls=":", label=f"limit {limit:g} m/s² ({result.settings.track.value})")
-    ax.axvline(result.settings.line_speed_kmh, color="0.5", lw=0.8, ls="-.", label="line speed")
-    ax.set_ylim(bottom=0.0)
-    ax.set_xlabel("speed [km/h]")
-    ax.set_ylabel(f"peak deck acceleration [m/s²] (≤ {result.basis.cutoff_hz:.1f} Hz)")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    acc_png = out / "acceleration.png"
-    save_figure(fig, acc_png, dpi=130)
-    plt.close(fig)
+            ax.set_ylabel("dynamic factor y_dyn / y_stat [-]")
+            ax.set_title(f"{structure_label}: midspan deflection, dynamic over static (max over spans), {trains}",
+                         fontsize=10)
+        ax.axvline(result.settings.line_speed_kmh, color="0.5", lw=0.8, ls="-.", label="line speed")
+        ax.set_xlabel("speed [km/h]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        paths.append(save_figure(fig, out / f"{kind}.png", dpi=130))
+        plt.close(fig)
+    return paths[0], paths[1]
 
-    fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
-    dyn = result.dynamic_factor
-    k = 0
-    for i, name in enumerate(result.train_names):
-        style = dict(lw=1.1, **line_style(k)) if name in HSLM_A else dict(lw=1.8, color="k", ls=(0, (8, 3)))
-        k += name in HSLM_A
-        ax.plot(v, dyn[i], label=name, **style)
-    ax.set_xlabel("speed [km/h]")
-    ax.set_ylabel("dynamic factor y_dyn / y_stat [-]")
-    ax.set_title("midspan deflection: dynamic over static (max over spans)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    dyn_png = out / "dynamic_factor.png"
-    save_figure(fig, dyn_png, dpi=130)
-    plt.close(fig)
-    return acc_png, dyn_png
+
+def structure_label(structure) -> str:  # noqa: ANN001 (any Structure)
+    """A short name of a structure for a figure title: "3-bay frame, 3 × 30 m" or "25 m simply supported beam"."""
+    if hasattr(structure, "bay_lengths"):
+        bays = structure.bay_lengths
+        spans = f"{len(bays)} × {bays[0]:g} m" if len(set(bays)) == 1 else " + ".join(f"{b:g}" for b in bays) + " m"
+        storeys = f", {structure.n_storeys} storeys" if structure.n_storeys > 1 else ""
+        return f"{structure.n_bays}-bay frame{storeys}, {spans}"
+    words = {"SimplySupportedBeam": "simply supported beam", "Cantilever": "cantilever"}
+    return f"{structure.length:g} m {words.get(type(structure).__name__, type(structure).__name__)}"
 
 
 def describe_structure(structure) -> str:  # noqa: ANN001 (any Structure)
@@ -181,26 +205,26 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
     s, b = result.settings, result.basis
     v = result.speeds_kmh
     limit = s.acceleration_limit
-    i, j = np.unravel_index(np.argmax(result.peak_acceleration), result.peak_acceleration.shape)
-    a_max = result.peak_acceleration[i, j]
+    a_max, i, v_max, x_max = result.max_acceleration()
     verdict = "PASSES" if result.passes_acceleration() else "FAILS"
-    dyn = result.dynamic_factor
-    k, m = np.unravel_index(np.argmax(dyn), dyn.shape)
+    dyn = [result.curve_dynamic_factor(r) for r in range(len(result.train_names))]
+    k = int(np.argmax([d.max() for d in dyn]))
+    m = int(np.argmax(dyn[k]))
     lines = [
         f"# EN 1991-2 dynamic check: {title}",
         "",
         f"{description}.",
         "",
-        f"**Deck acceleration {verdict}**: max {a_max:.2f} m/s² ({result.train_names[i]} at {v[j]:g} km/h, "
-        f"x = {result.peak_acceleration_x[i, j]:.1f} m) against {limit:g} m/s² ({s.track.value} track, "
-        f"EN 1990 A2.4.4.2.1). Largest dynamic factor y_dyn/y_stat = {dyn[k, m]:.3f} "
-        f"(φ'_dyn = {dyn[k, m] - 1:.3f}; {result.train_names[k]} at {v[m]:g} km/h).",
+        f"**Deck acceleration {verdict}**: max {a_max:.2f} m/s² ({result.train_names[i]} at {v_max:g} km/h, "
+        f"x = {x_max:.1f} m) against {limit:g} m/s² ({s.track.value} track, "
+        f"EN 1990 A2.4.4.2.1). Largest dynamic factor y_dyn/y_stat = {dyn[k][m]:.3f} "
+        f"(φ'_dyn = {dyn[k][m] - 1:.3f}; {result.train_names[k]} at {result.curve(k).speeds_kmh[m]:g} km/h).",
         "",
         "| setting | value |",
         "| --- | --- |",
         *([f"| structure | {describe_structure(structure)} |"] if structure is not None else []),
         f"| speeds | {v[0]:g} … {v[-1]:g} km/h in steps of {s.step_kmh:g} (1.2 × line speed {s.line_speed_kmh:g} km/h, "
-        f"EN 1991-2 §6.4.6.2) |",
+        f"EN 1991-2 §6.4.6.2){_refinement_text(result)} |",
         f"| damping | {s.bridge_type.value}, span {result.span:g} m: ζ = {result.damping_vehicles * 100:.3f} % "
         f"(Table 6.6); moving forces ζ + Δζ = {result.damping_moving_forces * 100:.3f} % (eq. 6.13) |",
         f"| modes | f1 = {b.f1_hz:.3f} Hz, f3 = {b.f3_hz:.3f} Hz (deck modes); cut-off max(30, 1.5 f1, f3) = "
@@ -216,17 +240,18 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
         "| --- | ---: | ---: | ---: | ---: | ---: | --- |",
     ]
     for r, name in enumerate(result.train_names):
-        ja, jd = int(np.argmax(result.peak_acceleration[r])), int(np.argmax(dyn[r]))
-        body = result.car_body_acceleration[r]
+        c = result.curve(r)
+        ja, jd = int(np.argmax(c.peak_acceleration)), int(np.argmax(dyn[r]))
+        body = c.car_body_acceleration
         if np.all(np.isnan(body)):
             comfort = "—"
         else:
             jb = int(np.nanargmax(body))
-            comfort = f"{body[jb]:.2f} at {v[jb]:g} km/h ({comfort_level(body[jb])})"
-        flag = " **>**" if result.peak_acceleration[r, ja] > limit else ""
+            comfort = f"{body[jb]:.2f} at {c.speeds_kmh[jb]:g} km/h ({comfort_level(body[jb])})"
+        flag = " **>**" if c.peak_acceleration[ja] > limit else ""
         lines.append(
-            f"| {name} | {result.peak_acceleration[r, ja]:.2f}{flag} | {v[ja]:g} | "
-            f"{result.static_displacement[r].max() * 1e3:.2f} | {dyn[r, jd]:.3f} | {v[jd]:g} | {comfort} |"
+            f"| {name} | {c.peak_acceleration[ja]:.2f}{flag} | {c.speeds_kmh[ja]:g} | "
+            f"{result.static_displacement[r].max() * 1e3:.2f} | {dyn[r][jd]:.3f} | {c.speeds_kmh[jd]:g} | {comfort} |"
         )
     levels = ", ".join(f"{n} ≤ {a:g}" for a, n in COMFORT_LEVELS)
     lines += [
@@ -240,10 +265,26 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
     return "\n".join(lines)
 
 
+def _refinement_text(result: CheckResult) -> str:
+    """The report's words on the speeds refined around the peaks (empty without refinement)."""
+    if not result.curves:
+        return ""
+    n = sum(int(c.refined.sum()) for c in result.curves)
+    grid = float(result.peak_acceleration.max())
+    best = result.max_acceleration()[0]
+    return (f"; {n} speeds added by bisecting the grid around each train's peaks until the peak could rise "
+            f"< {result.settings.refine_tolerance:.1%} more: the largest acceleration {grid:.3f} m/s² on the grid, "
+            f"{best:.3f} m/s² refined ({best / grid - 1:+.2%})")
+
+
 def write_report(result: CheckResult, out: str | Path, *, title: str, description: str, structure=None) -> Path:  # noqa: ANN001
-    """Write report.md, acceleration.png, dynamic_factor.png and check.json into ``out``; returns report.md."""
+    """Write report.md, acceleration.png, dynamic_factor.png and check.json into ``out``; returns report.md.
+
+    ``title`` names the check (the scenario); the figures are titled by the structure (``structure``'s
+    kind and spans, else ``title``) and the trains that ran.
+    """
     d = make_folder(out)
-    acc_png, dyn_png = _plots(result, d, title)
+    acc_png, dyn_png = plot_check(result, d, structure_label(structure) if structure is not None else title)
     md = report_markdown(result, title=title, description=description, acc_png=acc_png.name, dyn_png=dyn_png.name,
                          structure=structure)
     write_text(d / "check.json", json.dumps(result.to_dict(), indent=1))

@@ -135,11 +135,12 @@ def run(args: argparse.Namespace) -> int:
                             progress_bar=not args.no_progress, irregularity=irregularity)
     report = write_report(result, out, title=scenario.name, description=description,
                           structure=scenario.structure)
-    env_i, env_j = divmod(int(result.peak_acceleration.argmax()), result.speeds_kmh.size)
+    a_max, env_i, v_max, _ = result.max_acceleration()  # over the grid and the speeds refined around the peaks
     print(f"  f1 = {result.basis.f1_hz:.3f} Hz, cut-off {result.basis.cutoff_hz:.2f} Hz, {result.basis.n_keep} modes, "
           f"ζ = {result.damping_moving_forces * 100:.3f} % (moving forces), {result.damping_vehicles * 100:.3f} %")
-    print(f"  max deck acceleration {result.peak_acceleration.max():.3f} m/s² ({result.train_names[env_i]} at "
-          f"{result.speeds_kmh[env_j]:g} km/h): {'PASS' if result.passes_acceleration() else 'FAIL'}")
-    print(f"  max dynamic factor {result.dynamic_factor.max():.3f}")
+    print(f"  max deck acceleration {a_max:.3f} m/s² ({result.train_names[env_i]} at "
+          f"{v_max:g} km/h): {'PASS' if result.passes_acceleration() else 'FAIL'}")
+    dyn = max(result.curve_dynamic_factor(i).max() for i in range(len(result.train_names)))
+    print(f"  max dynamic factor {dyn:.3f}")
     print(f"  wrote {report}, {out / 'acceleration.png'}, {out / 'dynamic_factor.png'}, {out / 'check.json'}")
     return 0

@@ -219,7 +219,7 @@ def _replot_case(d: Path, ds, case_id: str, args: argparse.Namespace, out: Path)
     model = structure_model(scenario.structure, scenario.damping)
     # File names keep the hash (unique, as in cases/); titles and cases/index.csv give the axis values.
     paths = [plot_histories(result, out / f"case_{case_id}_histories.png",
-                            title=f"{scenario.name} ({backend}): {label}")]
+                            title=f"{scenario.name} ({backend}): {label}", outputs=scenario.outputs)]
     vertical = [p.name for p in scenario.outputs if p.direction == "vertical"] or list(result.point_names[:1])
     if np.count_nonzero(result.t >= result.t_leave) >= 16 and vertical:
         paths.append(plot_spectrum(result, vertical, out / f"case_{case_id}_spectrum.png",

@@ -140,7 +140,8 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_plots:
         from scenarios.plotting.histories import plot_histories
 
-        png = plot_histories(result, out / "histories.png", title=f"{scenario.name} ({args.backend})")
+        png = plot_histories(result, out / "histories.png", title=f"{scenario.name} ({args.backend})",
+                             outputs=scenario.outputs)
         print(f"  plot: {png}")
     print(f"  wrote {out / histories} and {out / 'summary.json'}")
     return 0
