@@ -3,7 +3,11 @@
 Inside each element the deformed shape is the element's own interpolation — linear
 axial displacement and cubic Hermite transverse displacement (thesis eq. 2.6–2.7) in the
 element's local axes — so curved members look curved even on coarse meshes. Cracks are marked by an orange cross.
-Figures are drawn on a bare Agg canvas (no pyplot state), safe in scripts and tests.
+The shapes are mass-normalised (φᵀMφ = 1, so a displacement of φ is in kg^-½); each is drawn with
+its largest displacement at a fixed share of the frame's extent, and its panel states max |φ| and
+the factor it is drawn with. A legend below the panels names the colours (the dominant kind of each
+mode: deck, sway, vertical) and the marks. Figures are drawn on a bare Agg canvas (no pyplot
+state), safe in scripts and tests.
 """
 
 from __future__ import annotations
@@ -70,6 +74,22 @@ def element_curves(mesh: Mesh, u_full: np.ndarray, scale: float, n_points: int =
     return curves
 
 
+def _legend_handles(kinds, idx: list[int], cracked: bool, colour_default: str) -> list:  # noqa: ANN001
+    """Legend entries: a line per mode kind drawn (or one for all), the undeformed frame, nodes, supports, cracks."""
+    from matplotlib.lines import Line2D
+
+    shown = sorted({kinds[k] for k in idx}, key=list(_KIND_COLOURS).index) if kinds is not None else []
+    handles = [Line2D([], [], color=_KIND_COLOURS[k], lw=2.2, label=f"{k} mode") for k in shown]
+    if not handles:
+        handles = [Line2D([], [], color=colour_default, lw=2.2, label="mode shape")]
+    handles += [Line2D([], [], color="0.72", lw=1.0, ls="--", label="undeformed"),
+                Line2D([], [], color="k", marker=".", ls="none", ms=5, label="element ends"),
+                Line2D([], [], color="0.25", marker="^", ls="none", ms=7, label="fixed support")]
+    if cracked:
+        handles.append(Line2D([], [], color="#e67e22", marker="X", ls="none", ms=8, mec="k", mew=0.6, label="crack"))
+    return handles
+
+
 def plot_modes(
     mesh: Mesh,
     system: Assembled,
@@ -123,7 +143,8 @@ def plot_modes(
     aspect = (hi[1] - lo[1] + 0.3 * extent) / (hi[0] - lo[0] + 0.3 * extent)
     panel_w = 3.6
     panel_h = min(max(panel_w * aspect, 1.8), 6.0) + 0.5
-    fig = Figure(figsize=(panel_w * n_cols, panel_h * n_rows + (0.5 if title else 0.0)), dpi=110)
+    legend_h = 0.7
+    fig = Figure(figsize=(panel_w * n_cols, panel_h * n_rows + (0.5 if title else 0.0) + legend_h), dpi=110)
     FigureCanvasAgg(fig)
     undeformed = element_curves(mesh, np.zeros(mesh.n_dofs), 0.0, n_points=2)
     fixed_nodes = np.unique(mesh.fixed_dofs // 3)
@@ -151,17 +172,22 @@ def plot_modes(
         label = f"Mode {k + 1}: {modes.frequencies_hz[k]:.4f} Hz"
         if kind is not None:
             label += f"  ({kind})"
-        ax.set_title(label, fontsize=9.5)
+        ax.set_title(f"{label}\nmax |φ| = {trans:.3g} kg$^{{-1/2}}$, drawn × {scale:.3g}", fontsize=9)
         ax.set_aspect("equal")
         pad = (amplitude + 0.06) * extent
         ax.set_xlim(lo[0] - pad, hi[0] + pad)
         ax.set_ylim(lo[1] - pad, hi[1] + pad)
         ax.set_axis_off()
+    fig.legend(handles=_legend_handles(kinds, idx, bool(mesh.cracks), colour_default="#1a5276"),
+               loc="lower center", ncol=7, fontsize=8, frameon=False,
+               title=f"mass-normalised shapes (φᵀMφ = 1), each drawn with its largest displacement at "
+                     f"{amplitude:.0%} of the frame's extent ({extent:.4g} m)", title_fontsize=8)
+    bottom = legend_h / fig.get_figheight()
     if title:
         fig.suptitle(title, fontsize=11)
-        fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.45 / fig.get_figheight()))
+        fig.tight_layout(rect=(0.0, bottom, 1.0, 1.0 - 0.45 / fig.get_figheight()))
     else:
-        fig.tight_layout()
+        fig.tight_layout(rect=(0.0, bottom, 1.0, 1.0))
     out = Path(path)
     save_figure(fig, out)
     return out

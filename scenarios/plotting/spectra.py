@@ -35,7 +35,7 @@ def plot_spectrum(result: Result, points: list[str], path: str | Path, *, mode_f
     path = Path(path)
     fm = np.asarray(mode_frequencies, dtype=float)
     top = f_max if f_max is not None else 1.25 * fm[min(5, fm.size - 1)]
-    fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(10, 5), constrained_layout=True)
     for p in points:
         spec = free_vibration_spectrum(result.t, result.point(p), result.t_leave)
         keep = spec.frequency <= top
@@ -52,7 +52,7 @@ def plot_spectrum(result: Result, points: list[str], path: str | Path, *, mode_f
     ax.set_ylabel("amplitude [mm]")
     ax.set_title(title or "free vibration after the last axle leaves")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # off the data
     save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path
