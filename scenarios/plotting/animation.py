@@ -5,7 +5,8 @@ rebuilt from output points requested along every member: horizontal and vertical
 displacement at the nodes and element midpoints (`shape_points`). The run is the
 scenario's own with these points added; joined by straight lines they draw the frame.
 Wheels ride on the deformed deck; car bodies are boxes over their wheels lifted by
-their (scaled) bounce; moving forces are arrows.
+their (scaled) bounce; moving forces are arrows; every crack is an orange cross that moves
+with the deformed member, named with its depth in the legend.
 """
 
 from __future__ import annotations
@@ -61,6 +62,17 @@ def member_histories(model: StructureModel, result: Result) -> list[tuple[np.nda
         ux = np.vstack([result.point(f"{_PREFIX}.m{m}.{j}.h") for j in range(n)])
         uy = np.vstack([result.point(f"{_PREFIX}.m{m}.{j}.v") for j in range(n)])
         out.append((xy, ux, uy))
+    return out
+
+
+def crack_marks(model: StructureModel) -> list[tuple[int, float, float]]:
+    """(member, position along it as a fraction of its length, depth a/h) of every crack of the mesh."""
+    out = []
+    for e, cracks in model.mesh.cracks.items():
+        m = int(model.mesh.element_member[e])
+        elements = model.mesh.members[m].elements
+        for c in cracks:
+            out.append((m, (elements.index(e) + c.xi) / len(elements), c.depth_ratio))
     return out
 
 
@@ -141,6 +153,11 @@ def animate_crossing(
     boxes = [ax.add_patch(plt.Rectangle((0, 0), 0, 0, fc="tab:orange", ec="k", alpha=0.85, zorder=3))
              for _ in cars] if not forces else []
     arrows: list = []
+    cracks = crack_marks(model)
+    crack_dots = [ax.plot([], [], "X", color="#e67e22", mec="k", mew=0.6, ms=9, zorder=6,
+                          label=f"crack, member {m}, a/h = {d:g}")[0] for m, _, d in cracks]
+    if cracks:
+        fig.legend(handles=crack_dots, loc="outside lower center", fontsize=7, ncol=min(len(cracks), 3), frameon=False)
     ax.set_xlim(x0 - 0.35 * extent, x0 + L + 0.35 * extent)
     ax.set_ylim(nodes[:, 1].min() - 0.15 * extent, deck_y + 3 * box_h + 0.15 * extent)
     ax.set_aspect("equal")
@@ -174,10 +191,15 @@ def animate_crossing(
                 lift = scale * result.vehicle_displacement[body_y[car], n] if car in body_y else 0.0
                 base = float(np.mean(wy[idx])) + 0.5 * box_h + lift
                 box.set_bounds(x0 + xs.min() - 0.02 * extent, base, float(np.ptp(xs)) + 0.04 * extent, box_h)
+        for dot, (m, frac, _) in zip(crack_dots, cracks):
+            xy, ux, uy = members[m]
+            s_ = np.linspace(0.0, 1.0, xy.shape[0])
+            dot.set_data([np.interp(frac, s_, xy[:, 0] + scale * ux[:, n])],
+                         [np.interp(frac, s_, xy[:, 1] + scale * uy[:, n])])
         phase = "forced" if result.t[n] <= result.t_leave else "free vibration"
         title.set_text(f"{scenario.name}: t = {result.t[n]:.3f} s ({phase}), V = {scenario.speed:g} m/s, "
                        f"deflection × {scale:.3g}")
-        return [*lines, wheels, *boxes, title]
+        return [*lines, wheels, *boxes, *crack_dots, title]
 
     anim = FuncAnimation(fig, draw, frames=steps.size, blit=False)
     from tqdm import tqdm

@@ -217,6 +217,9 @@ def plot_map(ds: Any, z: str, path: str | Path, *, x: str = "speed", y: str = "s
         ax.contour(X, Y, Z, levels=cs.levels, colors="k", linewidths=0.3, alpha=0.5)
     else:
         cs = ax.pcolormesh(X, Y, Z, cmap="viridis", shading="nearest", vmin=lo, vmax=hi)
+        for axis, values in ((ax.xaxis, X[0]), (ax.yaxis, Y[:, 0])):  # ticks at the cases, not past them
+            if values.size < MIN_CONTOUR_SAMPLES:
+                axis.set_ticks(values)
     fig.colorbar(cs, ax=ax, label=quantity_label(z))
     star = _mark_max(ax, X, Y, Z)
     ax.set_xlabel(_label(x))
