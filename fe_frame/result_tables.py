@@ -92,7 +92,7 @@ def to_xarray(result: Any) -> Any:
     data = {}
     for q, unit in UNITS.items():
         data[q] = var("point", getattr(result, q), unit, f"structure {q} in the point's direction")
-        values = np.asarray(getattr(result, f"vehicle_{q}")).reshape(len(names), -1)
+        values = np.asarray(getattr(result, f"vehicle_{q}")).reshape(len(names), np.size(result.t))
         data[f"vehicle_{q}"] = var("vehicle_dof", values[~rot], unit, f"vehicle {q} from static equilibrium")
         data[f"vehicle_{ROTATION_NAMES[q]}"] = var("vehicle_rotation_dof", values[rot], ROTATION_UNITS[q],
                                                    f"vehicle {ROTATION_NAMES[q].replace('_', ' ')} from static "
