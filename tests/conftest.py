@@ -168,6 +168,8 @@ HEAVY = (
     "tests/fe_frame/reduction/test_default_mode_selection.py",
     "tests/exudyn_models/test_exudyn_crosscheck.py::test_exudyn_matches_reference",
     "tests/exudyn_models/test_exudyn_crosscheck.py::test_reduced_matches_full_fe",
+    "tests/scenarios/plotting/test_figures.py::test_histories_separate_directions_filter_accelerations_and_summarise",
+    "tests/scenarios/plotting/test_figures.py::test_the_other_sweep_figures",
 )
 
 
