@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import csv
+import importlib.util
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from scenarios.cli.main import main
 
@@ -46,6 +48,30 @@ def test_vsi_run_writes_histories_and_summary(tmp_path: Path, capsys: pytest.Cap
     # Two 5750 kg bodies on a 25 m beam deflect it by millimetres, downward.
     assert 1e-3 < -mid.min() < 1e-2
     assert "small: reference back end" in capsys.readouterr().out
+
+
+def test_vsi_run_record_every_and_format(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    """--record-every N writes every N-th step (t = 0 first), [run] record_every the same from the file;
+    --format netcdf writes histories.nc; parquet without pyarrow is refused before the run, naming the extra."""
+    f = tmp_path / "s.toml"
+    f.write_text(SCENARIO)
+    assert main(["run", str(f), "--out", str(tmp_path / "a"), "--no-plots", "--record-every", "5",
+                 "--format", "netcdf"]) == 0
+    assert "histories.nc" in capsys.readouterr().out
+    summary = json.loads((tmp_path / "a" / "summary.json").read_text())
+    with xr.open_dataset(tmp_path / "a" / "histories.nc", engine="scipy") as ds:
+        assert ds.t.size == summary["n_steps"] // 5 + 1 and float(ds.t[1]) == pytest.approx(5 * 0.002)
+        # The peak of the summary is every step's, at least that of the thinned record.
+        assert summary["peaks"]["mid.acceleration"] >= float(np.abs(ds.acceleration.sel(point="mid")).max())
+    f.write_text(SCENARIO.replace("free_vibration = 0.2", "free_vibration = 0.2\nrecord_every = 2"))
+    assert main(["run", str(f), "--out", str(tmp_path / "b"), "--no-plots"]) == 0
+    with open(tmp_path / "b" / "histories.csv", encoding="utf-8") as fh:
+        assert len(list(csv.reader(fh))) - 1 == summary["n_steps"] // 2 + 1
+    assert main(["run", str(f), "--out", str(tmp_path / "c"), "--record-every", "0"]) == 2
+    assert "--record-every must be an integer >= 1, got 0" in capsys.readouterr().err
+    if importlib.util.find_spec("pyarrow") is None:
+        assert main(["run", str(f), "--out", str(tmp_path / "d"), "--format", "parquet"]) == 2
+        assert "pip install 'frame-vsi[parquet]'" in capsys.readouterr().err and not (tmp_path / "d").exists()
 
 
 def test_vsi_run_bad_file_is_reported(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import re
 import warnings
-from pathlib import Path
 
 import matplotlib
 import numpy as np

@@ -1,11 +1,9 @@
 """sweep.csv carries the units of sweep.nc in its headers; speed_kmh is an axis; moving forces carry no
-constant contact-force columns; [run] record_every thins the kept histories; vsi run's file options."""
+constant contact-force columns; [run] record_every thins the kept histories."""
 
 from __future__ import annotations
 
 import csv
-import importlib.util
-import json
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +11,6 @@ import pytest
 import xarray as xr
 
 from scenarios import parse_sweep, run_sweep
-from scenarios.cli.main import main
 from scenarios.sweep.cf_attrs import cf_attrs
 from scenarios.sweep.store import read_case
 from scenarios.sweep.table import read_rows
@@ -67,46 +64,3 @@ def test_record_every_thins_the_kept_histories(kmh_sweep: Path) -> None:
     rec = read_case(kmh_sweep, row["case_id"], arrays=True)
     t = rec["arrays"]["t"]
     assert t[0] == 0.0 and np.diff(t) == pytest.approx(4 * 5e-4) and t.size == int(float(row["n_steps"])) // 4 + 1
-
-
-SCENARIO = """
-name = "small"
-[structure]
-kind = "simply_supported_beam"
-length = 10.0
-element_size = 1.0
-[structure.section]
-E = 2.0e11
-A = 0.02
-I = 1.0e-4
-m = 500.0
-[train]
-loads = [1e4]
-[run]
-speed = 20.0
-dt = 0.002
-free_vibration = 0.1
-[[outputs]]
-name = "mid"
-deck_x = 5.0
-"""
-
-
-def test_vsi_run_record_every_and_format(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
-    f = tmp_path / "s.toml"
-    f.write_text(SCENARIO)
-    assert main(["run", str(f), "--backend", "modal", "--out", str(tmp_path / "a"), "--no-plots",
-                 "--record-every", "5", "--format", "netcdf"]) == 0
-    assert "histories.nc" in capsys.readouterr().out
-    summary = json.loads((tmp_path / "a" / "summary.json").read_text())
-    with xr.open_dataset(tmp_path / "a" / "histories.nc", engine="scipy") as ds:
-        assert ds.t.size == summary["n_steps"] // 5 + 1 and float(ds.t[1]) == pytest.approx(5 * 0.002)
-    f.write_text(SCENARIO.replace("free_vibration = 0.1", "free_vibration = 0.1\nrecord_every = 2"))
-    assert main(["run", str(f), "--backend", "modal", "--out", str(tmp_path / "b"), "--no-plots"]) == 0
-    with open(tmp_path / "b" / "histories.csv", encoding="utf-8") as fh:
-        assert len(list(csv.reader(fh))) - 1 == summary["n_steps"] // 2 + 1
-    assert main(["run", str(f), "--out", str(tmp_path / "c"), "--record-every", "0"]) == 2
-    assert "--record-every must be an integer >= 1, got 0" in capsys.readouterr().err
-    if importlib.util.find_spec("pyarrow") is None:  # refused before the run, naming what it needs
-        assert main(["run", str(f), "--out", str(tmp_path / "d"), "--format", "parquet"]) == 2
-        assert "pip install 'frame-vsi[parquet]'" in capsys.readouterr().err and not (tmp_path / "d").exists()
