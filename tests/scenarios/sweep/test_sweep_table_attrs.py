@@ -86,4 +86,5 @@ def test_lines_break_across_unsampled_stretches() -> None:
     x, y = break_gaps(np.array([10.0, 20.0, 30.0, 80.0, 90.0]), np.arange(5.0))
     assert np.isnan(x[3]) and np.isnan(y[3]) and x.size == 6
     assert quantity_label("bay1_mid.dmf") == "dynamic magnification factor at bay1_mid [-]"
-    assert quantity_label("p1.acceleration") == "peak |acceleration| of p1 [m/s^2]"
+    assert quantity_label("p1.acceleration") == "peak |acceleration| of p1 [m/s²]"  # drawn; sweep.nc says m/s^2
+    assert quantity_label("p1.displacement") == "peak |displacement| of p1 [mm]"
