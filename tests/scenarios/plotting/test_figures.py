@@ -33,25 +33,32 @@ from scenarios.backends import simulate
 UNIT = re.compile(r"\[[^\[\]]+\]")
 
 
-@pytest.fixture()
-def figures(monkeypatch: pytest.MonkeyPatch) -> list:
-    """Every figure saved while the test runs (drawn, not closed), with warnings turned into errors."""
+def figures_saver(caught: list):  # noqa: ANN201
     import fe_frame.io_safety as io_safety
-    import scenarios.check.en1991_check as check
-    import scenarios.plotting.histories as histories
-    import scenarios.plotting.mode_shapes as mode_shapes
-    import scenarios.plotting.spectra as spectra
-    import scenarios.plotting.sweep_maps as sweep_maps
-
-    caught: list = []
 
     def save(fig, path, **kw):  # noqa: ANN001, ANN202
         out = io_safety.save_figure(fig, path, **kw)
         caught.append(fig)
         return out
 
-    for module in (check, histories, mode_shapes, spectra, sweep_maps):
-        monkeypatch.setattr(module, "save_figure", save)
+    return save
+
+
+@pytest.fixture()
+def figures(monkeypatch: pytest.MonkeyPatch) -> list:
+    """Every figure saved while the test runs (drawn, not closed), with warnings turned into errors."""
+    import scenarios.check.en1991_check as check
+    import scenarios.plotting.comparison as comparison
+    import scenarios.plotting.histories as histories
+    import scenarios.plotting.mode_shapes as mode_shapes
+    import scenarios.plotting.numbering as numbering
+    import scenarios.plotting.spectra as spectra
+    import scenarios.plotting.sweep_maps as sweep_maps
+    import scenarios.plotting.thesis_figures as thesis_figures
+
+    caught: list = []
+    for module in (check, comparison, histories, mode_shapes, numbering, spectra, sweep_maps, thesis_figures):
+        monkeypatch.setattr(module, "save_figure", figures_saver(caught))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         yield caught
@@ -292,3 +299,32 @@ def test_the_crossing_gif_marks_the_crack(tmp_path) -> None:  # noqa: ANN001
     frame = np.asarray(Image.open(gif).convert("RGB"), dtype=int)
     orange = np.all(np.abs(frame - np.array([0xE6, 0x7E, 0x22])) < 40, axis=2)
     assert orange.sum() > 20  # the crack's cross (and its legend entry) are drawn
+
+
+# --- the studies' figure kinds and the numbering --------------------------------------------------
+
+
+def test_the_study_figure_kinds(figures, tmp_path) -> None:  # noqa: ANN001
+    import scenarios.plotting.comparison as comparison
+    import scenarios.plotting.numbering as numbering
+    import scenarios.plotting.thesis_figures as tf
+
+    t = np.linspace(0.0, 2.0, 200)
+    comparison.save_panels(tmp_path / "c.png", [comparison.Panel(
+        "deflection", "time t [s]", "deflection [mm]", (comparison.Curve(t, np.sin(5 * t), "ours"),
+                                                        comparison.Curve(t, 0.9 * np.sin(5 * t), "thesis", "--")),
+        vlines=((1.5, "t_f"),))])
+    tf.line_panels([tf.Panel("DMF", "speed V [m/s]", "DMF [-]", [tf.Line(t, 1 + np.sin(t) ** 2, "p1")],
+                             marks=[tf.Mark("critical", x=1.0)], shade_from=1.5)], tmp_path / "l.png")
+    x, y = np.linspace(0.0, 1.0, 12), np.linspace(0.0, 2.0, 9)
+    z = np.sin(3 * x)[None, :] * np.cos(y)[:, None] + 2.0
+    tf.surface_contour(x, y, z, tmp_path / "s.png", xlabel="Sv [-]", ylabel="Lf / L [-]", zlabel="DMF [-]",
+                       title="DMF")
+    tf.map_panels([tf.MapPanel("spectrum", x, y, z, "speed V [m/s]", "frequency [Hz]", "amplitude [mm]")],
+                  tmp_path / "m.png")
+    numbering.plot_numbering(StructureModel.build(structure_by_name("table_4_2_viaduct_3_bay"), n_modes=2).mesh,
+                             tmp_path / "n.png")
+    assert len(figures) == 5
+    for fig in figures:
+        check_figure(fig)
+
