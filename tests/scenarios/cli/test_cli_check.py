@@ -53,9 +53,11 @@ def test_vsi_check_writes_report(tmp_path: Path, capsys: pytest.CaptureFixture) 
     report = (out / "report.md").read_text()
     assert report.startswith("# EN 1991-2 dynamic check: small_span")
     assert "![peak deck acceleration](acceleration.png)" in report
-    # One table row per train, with the JSON's peak (two decimals).
+    # One table row per train, with the JSON's peak (two decimals) over the grid and the speeds refined around it.
     for name, row in zip(data["trains"], acc):
-        assert f"| {name} | {row.max():.2f}" in report
+        refined = data["refined_speeds"][name]["peak_acceleration_m_s2"]
+        assert f"| {name} | {max([row.max(), *refined]):.2f}" in report
+    assert data["max_peak_acceleration_m_s2"] >= acc.max()
     verdict = "PASSES" if data["passes_acceleration"] else "FAILS"
     assert f"**Deck acceleration {verdict}**" in report
     assert "max deck acceleration" in capsys.readouterr().out
