@@ -1,8 +1,8 @@
-"""Benchmark: the Exudyn back end's speed, three parts printed in one run.
+"""Benchmark: the Exudyn back end's speed, four parts printed in one run.
 
-1. Overhead per step. The back end (`ExudynSystem`) against a *bare* Exudyn model of the
-   same equations built here with plain Exudyn calls: the same reduced M, K, D as one
-   body, the same train matrices as one body, one connector whose ``scalingMarker0`` a
+1. Overhead per step. The back end (`ExudynSystem`, its one-matrix train) against a *bare*
+   Exudyn model of the same equations built here with plain Exudyn calls: the same reduced
+   M, K, D as one body, the same train matrices as one body, one connector whose ``scalingMarker0`` a
    PreStep copies from rows computed before the run, no re-seating, no result
    post-processing. One 10-DOF coach (Lou et al. 2005) on the 32 m Table 3.3 beam with
    5 and 10 modes, and 5 coaches. Printed: µs per step of each, their ratio, and how far
@@ -21,6 +21,14 @@
    separately the build (eigensolution or CMS reduction + the Exudyn system).
 3. Scaling with the viaduct's length. Time per simulated second (2 s of a 5-coach passage)
    against the number of bays, 1–40, 1 m elements, CMS with modes ≤ 30 Hz per bay.
+4. The train models. The multibody train (every vehicle built from its layout in Exudyn items,
+   the default) against the one-matrix train (the reference's stacked matrices as one body) on
+   the thesis 3-bay viaduct with 25 modes, dt = 2 ms, 1 and 5 Lou et al. coaches: CPU µs per
+   step of ``SolveDynamic`` (the two systems built once, run alternately, the best of
+   ``--repeat`` + 2 runs each), their ratio, the whole ``run()`` of each, Exudyn's CPU timers
+   per step of one more run of each (where the extra time goes; the timers add their own
+   overhead), and the largest difference of the two on the deck deflection and the car-body
+   displacement (relative to the peak).
 
 Times are CPU times of this process (`time.process_time`; everything here runs on one
 thread), the best of ``--repeat`` runs: on the shared machine wall times varied 2–4× with
@@ -28,13 +36,17 @@ the other users' load. BLAS is limited to one
 thread (threadpoolctl): on a shared 2-core machine multi-threaded BLAS made a 225 × 225
 eigenproblem 20× slower, which would distort every ratio.
 
-    PYTHONPATH=. python benchmarks/bench_exudyn_speed.py [--quick] [--parts 1,2,3] [--repeat 3]
+    PYTHONPATH=. python benchmarks/bench_exudyn_speed.py [--quick] [--parts 1,2,3,4] [--repeat 3]
+
+The load average of the machine is printed with every part (times on a shared machine are only
+comparable within one part).
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import exudyn as exu
@@ -129,8 +141,13 @@ def bare_run(sc: Scenario, model: StructureModel, n_modes: int, n: int, n_unknow
     return wall, R @ q
 
 
+def load_average() -> str:
+    return "load average {:.2f} {:.2f} {:.2f}".format(*os.getloadavg())
+
+
 def overhead(quick: bool) -> None:
-    print("\n== 1. back end vs a bare Exudyn model of the same equations (µs per step, best of 3)")
+    print("\n== 1. back end (one-matrix train) vs a bare Exudyn model of the same equations (µs per step, best of 3; "
+          f"{load_average()})")
     structure = structure_by_name("lou_beam")
     model = StructureModel.build(structure, DAMPING, n_modes=12)
     points = tuple(OutputPoint(f"p{i}", deck_x=x) for i, x in enumerate((8.0, 16.0, 24.0)))
@@ -141,7 +158,7 @@ def overhead(quick: bool) -> None:
         dt = 0.001 / math.ceil(0.001 * 10.0 * f_max)  # 10 steps per period of the highest mode
         sc = Scenario(structure, Train.of(vehicle_by_name("lou2005_coach"), coaches), speed=SPEED, dt=dt,
                       damping=DAMPING, outputs=points, t_end=t_end, name="overhead")
-        sweep = ExudynSystem(sc, model=model, n_modes=n_modes)
+        sweep = ExudynSystem(sc, model=model, n_modes=n_modes, train_model="one-matrix")
         sweep.run()
         best_b, best_e, best_s = math.inf, math.inf, math.inf
         for _ in range(3):
@@ -202,7 +219,8 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
                    cuts: list[float], repeat: int) -> None:
     model = StructureModel.build(structure, DAMPING, n_modes=max(ladder) + 5)
     sc = scenario(structure, model, 5, dt, t_end)
-    print(f"\n== 2. {label}: {model.system.dofs.n_free} DOFs, 5 coaches at {SPEED} m/s, dt = {dt} s")
+    print(f"\n== 2. {label}: {model.system.dofs.n_free} DOFs, 5 coaches at {SPEED} m/s, dt = {dt} s "
+          f"(multibody train; {load_average()})")
     t_ref, ref = best_of(repeat, lambda: run_reference(sc, model=model))
     p_ref = peaks(ref)
     print(f"  reference (full FE): {t_ref:.2f} s, {ref.metadata.n_steps} steps")
@@ -259,7 +277,8 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
 
 
 def scaling(quick: bool, repeat: int) -> None:
-    print("\n== 3. time per simulated second vs number of bays (5 coaches, 1 m elements, CMS ≤ 30 Hz per bay)")
+    print("\n== 3. time per simulated second vs number of bays (5 coaches, 1 m elements, CMS ≤ 30 Hz per bay; "
+          f"{load_average()})")
     print(f"  {'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'coupled':>7} {'dt':>7} {'s per sim. s':>12} "
           f"{'µs/step':>8} {'build':>7}")
     for bays in ((1, 2, 5, 10) if quick else (1, 2, 5, 10, 20, 40)):
@@ -278,10 +297,46 @@ def scaling(quick: bool, repeat: int) -> None:
               f"{coupled:>7} {dt:7.4f} {t / 2.0:12.2f} {t / n * 1e6:8.0f} {t_build:6.1f}s")
 
 
+# --- 4. the train models ----------------------------------------------------------------------
+
+
+def train_models(quick: bool, repeat: int) -> None:
+    print(f"\n== 4. multibody vs one-matrix train, thesis 3-bay viaduct, 25 modes, dt = 2 ms ({load_average()})")
+    structure = structure_by_name("table_4_2_viaduct_3_bay")
+    model = StructureModel.build(structure, DAMPING, n_modes=30)
+    print(f"  {'coaches':>7} {'one-matrix':>10} {'multibody':>10} {'ratio':>6} {'run ratio':>9} {'unknowns':>9}  "
+          "deck / car-body difference")
+    for coaches in (1, 5):
+        sc = scenario(structure, model, coaches, 0.002, 3.0 if quick else None)
+        systems = {m: ExudynSystem(sc, model=model, n_modes=25, train_model=m) for m in ("one-matrix", "multibody")}
+        solve = {m: math.inf for m in systems}
+        whole = {m: math.inf for m in systems}
+        last = {}
+        for _ in range(repeat + 2):  # alternately, so that both see the same load
+            for m, system in systems.items():
+                t0 = time.process_time()
+                last[m] = system.run()
+                whole[m] = min(whole[m], time.process_time() - t0)
+                solve[m] = min(solve[m], last[m].metadata.extras.solve_cpu_s)
+        n = last["multibody"].metadata.n_steps
+        a, b = last["multibody"], last["one-matrix"]
+        body = [i for i, name in enumerate(b.vehicle_dof_names) if name.endswith(".body.y")]
+        d_deck = np.max(np.abs(a.displacement - b.displacement)) / np.max(np.abs(b.displacement))
+        d_body = (np.max(np.abs(a.vehicle_displacement[body] - b.vehicle_displacement[body]))
+                  / np.max(np.abs(b.vehicle_displacement[body])))
+        print(f"  {coaches:>7} {solve['one-matrix'] / n * 1e6:9.1f}µ {solve['multibody'] / n * 1e6:9.1f}µ "
+              f"{solve['multibody'] / solve['one-matrix']:6.2f} {whole['multibody'] / whole['one-matrix']:9.2f} "
+              f"{b.metadata.extras.n_unknowns:>4}/{a.metadata.extras.n_unknowns:<4}  {d_deck:.1e} / {d_body:.1e}")
+        for m, system in systems.items():
+            ex = system.run(timers=True).metadata.extras.exudyn_timers_s
+            print(f"      {m:<10} timers [µs/step]: " + ", ".join(f"{k} {v / n * 1e6:.1f}" for k, v in ex.items()
+                                                                 if v > 0 and k != "total"))
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="shorter runs (first 3 s of each passage, fewer bays)")
-    ap.add_argument("--parts", default="1,2,3", help="which parts to run, e.g. 1,3")
+    ap.add_argument("--parts", default="1,2,3,4", help="which parts to run, e.g. 1,3")
     ap.add_argument("--repeat", type=int, default=3, help="runs per timing of parts 2 and 3 (the best is kept)")
     args = ap.parse_args(argv)
     parts = {int(p) for p in args.parts.split(",")}
@@ -296,6 +351,8 @@ def main(argv: list[str] | None = None) -> None:
                            args.repeat)
         if 3 in parts:
             scaling(args.quick, args.repeat)
+        if 4 in parts:
+            train_models(args.quick, args.repeat)
 
 
 if __name__ == "__main__":

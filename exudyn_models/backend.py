@@ -1,18 +1,20 @@
-"""The Exudyn back end: a scenario as one Exudyn system (structure bodies + train body + contact), run.
+"""The Exudyn back end: a scenario as one Exudyn system (structure bodies + train + contact), run.
 
 `run_exudyn` builds a fresh system per call; `ExudynSystem` builds it once for a
-scenario template and re-runs it at other speeds (only the kinematics x_i(t) and the
-wheels' initial velocities depend on V). Both return `fe_frame.results.Result` with the
+scenario template and re-runs it at other speeds (only the kinematics x_i(t), the static start
+and the wheels' initial velocities depend on V). Both return `fe_frame.results.Result` with the
 reference back end's channels and conventions (fe_frame.solver.coupled): vehicle DOFs from
-static equilibrium on a level track, the structure undeformed at rest at t = 0 and
-loaded by the static wheel loads plus the dynamic part, contact force = upward rail force
-on the wheel including the static load.
+static equilibrium on a level track, the structure undeformed at rest at t = 0 (on its static
+deflection when a vehicle wheel is on the deck then) and loaded by the static wheel loads plus
+the dynamic part, contact force = upward rail force on the wheel including the static load.
 
 The parts: the structure (`modal_body`: one body, or one per substructure of a
-component-mode model), the train (`train_body`: one body), the contact component of the
+component-mode model), the train (`train_body`: every vehicle built from its own description,
+`multibody_train`, or the one-matrix option, `one_matrix_train`), the contact component of the
 scenario's contact law (`contact_models`: `contact.ConstraintContact`, the wheel–rail
 constraints with re-seating, or `penalty_contact.PenaltyContact`, free wheels on a contact
-spring), the moving forces (`deck_loads`), the solver settings (`settings`). The Jacobian is renewed every
+spring), the moving forces (`deck_loads`), the static start (`static_start`, Exudyn's static
+solve of the assembled system), the solver settings (`settings`). The Jacobian is renewed every
 step: the constraint rows change every step, and with the Jacobian kept Exudyn's modified
 Newton needs ≈5 iterations per step and leaves 0.3 % of the peak in deck-acceleration
 histories, against 1 iteration and 0.006 %. A failed solve raises
@@ -32,11 +34,12 @@ from exudyn_models.contact import ConstraintMode
 from exudyn_models.contact_models import ContactComponent, ContactSetup, component_for
 from exudyn_models.deck_loads import MovingLoads
 from exudyn_models.deck_rows import DeckRows
-from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures
+from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures, check_reduced
+from exudyn_models.multibody_train import add_multibody_train
+from exudyn_models.one_matrix_train import add_one_matrix_train
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
-from exudyn_models.train_body import add_train_body
 from fe_frame.backend import finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
@@ -44,32 +47,8 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
-from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
+from fe_frame.scenario import TRAIN_MODELS, Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.time_grid import step_count, step_times
-
-
-def check_reduced(reduced: ReducedModel, name: str) -> None:
-    """Refuse a reduced model Exudyn would integrate into nonsense without failing.
-
-    A mass matrix that is not symmetric positive definite (e.g. a negative entry) lets the
-    solve run to the end with displacements of 1e12 m; non-finite entries fail inside Exudyn
-    with a less helpful message.
-
-    Raises
-    ------
-    ValueError
-        Naming the scenario and the offending matrix.
-    """
-    for label in ("M", "K", "D"):
-        A = getattr(reduced, label)
-        if A.shape != (reduced.n, reduced.n) or not np.all(np.isfinite(A)):
-            raise ValueError(f"Scenario {name!r}: ReducedModel.{label} must be a finite {reduced.n}×{reduced.n} matrix")
-        if not np.allclose(A, A.T, rtol=1e-10, atol=1e-12 * max(float(np.max(np.abs(A))), 1e-300)):
-            raise ValueError(f"Scenario {name!r}: ReducedModel.{label} is not symmetric")
-    try:
-        np.linalg.cholesky(reduced.M)
-    except np.linalg.LinAlgError:
-        raise ValueError(f"Scenario {name!r}: ReducedModel.M is not positive definite") from None
 
 
 def _sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int:
@@ -107,11 +86,18 @@ class ExudynSystem:
         How the wheel–rail constraint rows reach Exudyn (`exudyn_models.contact`).
     reseat_every_node : bool
         Re-seat wheels at every deck node instead of only where the rail jumps (for checks).
+    train_model : {"multibody", "one-matrix"}, optional
+        How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every
+        vehicle from its own description in Exudyn items, or the linear built-in vehicles as one
+        body of the reference's matrices (cheaper per step, for long sweeps).
 
     Raises
     ------
     UnsupportedScenarioError
-        If the scenario's contact law has no Exudyn component (`exudyn_models.contact_models`).
+        If the scenario's contact law has no Exudyn component (`exudyn_models.contact_models`), or
+        the one-matrix train is asked for a plug-in vehicle.
+    SimulationError
+        If a vehicle's Exudyn assembly fails or it has no static equilibrium (naming the vehicle).
     """
 
     def __init__(
@@ -126,7 +112,11 @@ class ExudynSystem:
         spectral_radius: float = SPECTRAL_RADIUS,
         constraint: ConstraintMode = "auto",
         reseat_every_node: bool = False,
+        train_model: str | None = None,
     ) -> None:
+        train_model = scenario.train_model if train_model is None else train_model
+        if train_model not in TRAIN_MODELS:
+            raise ValueError(f"train_model must be one of {', '.join(map(repr, TRAIN_MODELS))}, got {train_model!r}")
         if not 0.0 <= spectral_radius <= 1.0:
             raise ValueError(f"spectral_radius must lie in [0, 1], got {spectral_radius!r}")
         if substructures is not None and (reduced is not None or n_modes is not None):
@@ -161,6 +151,7 @@ class ExudynSystem:
         self.substructures = substructures
         self.jacobian_per_step = bool(jacobian_per_step)
         self.spectral_radius = float(spectral_radius)
+        self.train_model = train_model
         self.output_rows = np.asarray(model.output_matrix(scenario.outputs) @ reduced.basis)  # (p, r)
 
         self.SC = exu.SystemContainer()
@@ -179,19 +170,25 @@ class ExudynSystem:
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
         setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node)
-        self.train = add_train_body(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
+        add_train = add_multibody_train if train_model == "multibody" else add_one_matrix_train
+        self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
+        self.rows = rows
         self.contact: ContactComponent = component.build(setup, self.train)
         self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
         self._q_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
                            for node in st.nodes]
-        self._z_sensors = ([_sensor(mbs, eii.SensorNode(nodeNumber=self.train.body_node, outputVariableType=v))
-                            for v in quantities] if self.train.body_node >= 0 else [])
+        # The vehicle DOFs: one sensor per node and quantity, the DOFs' coordinates picked from them.
+        z_nodes = list(dict.fromkeys(n for n, _ in self.train.z_coordinates))
+        self._z_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=n, outputVariableType=v)) for v in quantities]
+                           for n in z_nodes]
+        self._z_pick = [(z_nodes.index(n), j) for n, j in self.train.z_coordinates]
         # Only the parts with work per step (a train of cars has no moving forces, a train of forces no contact).
         self._step_work = [f for f, used in ((self.loads.apply, self.loads.axles.size),
                                              (self.contact.apply, self.contact.n_c)) if used]
         mbs.SetPreStepUserFunction(self._pre_step)
+        self._static = False  # the PreStep idles while Exudyn solves the static start
         self._assembled = False
         self.error: BaseException | None = None
         self._dt, self._n = 1.0, 0
@@ -202,6 +199,8 @@ class ExudynSystem:
         Returns True (False, or None, would stop the simulation). An exception is kept in
         ``error`` and stops the run, because Exudyn reports user-function errors only as text.
         """
+        if self._static:
+            return True
         try:
             k = int(round(t / self._dt))
             if abs(t - k * self._dt) > 1e-6 * self._dt or not 1 <= k <= self._n:
@@ -261,15 +260,19 @@ class ExudynSystem:
         self._dt, self._n, self.error = sc.dt, n, None
         self.loads.configure(sc.motion, sc.dt, n)
         self.contact.configure(sc.motion, sc.dt, n)
-        if self.contact.starts_static:
-            # Free wheels (penalty / Hertz) start on the rail by their own rule (PenaltyContact.configure).
-            static_start(self.mbs, self.structure, self.train, self.reduced, sc)
         if not self._assembled:
             mbs.Assemble()
             self.contact.after_assemble()
             self._assembled = True
         else:
             mbs.AssembleInitializeSystemCoordinates()
+        if self.contact.starts_static:
+            # Free wheels (penalty / Hertz) start on the rail by their own rule (PenaltyContact.configure).
+            self._static = True
+            try:
+                static_start(mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
+            finally:
+                self._static = False
         settings = self.settings(n, sc.dt, record_every, timers)
         t_solve, cpu_solve = time.perf_counter(), time.process_time()
         try:
@@ -311,8 +314,11 @@ class ExudynSystem:
         R = self.output_rows
         b = self.train
         z = np.zeros((3, b.n_z, t.size))
-        for j, s in enumerate(self._z_sensors):
-            z[j] = np.asarray(mbs.GetSensorStoredData(s))[keep, 1:].T
+        for j in range(3):
+            data = [np.asarray(mbs.GetSensorStoredData(node[j]))[keep, 1:] for node in self._z_sensors]
+            for i, (node, c) in enumerate(self._z_pick):
+                z[j, i] = data[node][:, c]
+        z[0] -= b.z_level[:, None]  # from the level-track equilibrium
         cf = self.contact.contact_force(np.arange(expected) * record_every)
         wx = self.contact.wheel_x(t).T
         out = (R @ q[0], R @ q[1], R @ q[2], z, cf)
@@ -320,7 +326,7 @@ class ExudynSystem:
             raise SimulationError(f"scenario {sc.name!r}: Exudyn produced non-finite values")
         extras = ExudynExtras(self.spectral_radius, int(solver.it.newtonStepsCount), float(solver.timer.total),
                               self.contact.info(), st.n_bodies, self.n_unknowns, self._solve_wall, self._solve_cpu,
-                              exudyn_timers(solver.timer))
+                              exudyn_timers(solver.timer), self.train_model)
         return Result(
             t=t, point_names=tuple(p.name for p in sc.outputs),
             displacement=out[0], velocity=out[1], acceleration=out[2],
@@ -348,6 +354,7 @@ def run_exudyn(
     spectral_radius: float = SPECTRAL_RADIUS,
     constraint: ConstraintMode = "auto",
     substructures: ComponentModes | None = None,
+    train_model: str | None = None,
 ) -> Result:
     """Run ``scenario`` on a freshly built Exudyn system of its reduced structure.
 
@@ -363,8 +370,8 @@ def run_exudyn(
         rule `fe_frame.reduction.mode_selection.select`).
     record_every : int
         Keep every k-th step in the histories.
-    jacobian_per_step, spectral_radius, constraint, substructures
-        See `ExudynSystem`.
+    jacobian_per_step, spectral_radius, constraint, substructures, train_model
+        See `ExudynSystem` (``train_model``: "multibody" or "one-matrix"; default the scenario's).
 
     Returns
     -------
@@ -373,7 +380,8 @@ def run_exudyn(
         `exudyn_models.run_info.ExudynExtras`, its plausibility checked (`fe_frame.backend.finish`).
     """
     sweep = ExudynSystem(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
-                        spectral_radius=spectral_radius, constraint=constraint, substructures=substructures)
+                        spectral_radius=spectral_radius, constraint=constraint, substructures=substructures,
+                        train_model=train_model)
     return sweep.run(record_every=record_every)
 
 

@@ -15,8 +15,8 @@ interpolation rows there (`exudyn_models.deck_rows`; zero off the deck: the rigi
 track) and r the rail irregularity. The rows and offsets of every step
 are computed up front, in blocks of steps, before the solver reaches them; the PreStep
 (`ConstraintContact.apply`) only copies step k's rows into Exudyn. The static wheel
-loads sit on the wheel coordinates (`exudyn_models.train_body`), so −λ_i is the whole
-upward rail force on wheel i.
+loads are carried by the wheel coordinates (the vehicles' weight, or a constant load on them:
+`exudyn_models.train_body`), so −λ_i is the whole upward rail force on wheel i.
 
 How the rows reach Exudyn:
 
@@ -50,7 +50,7 @@ from exudyn_models.contact_models import ContactInfo, ContactSetup
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, matrix_container, zero_jacobian
 from exudyn_models.reseat import Reseater, pieces, reseat_nodes
-from exudyn_models.train_body import TrainBody
+from exudyn_models.train_body import TrainBody, set_wheel_states
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import TrainMotion, constant_speed
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
@@ -148,7 +148,7 @@ class ConstraintContact:
     def _build(self) -> None:
         mbs, n_c, st = self.mbs, self.n_c, self.structure
         if not self.per_body:
-            wheels = int(mbs.AddMarker(eii.MarkerNodeCoordinates(nodeNumber=self.train.wheel_node)))
+            wheels = self.train.wheel_marker
             r = st.n
             marker = st.markers[0]
             self._carrier_order = np.arange(r)
@@ -314,14 +314,7 @@ class ConstraintContact:
         x0 = self._x[0]
         # The structure starts undeformed at rest (q = q̇ = 0): each wheel is at r(x), moving with V·r'(x).
         y0, v0 = self.reseater.rail(x0, 0), speed * self.reseater.rail(x0, 1)
-        tb = self.train
-        if len(tb.wheel_nodes) == 1:
-            self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates", y0.tolist())
-            self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates_t", v0.tolist())
-        else:
-            for i, node in enumerate(tb.wheel_nodes):
-                self.mbs.SetNodeParameter(node, "initialCoordinates", [float(y0[i])])
-                self.mbs.SetNodeParameter(node, "initialCoordinates_t", [float(v0[i])])
+        set_wheel_states(self.mbs, self.train, y0, v0)
 
     def after_assemble(self) -> None:
         """Look up the global ODE2 indices of q and of the wheel coordinates (after `Assemble`)."""
@@ -331,12 +324,7 @@ class ConstraintContact:
             iq[coords] = mbs.GetNodeODE2Index(node) + np.arange(coords.size)
         self.reseater.q_index = iq
         if self.n_c:
-            nodes = self.train.wheel_nodes
-            if len(nodes) == 1 and self.n_c > 1:
-                idx = mbs.GetNodeODE2Index(nodes[0]) + np.arange(self.n_c)
-            else:
-                idx = np.array([mbs.GetNodeODE2Index(n) for n in nodes], dtype=int)
-            self.reseater.wheel_index = idx
+            self.reseater.wheel_index = self.train.wheel_indices(mbs.GetNodeODE2Index)
             if self.per_body:
                 self._lam_index = np.array([[mbs.systemData.GetObjectLTGAE(int(c))[0] for c in row]
                                             for row in self.connectors], dtype=int)

@@ -11,10 +11,9 @@ the upward force F_i = F(δ_i, δ̇_i) acts on the wheel and −F_i on the deck 
 (generalised force −G(x_i)ᵀ F_i on the modal coordinates); x_i(t) and the train's velocity v(t)
 come from its motion (`fe_frame.vehicles.wheel_kinematics`), G is the deck interpolation row
 (zero off the deck: the rigid approach track), r the rail profile, δ₀ the static compression
-under the static wheel load W_i, which acts on the wheel as a constant load −W_i (the
-suspension pre-load plus the wheel's weight: `exudyn_models.train_body` puts it there for
-the constraint too; coordinates from static equilibrium, no gravity in the model). At rest
-on a level rigid rail F_i = W_i and everything balances.
+under the static wheel load W_i, which the wheel carries down to the rail (the vehicle's weight
+in the multibody train, a constant load −W_i in the one-matrix train: `exudyn_models.train_body`).
+At rest on a level rigid rail F_i = W_i and everything balances.
 
 All wheels share one `ObjectGenericODE2` over (q, y) with a force user function and its
 analytic Jacobian: −(f_q·∂f/∂(q, y) + f_v·∂f/∂(q̇, ẏ)) with f = B·F, B = [−Gᵀ; I], so the
@@ -40,12 +39,11 @@ import numpy as np
 from exudyn_models.contact_models import ContactInfo, ContactSetup
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, matrix_container
-from exudyn_models.train_body import TrainBody
+from exudyn_models.train_body import TrainBody, set_wheel_states
 from fe_frame.track.contact import rail_transition_weight
 from fe_frame.track.contact_law import FreeWheelLaw
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import TrainMotion
-from fe_frame.vehicles.train import Train, train_matrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
 
@@ -64,8 +62,6 @@ class PenaltyContact:
     irregularity : callable r(x, derivative) or None
     law : FreeWheelLaw
         E.g. `fe_frame.track.contact.LinearPenalty` or `Hertz`.
-    vehicles : Train
-        The train ``train`` was built from (its wheel suspension stiffness and damping set the start).
     """
 
     constraint = "none"  # no wheel–rail constraint rows
@@ -80,14 +76,14 @@ class PenaltyContact:
     def build(cls, setup: ContactSetup, train: TrainBody) -> PenaltyContact:
         """The contact springs of ``train`` under the scenario's law."""
         sc = setup.scenario
-        return cls(setup.mbs, setup.structure, setup.rows, train, sc.irregularity, sc.contact, sc.train)
+        return cls(setup.mbs, setup.structure, setup.rows, train, sc.irregularity, sc.contact)
 
     def info(self) -> ContactInfo:
         """What the contact model did in the last run, for the run's metadata (no re-seating: free wheels)."""
         return ContactInfo(self.name, self.constraint)
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, train: TrainBody,
-                 irregularity: Irregularity | None, law: FreeWheelLaw, vehicles: Train) -> None:
+                 irregularity: Irregularity | None, law: FreeWheelLaw) -> None:
         if not isinstance(law, FreeWheelLaw):
             raise ValueError(f"PenaltyContact needs a free-wheel contact law (fe_frame.track.contact_law."
                              f"FreeWheelLaw: force, tangent, compression, ...), got {law!r}")
@@ -99,10 +95,9 @@ class PenaltyContact:
         self.static_loads = np.asarray(train.static_loads, dtype=float)[self.wheels]
         self.delta0 = np.asarray(law.static_compression(self.static_loads), dtype=float)
         self.damped = law.damping > 0.0  # δ̇ enters the law (linear damper or Hunt–Crossley)
-        tm = train_matrices(vehicles)
         # Diagonal wheel stiffness and damping of the suspensions (the train's K_ww, C_ww), for the start.
-        self.wheel_stiffness = np.asarray(tm.k_w, dtype=float)[self.wheels]
-        self.wheel_damping = np.asarray(tm.c_w, dtype=float)[self.wheels]
+        self.wheel_stiffness = np.asarray(train.wheel_stiffness, dtype=float)
+        self.wheel_damping = np.asarray(train.wheel_damping, dtype=float)
         r, n = structure.n, self.n_c
         # The spring object's coordinates: the structure nodes' (q in node order), then the wheels'.
         perm = np.concatenate(structure.node_coords)
@@ -267,14 +262,7 @@ class PenaltyContact:
         for _ in range(4):  # y and the suspension force depend on each other weakly (k_w ≪ contact stiffness)
             force = self.static_loads + inertia + self.wheel_stiffness * y0
             y0 = r0 + self.delta0 - np.asarray(self.law.compression(force), dtype=float)
-        nodes = self.train.wheel_nodes
-        if len(nodes) == 1:
-            self.mbs.SetNodeParameter(nodes[0], "initialCoordinates", y0.tolist())
-            self.mbs.SetNodeParameter(nodes[0], "initialCoordinates_t", v0.tolist())
-        else:
-            for i, node in enumerate(nodes):
-                self.mbs.SetNodeParameter(node, "initialCoordinates", [float(y0[i])])
-                self.mbs.SetNodeParameter(node, "initialCoordinates_t", [float(v0[i])])
+        set_wheel_states(self.mbs, self.train, y0, v0)
 
     def after_assemble(self) -> None:
         """Nothing to look up: the springs need no global indices."""

@@ -45,6 +45,8 @@ class ExudynExtras:
         Unknowns of the Newton system (ODE2 coordinates plus constraint equations).
     solve_wall_s, solve_cpu_s : float
         Wall-clock and CPU time of ``SolveDynamic`` [s].
+    train_model : str
+        How the train was built ("multibody" or "one-matrix": `exudyn_models.train_body`).
     """
 
     spectral_radius: float
@@ -56,16 +58,17 @@ class ExudynExtras:
     solve_wall_s: float
     solve_cpu_s: float
     exudyn_timers_s: dict[str, float] = field(default_factory=dict)
+    train_model: str = "multibody"
 
     def to_dict(self) -> dict[str, Any]:
         return {"spectral_radius": self.spectral_radius, "newton_iterations": self.newton_iterations,
                 "solver_time_s": self.solver_time_s, "exudyn_timers_s": dict(self.exudyn_timers_s),
                 **self.contact.to_dict(), "n_bodies": self.n_bodies, "n_unknowns": self.n_unknowns,
-                "solve_wall_s": self.solve_wall_s, "solve_cpu_s": self.solve_cpu_s}
+                "solve_wall_s": self.solve_wall_s, "solve_cpu_s": self.solve_cpu_s, "train_model": self.train_model}
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> ExudynExtras:
         return cls(float(values["spectral_radius"]), int(values["newton_iterations"]),
                    float(values["solver_time_s"]), ContactInfo.from_dict(values), int(values["n_bodies"]),
                    int(values["n_unknowns"]), float(values["solve_wall_s"]), float(values["solve_cpu_s"]),
-                   {k: float(v) for k, v in values["exudyn_timers_s"].items()})
+                   {k: float(v) for k, v in values["exudyn_timers_s"].items()}, str(values["train_model"]))

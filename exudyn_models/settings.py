@@ -1,4 +1,4 @@
-"""Exudyn solver settings of a passage: generalised-α, fixed step, linear solver by size.
+"""Exudyn solver settings of a passage: generalised-α, fixed step, linear solver by size; and of a static solve.
 
 Generalised-α with ρ∞ = 0.9 (DESIGN: 1.0 and plain Newmark diverged once an axle left the
 deck), fixed step (no adaptive step: a failed Newton step must fail, not shrink the step
@@ -58,4 +58,18 @@ def simulation_settings(n: int, dt: float, record_every: int, *, spectral_radius
     s.solution.sensors.writePeriod = 0.5 * dt if record_every == 1 else record_every * dt
     s.show.statistics = False
     s.show.computationTime = bool(timers)
+    return s
+
+
+def static_settings(n_unknowns: int = 0) -> exu.SimulationSettings:
+    """Settings of a static solve (`MainSystem.SolveStatic`): one load step, loads at full size, Newton at
+    Exudyn's default tolerances, sensors not sampled, the linear solver by size (`linear_solver`)."""
+    s = exu.SimulationSettings()
+    s.staticSolver.numberOfLoadSteps = 1
+    s.staticSolver.useLoadFactor = False
+    s.staticSolver.verboseMode = 0
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = 1e30  # the static solve is not a sample of the run
+    s.linearSolver.solverType = linear_solver(n_unknowns)
+    s.show.statistics = False
     return s

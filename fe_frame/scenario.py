@@ -11,13 +11,18 @@ import numpy as np
 from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
-from fe_frame.ranges import integer, number, physical
+from fe_frame.ranges import choice, integer, number, physical
 from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint
 from fe_frame.track.contact_law import ContactLaw, check_contact_law
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import ConstantSpeed, leave_time, run_duration
 from fe_frame.vehicles.train import Train, train_matrices
+
+#: How the Exudyn back end builds a train (``Scenario.train_model``): every vehicle from its own
+#: description in Exudyn items (the default), or the linear built-in vehicles as one body of the
+#: reference back end's matrices (cheaper per step, for long sweeps).
+TRAIN_MODELS: tuple[str, ...] = ("multibody", "one-matrix")
 
 #: A run of more steps than this is refused: it would take hours and its histories would
 #: not fit in memory; split it or coarsen the step.
@@ -64,6 +69,8 @@ class Scenario:
         (built in: `fe_frame.track.contact`'s Constraint, LinearPenalty, Hertz); the default
         `Constraint` holds every wheel on the rail (the thesis's model, the only one the
         reference back end runs).
+    train_model : {"multibody", "one-matrix"}
+        How the Exudyn back end builds the train (`TRAIN_MODELS`); the reference assembles its matrices.
     """
 
     structure: Structure
@@ -81,6 +88,7 @@ class Scenario:
     max_frequency_hz: float | None = None
     name: str = "scenario"
     contact: ContactLaw = Constraint()
+    train_model: str = TRAIN_MODELS[0]
 
     def __post_init__(self) -> None:
         physical("Scenario.speed", self.speed, "speed", lo_open=True)
@@ -100,6 +108,7 @@ class Scenario:
         if not isinstance(self.train, Train):
             raise ValueError(f"Scenario.train must be a Train, got {self.train!r}")
         check_contact_law(self.contact, field="Scenario.contact")
+        choice("Scenario.train_model", self.train_model, TRAIN_MODELS)
         if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
             raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))

@@ -70,9 +70,9 @@ class ModalExtras:
 
 
 def is_moving_force_train(train: Train | TrainMatrices) -> bool:
-    """True when no wheel of ``train`` has mass, spring or damper and no car has a body DOF."""
+    """True when no wheel of ``train`` has mass, spring or damper, no car has a body DOF and none is a plug-in's."""
     tm = train if isinstance(train, TrainMatrices) else train_matrices(train)
-    return tm.n_z == 0 and not (np.any(tm.m_w) or np.any(tm.c_w) or np.any(tm.k_w))
+    return tm.n_z == 0 and not (np.any(tm.m_w) or np.any(tm.c_w) or np.any(tm.k_w) or tm.plugins)
 
 
 def not_applicable_reason(scenario: Scenario, train: TrainMatrices | None = None) -> str | None:
@@ -80,8 +80,9 @@ def not_applicable_reason(scenario: Scenario, train: TrainMatrices | None = None
     tm = train_matrices(scenario.train) if train is None else train
     if not is_moving_force_train(tm):
         kinds = sorted({type(v).__name__ for v in scenario.train.vehicles})
+        others = "exudyn" if tm.plugins else "reference or exudyn"  # a plug-in's vehicle runs on Exudyn only
         return (f"scenario {scenario.name!r}: the modal fast path needs a train of moving forces only (no mass, "
-                f"spring or damper), got vehicles {', '.join(kinds)}; use --backend reference or exudyn")
+                f"spring or damper), got vehicles {', '.join(kinds)}; use --backend {others}")
     return None
 
 

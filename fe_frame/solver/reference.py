@@ -16,7 +16,7 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
-from fe_frame.solver.coupled import CoupledSystem
+from fe_frame.solver.coupled import CoupledSystem, refuse_plugins
 from fe_frame.solver.integrators import INTEGRATORS
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
 from fe_frame.vehicles.train import train_matrices
@@ -83,9 +83,10 @@ def run_reference(
     SimulationError
         If a step fails or the result is implausible beyond any linear model.
     UnsupportedScenarioError
-        For a contact law other than the constraint.
+        For a contact law other than the constraint, or a vehicle an Exudyn plug-in builds.
     """
     t_wall = time.perf_counter()
+    refuse_plugins(train_matrices(scenario.train), f"Scenario {scenario.name!r}")
     if scenario.contact.model != "constraint":
         # The reference is the linear check where wheels stay on: a free wheel on a contact
         # spring (and a unilateral one above all) is the Exudyn back end's.

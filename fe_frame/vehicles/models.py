@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.ranges import physical
+from fe_frame.ranges import number, physical
 
 GRAVITY = 9.81  # m/s², as in the thesis (F = 60822 N = 6200 kg · 9.81 m/s²)
 
@@ -58,7 +58,8 @@ def _check(vehicle: Any) -> None:
 class Body:
     """A rigid body of a vehicle.
 
-    ``inertia`` None means the body has no pitch DOF (a wheelset, a sprung mass).
+    ``mass`` [kg] ≥ 0 (0: a massless wheel); ``inertia`` [kg·m²] > 0, or None: the body has no
+    pitch DOF (a wheelset, a sprung mass); ``s`` [m] its centre behind the vehicle's front.
     ``is_wheel`` marks wheelsets, whose vertical displacement the rail prescribes.
     """
 
@@ -67,6 +68,13 @@ class Body:
     s: float
     inertia: float | None = None
     is_wheel: bool = False
+
+    def __post_init__(self) -> None:
+        where = f"Body {self.name!r}"
+        object.__setattr__(self, "mass", physical(f"{where}.mass", self.mass, "mass", lo_open=not self.is_wheel))
+        object.__setattr__(self, "s", number(f"{where}.s", self.s, unit="m"))
+        if self.inertia is not None:
+            object.__setattr__(self, "inertia", physical(f"{where}.inertia", self.inertia, "inertia", lo_open=True))
 
 
 @dataclass(frozen=True)
@@ -80,6 +88,12 @@ class SpringDamper:
     upper: str
     lower: str
 
+    def __post_init__(self) -> None:
+        where = f"SpringDamper {self.name!r}"
+        object.__setattr__(self, "k", physical(f"{where}.k", self.k, "stiffness"))
+        object.__setattr__(self, "c", physical(f"{where}.c", self.c, "damper"))
+        object.__setattr__(self, "s", number(f"{where}.s", self.s, unit="m"))
+
 
 @dataclass(frozen=True)
 class VehicleLayout:
@@ -89,6 +103,17 @@ class VehicleLayout:
     bodies: tuple[Body, ...]
     springs: tuple[SpringDamper, ...]
     axle_loads: tuple[tuple[float, float], ...] = ()  # (s, P [N]) for moving forces
+
+    def __post_init__(self) -> None:
+        physical("VehicleLayout.length", self.length, "vehicle_length")
+        names = [b.name for b in self.bodies]
+        if len(set(names)) != len(names):
+            raise ValueError(f"VehicleLayout.bodies: body names must be unique, got {names}")
+        for sd in self.springs:
+            for end in ("upper", "lower"):
+                if getattr(sd, end) not in names:
+                    raise ValueError(f"SpringDamper {sd.name!r}.{end} = {getattr(sd, end)!r} is not a body of the "
+                                     f"layout ({', '.join(names)})")
 
 
 @dataclass(frozen=True)

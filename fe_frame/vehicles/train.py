@@ -11,6 +11,7 @@ import scipy.linalg as sla
 
 from fe_frame._checks import non_negative, positive_int
 from fe_frame.vehicles.models import GRAVITY, MovingForce, Vehicle, VehicleMatrices, vehicle_matrices
+from fe_frame.vehicles.plugin import PluginVehicle
 
 #: Refuse trains with more wheels than this: beyond it a run is almost surely a typo
 #: (e.g. 10 000 cars) and would exhaust memory in the contact-force histories.
@@ -21,10 +22,12 @@ MAX_WHEELS = 2000
 class Train:
     """Vehicles and the position s [m] of each one's front end behind the train's front.
 
-    ``offsets[0]`` is 0; by default each car starts where the previous one ends.
+    ``offsets[0]`` is 0; by default each car starts where the previous one ends. A vehicle is one
+    of `fe_frame.vehicles.models` or a plug-in's (`fe_frame.vehicles.plugin.PluginVehicle`, run by
+    the Exudyn back end only).
     """
 
-    vehicles: tuple[Vehicle, ...]
+    vehicles: tuple[Vehicle | PluginVehicle, ...]
     offsets: tuple[float, ...]
 
     def __post_init__(self) -> None:
@@ -35,7 +38,7 @@ class Train:
         if len(self.offsets) != len(self.vehicles):
             raise ValueError(f"Train.offsets has {len(self.offsets)} entries for {len(self.vehicles)} vehicles")
         for i in range(1, len(self.vehicles)):
-            gap = self.offsets[i] - self.offsets[i - 1] - self.vehicles[i - 1].layout().length
+            gap = self.offsets[i] - self.offsets[i - 1] - vehicle_length(self.vehicles[i - 1])
             if gap < -1e-9:
                 raise ValueError(
                     f"Train.offsets[{i}] = {self.offsets[i]} m makes vehicle {i + 1} overlap vehicle {i} by {-gap} m"
@@ -50,7 +53,7 @@ class Train:
         check_wheel_count(count * wheel_count(vehicle), f"count = {count} × {wheel_count(vehicle)} per vehicle")
         if count > 1:
             _require_length(vehicle, "Train.of")
-        L = vehicle.layout().length
+        L = vehicle_length(vehicle)
         return cls((vehicle,) * count, tuple(i * L for i in range(count)))
 
     @classmethod
@@ -58,7 +61,7 @@ class Train:
         """Mixed vehicles coupled end to end, in order."""
         for v in list(vehicles)[:-1]:
             _require_length(v, "Train.coupled")
-        offs = np.concatenate([[0.0], np.cumsum([v.layout().length for v in vehicles])[:-1]])
+        offs = np.concatenate([[0.0], np.cumsum([vehicle_length(v) for v in vehicles])[:-1]])
         return cls(tuple(vehicles), tuple(offs))
 
     @classmethod
@@ -88,11 +91,20 @@ class Train:
     @property
     def length(self) -> float:
         """From the front end of the first vehicle to the rear end of the last [m]."""
-        return self.offsets[-1] + self.vehicles[-1].layout().length
+        return self.offsets[-1] + vehicle_length(self.vehicles[-1])
 
 
-def wheel_count(vehicle: Vehicle) -> int:
+def vehicle_length(vehicle: Vehicle | PluginVehicle) -> float:
+    """Length of a vehicle [m]: where the next car of a train starts behind its front end."""
+    if isinstance(vehicle, PluginVehicle):
+        return vehicle.length
+    return vehicle.layout().length
+
+
+def wheel_count(vehicle: Vehicle | PluginVehicle) -> int:
     """Wheels (or moving-force axles) of one vehicle."""
+    if isinstance(vehicle, PluginVehicle):
+        return len(vehicle.wheel_s)
     layout = vehicle.layout()
     return len(layout.axle_loads) or sum(b.is_wheel for b in layout.bodies)
 
@@ -132,6 +144,9 @@ class TrainMatrices:
     z_car : ndarray of int, shape (n_z,); wheel_car : ndarray of int, shape (n_w,)
         0-based car of each DOF / wheel.
     z_is_translation : ndarray of bool, shape (n_z,)
+    plugins : tuple of str
+        The labels of the train's plug-in vehicles (`fe_frame.vehicles.plugin`): their wheels are here
+        (positions, static loads) but not their bodies, so no solver of these matrices may run the train.
     """
 
     Mzz: np.ndarray
@@ -149,6 +164,7 @@ class TrainMatrices:
     z_car: np.ndarray
     wheel_car: np.ndarray
     z_is_translation: np.ndarray
+    plugins: tuple[str, ...] = ()
 
     @property
     def n_z(self) -> int:
@@ -178,7 +194,8 @@ TRAIN_CACHE_SIZE = 128
 
 @lru_cache(maxsize=TRAIN_CACHE_SIZE)
 def _stacked_matrices(train: Train, g: float) -> TrainMatrices:
-    per: list[VehicleMatrices] = [vehicle_matrices(v.layout(), g) for v in train.vehicles]
+    per: list[VehicleMatrices] = [v.matrices() if isinstance(v, PluginVehicle) else vehicle_matrices(v.layout(), g)
+                                  for v in train.vehicles]
     zM, zC, zK, wz_C, wz_K = [], [], [], [], []
     m_w, c_w, k_w, s_w, W = [], [], [], [], []
     z_names, w_names, z_car, w_car, z_tr = [], [], [], [], []
@@ -212,6 +229,7 @@ def _stacked_matrices(train: Train, g: float) -> TrainMatrices:
         z_names=tuple(z_names), wheel_names=tuple(w_names),
         z_car=np.asarray(z_car, dtype=int), wheel_car=np.asarray(w_car, dtype=int),
         z_is_translation=np.asarray(z_tr, dtype=bool),
+        plugins=tuple(v.label for v in train.vehicles if isinstance(v, PluginVehicle)),
     )
     for value in vars(tm).values():
         if isinstance(value, np.ndarray):

@@ -6,6 +6,8 @@ A train is a table: a scenario file's ``[train]``, or a train file's top level::
     count = 5                     # ... repeated, coupled end to end (default 1)
     # or an inline vehicle, a class of fe_frame.vehicles.models with its fields in SI units:
     # vehicle = { type = "SprungMass", Mv = 5750.0, kv = 1.595e6, mw = 0.0, length = 26.0 }
+    # or a vehicle an Exudyn plug-in builds (fe_frame.vehicles.plugin; the exudyn back end only):
+    # vehicle = "package.module:builder"   or   vehicle = { plugin = "package.module:builder", clearance = 0.02 }
 
     vehicles = ["lou2005_coach", "yang1999_car"]   # mixed cars, front to rear (repeated count times);
     # an item may be an inline vehicle with its own count:  [[vehicles]]  type = "BogieCoach"  count = 8 ...
@@ -41,7 +43,8 @@ from fe_frame.input_files import parse_toml, read_text
 from fe_frame.ranges import array, integer, number, physical, string
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.models import VEHICLE_TYPES, MovingForce, SprungMass, Vehicle, check_vehicle_fields
-from fe_frame.vehicles.train import Train, check_wheel_count, wheel_count
+from fe_frame.vehicles.plugin import PluginVehicle, is_plugin_entry, plugin_vehicle
+from fe_frame.vehicles.train import Train, check_wheel_count, vehicle_length, wheel_count
 
 #: The keys of the train language.
 TRAIN_KEYS = ("vehicle", "vehicles", "count", "loads", "spacing", "positions")
@@ -105,12 +108,19 @@ def train_from_mapping(data: Mapping[str, Any], *, where: str = "train", extra: 
     return Train.of(vehicle_from_mapping(_field(where, "vehicle"), data["vehicle"]), count)
 
 
-def vehicle_from_mapping(where: str, value: Any) -> Vehicle:
-    """A named vehicle (a string) or an inline one (a table with ``type`` and that class's fields)."""
+def vehicle_from_mapping(where: str, value: Any) -> Vehicle | PluginVehicle:
+    """A named vehicle (a string: a library name, or a plug-in's "package.module:builder"), an inline one
+    (a table with ``type`` and that class's fields) or a plug-in with builder parameters (a table
+    with ``plugin`` and the builder's keyword arguments)."""
     if isinstance(value, str):
-        return vehicle_by_name(value)
+        return plugin_vehicle(value, where=where) if is_plugin_entry(value) else vehicle_by_name(value)
+    if isinstance(value, Mapping) and "plugin" in value:
+        if "type" in value:
+            raise ValueError(f"{where} give either type (a built-in vehicle) or plugin (a builder), not both")
+        entry = string(f"{where}.plugin", value["plugin"])
+        return plugin_vehicle(entry, {k: v for k, v in value.items() if k != "plugin"}, where=f"{where}.plugin")
     if not isinstance(value, Mapping) or "type" not in value:
-        raise ValueError(f"{where} must be a name or a table with a type, got {value!r}")
+        raise ValueError(f"{where} must be a name or a table with a type (or a plugin), got {value!r}")
     kind = value["type"]
     cls = VEHICLE_TYPES.get(kind) if isinstance(kind, str) else None
     if cls is None:
@@ -122,7 +132,7 @@ def vehicle_from_mapping(where: str, value: Any) -> Vehicle:
         raise ValueError(f"{where} ({kind}): {exc}") from None
 
 
-def _vehicle_item(where: str, item: Any) -> tuple[Vehicle, int]:
+def _vehicle_item(where: str, item: Any) -> tuple[Vehicle | PluginVehicle, int]:
     """(vehicle, count) of an item of ``vehicles``: a name, or an inline vehicle with an optional count."""
     if isinstance(item, Mapping):
         count = integer(f"{where}.count", item.get("count", 1))
@@ -218,10 +228,10 @@ def retrain(train: Train, *, cars: int | None = None, spacing: float | None = No
     if spacing is None:
         d = _uniform_gap(train)
         if d is not None or len(pattern) == 1:
-            gap = d if d is not None else pattern[0].layout().length
+            gap = d if d is not None else vehicle_length(pattern[0])
             offsets = [i * gap for i in range(n)]
         else:
-            base_gaps = list(np.diff(train.offsets)) + [pattern[-1].layout().length]
+            base_gaps = list(np.diff(train.offsets)) + [vehicle_length(pattern[-1])]
             offsets = list(np.concatenate([[0.0], np.cumsum([base_gaps[i % len(pattern)] for i in range(n - 1)])]))
         return Train(tuple(vehicles), tuple(offsets))
     spacing = physical("spacing", spacing, "vehicle_length")
@@ -234,8 +244,8 @@ def retrain(train: Train, *, cars: int | None = None, spacing: float | None = No
         if isinstance(v, MovingForce | SprungMass):
             out.append(replace(v, length=float(spacing)))
         else:
-            if v.layout().length > spacing * (1 + 1e-12):
+            if vehicle_length(v) > spacing * (1 + 1e-12):
                 raise ValueError(f"spacing = {spacing!r} m is shorter than a {type(v).__name__} "
-                                 f"({v.layout().length} m long)")
+                                 f"({vehicle_length(v)} m long)")
             out.append(v)
     return Train(tuple(out), tuple(i * float(spacing) for i in range(n)))

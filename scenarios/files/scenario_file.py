@@ -23,6 +23,8 @@
     entry = 0.0                 # x of the first axle at t = 0 [m], <= 0
     integrator = "newmark"      # or "wilson" (reference back end)
     n_modes = 20                # modes kept by the Exudyn back end
+    train_model = "multibody"   # how the Exudyn back end builds the train: "multibody" (the default) or
+                                #   "one-matrix" (linear built-in vehicles as one body: cheaper in long sweeps)
     max_frequency_hz = 10.0     # optional: refuse a dt that cannot resolve it
 
     [damping]                   # optional
@@ -60,7 +62,8 @@ from typing import Any
 
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
-from fe_frame.scenario import Scenario
+from fe_frame.ranges import choice
+from fe_frame.scenario import TRAIN_MODELS, Scenario
 from fe_frame.track.contact_law import CONTACT_LAWS, ContactLaw, contact_law
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.train_file import train_from_mapping
@@ -68,7 +71,8 @@ from scenarios.files.structure_file import structure_from_mapping
 from scenarios.files.values import RANGES, array, in_physical_range, integer, parse_toml, read_text, real, string
 
 _TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact"}
-_RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
+_RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz",
+        "train_model"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
 
 
@@ -120,6 +124,8 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
         kwargs["n_modes"] = integer("run.n_modes", run["n_modes"])
     if "max_frequency_hz" in run:
         kwargs["max_frequency_hz"] = _num("run.max_frequency_hz", run["max_frequency_hz"])
+    if "train_model" in run:
+        kwargs["train_model"] = choice("run.train_model", run["train_model"], TRAIN_MODELS)
     train = train_from_mapping(data["train"], where="train")
     return Scenario(
         structure=structure, train=train, speed=speed, damping=_damping(data.get("damping")),

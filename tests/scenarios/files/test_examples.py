@@ -14,8 +14,8 @@ from scenarios.files.sweep_file import load_sweep
 
 
 def test_the_examples_are_there_and_parse() -> None:
-    assert sorted(p.name for p in EXAMPLES_DIR.glob("*.toml")) == ["hslm_check.toml", "my_frame.toml",
-                                                                  "my_sweep.toml"]
+    assert sorted(p.name for p in EXAMPLES_DIR.glob("*.toml")) == ["bump_stop_coach.toml", "hslm_check.toml",
+                                                                  "jacobs_pair.toml", "my_frame.toml", "my_sweep.toml"]
     frame = load_scenario(EXAMPLES_DIR / "my_frame.toml")
     assert frame.speed == pytest.approx(40.0)  # speed_kmh = 144
     assert frame.structure.cracks[0].member == 1
@@ -23,6 +23,10 @@ def test_the_examples_are_there_and_parse() -> None:
     assert check.structure.length == 20.0
     sweep = load_sweep(EXAMPLES_DIR / "my_sweep.toml")
     assert sweep.n_cases == 18 and sweep.axis_names == ("speed", "crack_depth")
+    # The vehicles users bring (run in tests/exudyn_models/test_vehicle_plugins.py).
+    stops = load_scenario(EXAMPLES_DIR / "bump_stop_coach.toml").train.vehicles[0]
+    assert stops.label == "bump_stop_coach" and dict(stops.parameters)["clearance"] == 0.005
+    assert load_scenario(EXAMPLES_DIR / "jacobs_pair.toml").train.length == pytest.approx(2 * 42.8)
 
 
 def test_my_frame_runs_and_its_pier_top_moves() -> None:
