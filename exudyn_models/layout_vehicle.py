@@ -1,6 +1,6 @@
 """The built-in vehicles in Exudyn: bodies and spring-dampers from their layouts.
 
-`build_layout` is the vehicle builder (`exudyn_models.vehicle_plugin`) of every vehicle of
+`build_layout` is the vehicle builder (`exudyn_models.vehicle_plugin`'s rules) of every vehicle of
 `fe_frame.vehicles.models` with bodies: it reads the vehicle's `VehicleLayout` — bodies with
 mass, pitch inertia and position s, vertical spring-dampers at positions s between two of them —
 and adds each as its Exudyn item (`exudyn_models.vehicle_items`): a body with pitch as a rigid body,
@@ -23,6 +23,8 @@ import exudyn as exu
 
 from exudyn_models.vehicle_items import (
     VehicleBody,
+    VehicleOutput,
+    VehicleParts,
     VehicleSite,
     Wheel,
     add_point_body,
@@ -30,7 +32,6 @@ from exudyn_models.vehicle_items import (
     add_suspension,
     add_wheel,
 )
-from exudyn_models.vehicle_plugin import VehicleOutput, VehicleParts
 from fe_frame.vehicles.models import VehicleLayout, vehicle_matrices
 
 #: Solver mass of a massless wheel, as a fraction of its vehicle's sprung (non-wheel) mass.

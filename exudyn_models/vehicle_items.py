@@ -1,4 +1,5 @@
-"""The Exudyn items vehicles are made of: rigid bodies, point bodies, wheels and vertical spring-dampers.
+"""The Exudyn items vehicles are made of — rigid bodies, point bodies, wheels, vertical spring-dampers — and
+what a vehicle builder returns (`VehicleParts`: its wheel markers, their positions and loads, its outputs).
 
 Built-in vehicles (`exudyn_models.layout_vehicle`) and user plug-ins (`exudyn_models.vehicle_plugin`)
 are built from these, in the plane x–y of a frame that moves with the train: x forward (the
@@ -258,3 +259,46 @@ def holds_on(mbs: exu.MainSystem, holds: Sequence[int]) -> Iterator[None]:
     finally:
         for h, active in zip(holds, before):
             mbs.SetObjectParameter(h, "activeConnector", active)
+
+
+@dataclass(frozen=True)
+class VehicleOutput:
+    """A coordinate of a vehicle recorded as one of its DOFs: ``name`` (e.g. "body.y"), the node and its coordinate."""
+
+    name: str
+    node: int
+    coordinate: int
+
+
+@dataclass(frozen=True)
+class VehicleParts:
+    """What a vehicle builder returns.
+
+    Attributes
+    ----------
+    wheel_markers : tuple of int
+        The `MarkerNodeCoordinate` of each wheel's vertical coordinate, front to rear or in any order.
+    wheel_s : tuple of float
+        Each wheel's position behind the vehicle's front end [m].
+    static_loads : tuple of float
+        Each wheel's downward static load on a level rigid track [N].
+    outputs : tuple of VehicleOutput
+        The coordinates recorded as the vehicle's DOFs (from their level-track equilibrium).
+    wheel_names : tuple of str
+        Names of the wheels (default "wheel1", "wheel2", …).
+    bodies : tuple of VehicleBody
+        The bodies with a held longitudinal coordinate (for longitudinal forces and couplers).
+    """
+
+    wheel_markers: tuple[int, ...]
+    wheel_s: tuple[float, ...]
+    static_loads: tuple[float, ...]
+    outputs: tuple[VehicleOutput, ...] = ()
+    wheel_names: tuple[str, ...] = ()
+    bodies: tuple[VehicleBody, ...] = ()
+
+    def __post_init__(self) -> None:
+        for name in ("wheel_markers", "wheel_s", "static_loads", "outputs", "wheel_names", "bodies"):
+            object.__setattr__(self, name, tuple(getattr(self, name)))
+        if not self.wheel_names:
+            object.__setattr__(self, "wheel_names", tuple(f"wheel{i + 1}" for i in range(len(self.wheel_markers))))

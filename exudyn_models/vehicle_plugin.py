@@ -30,17 +30,20 @@ from __future__ import annotations
 import inspect
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 from typing import Any
 
 import exudyn as exu
 
-from exudyn_models.vehicle_items import VehicleBody, VehicleSite
+from exudyn_models.layout_vehicle import build_layout
+from exudyn_models.vehicle_items import VehicleOutput, VehicleParts, VehicleSite
 from fe_frame.errors import SimulationError
 from fe_frame.ranges import physical
 from fe_frame.registry import import_entry
 from fe_frame.vehicles.models import Vehicle
 from fe_frame.vehicles.plugin import PluginVehicle
+
+__all__ = ["LOAD_TOLERANCE", "POSITION_TOLERANCE", "VehicleBuilder", "VehicleOutput", "VehicleParts", "build_vehicle",
+           "builder_of", "check_parts", "vehicle_label"]
 
 #: Largest relative difference between a builder's stated static wheel loads (and the fe_frame
 #: description's) and those of Exudyn's static solve on a level track: round-off of the solve.
@@ -48,49 +51,6 @@ LOAD_TOLERANCE = 1e-6
 
 #: Largest difference [m] between a builder's wheel positions and the fe_frame description's.
 POSITION_TOLERANCE = 1e-9
-
-
-@dataclass(frozen=True)
-class VehicleOutput:
-    """A coordinate of a vehicle recorded as one of its DOFs: ``name`` (e.g. "body.y"), the node and its coordinate."""
-
-    name: str
-    node: int
-    coordinate: int
-
-
-@dataclass(frozen=True)
-class VehicleParts:
-    """What a vehicle builder returns.
-
-    Attributes
-    ----------
-    wheel_markers : tuple of int
-        The `MarkerNodeCoordinate` of each wheel's vertical coordinate, front to rear or in any order.
-    wheel_s : tuple of float
-        Each wheel's position behind the vehicle's front end [m].
-    static_loads : tuple of float
-        Each wheel's downward static load on a level rigid track [N].
-    outputs : tuple of VehicleOutput
-        The coordinates recorded as the vehicle's DOFs (from their level-track equilibrium).
-    wheel_names : tuple of str
-        Names of the wheels (default "wheel1", "wheel2", …).
-    bodies : tuple of VehicleBody
-        The bodies with a held longitudinal coordinate (for longitudinal forces and couplers).
-    """
-
-    wheel_markers: tuple[int, ...]
-    wheel_s: tuple[float, ...]
-    static_loads: tuple[float, ...]
-    outputs: tuple[VehicleOutput, ...] = ()
-    wheel_names: tuple[str, ...] = ()
-    bodies: tuple[VehicleBody, ...] = ()
-
-    def __post_init__(self) -> None:
-        for name in ("wheel_markers", "wheel_s", "static_loads", "outputs", "wheel_names", "bodies"):
-            object.__setattr__(self, name, tuple(getattr(self, name)))
-        if not self.wheel_names:
-            object.__setattr__(self, "wheel_names", tuple(f"wheel{i + 1}" for i in range(len(self.wheel_markers))))
 
 
 #: A vehicle builder: (mbs, site, **parameters) -> VehicleParts.
@@ -113,8 +73,6 @@ def builder_of(vehicle: Vehicle | PluginVehicle) -> tuple[VehicleBuilder, dict[s
         If a plug-in's builder cannot be imported or is not callable (naming the vehicle).
     """
     if not isinstance(vehicle, PluginVehicle):
-        from exudyn_models.layout_vehicle import build_layout
-
         return build_layout, {"layout": vehicle.layout()}
     try:
         build = import_entry(vehicle.builder)

@@ -30,11 +30,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.deck import transpose_rows
 from fe_frame.solver.structure_operator import FullStructure, StructureOperator
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import ConstantSpeed, TrainMotion, constant_speed
+from fe_frame.vehicles.plugin import refuse_plugins
 from fe_frame.vehicles.train import TrainMatrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
@@ -54,23 +54,8 @@ class Kinematics:
     r: np.ndarray
 
 
-def refuse_plugins(train: TrainMatrices, where: str) -> None:
-    """Refuse a train with a vehicle an Exudyn plug-in builds: its matrices hold its wheels, not its bodies.
-
-    Raises
-    ------
-    UnsupportedScenarioError
-        Naming ``where``, the vehicle and the back end that runs it.
-    """
-    if train.plugins:
-        raise UnsupportedScenarioError(
-            f"{where}: vehicle {train.plugins[0]!r} is built by an Exudyn plug-in (fe_frame.vehicles.plugin); the "
-            "reference back end assembles only the vehicles of fe_frame.vehicles.models from their layouts; run it "
-            "on the exudyn back end (vsi run --backend exudyn)")
-
-
 class CoupledSystem:
-    """Matrices, loads and step solves of the coupled system.
+    """Matrices, loads and step solves of the coupled system (built-in vehicles; a plug-in's is refused).
 
     Parameters
     ----------
@@ -80,16 +65,11 @@ class CoupledSystem:
         The train's prescribed motion (`fe_frame.vehicles.motion`), at a constant speed V.
     irregularity : callable or None
         r(x, derivative) [m]; None for a smooth rail.
-
-    Raises
-    ------
-    UnsupportedScenarioError
-        For a train with a plug-in vehicle (`refuse_plugins`).
     """
 
     def __init__(self, structure: StructureOperator, train: TrainMatrices, motion: TrainMotion,
                  irregularity: Irregularity | None = None) -> None:
-        refuse_plugins(train, "the coupled system")
+        refuse_plugins(train, "the coupled system")  # its matrices hold the wheels, not the bodies
         self.s = structure
         self.tr = train
         self.motion = motion

@@ -16,9 +16,10 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
-from fe_frame.solver.coupled import CoupledSystem, refuse_plugins
+from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.integrators import INTEGRATORS
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
+from fe_frame.vehicles.plugin import refuse_plugins
 from fe_frame.vehicles.train import train_matrices
 
 

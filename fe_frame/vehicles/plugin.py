@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.ranges import number, physical
 from fe_frame.registry import Registry, split_entry
 from fe_frame.vehicles.models import VehicleMatrices
@@ -171,3 +172,19 @@ def plugin_vehicle(entry: str, parameters: Mapping[str, Any] | None = None, *, w
     if not isinstance(vehicle, PluginVehicle):
         raise ValueError(f"{where} = {entry!r}: its attribute 'vehicle' is {vehicle!r}, not a PluginVehicle")
     return vehicle.with_parameters(**dict(parameters)) if parameters else vehicle
+
+
+def refuse_plugins(train: Any, where: str) -> None:  # noqa: ANN401 (a TrainMatrices: plugin.py sits below train.py)
+    """Refuse a train (its `fe_frame.vehicles.train.TrainMatrices`) with a vehicle an Exudyn plug-in builds:
+    its matrices hold its wheels, not its bodies.
+
+    Raises
+    ------
+    UnsupportedScenarioError
+        Naming ``where``, the vehicle and the back end that runs it.
+    """
+    if train.plugins:
+        raise UnsupportedScenarioError(
+            f"{where}: vehicle {train.plugins[0]!r} is built by an Exudyn plug-in (fe_frame.vehicles.plugin); the "
+            "reference back end assembles only the vehicles of fe_frame.vehicles.models from their layouts; run it "
+            "on the exudyn back end (vsi run --backend exudyn)")

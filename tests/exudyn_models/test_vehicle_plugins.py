@@ -217,3 +217,25 @@ def test_a_registered_name_reaches_the_builder() -> None:
     r = run_exudyn(sc)
     np.testing.assert_allclose(r.contact_force, 9.81e3 + 9.81e2, rtol=1e-12)
     assert r.vehicle_dof_names == ()
+
+
+def test_the_readme_plugin_example_runs(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's plug-in block, as a module of its own, named from a train description with a parameter."""
+    import sys
+    import types
+    from pathlib import Path
+
+    from fe_frame.vehicles.train_file import train_from_mapping
+
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    start = text.index("@vehicle_plugin(length=8.0")
+    block = text[text.rindex("```python", 0, start) + len("```python"): text.index("```", start)]
+    module = types.ModuleType("readme_plugin")
+    monkeypatch.setitem(sys.modules, "readme_plugin", module)
+    exec(compile(block, "README.md", "exec"), module.__dict__)  # noqa: S102 - the README's own example
+    train = train_from_mapping({"vehicle": {"plugin": "readme_plugin:sprung_wagon", "k": 3e6}, "count": 3})
+    sc = dataclasses.replace(_approach(train.vehicles[0], 0.0, t_end=0.2), train=train, irregularity=None,
+                             entry=0.0, n_modes=3)
+    r = run_exudyn(sc)
+    assert r.vehicle_dof_names == ("car1.body.y", "car2.body.y", "car3.body.y")
+    np.testing.assert_allclose(r.contact_force[:, 0], 5500.0 * 9.81, rtol=1e-6)
