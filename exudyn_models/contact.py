@@ -2,7 +2,7 @@
 
 `ConstraintContact` implements the contact-component protocol of the back end
 (`exudyn_models.contact_models.ContactComponent`, registered there for the law "constraint"):
-built on the structure bodies, the deck rows and the train body before `Assemble`;
+built on the structure bodies, the deck rows and the train (`exudyn_models.train_body.TrainBody`) before `Assemble`;
 ``configure`` (a run's kinematics and initial states), ``after_assemble``, ``apply``
 (the PreStep of step k), ``contact_force``, ``wheel_x``, ``info`` and ``n_c``.
 
@@ -105,7 +105,7 @@ class ConstraintContact:
     """
 
     name = "constraint"
-    starts_static = True  # the run starts in the static equilibrium of structure and train (static_start)
+    starts_static = True  # the run starts in the static equilibrium of structure and train (exudyn_models.static_start)
 
     @classmethod
     def separate_wheels(cls, setup: ContactSetup) -> bool:

@@ -5,7 +5,7 @@ deck rows, downward P): the moving axle loads of `fe_frame.vehicles.wheel_kinema
 (`step_loads`) on the rows of each body. The loads of every step are computed in blocks
 before the solver reaches them and copied into the bodies' ``forceVector`` in the PreStep;
 a body is written only while a force is on it or has just left it. Static wheel loads of vehicles
-with bodies are not here: they are constant loads on the wheel coordinates
+with bodies are not here: their wheel coordinates carry them to the deck through the contact
 (`exudyn_models.train_body`).
 """
 
