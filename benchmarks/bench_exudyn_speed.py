@@ -8,7 +8,7 @@
    5 and 10 modes, and 5 coaches. Printed: µs per step of each, their ratio, and how far
    the two agree (deck deflection peak; contact force, which differs where the back end
    re-seats at the deck ends).
-2. Reference / Exudyn at equal accuracy. 5 coaches at 50 m/s over the thesis 3-bay
+2. Reference / Exudyn (multibody train) at equal accuracy. 5 coaches at 50 m/s over the thesis 3-bay
    viaduct (5 m elements) and the 20-bay frame of 25 m members with 1 m elements. The
    full-FE reference runs once; Exudyn runs a ladder of global-mode counts and of
    component-mode models (one Craig–Bampton substructure per bay, fixed-interface modes
@@ -18,7 +18,8 @@
    one-mode-per-10-steps rule admits (printed); global-mode models are also run at 2 and 4
    times the reference's dt where their highest mode and the deck elements allow it (equal
    accuracy is judged on the peaks, not on the step). Times: the passage (``run``), and
-   separately the build (eigensolution or CMS reduction + the Exudyn system).
+   separately the build (eigensolution or CMS reduction + the Exudyn system); the fastest model at
+   equal accuracy is run again with the one-matrix train.
 3. Scaling with the viaduct's length. Time per simulated second (2 s of a 5-coach passage)
    against the number of bays, 1–40, 1 m elements, CMS with modes ≤ 30 Hz per bay.
 4. The train models. The multibody train (every vehicle built from its layout in Exudyn items,
@@ -45,6 +46,7 @@ comparable within one part).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import time
@@ -184,12 +186,13 @@ def twenty_bay(bays: int = 20, element: float = 1.0) -> PlaneFrame:
                               element_size=element)
 
 
-def scenario(structure, model: StructureModel, coaches: int, dt: float, t_end: float | None) -> Scenario:  # noqa: ANN001
+def scenario(structure, model: StructureModel, coaches: int, dt: float, t_end: float | None,  # noqa: ANN001
+             train_model: str = "multibody") -> Scenario:
     L = model.deck.length
     bays = max(1, int(round(L / 25.0)))
     points = tuple(OutputPoint(f"bay{i + 1}", deck_x=(i + 0.5) * L / bays) for i in range(bays))
     return Scenario(structure, Train.of(vehicle_by_name("lou2005_coach"), coaches), speed=SPEED, dt=dt,
-                    damping=DAMPING, outputs=points, t_end=t_end, name="speed")
+                    damping=DAMPING, outputs=points, t_end=t_end, name="speed", train_model=train_model)
 
 
 def peaks(r: Result) -> dict[str, float]:
@@ -236,7 +239,7 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
         err = {k: abs(v / p_ref[k] - 1) for k, v in peaks(res).items()}
         ok = all(e <= TOLERANCE for e in err.values())
         if ok and (kind not in found or t_run < found[kind][1]):  # the fastest at equal accuracy
-            found[kind] = (name, t_run, t_build, res)
+            found[kind] = (name, t_run, t_build, res, sweep, dt_run)
         print(f"  {name:<26} {sweep.reduced.n:>4} {dt_run:7.5f} {t_build:6.2f}s {t_run:6.2f}s {t_ref / t_run:7.2f}x "
               f"{t_ref / (t_build + t_run):8.2f}x  "
               + "  ".join(f"{err[k]:>20.3%}{' ' if err[k] <= TOLERANCE else '*'}" for k in EQUAL_ACCURACY))
@@ -260,7 +263,7 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
     for f in cuts:
         report("CMS", f"CMS per bay, ≤ {f:g} Hz", lambda f=f: cms_model(f, True))
         report("CMS as one body", f"CMS ≤ {f:g} Hz, one body", lambda f=f: cms_model(f, False))
-    for kind, (name, t_run, t_build, res) in found.items():
+    for kind, (name, t_run, t_build, res, sweep, dt_run) in found.items():
         m, x = res.metadata, res.metadata.extras
         ex = x.exudyn_timers_s
         print(f"  => equal accuracy with {kind}: {name}: reference/Exudyn = {t_ref / t_run:.2f} (run), "
@@ -269,6 +272,12 @@ def equal_accuracy(label: str, structure, dt: float, t_end: float | None, ladder
               f"{x.contact.n_reseats} re-seats ({x.contact.python_s['reseat']:.2f} s)"
               + (", Exudyn timers [µs/step] " + ", ".join(f"{k} {v / m.n_steps * 1e6:.0f}" for k, v in ex.items()
                                                         if v > 0) if ex else ""))
+        # The same structure model with the one-matrix train (the reference's matrices as one body).
+        body = {"substructures": sweep.substructures} if sweep.substructures is not None else {"reduced": sweep.reduced}
+        one = ExudynSystem(dataclasses.replace(sweep.template, train_model="one-matrix"), model=model, **body)
+        t_one, _ = best_of(repeat, lambda one=one, dt_run=dt_run: one.run(dt=dt_run))
+        print(f"     the same with the one-matrix train: reference/Exudyn = {t_ref / t_one:.2f} (run), "
+              f"multibody/one-matrix = {t_run / t_one:.2f}")
     if not found:
         print("  no model of the ladders reached equal accuracy (* marks metrics outside 0.5 %)")
 

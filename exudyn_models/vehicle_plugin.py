@@ -46,7 +46,9 @@ __all__ = ["LOAD_TOLERANCE", "POSITION_TOLERANCE", "VehicleBuilder", "VehicleOut
            "builder_of", "check_parts", "vehicle_label"]
 
 #: Largest relative difference between a builder's stated static wheel loads (and the fe_frame
-#: description's) and those of Exudyn's static solve on a level track: round-off of the solve.
+#: description's) and those of Exudyn's static solve on a level track: what the solve's Newton
+#: tolerance leaves (measured 5e-10 for the pitched bodies of the Jacobs pair, 1e-16 for the
+#: built-in vehicles); a misstated load is off by far more.
 LOAD_TOLERANCE = 1e-6
 
 #: Largest difference [m] between a builder's wheel positions and the fe_frame description's.
