@@ -146,3 +146,16 @@ def test_bodies_keep_their_place_along_the_train() -> None:
     X = np.asarray(system.mbs.systemData.GetODE2Coordinates())
     x = [X[system.mbs.GetNodeODE2Index(b.node)] for b in system.train.bodies]
     assert len(x) == 15 and np.max(np.abs(x)) == 0.0
+
+
+def test_a_scenario_file_chooses_the_one_matrix_train() -> None:
+    """``[run] train_model`` reaches the back end (a sweep's base scenario carries it to every case)."""
+    from scenarios.backends import simulate
+    from scenarios.files.scenario_file import parse_scenario
+
+    text = ('[structure]\nname = "lou_beam"\n[train]\nvehicle = "yang1999_car"\n[run]\nspeed = 30.0\ndt = 2e-3\n'
+            't_end = 0.2\nn_modes = 3\ntrain_model = "{}"\n[[outputs]]\nname = "mid"\ndeck_x = 16.0\n')
+    runs = {m: simulate(parse_scenario(text.format(m)), "exudyn") for m in ("one-matrix", "multibody")}
+    assert {m: r.metadata.extras.train_model for m, r in runs.items()} == {m: m for m in runs}
+    with pytest.raises(ValueError, match=r"run.train_model must be one of 'multibody', 'one-matrix', got 'rigid'"):
+        parse_scenario(text.format("rigid"))
