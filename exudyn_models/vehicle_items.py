@@ -4,11 +4,11 @@ what a vehicle builder returns (`VehicleParts`: its wheel markers, their positio
 Built-in vehicles (`exudyn_models.layout_vehicle`) and user plug-ins (`exudyn_models.vehicle_plugin`)
 are built from these, in the plane x–y of a frame that moves with the train: x forward (the
 train runs in +x), y up, a point s [m] behind the vehicle's front end at x = x_front − s
-(`VehicleSite`). Each item is the one measured fastest for its job in Exudyn 1.13 (DESIGN):
+(`VehicleSite`), with the items DESIGN measured fastest for a vehicle in Exudyn 1.13:
 
 * a car body or bogie: `NodeRigidBody2D` + `ObjectRigidBody2D` (x, y, pitch θ counter-clockwise,
   so a point at s on a body centred at s_c moves y + (s_c − s)·θ, as in `fe_frame.vehicles.models`);
-* a body without pitch (a sprung mass): `NodePoint2D` + `ObjectMassPoint2D` (x, y);
+* a body without pitch (a sprung mass): `NodePoint2D` + `ObjectMassPoint2D` (x, y; free Jacobian);
 * a wheel: `Node1D` + `ObjectMass1D`, its one coordinate the vertical displacement, so that the
   wheel–rail contact can take the wheels' coordinates as they are;
 * a suspension: `ObjectConnectorCartesianSpringDamper` with stiffness and damping (0, k, 0)
@@ -24,7 +24,7 @@ x (the suspensions act vertically, gravity downwards), so x keeps its reference 
 train's frame and the body follows the train's prescribed motion exactly. Each body carries a
 *hold* (``VehicleBody.hold``): a spring of `HOLD_STIFFNESS` from the ground to its x, active in
 the static solves (an x without stiffness would make them singular) and inactive in a run,
-where a constraint per body would cost unknowns for nothing (measured: 6 % of a step at five
+where a constraint per body would cost unknowns for nothing (measured: 7 % of a step at five
 coaches). A longitudinal force on a body (braking, traction) is a `LoadCoordinate` on
 ``VehicleBody.x_marker``; a coupler between cars a spring-damper between two bodies' ``x_marker``
 (`ObjectConnectorCoordinateSpringDamper`); what ties the train to its prescribed motion under
