@@ -11,13 +11,18 @@ import numpy as np
 from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
-from fe_frame.ranges import integer, number, physical
+from fe_frame.ranges import choice, integer, number, physical
 from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint
 from fe_frame.track.contact_law import ContactLaw, check_contact_law
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import ConstantSpeed, leave_time, run_duration
 from fe_frame.vehicles.train import Train, train_matrices
+
+#: How the Exudyn back end builds a train (``Scenario.train_model``): every vehicle from its own
+#: description in Exudyn items (the default), or the linear built-in vehicles as one body of the
+#: reference back end's matrices (cheaper per step, for long sweeps).
+TRAIN_MODELS: tuple[str, ...] = ("multibody", "one-matrix")
 
 #: A run of more steps than this is refused: it would take hours and its histories would
 #: not fit in memory; split it or coarsen the step.
@@ -68,6 +73,8 @@ class Scenario:
         Every ``record_every``-th time step (from t = 0) is written to history files (`Result.write`, the
         histories a sweep keeps); the run and every peak use each step. (The back ends' own option of
         that name thins what they record, and so the peaks.)
+    train_model : {"multibody", "one-matrix"}
+        How the Exudyn back end builds the train (`TRAIN_MODELS`); the reference assembles its matrices.
     """
 
     structure: Structure
@@ -86,6 +93,7 @@ class Scenario:
     name: str = "scenario"
     contact: ContactLaw = Constraint()
     record_every: int = 1
+    train_model: str = TRAIN_MODELS[0]
 
     def __post_init__(self) -> None:
         integer("Scenario.record_every", self.record_every)
@@ -106,6 +114,7 @@ class Scenario:
         if not isinstance(self.train, Train):
             raise ValueError(f"Scenario.train must be a Train, got {self.train!r}")
         check_contact_law(self.contact, field="Scenario.contact")
+        choice("Scenario.train_model", self.train_model, TRAIN_MODELS)
         if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
             raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))

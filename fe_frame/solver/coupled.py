@@ -34,6 +34,7 @@ from fe_frame.fem.deck import transpose_rows
 from fe_frame.solver.structure_operator import FullStructure, StructureOperator
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import ConstantSpeed, TrainMotion, constant_speed
+from fe_frame.vehicles.plugin import refuse_plugins
 from fe_frame.vehicles.train import TrainMatrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
@@ -54,7 +55,7 @@ class Kinematics:
 
 
 class CoupledSystem:
-    """Matrices, loads and step solves of the coupled system.
+    """Matrices, loads and step solves of the coupled system (built-in vehicles; a plug-in's is refused).
 
     Parameters
     ----------
@@ -68,6 +69,7 @@ class CoupledSystem:
 
     def __init__(self, structure: StructureOperator, train: TrainMatrices, motion: TrainMotion,
                  irregularity: Irregularity | None = None) -> None:
+        refuse_plugins(train, "the coupled system")  # its matrices hold the wheels, not the bodies
         self.s = structure
         self.tr = train
         self.motion = motion
