@@ -21,7 +21,7 @@ from fe_frame import OutputPoint, Rayleigh, Scenario, SimplySupportedBeam, Struc
 from fe_frame.codes.hslm import hslm_trains
 from fe_frame.fem.structure_library import NEVES_SECTION
 from fe_frame.solver.moving_load_run import axle_set, modal_model, run_moving_load
-from fe_frame.solver.time_grid import step_count
+from fe_frame.time_grid import step_count
 
 
 def _best(f, repeat: int) -> float:  # noqa: ANN001

@@ -45,7 +45,7 @@ from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
-from fe_frame.solver.time_grid import step_count, step_times
+from fe_frame.time_grid import step_count, step_times
 
 
 def check_reduced(reduced: ReducedModel, name: str) -> None:
@@ -252,7 +252,7 @@ class ExudynSystem:
         sc = self.scenario(self.template.speed if speed is None else speed, dt)
         if record_every < 1 or int(record_every) != record_every:
             raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-        check_time_step(sc.dt, float(self.reduced.omega.max()) / (2 * np.pi), "the highest mode kept")
+        check_time_step(sc.dt, self.reduced.step_frequency_hz, "the highest mode kept (static shapes above it answer quasi-statically)")
         check_element_crossing(sc, self.model.min_deck_element())
         L = self.model.deck.length
         t_leave = sc.leave_time(L)

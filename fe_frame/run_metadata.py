@@ -15,6 +15,7 @@ end's own keys beside the common ones; `RunMetadata.from_dict` reads it back.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
@@ -58,28 +59,59 @@ class Plausibility:
 
 @dataclass(frozen=True)
 class ModeSelectionInfo:
-    """How a reduced back end chose its modes (`fe_frame.reduction.selection_result.ModeSelection.info`).
+    """How a reduced back end chose its structure (`fe_frame.reduction.selection_result.ModeSelection.info`).
 
     Attributes
     ----------
     rule : str
         The rule in words (e.g. "scenario.n_modes = 5", or the automatic rule with its f_cut).
     estimated_error : float or None
-        The rule's error estimate of the passage's peaks [-]; None when the modes were given.
+        The largest estimated error of the passage's peaks [-] (the worst of ``estimates``, or of
+        the static residual where no per-quantity estimate was made); None when not estimated.
     limited_by_time_step : bool or None
         True when dt capped the modes below what the rule wanted; None when the modes were given.
+    method : str or None
+        The reduction method ("modal", "static-correction", "craig-bampton", "cms").
+    estimates : dict of str -> float
+        Per quantity (`fe_frame.reduction.truncation.QUANTITIES`), the estimated error relative to
+        that quantity's largest peak over the output points [-]; NaN where the passage has no such quantity.
+    tolerance : float or None
+        The target of every estimate [-].
+    n_coordinates : int or None
+        Reduced coordinates kept.
+    max_frequency_hz : float or None
+        Highest frequency the time step must resolve in the kept structure [Hz].
+    wanted_frequency_hz : float or None
+        Highest frequency the rule wanted before the time step capped it [Hz] (None: not capped).
+    max_time_step_s : float or None
+        Largest dt the kept structure admits, 1/(10 · ``max_frequency_hz``) [s].
     """
 
     rule: str
     estimated_error: float | None = None
     limited_by_time_step: bool | None = None
+    method: str | None = None
+    estimates: dict[str, float] = field(default_factory=dict)
+    tolerance: float | None = None
+    n_coordinates: int | None = None
+    max_frequency_hz: float | None = None
+    wanted_frequency_hz: float | None = None
+    max_time_step_s: float | None = None
+
+    def __post_init__(self) -> None:
+        # summary.json has no NaN: a quantity the passage lacks is written null and read back as NaN.
+        object.__setattr__(self, "estimates", {q: float("nan") if v is None else float(v)
+                                               for q, v in dict(self.estimates).items()})
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"mode_selection_rule": self.rule}
-        if self.estimated_error is not None:
-            out["mode_selection_estimated_error"] = self.estimated_error
-        if self.limited_by_time_step is not None:
-            out["mode_selection_limited_by_time_step"] = self.limited_by_time_step
+        for key, attr in _MODE_KEYS.items():
+            value = getattr(self, attr)
+            if attr == "estimates":
+                if value:
+                    out[key] = {q: None if math.isnan(v) else v for q, v in value.items()}
+            elif attr != "rule" and value is not None:
+                out[key] = value
         return out
 
 
@@ -116,7 +148,11 @@ _HEAD = ("backend", "integrator", "scenario", "dt_s", "speed_m_s", "n_structure_
          "n_wheels", "n_steps")
 _TAIL = ("contact_model", "wall_time_s")
 _MODE_KEYS = {"mode_selection_rule": "rule", "mode_selection_estimated_error": "estimated_error",
-              "mode_selection_limited_by_time_step": "limited_by_time_step"}
+              "mode_selection_limited_by_time_step": "limited_by_time_step", "mode_selection_method": "method",
+              "mode_selection_estimates": "estimates", "mode_selection_tolerance": "tolerance",
+              "mode_selection_n_coordinates": "n_coordinates", "mode_selection_max_frequency_hz": "max_frequency_hz",
+              "mode_selection_wanted_frequency_hz": "wanted_frequency_hz",
+              "mode_selection_max_time_step_s": "max_time_step_s"}
 
 
 @dataclass(frozen=True)

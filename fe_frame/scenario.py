@@ -12,6 +12,7 @@ from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
 from fe_frame.ranges import integer, number, physical
+from fe_frame.reduction_choice import Reduction
 from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint
 from fe_frame.track.contact_law import ContactLaw, check_contact_law
@@ -55,7 +56,8 @@ class Scenario:
     integrator : {"newmark", "wilson"}
         Direct integrator of the reference back end.
     n_modes : int or None
-        Normal modes kept by reduced back ends (Exudyn); None lets the back end choose.
+        Normal modes kept by reduced back ends (Exudyn, the moving-load fast path): the same as
+        ``reduction = Reduction("modes", n_modes=n)``; None lets ``reduction`` (or the back end) choose.
     max_frequency_hz : float or None
         Highest structural frequency the run must resolve; dt must give ≥ 10 steps per period.
     name : str
@@ -64,6 +66,9 @@ class Scenario:
         (built in: `fe_frame.track.contact`'s Constraint, LinearPenalty, Hertz); the default
         `Constraint` holds every wheel on the rail (the thesis's model, the only one the
         reference back end runs).
+    reduction : Reduction or None
+        The reduced structure of reduced back ends (`fe_frame.reduction_choice`); None: normal modes
+        of the automatic rule (or ``n_modes``).
     """
 
     structure: Structure
@@ -81,6 +86,7 @@ class Scenario:
     max_frequency_hz: float | None = None
     name: str = "scenario"
     contact: ContactLaw = Constraint()
+    reduction: Reduction | None = None
 
     def __post_init__(self) -> None:
         physical("Scenario.speed", self.speed, "speed", lo_open=True)
@@ -93,6 +99,12 @@ class Scenario:
             positive("Scenario.t_end", self.t_end)
         if self.n_modes is not None:
             integer("Scenario.n_modes", self.n_modes)
+        if self.reduction is not None:
+            if not isinstance(self.reduction, Reduction):
+                raise ValueError(f"Scenario.reduction must be a Reduction or None, got {self.reduction!r}")
+            if self.n_modes is not None:
+                raise ValueError(f"give Scenario.n_modes = {self.n_modes} or Scenario.reduction, not both "
+                                 "(reduction.n_modes holds the mode count)")
         if not isinstance(self.integrator, str) or self.integrator not in ("newmark", "wilson"):
             raise ValueError(f"Scenario.integrator must be 'newmark' or 'wilson', got {self.integrator!r}")
         if self.damping is not None and not isinstance(self.damping, Rayleigh | Modal):

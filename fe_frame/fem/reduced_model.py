@@ -38,6 +38,11 @@ class ReducedModel:
         Circular frequencies of the reduced model [rad/s] (eigenvalues of (K, M)).
     mode_numbers : ndarray of int
         For "modal": the 1-based numbers of the kept modes; empty for Craig–Bampton.
+    dynamic_hz : float or None
+        The band whose dynamics the model carries [Hz] (its normal or fixed-interface modes);
+        coordinates above it are static shapes (static residual vectors, constraint modes) that
+        answer the moving loads quasi-statically, so a time step need only resolve this band.
+        None: every frequency of the model counts.
     """
 
     M: np.ndarray
@@ -49,10 +54,17 @@ class ReducedModel:
     kind: Literal["modal", "craig-bampton", "static-correction", "component-modes"]
     omega: np.ndarray
     mode_numbers: np.ndarray
+    dynamic_hz: float | None = None
 
     @property
     def n(self) -> int:
         return int(self.M.shape[0])
+
+    @property
+    def step_frequency_hz(self) -> float:
+        """The highest frequency a time step must resolve [Hz]: ``dynamic_hz``, else the model's highest."""
+        top = float(self.omega.max()) / (2 * np.pi)
+        return top if self.dynamic_hz is None else min(float(self.dynamic_hz), top)
 
     def deck_rows(self, x: np.ndarray | float) -> np.ndarray:
         """Rows R with w^(k)(x) = R[k] @ q for k = 0, 1, 2 at points x on the deck; shape (3, n_points, r)."""

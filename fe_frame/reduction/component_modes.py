@@ -217,11 +217,48 @@ def _local_matrices(model: StructureModel, elements: np.ndarray, free: np.ndarra
     return K, M
 
 
+def _with_static_vectors(model: StructureModel, els: np.ndarray, interior: np.ndarray, chol, Kii: np.ndarray,
+                         Mii: np.ndarray, lam: np.ndarray, phi: np.ndarray, n_vectors: int):  # noqa: ANN001, ANN202
+    """``lam``, ``phi`` with the substructure's leading static residual vectors appended (Ritz-diagonalised).
+
+    Unit vertical loads at the nodes and element centres of the substructure's deck, with its
+    interface DOFs held: the static shapes K_ii⁻¹F not in its fixed-interface modes (the static
+    correction of `fe_frame.reduction.static_vectors`, inside one substructure). An SVD keeps the
+    leading ``n_vectors``; they are made M_ii-orthonormal to the modes and among themselves and
+    diagonalised in (K_ii, M_ii), so every coordinate of the substructure stays a Ritz mode.
+    """
+    deck = model.deck
+    pos = {int(e): k for k, e in enumerate(deck.elements)}
+    ks = sorted(pos[int(e)] for e in els if int(e) in pos)
+    if not ks:
+        return lam, phi
+    x0, x1 = deck.x_start[ks], deck.x_start[np.asarray(ks) + 1]
+    xs = np.unique(np.concatenate([x0, 0.5 * (x0 + x1), x1]))
+    F = np.column_stack([deck.point_loads(x, 1.0)[interior] for x in xs])
+    R = sla.cho_solve(chol, F)
+    if phi.shape[1]:
+        R = R - phi @ ((phi.T @ F) / lam[:, None])
+    U, sv, _ = np.linalg.svd(R, full_matrices=False)
+    if sv.size == 0 or sv[0] == 0:
+        return lam, phi
+    V = U[:, : min(n_vectors, int(np.count_nonzero(sv > sv[0] * 1e-10)))]
+    for _ in range(2):  # M_ii-orthogonal to the modes, twice for round-off
+        V = V - phi @ (phi.T @ (Mii @ V))
+    G = V.T @ Mii @ V
+    g, Q = np.linalg.eigh(0.5 * (G + G.T))
+    ok = g > g.max() * 1e-12
+    V = V @ (Q[:, ok] / np.sqrt(g[ok]))
+    mu, W = np.linalg.eigh(0.5 * (V.T @ Kii @ V + (V.T @ Kii @ V).T))
+    return np.r_[lam, mu], np.hstack([phi, V @ W])
+
+
 def component_modes(
     model: StructureModel,
     *,
     max_frequency_hz: float,
     interfaces: Sequence[float] | None = None,
+    max_modes: int | None = None,
+    static_vectors: int = 0,
 ) -> ComponentModes:
     """Split ``model`` at its interfaces and reduce each substructure by Craig–Bampton.
 
@@ -236,6 +273,12 @@ def component_modes(
         positive cut-off below every fixed-interface mode is refused (it gives the same).
     interfaces : sequence of float, optional
         Deck x [m] of the interface nodes, distinct; default every interior deck node with a column.
+    max_modes : int, optional
+        Keep at most the lowest ``max_modes`` fixed-interface modes of each substructure (below the cut-off).
+    static_vectors : int
+        Add to each substructure up to this many static residual vectors of unit vertical loads on its
+        deck (`_with_static_vectors`): interior static shapes with the interfaces held, so the
+        substructures stay apart.
 
     Raises
     ------
@@ -246,6 +289,8 @@ def component_modes(
     if (isinstance(max_frequency_hz, bool) or not isinstance(max_frequency_hz, (int, float, np.integer, np.floating))
             or not np.isfinite(max_frequency_hz) or max_frequency_hz < 0):
         raise ValueError(f"max_frequency_hz must be a frequency >= 0 [Hz], got {max_frequency_hz!r}")
+    if max_modes is not None and (isinstance(max_modes, bool) or int(max_modes) != max_modes or max_modes < 1):
+        raise ValueError(f"max_modes must be an integer >= 1, got {max_modes!r}")
     damping = model.damping
     if damping.d.size:
         raise ValueError("component-mode synthesis needs Rayleigh damping or none (C = αM + βK assembles by "
@@ -271,13 +316,18 @@ def component_modes(
         Kii, Kib, Mii = K[:ni, :ni], K[:ni, ni:], M[:ni, :ni]
         # Only the modes below the cut-off (the interior DOFs all carry mass: consistent beam mass).
         lam, phi = sla.eigh(Kii, Mii, subset_by_value=(-np.inf, lam_max), driver="gvx")
+        if max_modes is not None:
+            lam, phi = lam[: int(max_modes)], phi[:, : int(max_modes)]
         if lam.size == 0 and max_frequency_hz > 0:
             lam1 = sla.eigh(Kii, Mii, subset_by_index=[0, 0], eigvals_only=True)[0]
             lowest_hz.append(float(np.sqrt(max(lam1, 0.0)) / (2 * np.pi)))
+        chol = sla.cho_factor(Kii)
+        if static_vectors:
+            lam, phi = _with_static_vectors(model, els, i, chol, Kii, Mii, lam, phi, int(static_vectors))
         keep = np.ones(lam.size, dtype=bool)
         T = np.zeros((order.size, int(keep.sum()) + b.size))
         T[:ni, : keep.sum()] = phi[:, keep]
-        T[:ni, keep.sum():] = -sla.cho_solve(sla.cho_factor(Kii), Kib)
+        T[:ni, keep.sum():] = -sla.cho_solve(chol, Kib)
         T[ni:, keep.sum():] = np.eye(b.size)
         locals_.append((els, order, mine, T.T @ M @ T, T.T @ K @ T, T, np.sqrt(lam[keep]) / (2 * np.pi)))
         n_modes.append(int(keep.sum()))

@@ -36,6 +36,18 @@ def edge_time(cutoff_hz: float | None) -> float:
     return 0.0 if cutoff_hz is None else 2.0 / cutoff_hz
 
 
+def inner_window(t: np.ndarray, cutoff_hz: float | None) -> np.ndarray:
+    """Samples of ``t`` (n_t,) at least `edge_time` from both ends of the record: where a filtered peak
+    is read by `peak_errors` and the error estimates. At the start the filter's point-symmetric
+    extension pins the filtered record to its raw first sample, which carries every mode above
+    the cut-off (a coupled run's first step rings the stiff modes it starts from)."""
+    edge = edge_time(cutoff_hz)
+    inner = (t >= t[0] + edge - 1e-12) & (t <= t[-1] - edge + 1e-12)
+    if not np.any(inner):
+        raise ValueError(f"the record lasts {t[-1] - t[0]} s, shorter than twice the filter edge {edge} s")
+    return inner
+
+
 @dataclass(frozen=True)
 class PassageMetrics:
     """Peak values of one passage.
@@ -132,6 +144,40 @@ def relative_errors(approx: PassageMetrics, reference: PassageMetrics) -> dict[s
     for name in (*METRICS, "deck_acceleration_raw", "contact_force_raw"):
         a, r = getattr(approx, name), getattr(reference, name)
         out[name] = float(abs(a / r - 1.0)) if np.isfinite(r) and r != 0 else float("nan")
+    return out
+
+
+def peak_errors(approx: Result, reference: Result, static_loads: np.ndarray, *, filter_hz: float) -> dict[str, float]:
+    """Per quantity, the largest change of a peak over the output points (wheels, car bodies) relative
+    to that quantity's largest peak in ``reference`` [-]: what the error estimates of
+    `fe_frame.reduction.truncation` bound.
+
+    Quantities (`fe_frame.reduction.truncation.QUANTITIES`): ``deck_deflection`` (max |u| per output point),
+    ``deck_acceleration`` (max |a| low-passed at ``filter_hz`` per point), ``contact_force`` (max |P − W|
+    low-passed, per wheel; NaN for moving forces), ``car_body_acceleration`` (max |z̈| per body; NaN
+    without bodies). Filtered peaks are read in `inner_window`.
+    """
+    dt = float(reference.t[1] - reference.t[0])
+    inner = inner_window(reference.t, filter_hz)
+
+    def filtered(h: np.ndarray) -> np.ndarray:
+        return np.max(np.abs(lowpass(h, dt, filter_hz)[:, inner]), axis=1)
+
+    def change(a: np.ndarray, r: np.ndarray) -> float:
+        return float(np.max(np.abs(a - r)) / np.max(r)) if r.size and np.max(r) > 0 else float("nan")
+
+    W = np.asarray(static_loads, dtype=float)[:, None]
+    body = [i for i, n in enumerate(reference.vehicle_dof_names) if n.endswith(".body.y")]
+    out = {"deck_deflection": change(np.max(np.abs(approx.displacement), axis=1),
+                                     np.max(np.abs(reference.displacement), axis=1)),
+           "deck_acceleration": change(filtered(approx.acceleration), filtered(reference.acceleration))}
+    dyn = reference.contact_force - W
+    moving_forces = not body and not np.any(np.abs(dyn) > 1e-9 * max(float(np.max(np.abs(W), initial=0)), 1.0))
+    out["contact_force"] = (float("nan") if moving_forces else
+                            change(filtered(approx.contact_force - W), filtered(dyn)))
+    out["car_body_acceleration"] = (change(np.max(np.abs(approx.vehicle_acceleration[body]), axis=1),
+                                           np.max(np.abs(reference.vehicle_acceleration[body]), axis=1))
+                                    if body else float("nan"))
     return out
 
 

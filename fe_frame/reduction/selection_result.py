@@ -1,21 +1,56 @@
-"""What the automatic mode selection returns: the frequency band it kept (`Band`) and the
-chosen reduced structure with its rule and error estimate (`ModeSelection`); the rule itself
-is `fe_frame.reduction.mode_selection`.
+"""What the automatic mode selection returns: the frequency band it kept (`Band`), the estimated
+error of each quantity (`ErrorEstimate`, made by `fe_frame.reduction.truncation`) and the chosen
+reduced structure with its rule and estimates (`ModeSelection`); the rule itself is
+`fe_frame.reduction.mode_selection`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 
 from fe_frame.fem.reduced_model import ReducedModel
+from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.run_metadata import ModeSelectionInfo
 from fe_frame.scenario import STEPS_PER_PERIOD
 
-#: The ways `fe_frame.reduction.mode_selection.select` can close the static residual.
-Method = Literal["modal", "static-correction", "craig-bampton"]
+#: The ways `fe_frame.reduction.mode_selection.select` can reduce a structure ("modal": normal modes,
+#: the scenario file's "modes").
+Method = Literal["modal", "static-correction", "craig-bampton", "cms"]
+
+
+@dataclass(frozen=True)
+class ErrorEstimate:
+    """The estimated truncation error of one quantity's peaks.
+
+    Attributes
+    ----------
+    quantity : str
+        One of `QUANTITIES`.
+    error : float
+        Estimated largest change of the quantity's peak at any output point (wheel, car body)
+        [m, m/s², N].
+    peak : float
+        The quantity's largest peak over the output points in the decoupled passage [same unit];
+        NaN when the passage has no such quantity.
+    """
+
+    quantity: str
+    error: float
+    peak: float
+
+    @property
+    def relative(self) -> float:
+        """``error`` / ``peak`` [-]; NaN when the quantity does not exist."""
+        return float(self.error / self.peak) if np.isfinite(self.peak) and self.peak > 0 else float("nan")
+
+
+def worst_relative(estimates: dict[str, ErrorEstimate]) -> float:
+    """The largest finite relative estimate [-] (0 when none is finite)."""
+    vals = [e.relative for e in estimates.values() if np.isfinite(e.relative)]
+    return max(vals) if vals else 0.0
 
 
 @dataclass(frozen=True)
@@ -61,8 +96,9 @@ class ModeSelection:
     rule : str
         What was kept and why, in one line.
     estimated_error : float
-        max(static residual, filter leakage) [-]; see the module notes.
-    method : {"modal", "static-correction", "craig-bampton"}
+        The worst of ``estimates`` [-]; where no per-quantity estimate was made, max(static residual,
+        filter leakage) (`fe_frame.reduction.mode_selection` module notes).
+    method : {"modal", "static-correction", "craig-bampton", "cms"}
     mode_numbers : ndarray of int
         1-based numbers of the normal modes in the basis (fixed-interface modes for CB).
     n_extra : int
@@ -74,6 +110,14 @@ class ModeSelection:
         Filter gain at the lowest normal mode left out [-] (0 if none is left out).
     limited_by_time_step : bool
         True if the scenario's dt kept the rule from reaching its band or tolerance.
+    estimates : dict of str -> ErrorEstimate
+        The estimated error of each quantity (`fe_frame.reduction.truncation`); empty if not estimated.
+    tolerance : float
+        The target of every estimate [-].
+    component_modes : ComponentModes or None
+        The substructures of a "cms" selection (the Exudyn back end builds one body per substructure).
+    wanted_frequency_hz : float or None
+        What the rule wanted to resolve before the time step capped it [Hz] (None: not capped).
     """
 
     reduced_model: ReducedModel
@@ -87,17 +131,40 @@ class ModeSelection:
     static_residual: float
     filter_leakage: float
     limited_by_time_step: bool
+    estimates: dict[str, ErrorEstimate] = field(default_factory=dict)
+    tolerance: float = 0.005
+    component_modes: ComponentModes | None = None
+    wanted_frequency_hz: float | None = None
 
     @property
     def max_frequency_hz(self) -> float:
-        """Highest frequency of the reduced model [Hz]."""
+        """Highest frequency of the reduced model [Hz] (its static shapes included)."""
         return float(self.reduced_model.omega.max() / (2 * np.pi))
 
     @property
+    def step_frequency_hz(self) -> float:
+        """Highest frequency the time step must resolve [Hz] (`ReducedModel.step_frequency_hz`)."""
+        return self.reduced_model.step_frequency_hz
+
+    @property
     def max_time_step(self) -> float:
-        """Largest dt the reduced model admits, 1/(10·`max_frequency_hz`) [s]."""
-        return 1.0 / (STEPS_PER_PERIOD * self.max_frequency_hz)
+        """Largest dt the reduced model admits, 1/(10·`step_frequency_hz`) [s]."""
+        return 1.0 / (STEPS_PER_PERIOD * self.step_frequency_hz)
+
+    @property
+    def within_tolerance(self) -> bool:
+        """Every estimate within ``tolerance`` (True when nothing was estimated and the static residual is)."""
+        return bool(self.estimated_error <= self.tolerance)
+
+    def relative_estimates(self) -> dict[str, float]:
+        """Quantity → estimated error relative to its largest peak [-] (NaN where the passage lacks it)."""
+        return {q: e.relative for q, e in self.estimates.items()}
 
     def info(self) -> ModeSelectionInfo:
-        """What a run's metadata keeps of the choice: the rule, its error estimate, the time-step cap."""
-        return ModeSelectionInfo(self.rule, float(self.estimated_error), bool(self.limited_by_time_step))
+        """What a run's metadata keeps of the choice: the rule, its estimates, the time step it needs."""
+        return ModeSelectionInfo(
+            self.rule, float(self.estimated_error), bool(self.limited_by_time_step), method=self.method,
+            estimates=self.relative_estimates(), tolerance=float(self.tolerance), n_coordinates=int(self.n_modes),
+            max_frequency_hz=float(self.step_frequency_hz), wanted_frequency_hz=self.wanted_frequency_hz,
+            max_time_step_s=float(self.max_time_step))
+

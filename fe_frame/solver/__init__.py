@@ -1,3 +1,3 @@
-"""The reference back end: the coupled vehicle–structure equations, Newmark and Wilson-θ, the time
-grid, and `run_reference`.
+"""The reference back end: the coupled vehicle–structure equations, Newmark and Wilson-θ, and
+`run_reference`; the moving-load fast path (the exact modal recursion of `fe_frame.fem.modal_recursion`).
 """

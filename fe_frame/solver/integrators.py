@@ -17,7 +17,7 @@ from typing import ClassVar, Protocol
 import numpy as np
 
 from fe_frame._checks import positive
-from fe_frame.solver.time_grid import step_count
+from fe_frame.time_grid import step_count
 
 
 class SecondOrderSystem(Protocol):

@@ -5,7 +5,7 @@ kept mode is an independent oscillator q̈_n + 2ζ_nω_n q̇_n + ω_n² q_n = φ
 F(t) = −Σ_a P_a N(x_a(t))ᵀ, the consistent load of the axles on the deck (downward P_a,
 shape functions N of the deck element under axle a at x_a(t) = x_lead(t) − s_a: the moving
 axle loads of `fe_frame.vehicles.wheel_kinematics.axle_loads`). The
-oscillators are integrated by `fe_frame.solver.modal_recursion.ModalRecursion` (exact for
+oscillators are integrated by `fe_frame.fem.modal_recursion.ModalRecursion` (exact for
 the load linear between samples; no period error, no stability limit).
 
 Displacements carry the static correction of the truncated modes (the mode-acceleration
@@ -35,8 +35,8 @@ from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.post.filters import lowpass
-from fe_frame.solver.modal_recursion import ModalRecursion
-from fe_frame.solver.time_grid import step_times
+from fe_frame.fem.modal_recursion import ModalRecursion
+from fe_frame.time_grid import step_times
 from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, axle_loads
 

@@ -4,7 +4,7 @@
 spring: `is_moving_force_train`) on normal modes with the exact modal recursion
 (`fe_frame.solver.moving_load`) and returns the `fe_frame.results.Result` of the reference
 back end's conventions: t = 0 when the first axle is at ``scenario.entry``, samples
-t_k = k·dt up to the run's end (`fe_frame.solver.time_grid`), upward positive, histories at
+t_k = k·dt up to the run's end (`fe_frame.time_grid`), upward positive, histories at
 the scenario's output points, each force's position and its constant contact force.
 
 `sweep_peaks` gives the peaks of many trains at many speeds in arrays, without building a
@@ -34,7 +34,7 @@ from fe_frame.results import Result
 from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
-from fe_frame.solver.time_grid import sample_times, step_count
+from fe_frame.time_grid import sample_times, step_count
 from fe_frame.vehicles.motion import ConstantSpeed, run_duration
 from fe_frame.vehicles.train import Train, TrainMatrices, static_axle_loads, train_matrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics

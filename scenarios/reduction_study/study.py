@@ -49,7 +49,7 @@ from fe_frame.parallel import process_pool
 from fe_frame.reduction.error import PassageMetrics, passage_metrics, relative_errors, worst_error
 from fe_frame.results import Result
 from fe_frame.solver.reference import run_reference
-from fe_frame.solver.time_grid import step_count
+from fe_frame.time_grid import step_count
 from fe_frame.vehicles.train import train_matrices
 from scenarios.reduction_study.cases import CASES, QUICK_KEYS, StudyCase, case_by_key, train_label
 from scenarios.reduction_study.report import write_report

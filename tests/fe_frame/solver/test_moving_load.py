@@ -16,7 +16,7 @@ import pytest
 
 from fe_frame import Modal, OutputPoint, Scenario, SimplySupportedBeam, StructureModel, Train, run_reference
 from fe_frame.fem.damping import Rayleigh
-from fe_frame.solver.modal_recursion import ModalRecursion
+from fe_frame.fem.modal_recursion import ModalRecursion
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
 from fe_frame.solver.moving_load_run import run_moving_load, sweep_peaks
 from fe_frame.vehicles.library import vehicle_by_name

@@ -20,7 +20,7 @@ from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.moving_load import AxleSet
 from fe_frame.solver.moving_load_run import modal_model, run_moving_load
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
-from fe_frame.solver.time_grid import sample_times, step_times
+from fe_frame.time_grid import sample_times, step_times
 from fe_frame.vehicles.motion import ConstantSpeed
 from fe_frame.vehicles.train import train_matrices
 from fe_frame.vehicles.wheel_kinematics import BLOCK_FLOATS, WheelKinematics, axle_loads, block_length
