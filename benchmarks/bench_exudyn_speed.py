@@ -55,8 +55,8 @@ from fe_frame.reduction.component_modes import component_modes
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.solver.reference import run_reference
-from fe_frame.time_grid import step_times
 from fe_frame.structure.frames import PlaneFrame
+from fe_frame.time_grid import step_times
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.train import Train, train_matrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics

@@ -42,6 +42,7 @@ from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.component_modes import ComponentModes
+from fe_frame.reduction.selection_result import ModeSelection
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
@@ -90,14 +91,19 @@ class ExudynSystem:
         Pre-built structure; built from the scenario if None.
     reduced : ReducedModel, optional
         The reduced structure as one body; if None (and no ``substructures``),
-        ``model.reduced(n)`` with n from ``n_modes``, else ``scenario.n_modes``, else the
-        automatic rule `fe_frame.reduction.mode_selection.select` (normal modes, capped at
-        what dt resolves).
+        ``model.reduced(n)`` with n from ``n_modes``, else ``scenario.n_modes``, else what
+        ``scenario.reduction`` asks for or the automatic rule, built and estimated by
+        `fe_frame.reduction.choose.reduce_structure` (a "cms" choice becomes one body per substructure).
     n_modes : int, optional
         Normal modes to keep when ``reduced`` is None.
     substructures : ComponentModes, optional
         A component-mode model (`fe_frame.reduction.component_modes`), built as one body
         per substructure sharing interface nodes; excludes ``reduced`` and ``n_modes``.
+    selection : ModeSelection, optional
+        A reduced structure already chosen for this scenario
+        (`fe_frame.reduction.choose.reduce_structure`, e.g. by the command line before the run):
+        its model (its substructures for "cms") is run and its rule and estimates are the
+        metadata's; excludes ``reduced``, ``n_modes`` and ``substructures``.
     jacobian_per_step : bool
         Recompute the Newton Jacobian every step (Exudyn's ``modifiedNewtonJacUpdatePerStep``);
         the constraint rows change every step, so a reused Jacobian costs extra iterations.
@@ -122,6 +128,7 @@ class ExudynSystem:
         reduced: ReducedModel | None = None,
         n_modes: int | None = None,
         substructures: ComponentModes | None = None,
+        selection: ModeSelection | None = None,
         jacobian_per_step: bool = True,
         spectral_radius: float = SPECTRAL_RADIUS,
         constraint: ConstraintMode = "auto",
@@ -131,24 +138,28 @@ class ExudynSystem:
             raise ValueError(f"spectral_radius must lie in [0, 1], got {spectral_radius!r}")
         if substructures is not None and (reduced is not None or n_modes is not None):
             raise ValueError("give substructures or reduced/n_modes, not both")
+        if selection is not None and (reduced is not None or n_modes is not None or substructures is not None):
+            raise ValueError("give selection or reduced/n_modes/substructures, not both")
         component = component_for(scenario.contact)
         if model is None:
             model = StructureModel.build(scenario.structure, scenario.damping)
-        self.selection = None
-        if substructures is not None:
+        self.selection = selection
+        if selection is not None:
+            reduced, substructures = selection.reduced_model, selection.component_modes
+        elif substructures is not None:
             reduced = substructures.reduced
         elif reduced is None:
-            n = n_modes if n_modes is not None else scenario.n_modes
-            if n is None:
-                # No mode count given: the automatic rule of fe_frame.reduction.mode_selection picks the
-                # modes (normal modes, capped at what dt resolves; its rule and error estimate
-                # go into the result's metadata).
-                from fe_frame.reduction.mode_selection import select
-
-                self.selection = select(model, scenario, method="modal", on_time_step_limit="cap")
-                reduced = self.selection.reduced_model
+            if n_modes is not None or (scenario.reduction is None and scenario.n_modes is not None):
+                reduced = model.reduced(int(n_modes if n_modes is not None else scenario.n_modes))
             else:
-                reduced = model.reduced(int(n))
+                # The scenario's [reduction], else the automatic rule (normal modes within what dt resolves,
+                # static-correction if they cannot reach the tolerance there): its rule and per-quantity
+                # error estimates go into the result's metadata.
+                from fe_frame.reduction.choose import reduce_structure
+
+                self.selection = reduce_structure(model, scenario)
+                reduced = self.selection.reduced_model
+                substructures = self.selection.component_modes
         check_reduced(reduced, scenario.name)
         if reduced.basis.shape[0] != model.system.dofs.n_free:
             raise ValueError(
@@ -252,7 +263,7 @@ class ExudynSystem:
         sc = self.scenario(self.template.speed if speed is None else speed, dt)
         if record_every < 1 or int(record_every) != record_every:
             raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-        check_time_step(sc.dt, self.reduced.step_frequency_hz, "the highest mode kept (static shapes above it answer quasi-statically)")
+        check_time_step(sc.dt, self.reduced.step_frequency_hz, "the highest mode kept")
         check_element_crossing(sc, self.model.min_deck_element())
         L = self.model.deck.length
         t_leave = sc.leave_time(L)
@@ -348,6 +359,7 @@ def run_exudyn(
     spectral_radius: float = SPECTRAL_RADIUS,
     constraint: ConstraintMode = "auto",
     substructures: ComponentModes | None = None,
+    selection: ModeSelection | None = None,
 ) -> Result:
     """Run ``scenario`` on a freshly built Exudyn system of its reduced structure.
 
@@ -359,11 +371,11 @@ def run_exudyn(
     reduced : ReducedModel, optional
         The reduced structure (normal modes or Craig–Bampton); by default ``model.reduced(n)``.
     n_modes : int, optional
-        Normal modes kept when ``reduced`` is None (default ``scenario.n_modes``, else the automatic
-        rule `fe_frame.reduction.mode_selection.select`).
+        Normal modes kept when ``reduced`` is None (default: the scenario's reduction, built by
+        `fe_frame.reduction.choose.reduce_structure`).
     record_every : int
         Keep every k-th step in the histories.
-    jacobian_per_step, spectral_radius, constraint, substructures
+    jacobian_per_step, spectral_radius, constraint, substructures, selection
         See `ExudynSystem`.
 
     Returns
@@ -373,7 +385,8 @@ def run_exudyn(
         `exudyn_models.run_info.ExudynExtras`, its plausibility checked (`fe_frame.backend.finish`).
     """
     sweep = ExudynSystem(scenario, model=model, reduced=reduced, n_modes=n_modes, jacobian_per_step=jacobian_per_step,
-                        spectral_radius=spectral_radius, constraint=constraint, substructures=substructures)
+                        spectral_radius=spectral_radius, constraint=constraint, substructures=substructures,
+                        selection=selection)
     return sweep.run(record_every=record_every)
 
 

@@ -73,8 +73,11 @@ class ModeSelectionInfo:
     method : str or None
         The reduction method ("modal", "static-correction", "craig-bampton", "cms").
     estimates : dict of str -> float
-        Per quantity (`fe_frame.reduction.truncation.QUANTITIES`), the estimated error relative to
-        that quantity's largest peak over the output points [-]; NaN where the passage has no such quantity.
+        Per quantity (`fe_frame.reduction.truncation.QUANTITIES`), the estimated error (its bound)
+        relative to that quantity's largest peak over the output points [-]; NaN where the passage
+        has no such quantity.
+    likely : dict of str -> float
+        Per quantity, the likely error (the peak change in the decoupled passage), relative [-].
     tolerance : float or None
         The target of every estimate [-].
     n_coordinates : int or None
@@ -92,6 +95,7 @@ class ModeSelectionInfo:
     limited_by_time_step: bool | None = None
     method: str | None = None
     estimates: dict[str, float] = field(default_factory=dict)
+    likely: dict[str, float] = field(default_factory=dict)
     tolerance: float | None = None
     n_coordinates: int | None = None
     max_frequency_hz: float | None = None
@@ -100,14 +104,15 @@ class ModeSelectionInfo:
 
     def __post_init__(self) -> None:
         # summary.json has no NaN: a quantity the passage lacks is written null and read back as NaN.
-        object.__setattr__(self, "estimates", {q: float("nan") if v is None else float(v)
-                                               for q, v in dict(self.estimates).items()})
+        for name in ("estimates", "likely"):
+            object.__setattr__(self, name, {q: float("nan") if v is None else float(v)
+                                            for q, v in dict(getattr(self, name)).items()})
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"mode_selection_rule": self.rule}
         for key, attr in _MODE_KEYS.items():
             value = getattr(self, attr)
-            if attr == "estimates":
+            if attr in ("estimates", "likely"):
                 if value:
                     out[key] = {q: None if math.isnan(v) else v for q, v in value.items()}
             elif attr != "rule" and value is not None:
@@ -149,7 +154,8 @@ _HEAD = ("backend", "integrator", "scenario", "dt_s", "speed_m_s", "n_structure_
 _TAIL = ("contact_model", "wall_time_s")
 _MODE_KEYS = {"mode_selection_rule": "rule", "mode_selection_estimated_error": "estimated_error",
               "mode_selection_limited_by_time_step": "limited_by_time_step", "mode_selection_method": "method",
-              "mode_selection_estimates": "estimates", "mode_selection_tolerance": "tolerance",
+              "mode_selection_estimates": "estimates", "mode_selection_likely_errors": "likely",
+              "mode_selection_tolerance": "tolerance",
               "mode_selection_n_coordinates": "n_coordinates", "mode_selection_max_frequency_hz": "max_frequency_hz",
               "mode_selection_wanted_frequency_hz": "wanted_frequency_hz",
               "mode_selection_max_time_step_s": "max_time_step_s"}

@@ -113,7 +113,7 @@ FE_FRAME_LAYERS: tuple[tuple[str, ...], ...] = (
     ("vehicles",),  # what a train is, its prescribed motion and where its wheels are on the deck
     ("track",),  # the rail: irregularities, contact laws
     ("codes",),  # the EN rules as formulas of structures and trains
-    ("reduction_choice", "scenario", "time_grid"),  # one passage: structure, train, speed, time grid, outputs, reduction
+    ("reduction_choice", "scenario", "time_grid"),  # one passage: its structure, train, time grid, reduction
     ("run_metadata",),  # what every back end records about a run
     ("result_tables",),  # a result as tables
     ("results",),  # the result every back end returns

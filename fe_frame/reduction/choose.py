@@ -1,4 +1,4 @@
-"""The reduced structure a scenario asks for (``[reduction]``, `fe_frame.reduction_choice.Reduction`), built and estimated.
+"""The reduced structure a scenario asks for (``[reduction]``, `fe_frame.reduction_choice.Reduction`), built.
 
 `reduce_structure(model, scenario)` is what the reduced back ends call:
 

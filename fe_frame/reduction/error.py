@@ -40,12 +40,11 @@ def inner_window(t: np.ndarray, cutoff_hz: float | None) -> np.ndarray:
     """Samples of ``t`` (n_t,) at least `edge_time` from both ends of the record: where a filtered peak
     is read by `peak_errors` and the error estimates. At the start the filter's point-symmetric
     extension pins the filtered record to its raw first sample, which carries every mode above
-    the cut-off (a coupled run's first step rings the stiff modes it starts from)."""
+    the cut-off (a coupled run's first step rings the stiff modes it starts from). A record
+    shorter than the two edges is read whole."""
     edge = edge_time(cutoff_hz)
     inner = (t >= t[0] + edge - 1e-12) & (t <= t[-1] - edge + 1e-12)
-    if not np.any(inner):
-        raise ValueError(f"the record lasts {t[-1] - t[0]} s, shorter than twice the filter edge {edge} s")
-    return inner
+    return inner if np.any(inner) else np.ones(t.shape, dtype=bool)
 
 
 @dataclass(frozen=True)

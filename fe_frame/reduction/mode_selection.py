@@ -151,10 +151,10 @@ def select(
     estimator = TruncationEstimator(model, scenario, filter_hz=band.filter_hz, cutoff_hz=band.cutoff_hz)
     f_grow = f_dt if chosen.limited_by_time_step or on_time_step_limit == "cap" else np.inf
     refined, met = refine(chosen, _growth(method, model, modes, cases, chosen, f_grow), estimator.estimate,
-                          tolerance)
+                          tolerance, cases)
     if not met and refined.step_frequency_hz <= f_dt * (1 + 1e-9) and f_grow < np.inf:
         # The step limited the growth: say what it costs, and what a free growth would need.
-        refined = _wanting(refined, _next_frequency(modes.frequencies_hz, f_dt))
+        refined = _wanting(refined, max(refined.wanted_frequency_hz or 0.0, _next_frequency(modes.frequencies_hz, f_dt)))
     elif refined.step_frequency_hz > f_dt * (1 + 1e-9):
         if on_time_step_limit == "raise":
             raise ValueError(time_step_message(scenario, f_dt, method, refined))
@@ -191,4 +191,5 @@ def time_step_message(scenario: Scenario, f_dt: float, method: str, sel: ModeSel
            if method == "modal" else "")
     return (f"scenario {scenario.name!r}: Scenario.dt = {scenario.dt} s resolves modes up to {f_dt:.4g} Hz, "
             f"but the {method} rule needs {sel.n_modes} coordinates resolving {sel.step_frequency_hz:.4g} Hz; "
-            f"use dt <= {1.0 / (STEPS_PER_PERIOD * sel.step_frequency_hz):.3g} s or on_time_step_limit='cap'{alt}")
+            f"use dt <= {1.0 / (STEPS_PER_PERIOD * sel.step_frequency_hz):.3g} s, or keep what dt resolves "
+            f"(on_time_step_limit='cap'; in a scenario file: no [reduction] table){alt}")

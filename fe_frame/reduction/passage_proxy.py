@@ -32,11 +32,11 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
+from fe_frame.fem.modal_recursion import ModalRecursion
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.bands import modes_up_to
 from fe_frame.scenario import Scenario
-from fe_frame.fem.modal_recursion import ModalRecursion
 from fe_frame.time_grid import sample_times
 from fe_frame.vehicles.motion import constant_speed
 from fe_frame.vehicles.train import train_matrices
@@ -117,10 +117,16 @@ class Coordinates:
 
 
 def _derivative(h: np.ndarray, dt: float) -> np.ndarray:
-    """dh/dt along the last axis by central differences (one-sided at the ends)."""
-    if h.shape[-1] < 2:
-        return np.zeros_like(h)
-    return np.gradient(h, dt, axis=-1)
+    """dh/dt along the last axis by backward differences, 0 at the start (at rest).
+
+    Backward, as an implicit integrator sees it: the state at a step does not know the next one.
+    A wheel's last sample on the deck must not feel the step of the deck's static residual when
+    its load leaves the deck in the next one (a central difference put that step into its
+    acceleration, and 20 times the measured error into the contact-force estimate).
+    """
+    d = np.zeros_like(h)
+    d[..., 1:] = np.diff(h, axis=-1) / dt
+    return d
 
 
 class Passage:

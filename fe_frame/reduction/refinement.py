@@ -102,7 +102,7 @@ def grow_craig_bampton(model: StructureModel, n_points: int, f_lim: float, f_max
 
 
 def refine(start: ModeSelection, steps: Iterator[Step], estimate: Callable[[ReducedModel], dict[str, ErrorEstimate]],
-           tolerance: float) -> tuple[ModeSelection, bool]:
+           tolerance: float, cases: StaticLoadCases) -> tuple[ModeSelection, bool]:
     """The first basis of ``start`` and then ``steps`` whose every estimate is within ``tolerance``.
 
     Returns the selection (its ``estimates`` filled, its rule extended by what was added) and whether
@@ -110,20 +110,20 @@ def refine(start: ModeSelection, steps: Iterator[Step], estimate: Callable[[Redu
     """
     best = (start.reduced_model, "", estimate(start.reduced_model))
     if worst_relative(best[2]) <= tolerance:
-        return _with(start, *best, tolerance), True
+        return _with(start, *best, tolerance, cases), True
     for k, (red, what) in enumerate(steps):
         est = estimate(red)
         if worst_relative(est) < worst_relative(best[2]):
             best = (red, what, est)
         if worst_relative(est) <= tolerance:
-            return _with(start, red, what, est, tolerance), True
+            return _with(start, red, what, est, tolerance, cases), True
         if k + 1 >= MAX_STEPS:
             break
-    return _with(start, *best, tolerance), False
+    return _with(start, *best, tolerance, cases), False
 
 
 def _with(start: ModeSelection, red: ReducedModel, what: str, est: dict[str, ErrorEstimate],
-          tolerance: float) -> ModeSelection:
+          tolerance: float, cases: StaticLoadCases) -> ModeSelection:
     worst = worst_relative(est)
     words = ", ".join(f"{q.replace('_', ' ')} {100 * e.relative:.2g} %" for q, e in est.items()
                       if np.isfinite(e.relative))
@@ -131,6 +131,7 @@ def _with(start: ModeSelection, red: ReducedModel, what: str, est: dict[str, Err
     rule = f"{start.rule}{grown}; estimated errors: {words} (tolerance {100 * tolerance:.2g} %)"
     numbers = red.mode_numbers if red.kind in ("modal", "static-correction") else start.mode_numbers
     n_extra = red.n - numbers.size if red.kind in ("modal", "static-correction") else start.n_extra
+    eps = start.static_residual if red is start.reduced_model else cases.residual(red)
     return dataclasses.replace(start, reduced_model=red, n_modes=red.n, rule=rule, estimated_error=worst,
                                mode_numbers=np.asarray(numbers), n_extra=int(n_extra), estimates=est,
-                               tolerance=tolerance)
+                               tolerance=tolerance, static_residual=eps)

@@ -30,21 +30,30 @@ class ErrorEstimate:
     quantity : str
         One of `QUANTITIES`.
     error : float
-        Estimated largest change of the quantity's peak at any output point (wheel, car body)
-        [m, m/s², N].
+        The bound: the largest value of the response the basis misses, over the output points (wheels,
+        car bodies) and the passage, which bounds the change of every peak [m, m/s², N].
     peak : float
         The quantity's largest peak over the output points in the decoupled passage [same unit];
         NaN when the passage has no such quantity.
+    likely : float
+        The change of the peaks themselves in the decoupled passage (largest over the points) [same
+        unit]: the likely error, at most ``error``.
     """
 
     quantity: str
     error: float
     peak: float
+    likely: float = float("nan")
 
     @property
     def relative(self) -> float:
-        """``error`` / ``peak`` [-]; NaN when the quantity does not exist."""
+        """``error`` / ``peak`` [-]: what the rule holds to its tolerance; NaN when the quantity does not exist."""
         return float(self.error / self.peak) if np.isfinite(self.peak) and self.peak > 0 else float("nan")
+
+    @property
+    def likely_relative(self) -> float:
+        """``likely`` / ``peak`` [-]."""
+        return float(self.likely / self.peak) if np.isfinite(self.peak) and self.peak > 0 else float("nan")
 
 
 def worst_relative(estimates: dict[str, ErrorEstimate]) -> float:
@@ -164,7 +173,8 @@ class ModeSelection:
         """What a run's metadata keeps of the choice: the rule, its estimates, the time step it needs."""
         return ModeSelectionInfo(
             self.rule, float(self.estimated_error), bool(self.limited_by_time_step), method=self.method,
-            estimates=self.relative_estimates(), tolerance=float(self.tolerance), n_coordinates=int(self.n_modes),
+            estimates=self.relative_estimates(), likely={q: e.likely_relative for q, e in self.estimates.items()},
+            tolerance=float(self.tolerance), n_coordinates=int(self.n_modes),
             max_frequency_hz=float(self.step_frequency_hz), wanted_frequency_hz=self.wanted_frequency_hz,
             max_time_step_s=float(self.max_time_step))
 

@@ -33,6 +33,7 @@ from fe_frame.reduction.bands import BAND_FACTOR
 from fe_frame.reduction.selection_result import Band, ModeSelection
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 
+
 def leakage(modes: Modes, kept: np.ndarray, band: Band) -> float:
     """Filter gain at the lowest computed normal mode not among ``kept`` (0-based) [-]."""
     dropped = np.setdiff1d(np.arange(modes.n_modes), kept)

@@ -14,7 +14,8 @@ feedback (the train's answer to the deflection difference, and the structure's a
 added to the estimate.
 
 Per quantity (`QUANTITIES`), each relative to that quantity's largest peak over the output
-points (`ErrorEstimate`):
+points (`ErrorEstimate`), the bound (what the rule holds to its tolerance) and the likely error
+(the change of the peaks themselves in the decoupled passage):
 
 * ``deck_deflection``: max |Δu| over the output points and the passage;
 * ``deck_acceleration``: max |Δa| low-pass filtered at f_EN (`fe_frame.post.filters.lowpass`,
@@ -124,11 +125,22 @@ class TruncationEstimator:
         dveh = vehicle_response(p.train, diff.y, diff.yd, diff.ydd, p.dt, static=False)
         back = p.answer(self.full, p.coordinates(self.full, dveh.contact_force, self.f_dynamic))
         deck = diff + back
-        errors = {
-            "deck_deflection": float(np.max(np.abs(deck.u), initial=0.0)),
-            "deck_acceleration": self._filtered(deck.a),
-            "contact_force": self._filtered(dveh.contact_force) if self._has_contact else 0.0,
-            "car_body_acceleration": (float(np.max(np.abs(dveh.z_acc[self._bodies])))
-                                      if self._bodies.size else 0.0),
-        }
-        return {q: ErrorEstimate(q, errors[q], self.peaks[q]) for q in QUANTITIES}
+        a, veh = self.answer_full, self.vehicles
+        W = p.train.static_loads[:, None]
+        pairs = {"deck_deflection": (a.u, deck.u, False), "deck_acceleration": (a.a, deck.a, True)}
+        if self._has_contact:
+            pairs["contact_force"] = (veh.contact_force - W, dveh.contact_force, True)
+        if self._bodies.size:
+            pairs["car_body_acceleration"] = (veh.z_acc[self._bodies], dveh.z_acc[self._bodies], False)
+        out = {}
+        for q in QUANTITIES:
+            if q not in pairs:
+                out[q] = ErrorEstimate(q, 0.0, self.peaks[q], 0.0)
+                continue
+            full, miss, filtered = pairs[q]
+            if filtered:
+                full, miss = (lowpass(h, p.dt, self.filter_hz)[:, self._inner] for h in (full, miss))
+            peaks_full, peaks_red = np.max(np.abs(full), axis=1), np.max(np.abs(full - miss), axis=1)
+            out[q] = ErrorEstimate(q, float(np.max(np.abs(miss), initial=0.0)), self.peaks[q],
+                                   float(np.max(np.abs(peaks_full - peaks_red), initial=0.0)))
+        return out

@@ -31,11 +31,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from fe_frame.fem.modal_recursion import ModalRecursion
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.post.filters import lowpass
-from fe_frame.fem.modal_recursion import ModalRecursion
 from fe_frame.time_grid import step_times
 from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, axle_loads

@@ -10,9 +10,10 @@ the scenario's output points, each force's position and its constant contact for
 `sweep_peaks` gives the peaks of many trains at many speeds in arrays, without building a
 `Result` per run (the EN 1991-2 check, sweeps of force series).
 
-Modes: ``scenario.n_modes`` if set, else the automatic rule of
-`fe_frame.reduction.mode_selection.select` (normal modes, capped at what dt resolves) — the
-rule the Exudyn back end uses — plus the static correction of the rest.
+Modes: ``scenario.n_modes`` if set, else the scenario's ``[reduction]`` (normal modes only,
+`fe_frame.reduction.choose.reduce_structure`), else the band and static residual of the automatic
+rule (`fe_frame.reduction.mode_selection.select` without its error-driven growth, capped at what
+dt resolves) — plus the static correction of the rest.
 """
 
 from __future__ import annotations
@@ -99,10 +100,22 @@ def modal_model(
         if scenario.n_modes is not None:
             reduced = model.reduced(scenario.n_modes)
             info = ModeSelectionInfo(f"scenario.n_modes = {scenario.n_modes}")
+        elif scenario.reduction is not None:
+            from fe_frame.reduction.choose import reduce_structure
+
+            if scenario.reduction.method != "modes":
+                raise UnsupportedScenarioError(
+                    f"scenario {scenario.name!r}: the modal fast path integrates normal modes; [reduction] method = "
+                    f"{scenario.reduction.method!r} runs on the reference or exudyn back end")
+            sel = reduce_structure(model, scenario)
+            reduced, info = sel.reduced_model, sel.info()
         else:
             from fe_frame.reduction.mode_selection import select
 
-            sel = select(model, scenario, method="modal", on_time_step_limit="cap")
+            # Steps 1-2 of the rule (band and static residual), not its error-driven growth: every truncated
+            # mode's static response is added to the displacements here, and the EN check and the sweeps of
+            # moving forces keep the numbers and the speed of this choice.
+            sel = select(model, scenario, method="modal", on_time_step_limit="cap", estimate=False)
             reduced = sel.reduced_model
             info = sel.info()
     return MovingLoadModel(model, reduced, scenario.outputs, static_correction=static_correction), info

@@ -98,7 +98,7 @@ def run_reference(
         model = StructureModel.build(scenario.structure, scenario.damping)
     check_element_crossing(scenario, model.min_deck_element())
     if reduced is not None:
-        check_time_step(scenario.dt, reduced.step_frequency_hz, "the highest mode kept (static shapes above it answer quasi-statically)")
+        check_time_step(scenario.dt, reduced.step_frequency_hz, "the highest mode kept")
         op = ReducedStructure(reduced)
         basis = reduced.basis
     else:

@@ -8,11 +8,14 @@ largest car-body acceleration, and the extreme wheel contact forces (also filter
 f_EN), each with exudyn − reference in percent of the reference. Unfiltered deck
 accelerations and contact forces depend on the time step and the modes kept (README,
 "Reducing the structure"): judge the filtered ones. ``--json PATH`` writes the table.
+``--method``, ``--n-modes``, ``--cutoff-hz`` and ``--tolerance`` choose the Exudyn side's reduced
+structure as a ``[reduction]`` table would; it is said, with its estimated errors, before the runs.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import textwrap
@@ -25,10 +28,13 @@ from fe_frame.fem.modal import participation
 from fe_frame.fem.model import StructureModel
 from fe_frame.io_safety import write_text
 from fe_frame.post.filters import lowpass
-from fe_frame.reduction.mode_selection import modes_up_to
+from fe_frame.reduction.bands import modes_up_to
+from fe_frame.reduction_choice import AUTO, METHODS, Reduction
 from fe_frame.results import Result
-from scenarios.cli.notes import mode_cap_note, speed_text
+from fe_frame.scenario import Scenario
+from scenarios.cli.notes import speed_text
 from scenarios.cli.output import out_arg
+from scenarios.cli.reduction_plan import reduction_plan
 from scenarios.cli.run import DEFAULT_SCENARIO, resolve
 
 HELP = "run one passage on both back ends and print their peaks side by side"
@@ -55,6 +61,38 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     which.add_argument("scenario", nargs="?", metavar="SCENARIO.toml", help="scenario description")
     which.add_argument("--builtin", metavar="NAME", help=f"a built-in scenario (default {DEFAULT_SCENARIO})")
     parser.add_argument("--json", metavar="PATH", help="write the compared peaks as JSON")
+    red = parser.add_argument_group("reduction of the exudyn side (the scenario's [reduction] table by default)")
+    red.add_argument("--method", choices=METHODS, help="reduction method")
+    red.add_argument("--n-modes", metavar="N|auto", help="modes kept (per substructure for cms), or auto")
+    red.add_argument("--cutoff-hz", metavar="F|auto", help="modes up to F [Hz] (per substructure for cms), or auto")
+    red.add_argument("--tolerance", type=float, metavar="TOL", help="target of every estimated error [-]")
+
+
+def _size(option: str, value: str | None, kind: type) -> object:
+    if value is None or value == AUTO:
+        return value
+    try:
+        return kind(value)
+    except ValueError:
+        raise ValueError(f"{option} must be a number or 'auto', got {value!r}") from None
+
+
+def with_reduction_options(scenario: Scenario, args: argparse.Namespace) -> Scenario:
+    """``scenario`` with the command line's ``--method``, ``--n-modes``, ``--cutoff-hz``, ``--tolerance`` applied
+    to its ``[reduction]`` (or to the default one); unchanged if none is given."""
+    given = {k: v for k, v in (("method", args.method), ("n_modes", _size("--n-modes", args.n_modes, int)),
+                               ("cutoff_hz", _size("--cutoff-hz", args.cutoff_hz, float)),
+                               ("tolerance", args.tolerance)) if v is not None}
+    if not given:
+        return scenario
+    base = scenario.reduction or (Reduction(n_modes=scenario.n_modes) if scenario.n_modes is not None else Reduction())
+    kw = {"method": base.method, "n_modes": base.n_modes, "cutoff_hz": base.cutoff_hz, "tolerance": base.tolerance}
+    if "n_modes" in given or "cutoff_hz" in given:
+        kw.update(n_modes=None, cutoff_hz=None)
+    if given.get("method", base.method) == base.method:
+        kw.update(n_static=base.n_static, boundary_nodes=base.boundary_nodes, interfaces=base.interfaces)
+    kw.update(given)
+    return dataclasses.replace(scenario, n_modes=None, reduction=Reduction(**kw))
 
 
 def en_cutoff_hz(model: StructureModel) -> float:
@@ -115,17 +153,18 @@ def run(args: argparse.Namespace) -> int:
 
     args.list = False  # `resolve` is shared with `vsi run`, which also has --list
     json_path = None if args.json is None else out_arg(args.json, "out/compare.json", option="--json")
-    scenario = resolve(args)
+    scenario = with_reduction_options(resolve(args), args)
     model = structure_model(scenario.structure, scenario.damping)
-    runs = {b: simulate(scenario, b, model=model) for b in ("reference", "exudyn")}
+    options, plan = reduction_plan(scenario, "exudyn", model, in_compare=True)  # chosen and said before the runs
+    if plan:
+        print(textwrap.fill(plan, 100, subsequent_indent="  "))
+    runs = {"reference": simulate(scenario, "reference", model=model),
+            "exudyn": simulate(scenario, "exudyn", model=model, **options)}
     f_en = en_cutoff_hz(model)
     rows = compare_results(runs["reference"], runs["exudyn"], f_en)
     print(f"{scenario.name}: {speed_text(scenario.speed)}, dt = {scenario.dt:g} s; "
           f"back ends {runs['reference'].metadata.backend} vs {runs['exudyn'].metadata.backend}; "
           f"f_EN = {f_en:.4g} Hz")
-    note = mode_cap_note(runs["exudyn"].metadata)
-    if note:
-        print(textwrap.fill(note, 100))
     print(format_table(rows))
     if json_path is not None:
         path = json_path

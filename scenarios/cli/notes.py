@@ -5,9 +5,9 @@ Shared by ``vsi run``, ``vsi sweep`` and ``vsi compare`` so each prints the same
 
 from __future__ import annotations
 
-import re
+import math
 
-from fe_frame.run_metadata import RunMetadata
+from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
 from fe_frame.scenario import STEPS_PER_PERIOD
 
 #: km/h per m/s.
@@ -38,26 +38,60 @@ def speed_warning(speed_m_s: float, *, field: str = "speed") -> str | None:
             f"{PLAUSIBLE_MAX_M_S:.0f} m/s, faster than any train: did you mean speed_kmh = {speed_m_s:.4g}?")
 
 
-def mode_cap_note(metadata: RunMetadata) -> str | None:
-    """What a run's metadata says about modes capped by the time step (Exudyn back end), or None.
+#: How the console names the estimated quantities (`fe_frame.reduction.truncation.QUANTITIES`).
+QUANTITY_WORDS = {"deck_deflection": "deck deflection", "deck_acceleration": "deck acceleration ≤ f_EN",
+                  "contact_force": "contact force ≤ f_EN", "car_body_acceleration": "car-body acceleration"}
 
-    The automatic mode selection keeps modes only up to 1/(`STEPS_PER_PERIOD`·dt); when its
-    rule wanted more (``mode_selection.limited_by_time_step``), the response above that
-    frequency is missing, which matters most for deck accelerations and contact forces.
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1e3:.3g} ms"
+
+
+def estimates_text(sel: ModeSelectionInfo) -> str:
+    """ "deck deflection 0.12 %, deck acceleration ≤ f_EN 2.8 % (likely 1.1 %), …" of a selection's estimates."""
+    parts = []
+    for q, e in sel.estimates.items():
+        if math.isnan(e):
+            continue
+        likely = sel.likely.get(q, math.nan)
+        extra = f" (likely {100 * likely:.2g} %)" if not math.isnan(likely) and likely < 0.5 * e else ""
+        parts.append(f"{QUANTITY_WORDS.get(q, q)} {100 * e:.2g} %{extra}")
+    return ", ".join(parts)
+
+
+def reduction_note(sel: ModeSelectionInfo, dt: float, *, backend: str = "exudyn", before: bool = False,
+                   in_compare: bool = False) -> str:
+    """One sentence on a reduced run's structure: what it keeps, the step it needs, its estimated errors.
+
+    ``before``: said before the run ("keeps" the same). A run held back by its step says what the
+    rule wanted, the step that would give it, and what the errors are estimated at with what was kept;
+    the alternative is a smaller step or the static-correction method (its static vectors need none);
+    ``vsi compare`` is suggested unless ``in_compare``.
     """
+    cap = 1.0 / (STEPS_PER_PERIOD * dt)
+    n = "" if sel.n_coordinates is None else f"{sel.n_coordinates} coordinates"
+    method = sel.method or "modal"
+    est = estimates_text(sel)
+    tol = "" if sel.tolerance is None else f" (tolerance {100 * sel.tolerance:.2g} %)"
+    if not sel.limited_by_time_step:
+        need = "" if sel.max_time_step_s is None else f", needing dt <= {_ms(sel.max_time_step_s)} (dt = {_ms(dt)})"
+        return (f"reduction: the {backend} back end {'runs' if before else 'ran'} {method}, {n} resolving "
+                f"{sel.max_frequency_hz or 0.0:.4g} Hz{need}; estimated errors: {est}{tol}.")
+    wanted = sel.wanted_frequency_hz
+    why = (f"below the {wanted:.4g} Hz the automatic rule wanted (dt <= {_ms(1.0 / (STEPS_PER_PERIOD * wanted))})"
+           if wanted else "where the rule could not bring every estimate within the tolerance")
+    fix = (f"use dt <= {_ms(1.0 / (STEPS_PER_PERIOD * wanted))}" if wanted else "use a smaller dt")
+    if method == "modal":
+        fix += ' or [reduction] method = "static-correction" (its static vectors need no smaller step)'
+    compare = "" if in_compare else ", and `vsi compare` runs both back ends side by side"
+    return (f"note: dt = {_ms(dt)} resolves modes up to {cap:.3g} Hz ({STEPS_PER_PERIOD} steps per period), {why}, "
+            f"so the {backend} back end {'keeps' if before else 'kept'} {method} with {n} up to "
+            f"{sel.max_frequency_hz or cap:.4g} Hz, estimated errors: {est}{tol}; for the tolerance {fix}{compare}.")
+
+
+def mode_cap_note(metadata: RunMetadata, *, in_compare: bool = False) -> str | None:
+    """What a run's metadata says about a reduction held back by the time step (`reduction_note`), or None."""
     sel = metadata.mode_selection
     if sel is None or not sel.limited_by_time_step:
         return None
-    dt = metadata.dt_s
-    cap = 1.0 / (STEPS_PER_PERIOD * dt)
-    wanted = re.search(r"f_cut = ([0-9.eE+-]+) Hz", sel.rule)
-    error = float("nan") if sel.estimated_error is None else sel.estimated_error
-    text = (f"note: the Exudyn back end kept only the modes up to 1/({STEPS_PER_PERIOD}·dt) = {cap:.3g} Hz "
-            f"(dt = {dt:g} s)")
-    if wanted:
-        f_cut = float(wanted.group(1))
-        text += (f"; its rule wanted modes up to {f_cut:.3g} Hz (dt <= {1.0 / (STEPS_PER_PERIOD * f_cut):.2g} s)")
-    text += (f", estimated error {error:.0%}. Deflections come mostly from the low modes kept; deck "
-             "accelerations and contact forces miss their content above the cap: lower dt "
-             "(`vsi compare` shows both back ends side by side).")
-    return text
+    return reduction_note(sel, metadata.dt_s, in_compare=in_compare)

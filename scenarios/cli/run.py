@@ -15,12 +15,14 @@ import re
 import sys
 import textwrap
 
+from fe_frame.fem.model_cache import structure_model
 from fe_frame.post.wheel_unloading import contact_summary
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
-from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
+from scenarios.cli.notes import speed_text, speed_warning
 from scenarios.cli.output import claim, out_arg
+from scenarios.cli.reduction_plan import reduction_plan
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
 
@@ -96,15 +98,16 @@ def run(args: argparse.Namespace) -> int:
     if warning:
         print(warning, file=sys.stderr)
     out = claim(out_arg(args.out, DEFAULT_OUT), ("histories.csv", "summary.json", "histories.png"))  # refuse at once
-    result = simulate(scenario, args.backend)
+    model = structure_model(scenario.structure, scenario.damping)
+    options, plan = reduction_plan(scenario, args.backend, model)  # the reduced structure, said before the run
+    if plan:
+        print(textwrap.fill(plan, 100, subsequent_indent="  "))
+    result = simulate(scenario, args.backend, model=model, **options)
     unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
     out = result.write(out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.n_steps} steps, "
           f"{result.metadata.wall_time_s:.2f} s; {speed_text(scenario.speed)}")
-    note = mode_cap_note(result.metadata)
-    if note:
-        print(textwrap.fill(note, 100, initial_indent="  ", subsequent_indent="    "))
     plaus = result.metadata.plausibility
     filtered = plaus.filtered_peaks
     f_en = plaus.cutoff_hz

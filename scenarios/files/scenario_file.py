@@ -45,6 +45,15 @@
     # ("linear" and "hertz" run on the exudyn back end only; any law registered in
     # fe_frame.track.contact_law.CONTACT_LAWS is read by its name)
 
+    [reduction]                 # optional: the reduced structure of the exudyn (and modal) back end
+    method = "cms"              # "modes", "static-correction", "craig-bampton" or "cms"
+    cutoff_hz = 60.0            # modes up to this [Hz] (per substructure for cms), or n_modes = N;
+                                # "auto" or left out: grown until every estimated error is within tolerance
+    tolerance = 0.005           # of each quantity's largest peak over the outputs (default 0.5 %)
+    # interfaces = [30.0, 60.0] # cms: substructure cuts at these deck x [m] (default: one per bay)
+    # n_static = 10             # static-correction: static residual vectors
+    # boundary_nodes = 5        # craig-bampton: deck nodes of the boundary
+
     [[outputs]]                 # structure points: point = N (thesis numbering), deck_x = x [m],
     name = "p2"                 # or member = i with xi = fraction; direction "vertical" or "horizontal"
     deck_x = 45.0
@@ -60,6 +69,7 @@ from typing import Any
 
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
+from fe_frame.reduction_choice import AUTO, Reduction
 from fe_frame.scenario import Scenario
 from fe_frame.track.contact_law import CONTACT_LAWS, ContactLaw, contact_law
 from fe_frame.track.irregularity import Sinusoid
@@ -67,7 +77,9 @@ from fe_frame.vehicles.train_file import train_from_mapping
 from scenarios.files.structure_file import structure_from_mapping
 from scenarios.files.values import RANGES, array, in_physical_range, integer, parse_toml, read_text, real, string
 
-_TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact"}
+_TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact",
+        "reduction"}
+_REDUCTION = {"method", "n_modes", "cutoff_hz", "n_static", "boundary_nodes", "interfaces", "tolerance"}
 _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
 
@@ -121,11 +133,34 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
     if "max_frequency_hz" in run:
         kwargs["max_frequency_hz"] = _num("run.max_frequency_hz", run["max_frequency_hz"])
     train = train_from_mapping(data["train"], where="train")
+    if "reduction" in data:
+        if "n_modes" in run:
+            raise ValueError("give run.n_modes or a [reduction] table, not both (reduction.n_modes holds the count)")
+        kwargs["reduction"] = reduction_from_mapping(data["reduction"])
     return Scenario(
         structure=structure, train=train, speed=speed, damping=_damping(data.get("damping")),
         irregularity=_irregularity(data.get("irregularity")), outputs=_outputs(data.get("outputs", [])),
         name=name, contact=_contact(data.get("contact")), **kwargs,
     )
+
+
+def reduction_from_mapping(table: Any) -> Reduction:
+    """A ``[reduction]`` table as a `fe_frame.reduction_choice.Reduction` (every field checked by name)."""
+    _keys(table, _REDUCTION, "[reduction]")
+    kw: dict[str, Any] = {"method": string("reduction.method", table.get("method", "modes"))}
+    for key in ("n_modes", "n_static", "boundary_nodes"):
+        if key in table:
+            v = table[key]
+            kw[key] = v if v == AUTO else integer(f"reduction.{key}", v)
+    if "cutoff_hz" in table:
+        v = table["cutoff_hz"]
+        kw["cutoff_hz"] = v if v == AUTO else _num("reduction.cutoff_hz", v)
+    if "interfaces" in table:
+        kw["interfaces"] = tuple(real(f"reduction.interfaces[{i}]", x, lo=0.0, lo_open=True, unit="m")
+                                 for i, x in enumerate(array("reduction.interfaces", table["interfaces"])))
+    if "tolerance" in table:
+        kw["tolerance"] = real("reduction.tolerance", table["tolerance"], lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+    return Reduction(**kw)
 
 
 def _keys(table: Any, allowed: set[str], where: str) -> None:

@@ -12,7 +12,8 @@ failing. Per case, without solving anything:
   structure (`fe_frame.fem.model_cache.mesh_of`: the run reuses the mesh);
 * no axle crosses more than one deck element per step (`fe_frame.scenario.check_element_crossing`);
 * its back end runs it: the modal fast path only moving forces, the reference only wheels held
-  on the rail (contact model "constraint");
+  on the rail (contact model "constraint") and no swept reduction (it runs the full FE model),
+  component modes only Rayleigh damping;
 * the history channels of ``[sweep.options] histories`` are channels of its result.
 
 Each axis value is checked first with the other axes at their first values, so that the
@@ -27,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from fe_frame.fem.assembly import DofMap
+from fe_frame.fem.damping import Modal
 from fe_frame.fem.deck import DeckPath
 from fe_frame.fem.model_cache import mesh_of
 from fe_frame.scenario import Scenario, check_element_crossing
@@ -69,12 +71,28 @@ def check_case(sweep: Any, params: dict[str, Any]) -> Scenario:
     elif backend == "reference" and scenario.contact.model != "constraint":
         raise ValueError(f"contact model {scenario.contact.model!r} is not run by the reference back end, which "
                          "holds every wheel on the rail; run the sweep on the exudyn back end")
+    _check_reduction(scenario, backend, {**sweep.constants, **params})
     missing = [h for h in sweep.options.histories if h not in history_channels(scenario)]
     if missing:
         channels = sorted(history_channels(scenario))
         raise ValueError(f"sweep.options.histories names {missing}, not channels of this case; channels: "
                          f"{channels[:12]}{' ...' if len(channels) > 12 else ''}")
     return scenario
+
+
+def _check_reduction(scenario: Scenario, backend: str, params: dict[str, Any]) -> None:
+    """A reduction the case's back end cannot take: the reference runs the full FE model, component modes
+    need Rayleigh damping (or none)."""
+    red = scenario.reduction
+    swept = [k for k in ("reduction", "cutoff_hz") if k in params]
+    if red is None:
+        return
+    if backend == "reference" and swept:
+        raise ValueError(f"sweep parameter {swept[0]} chooses the reduced structure of a reduced back end (exudyn, "
+                         "modal); the reference back end runs the full FE model: set backend = \"exudyn\"")
+    if red.method == "cms" and isinstance(scenario.damping, Modal):
+        raise ValueError("reduction method 'cms' needs Rayleigh damping or none (C = αM + βK assembles by "
+                         "substructure); the scenario's damping is modal")
 
 
 def validate_cases(sweep: Any) -> None:

@@ -37,7 +37,8 @@ varies fastest). Parameters (`PARAMETERS`): speed, spacing (Lf, distance between
 front ends of consecutive vehicles or forces), cars (number of vehicles or forces; the
 train's sequence is repeated), crack_point (thesis point number) / crack_deck_x (x on the
 deck) / crack_member + crack_position (member index, distance from its start), crack_depth
-(a/h), bays, storeys (every bay / storey as the first), backend, n_modes, dt,
+(a/h), bays, storeys (every bay / storey as the first), backend, n_modes, reduction (the method
+of ``[reduction]``: modes, static-correction, craig-bampton, cms), cutoff_hz (its cut-off), dt,
 free_vibration, integrator, zeta (damping ratio). Crack parameters move the structure's
 last crack (a structure without cracks gets one; its depth then comes from crack_depth).
 
@@ -210,9 +211,10 @@ class SweepFile:
         return str(params.get("backend", self.constants.get("backend", "reference")))
 
     def case_backend(self, scenario: Scenario, params: Mapping[str, Any]) -> str:
-        """The back end a case runs on: "modal" (the moving-load fast path) for moving forces unless the
-        ``superposition`` option is "off", else `backend_of`."""
-        if self.options.superposition != "off" and is_moving_force_train(scenario.train):
+        """The back end a case runs on: "modal" (the moving-load fast path) for moving forces on normal modes
+        unless the ``superposition`` option is "off", else `backend_of`."""
+        normal_modes = scenario.reduction is None or scenario.reduction.method == "modes"
+        if self.options.superposition != "off" and is_moving_force_train(scenario.train) and normal_modes:
             return "modal"
         return self.backend_of(params)
 

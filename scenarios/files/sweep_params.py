@@ -1,5 +1,5 @@
 """How a sweep case's parameters change the base scenario: speed, train (cars, spacing), structure
-(bays, storeys, the crack's place and depth), damping and run settings.
+(bays, storeys, the crack's place and depth), damping, run settings and the reduction (method, size).
 
 `apply_params` is what `scenarios.files.sweep_file.SweepFile.case_scenario` calls for every case.
 """
@@ -14,6 +14,7 @@ from fe_frame.fem.assembly import DofMap
 from fe_frame.fem.deck import DeckPath
 from fe_frame.fem.model_cache import mesh_of
 from fe_frame.fem.structure_library import crack_at_point
+from fe_frame.reduction_choice import METHODS, Reduction
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import Crack, PlaneFrame, Structure
 from fe_frame.vehicles.train_file import retrain
@@ -34,14 +35,16 @@ PARAMETERS: dict[str, tuple[type, str]] = {
     "bays": (int, "number of bays (each as long as the first)"),
     "storeys": (int, "number of storeys (each as high as the first)"),
     "backend": (str, "back end: reference or exudyn"),
-    "n_modes": (int, "modes kept by reduced back ends"),
+    "n_modes": (int, "modes kept by reduced back ends (reduction.n_modes when the scenario has a [reduction] table)"),
+    "reduction": (str, "reduction method of reduced back ends: modes, static-correction, craig-bampton or cms"),
+    "cutoff_hz": (float, "reduction.cutoff_hz: modes kept up to this frequency [Hz] (per substructure for cms)"),
     "dt": (float, "time step [s]"),
     "free_vibration": (float, "free vibration after the last axle leaves [s]"),
     "integrator": (str, "newmark or wilson"),
     "zeta": (float, "structural damping ratio [-]"),
 }
 
-_CHOICES = {"backend": BACKENDS, "integrator": ("newmark", "wilson")}
+_CHOICES = {"backend": BACKENDS, "integrator": ("newmark", "wilson"), "reduction": METHODS}
 _CRACK_KEYS = ("crack_point", "crack_deck_x", "crack_member", "crack_position", "crack_depth")
 #: Parameters that only change a moving-force train: cases differing in them share one
 #: single-force run under superposition.
@@ -74,9 +77,32 @@ def apply_params(base: Scenario, params: Mapping[str, Any]) -> Scenario:
             raise ValueError(f"sweep parameter zeta = {params['zeta']!r} needs a [damping] table in the scenario")
         damping = replace(damping, zeta=float(params["zeta"]))
     run = {k: params[k] for k in ("speed", "dt", "n_modes", "free_vibration", "integrator") if k in params}
+    if any(k in params for k in ("reduction", "cutoff_hz")) or (base.reduction is not None and "n_modes" in params):
+        run["reduction"] = _reduction(base.reduction, params)
+        run["n_modes"] = None
     label = ",".join(f"{k}={params[k]}" for k in params)
     return replace(base, structure=structure, train=train, damping=damping,
                    name=f"{base.name}[{label}]" if label else base.name, **run)
+
+
+def _reduction(base: Reduction | None, params: Mapping[str, Any]) -> Reduction:
+    """The case's `Reduction`: the scenario's (or the default) with the swept method and size.
+
+    A swept method keeps the base's size and tolerance; fields of another method (a cms table's
+    interfaces, static-correction's n_static, craig-bampton's boundary_nodes) are dropped.
+    """
+    red = base if base is not None else Reduction()
+    method = params.get("reduction", red.method)
+    kw: dict[str, Any] = {"method": method, "tolerance": red.tolerance, "n_modes": red.n_modes,
+                          "cutoff_hz": red.cutoff_hz}
+    own = {"static-correction": "n_static", "craig-bampton": "boundary_nodes", "cms": "interfaces"}
+    if method in own:
+        kw[own[method]] = getattr(red, own[method])
+    if "n_modes" in params:
+        kw.update(n_modes=int(params["n_modes"]), cutoff_hz=None)
+    if "cutoff_hz" in params:
+        kw.update(cutoff_hz=float(params["cutoff_hz"]), n_modes=None)
+    return Reduction(**kw)
 
 
 def _resize(structure: Structure, bays: int | None, storeys: int | None) -> Structure:

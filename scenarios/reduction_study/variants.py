@@ -39,11 +39,6 @@ class PreparedCase:
 #: sweeps reach 2.5·f_EN so that the error curves go past the rule's κ·f_EN (`KAPPA`).
 SWEEP_SPAN = 2.5
 
-#: The static vectors of the rule may reach this multiple of its band's cut-off at most:
-#: on the 1 m steel frames they would otherwise reach 3 kHz and the time step 30 µs.
-#: Beyond it the rule is capped (and the report says so).
-STATIC_SPAN = 4.0
-
 
 def prepare(case: StudyCase, *, quick: bool = False) -> PreparedCase:
     """Model, resonant speed, time step and the rule's selections of ``case``.
@@ -51,7 +46,9 @@ def prepare(case: StudyCase, *, quick: bool = False) -> PreparedCase:
     The speed is V = f_dom·L_f (k = 1 of V = f·L_f/k), f_dom the mode carrying most of the
     static deck deflection under the train: the loads then repeat at that mode's period. The
     time step is the smaller of one deck element per step and 1/(10·f_top), f_top covering
-    the sweeps (2.5·f_EN) and both rules' models, so every variant runs at the reference's dt.
+    the sweeps (2.5·f_EN) and the band of both rules' start (their static vectors answer
+    quasi-statically and need no step of their own), so every variant runs at the reference's dt;
+    the rules' selections then grow within what that step resolves.
     """
     structure = structure_by_name(case.structure)
     n_free = StructureModel.build(structure, None, n_modes=2).system.dofs.n_free
@@ -61,16 +58,16 @@ def prepare(case: StudyCase, *, quick: bool = False) -> PreparedCase:
     points = deck_points(model.deck.length, model.min_deck_element())
     # A first scenario (speed 1 m/s) only to find the band and so the dominant deck mode.
     probe = Scenario(structure, train, speed=1.0, dt=1e-3, damping=damping, outputs=points, name=case.key)
-    band = select(model, probe, max_frequency_hz=np.inf).band
+    band = select(model, probe, max_frequency_hz=np.inf, estimate=False).band
     speed = band.dominant_hz * case.resonance_length
     # Free vibration: a few periods of the dominant mode (peaks of a resonant passage come
     # while the train is on the deck or just after), at most 0.5 s.
     free = min(0.3, 3.0 / band.dominant_hz) if quick else min(0.5, 5.0 / band.dominant_hz)
     sc = replace(probe, speed=speed, dt=model.min_deck_element() / speed, free_vibration=free)
-    sel = {m: select(model, sc, method=m, max_frequency_hz=np.inf) for m in ("modal", "static-correction")}
+    sel = {m: select(model, sc, method=m, max_frequency_hz=np.inf, estimate=False)
+           for m in ("modal", "static-correction")}
     band = sel["modal"].band
-    f_top = max(SWEEP_SPAN * band.filter_hz, sel["modal"].max_frequency_hz,
-                min(sel["static-correction"].max_frequency_hz, STATIC_SPAN * band.cutoff_hz))
+    f_top = max(SWEEP_SPAN * band.filter_hz, sel["modal"].step_frequency_hz, sel["static-correction"].step_frequency_hz)
     dt = min(model.min_deck_element() / speed, 1.0 / (STEPS_PER_PERIOD * f_top))
     sc = replace(sc, dt=dt)
     sel = {m: select(model, sc, method=m, on_time_step_limit="cap") for m in ("modal", "static-correction")}

@@ -15,7 +15,7 @@ from fe_frame import (
     structure_by_name,
     vehicle_by_name,
 )
-from fe_frame.reduction.error import passage_metrics, relative_errors
+from fe_frame.reduction.error import passage_metrics, peak_errors, relative_errors
 from fe_frame.reduction.mode_selection import BAND_FACTOR, DEFAULT_METHOD, STEPS_PER_PERIOD, select
 from fe_frame.reduction.static_vectors import StaticLoadCases, static_correction
 from scenarios.reduction_study.study import CASES, QUICK_KEYS, case_by_key, prepare
@@ -87,7 +87,11 @@ def test_select_refuses_or_caps_a_coarse_time_step(viaduct):
         select(model, coarse)
     s = select(model, coarse, on_time_step_limit="cap")
     assert s.limited_by_time_step
-    assert s.max_frequency_hz <= 1 / (STEPS_PER_PERIOD * coarse.dt)
+    # The normal modes stay within what the step resolves; the static vectors above are static shapes
+    # the step need not resolve (ReducedModel.dynamic_hz).
+    assert s.step_frequency_hz <= 1 / (STEPS_PER_PERIOD * coarse.dt) < s.max_frequency_hz
+    assert s.max_time_step >= coarse.dt
+    assert np.all(s.reduced_model.omega[: s.mode_numbers.size] / (2 * np.pi) <= 1 / (STEPS_PER_PERIOD * coarse.dt))
     with pytest.raises(ValueError, match="method"):
         select(model, sc, method="guess")
     with pytest.raises(ValueError, match="tolerance"):
@@ -106,14 +110,15 @@ def test_other_methods_meet_the_static_tolerance(viaduct, method):
 # --- against the full-FE reference ------------------------------------------------------
 
 
-def _errors(key: str, method: str) -> tuple[dict, object]:
+def _errors(key: str, method: str) -> tuple[dict, object, dict]:
     p = prepare(case_by_key(key), quick=True)
     s = p.selections[method]
     f_en = s.band.filter_hz
-    ref = passage_metrics(run_reference(p.scenario, model=p.model), p.static_loads, filter_hz=f_en)
-    red = passage_metrics(run_reference(p.scenario, model=p.model, reduced=s.reduced_model), p.static_loads,
-                          filter_hz=f_en)
-    return relative_errors(red, ref), s
+    full = run_reference(p.scenario, model=p.model)
+    reduced = run_reference(p.scenario, model=p.model, reduced=s.reduced_model)
+    ref = passage_metrics(full, p.static_loads, filter_hz=f_en)
+    red = passage_metrics(reduced, p.static_loads, filter_hz=f_en)
+    return relative_errors(red, ref), s, peak_errors(reduced, full, p.static_loads, filter_hz=f_en)
 
 
 def _assert_within_target(errors: dict, s, key: str) -> None:  # noqa: ANN001
@@ -126,13 +131,19 @@ def _assert_within_target(errors: dict, s, key: str) -> None:  # noqa: ANN001
 def test_default_rule_meets_half_a_percent_on_representative_cases(key):
     # Moving forces on the 2-storey frame (undamped), oscillators on the cracked 1-bay frame
     # (undamped), 10-DOF coaches on the 1-bay viaduct (Rayleigh 2 %).
-    errors, s = _errors(key, DEFAULT_METHOD)
+    errors, s, measured = _errors(key, DEFAULT_METHOD)
     _assert_within_target(errors, s, key)
-    assert s.estimated_error <= TARGET
+    # Each quantity's estimate bounds its measured error (the peak changes at any output point).
+    for q, e in s.estimates.items():
+        assert np.isnan(measured[q]) or e.relative >= measured[q], (key, q, e.relative, measured[q])
+    # The rule's own estimate is within the target, or the study's step kept it from growing further (and
+    # the selection says so): cracked1bay_oscillators estimates 0.79 % on its deck acceleration with the
+    # modes its step of 0.55 ms resolves (up to 182 Hz), where 0.5 % is met.
+    assert s.estimated_error <= TARGET or s.limited_by_time_step
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("key", [c.key for c in CASES])
 def test_default_rule_meets_half_a_percent_on_every_case(key):
-    errors, s = _errors(key, DEFAULT_METHOD)
+    errors, s, _ = _errors(key, DEFAULT_METHOD)
     _assert_within_target(errors, s, key)
