@@ -154,7 +154,8 @@ def select(
                           tolerance, cases)
     if not met and refined.step_frequency_hz <= f_dt * (1 + 1e-9) and f_grow < np.inf:
         # The step limited the growth: say what it costs, and what a free growth would need.
-        refined = _wanting(refined, max(refined.wanted_frequency_hz or 0.0, _next_frequency(modes.frequencies_hz, f_dt)))
+        wanted = max(refined.wanted_frequency_hz or 0.0, _next_frequency(modes.frequencies_hz, f_dt))
+        refined = _wanting(refined, wanted)
     elif refined.step_frequency_hz > f_dt * (1 + 1e-9):
         if on_time_step_limit == "raise":
             raise ValueError(time_step_message(scenario, f_dt, method, refined))
