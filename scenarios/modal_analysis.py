@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass
 from typing import Literal
 
 from fe_frame.fem.assembly import Assembled, assemble
 from fe_frame.fem.mesh import Mesh, mesh_structure
-from fe_frame.fem.modal import Modes, Participation, participation, solve_modes
+from fe_frame.fem.modal import KIND_RULE, Modes, Participation, participation, solve_modes
 from fe_frame.structure.frames import Structure
 
 
@@ -37,16 +38,17 @@ class ModalAnalysis:
     participation: Participation
 
     def table(self) -> str:
-        """A fixed-width text table: mode, f [Hz], ω [rad/s], the three shares and the dominant kind."""
+        """A fixed-width text table: mode, f [Hz], ω [rad/s], the three shares and the dominant kind, with the
+        kind's rule below it (`fe_frame.fem.modal.KIND_RULE`)."""
         p = self.participation
         head = f"{'mode':>4}  {'f [Hz]':>11}  {'omega [rad/s]':>13}  {'deck-vert':>9}  {'horiz':>6}  {'vert':>6}"
         lines = [head + "  dominant"]
-        for k, kind in enumerate(p.dominant()):
+        for k, kind in enumerate(p.kind_labels()):
             lines.append(
                 f"{k + 1:>4}  {self.modes.frequencies_hz[k]:>11.5f}  {self.modes.omega[k]:>13.5f}  "
                 f"{p.deck_vertical[k]:>9.3f}  {p.horizontal[k]:>6.3f}  {p.vertical[k]:>6.3f}  {kind}"
             )
-        return "\n".join(lines)
+        return "\n".join(lines + ["", textwrap.fill(KIND_RULE, 100)])
 
     def record(self) -> dict:
         """A JSON-ready summary: sizes and, per mode, frequency, shares and dominant kind."""
@@ -66,8 +68,9 @@ class ModalAnalysis:
                     "vertical": float(p.vertical[k]),
                     "dominant": kind,
                 }
-                for k, kind in enumerate(p.dominant())
+                for k, kind in enumerate(p.kind_labels())
             ],
+            "dominant_rule": KIND_RULE,
         }
 
 

@@ -120,6 +120,17 @@ def lowest_eigenpairs(
     return lam, phi
 
 
+#: The kinds of mode, in the order of `Participation.parts`.
+KINDS = ("deck", "sway", "vertical")
+#: A second share at least this fraction of the largest makes a mode mixed (`Participation.kind_labels`).
+MIXED_SHARE = 0.9
+#: The rule of the "dominant" column of a mode table, in words.
+KIND_RULE = ("dominant: the largest of three shares of the mode's kinetic energy: deck (deck-vert, the deck's "
+             "vertical motion), sway (horiz, all horizontal motion) and vertical (vert - deck-vert, vertical motion "
+             f"off the deck); a second share at least {MIXED_SHARE:g} of the largest is named after it (sway/deck: "
+             "a mixed mode)")
+
+
 @dataclass(frozen=True)
 class Participation:
     """Per-mode split of translational kinetic energy, with element masses lumped to nodes.
@@ -138,11 +149,26 @@ class Participation:
     horizontal: np.ndarray
     vertical: np.ndarray
 
+    def parts(self) -> np.ndarray:
+        """The three disjoint shares of each mode's energy, shape (n_modes, 3): deck (vertical motion of the
+        deck), sway (horizontal motion of the whole structure), vertical (vertical motion off the deck:
+        columns and lower beams); each row sums to 1."""
+        return np.column_stack([self.deck_vertical, self.horizontal, self.vertical - self.deck_vertical])
+
     def dominant(self) -> list[str]:
-        """Per mode: "deck" if the deck's vertical motion is the largest part, else "sway" or "vertical"."""
+        """Per mode, the kind of the largest of its three `parts` ("deck", "sway" or "vertical"; ties go in
+        that order)."""
+        return [KINDS[int(np.argmax(row))] for row in self.parts()]
+
+    def kind_labels(self) -> list[str]:
+        """Per mode, `dominant`, followed by "/" and the second kind when that share is at least
+        `MIXED_SHARE` of the largest (a mixed mode: "sway/deck")."""
         out = []
-        for d, hz, v in zip(self.deck_vertical, self.horizontal, self.vertical):
-            out.append("deck" if d >= max(hz, v - d) else ("sway" if hz >= v - d else "vertical"))
+        for row in self.parts():
+            order = np.argsort(-row, kind="stable")
+            first, second = int(order[0]), int(order[1])
+            mixed = row[second] >= MIXED_SHARE * row[first]
+            out.append(KINDS[first] + (f"/{KINDS[second]}" if mixed else ""))
         return out
 
 

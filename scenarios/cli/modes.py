@@ -1,9 +1,10 @@
 """vsi modes: natural frequencies, participation and mode-shape plots of one structure.
 
-The structure is a TOML description (see scenarios/files/structure_file.py and the README), or a
-thesis structure by --name (list them with --list). Without either, the 3-bay viaduct
-frame of Table 4.3 is analysed. Prints per mode the frequency, the shares of the kinetic
-energy in deck-vertical, horizontal and vertical motion, and the dominant kind; draws the
+The structure is a TOML description (see scenarios/files/structure_file.py and the README), the
+``[structure]`` table of a scenario or sweep file, or a thesis structure by --name (list them with
+--list). Without either, the 3-bay viaduct frame of Table 4.3 is analysed. Prints per mode the
+frequency, the shares of the kinetic energy in deck-vertical, horizontal and vertical motion, and
+the dominant kind (its rule printed under the table: `fe_frame.fem.modal.KIND_RULE`); draws the
 mode shapes (PNG) and, with --json, writes the same as JSON. The structure's cracks are echoed
 (member, position, a/h, and the element and thesis point they fall in); --numbering draws the
 member indices and point numbers that cracks and outputs refer to.
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +23,8 @@ from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.structure_library import DEFAULT_NAME, NAMES, describe, structure_by_name
 from fe_frame.io_safety import write_text
 from scenarios.cli.output import claim, out_arg
-from scenarios.files.structure_file import StructureDescription, load_structure
+from scenarios.files.structure_file import StructureDescription, structure_from_mapping
+from scenarios.files.values import parse_toml, read_text
 from scenarios.modal_analysis import analyse
 from scenarios.plotting.mode_shapes import plot_modes
 
@@ -34,7 +37,8 @@ DEFAULT_OUT = "out/modes"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``vsi modes``."""
     which = parser.add_mutually_exclusive_group()
-    which.add_argument("structure", nargs="?", metavar="STRUCTURE.toml", help="structure description file")
+    which.add_argument("structure", nargs="?", metavar="STRUCTURE.toml",
+                       help="structure description file, or a scenario or sweep file (its [structure])")
     which.add_argument("--name", help=f"a thesis structure by name (default {DEFAULT_NAME})")
     which.add_argument("--list", action="store_true", help="list the thesis structures and exit")
     parser.add_argument("--n-modes", type=int, default=DEFAULT_N_MODES, metavar="N",
@@ -53,9 +57,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _resolve(args: argparse.Namespace) -> StructureDescription:
     if args.structure:
-        return load_structure(args.structure)
+        return structure_of_file(args.structure)
     name = args.name or DEFAULT_NAME
     return StructureDescription(name, structure_by_name(name))
+
+
+def structure_of_file(path: str) -> StructureDescription:
+    """The structure of a structure file, or of a scenario or sweep file (its ``[structure]`` table)."""
+    p = Path(path)
+    data = parse_toml(read_text(p), str(p))
+    if isinstance(data.get("structure"), Mapping):  # a scenario (or sweep) file: its structure
+        return structure_from_mapping(data["structure"], source=f"{p} [structure]", label=p.stem)
+    return structure_from_mapping(data, source=str(p), label=p.stem)
 
 
 def crack_records(structure, mesh) -> list[dict]:  # noqa: ANN001
