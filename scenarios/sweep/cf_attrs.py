@@ -30,7 +30,8 @@ FIXED: dict[str, tuple[str | None, str]] = {
     "wall_time_s": ("s", "wall time of the case"),
     "fft.frequency_hz": ("Hz", "dominant free-vibration frequency of the FFT point"),
     "fft.amplitude": ("m", "free-vibration amplitude at the dominant frequency"),
-    "fft.mode": ("1", "mode the dominant free-vibration frequency matches"),
+    "fft.mode": ("1", "mode the dominant free-vibration frequency matches (numbered as followed across the sweep)"),
+    "modes.order": (None, "frequency rank in this case of each mode followed across the sweep"),
     "fft.mode_frequency_hz": ("Hz", "natural frequency of that mode"),
     "spectrum": ("m", "free-vibration amplitude spectrum of the FFT point"),
     "frequency": ("Hz", "frequency of the free-vibration spectrum"),
@@ -66,7 +67,8 @@ def cf_attrs(name: str) -> dict[str, str]:
         return {"long_name": long_name} | ({"units": units} if units else {})
     m = re.fullmatch(r"f(\d+)_hz", name)
     if m:
-        return {"units": "Hz", "long_name": f"natural frequency of mode {m.group(1)}"}
+        return {"units": "Hz", "long_name": f"natural frequency of mode {m.group(1)} (mode {m.group(1)} of the first "
+                                            "case, followed across the sweep by its shape)"}
     for suffix, units, template in SUFFIXES:
         if name.endswith(suffix):
             return {"long_name": template.format(name[: -len(suffix)])} | ({"units": units} if units else {})

@@ -43,6 +43,7 @@ from fe_frame.io_safety import read_regular, write_bytes, write_file
 from scenarios.files.sweep_file import SweepFile
 from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.cf_attrs import cf_attrs
+from scenarios.sweep.mode_tracking import track_modes
 from scenarios.sweep.post import compare_speeds
 from scenarios.sweep.store import OK, read_case, software_version
 
@@ -111,6 +112,7 @@ def write_table(sweep: SweepFile, out: str | Path) -> dict[str, Any]:
     """Write ``sweep.csv``, ``sweep.nc`` and the speed summaries; returns their paths and counts."""
     out = Path(out)
     cols, spectra = collect(sweep, out)
+    cols = track_modes(sweep, cols)  # f<k>_hz: one physical mode along every axis
     status = cols["status"]
     paths: dict[str, Any] = {"n_ok": int(np.sum(status == OK)), "n_failed": int(np.sum(status == "error")),
                              "n_missing": int(np.sum(status == "missing"))}
