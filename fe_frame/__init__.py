@@ -43,8 +43,11 @@ from fe_frame.post.passage_measures import (
     impact_factor,
     max_static_response,
 )
+from fe_frame.reduction.choose import reduce_structure
+from fe_frame.reduction.error import peak_errors
 from fe_frame.reduction.mode_selection import ModeSelection
 from fe_frame.reduction.mode_selection import select as select_reduced_model
+from fe_frame.reduction_choice import Reduction
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario
@@ -67,12 +70,14 @@ __all__ = [
     "__version__",
     "HSLM_A", "STRUCTURE_NAMES", "VEHICLE_NAMES",
     "BogieCoach", "Cantilever", "CheckResult", "CheckSettings", "Crack", "DippedJoint", "Modal", "ModeSelection",
-    "Modes", "MovingForce", "OutputPoint", "PlaneFrame", "Ramp", "Rayleigh", "ReducedModel", "Result", "RunMetadata",
+    "Modes", "MovingForce", "OutputPoint", "PlaneFrame", "Ramp", "Rayleigh", "ReducedModel", "Reduction", "Result",
+    "RunMetadata",
     "Scenario", "Section", "SimplySupportedBeam", "SimulationError", "Sinusoid", "SprungMass", "Step", "Structure",
     "StructureModel", "Train", "TwoAxleCar", "UnsupportedScenarioError",
     "acceleration_cutoff_hz", "cancellation_speeds", "comfort_level", "crack_at_point", "craig_bampton",
     "critical_speeds", "dynamic_magnification_factor", "free_vibration_spectrum", "hslm_trains", "impact_factor",
     "load_train", "lowpass", "max_static_response", "mesh_structure", "modal_reduction", "participation",
-    "random_profile", "real_trains", "run_check", "run_reference", "select_reduced_model", "solve_modes",
+    "peak_errors", "random_profile", "real_trains", "reduce_structure", "run_check", "run_reference",
+    "select_reduced_model", "solve_modes",
     "spectrum_by_name", "structure_by_name", "train_by_names", "vehicle_by_name",
 ]

@@ -88,6 +88,8 @@ class ModeSelectionInfo:
         Highest frequency the rule wanted before the time step capped it [Hz] (None: not capped).
     max_time_step_s : float or None
         Largest dt the kept structure admits, 1/(10 · ``max_frequency_hz``) [s].
+    alternatives : dict of str -> float
+        Other methods the rule tried and set aside, with their worst estimated error [-].
     """
 
     rule: str
@@ -101,6 +103,7 @@ class ModeSelectionInfo:
     max_frequency_hz: float | None = None
     wanted_frequency_hz: float | None = None
     max_time_step_s: float | None = None
+    alternatives: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         # summary.json has no NaN: a quantity the passage lacks is written null and read back as NaN.
@@ -115,6 +118,9 @@ class ModeSelectionInfo:
             if attr in ("estimates", "likely"):
                 if value:
                     out[key] = {q: None if math.isnan(v) else v for q, v in value.items()}
+            elif attr == "alternatives":
+                if value:
+                    out[key] = dict(value)
             elif attr != "rule" and value is not None:
                 out[key] = value
         return out
@@ -158,7 +164,7 @@ _MODE_KEYS = {"mode_selection_rule": "rule", "mode_selection_estimated_error": "
               "mode_selection_tolerance": "tolerance",
               "mode_selection_n_coordinates": "n_coordinates", "mode_selection_max_frequency_hz": "max_frequency_hz",
               "mode_selection_wanted_frequency_hz": "wanted_frequency_hz",
-              "mode_selection_max_time_step_s": "max_time_step_s"}
+              "mode_selection_max_time_step_s": "max_time_step_s", "mode_selection_alternatives": "alternatives"}
 
 
 @dataclass(frozen=True)

@@ -75,10 +75,11 @@ def _default(model: StructureModel, scenario: Scenario, select) -> ModeSelection
         return modal
     static = select(model, scenario, method="static-correction", on_time_step_limit="cap")
     if not (static.within_tolerance or static.estimated_error < modal.estimated_error):
-        return modal
-    why = (f"switched from normal modes (estimated {100 * modal.estimated_error:.2g} % within what "
-           f"dt = {scenario.dt:g} s resolves) to static-correction: ")
-    return dataclasses.replace(static, rule=why + static.rule, wanted_frequency_hz=modal.wanted_frequency_hz)
+        return dataclasses.replace(modal, alternatives={"static-correction": float(static.estimated_error)})
+    why = (f"normal modes estimated at {100 * modal.estimated_error:.2g} % within what dt = {scenario.dt:g} s "
+           "resolves, so switched to ")
+    return dataclasses.replace(static, rule=why + static.rule, wanted_frequency_hz=modal.wanted_frequency_hz,
+                               alternatives={"modal": float(modal.estimated_error)})
 
 
 def _context(model: StructureModel, scenario: Scenario) -> tuple[StaticLoadCases, Band, TruncationEstimator]:

@@ -127,6 +127,8 @@ class ModeSelection:
         The substructures of a "cms" selection (the Exudyn back end builds one body per substructure).
     wanted_frequency_hz : float or None
         What the rule wanted to resolve before the time step capped it [Hz] (None: not capped).
+    alternatives : dict of str -> float
+        Methods the rule tried and set aside, with their worst estimated error [-].
     """
 
     reduced_model: ReducedModel
@@ -144,6 +146,7 @@ class ModeSelection:
     tolerance: float = 0.005
     component_modes: ComponentModes | None = None
     wanted_frequency_hz: float | None = None
+    alternatives: dict[str, float] = field(default_factory=dict)
 
     @property
     def max_frequency_hz(self) -> float:
@@ -176,5 +179,5 @@ class ModeSelection:
             estimates=self.relative_estimates(), likely={q: e.likely_relative for q, e in self.estimates.items()},
             tolerance=float(self.tolerance), n_coordinates=int(self.n_modes),
             max_frequency_hz=float(self.step_frequency_hz), wanted_frequency_hz=self.wanted_frequency_hz,
-            max_time_step_s=float(self.max_time_step))
+            max_time_step_s=float(self.max_time_step), alternatives=dict(self.alternatives))
 

@@ -81,12 +81,15 @@ def reduction_note(sel: ModeSelectionInfo, dt: float, *, backend: str = "exudyn"
     why = (f"below the {wanted:.4g} Hz the automatic rule wanted (dt <= {_ms(1.0 / (STEPS_PER_PERIOD * wanted))})"
            if wanted else "where the rule could not bring every estimate within the tolerance")
     fix = (f"use dt <= {_ms(1.0 / (STEPS_PER_PERIOD * wanted))}" if wanted else "use a smaller dt")
-    if method == "modal":
+    if method == "modal" and "static-correction" not in sel.alternatives:
         fix += ' or [reduction] method = "static-correction" (its static vectors need no smaller step)'
+    tried = "".join(f" ({m} was estimated at {100 * e:.2g} %)" for m, e in sel.alternatives.items())
     compare = "" if in_compare else ", and `vsi compare` runs both back ends side by side"
+    within = sel.estimated_error is not None and sel.tolerance is not None and sel.estimated_error <= sel.tolerance
+    end = "; within the tolerance" if within else f"{tried}; for the tolerance {fix}{compare}"
     return (f"note: dt = {_ms(dt)} resolves modes up to {cap:.3g} Hz ({STEPS_PER_PERIOD} steps per period), {why}, "
             f"so the {backend} back end {'keeps' if before else 'kept'} {method} with {n} up to "
-            f"{sel.max_frequency_hz or cap:.4g} Hz, estimated errors: {est}{tol}; for the tolerance {fix}{compare}.")
+            f"{sel.max_frequency_hz or cap:.4g} Hz, estimated errors: {est}{tol}{end}.")
 
 
 def mode_cap_note(metadata: RunMetadata, *, in_compare: bool = False) -> str | None:

@@ -27,13 +27,17 @@ from fe_frame.vehicles.train import Train
 
 BEAM = structure_by_name("lou_beam")  # L = 32 m
 MID = (OutputPoint("mid", deck_x=16.0),)
-#: summary.json's "metadata" keys of an Exudyn run with the modes chosen by the rule, as before the metadata
-#: was typed (none are added).
+#: summary.json's "metadata" keys of an Exudyn run with the modes chosen by the rule: those before the metadata
+#: was typed, and the reduction's per-quantity estimates, the step it needs and what the rule tried
+#: (`fe_frame.run_metadata.ModeSelectionInfo`; at dt = 2 ms the band is capped: "wanted").
 KEYS = {"backend", "integrator", "spectral_radius", "scenario", "dt_s", "speed_m_s", "n_structure_dofs",
         "n_vehicle_dofs", "n_wheels", "n_steps", "newton_iterations", "solver_time_s", "exudyn_timers_s", "contact",
         "constraint", "n_reseats", "python_s", "contact_model", "n_bodies", "n_unknowns", "wall_time_s",
         "solve_wall_s", "solve_cpu_s", "mode_selection_rule", "mode_selection_estimated_error",
-        "mode_selection_limited_by_time_step", "plausibility"}
+        "mode_selection_limited_by_time_step", "mode_selection_method", "mode_selection_estimates",
+        "mode_selection_likely_errors", "mode_selection_tolerance", "mode_selection_n_coordinates",
+        "mode_selection_max_frequency_hz", "mode_selection_wanted_frequency_hz", "mode_selection_max_time_step_s",
+        "mode_selection_alternatives", "plausibility"}
 
 
 @pytest.fixture(scope="module")

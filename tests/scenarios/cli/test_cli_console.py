@@ -72,15 +72,25 @@ def test_vsi_run_on_exudyn_prints_the_mode_cap_and_compare_shows_what_it_costs(
     f = _file(tmp_path)
     assert main(["run", str(f), "--backend", "exudyn", "--out", str(tmp_path / "x"), "--no-plots"]) == 0
     out = " ".join(capsys.readouterr().out.split())
-    assert "kept only the modes up to 1/(10·dt) = 10 Hz (dt = 0.01 s)" in out
-    assert "its rule wanted modes up to 58.2 Hz" in out  # 1.94 f_EN, f_EN = 30 Hz
+    # One sentence, said before the run, with this run's numbers: the step's limit, what the rule wanted
+    # (1.94 f_EN, f_EN = 30 Hz) and the step that gives it, what was kept and its estimated errors.
+    note = out[out.index("note: "):out.index("capped:")].strip()
+    assert "dt = 10 ms resolves modes up to 10 Hz" in note and "the 58.2 Hz the automatic rule wanted" in note
+    assert "use dt <= 1.72 ms" in note and "`vsi compare`" in note and note.count(". ") == 0
     summary = json.loads((tmp_path / "x" / "summary.json").read_text())
-    assert summary["metadata"]["mode_selection_limited_by_time_step"] is True
+    meta = summary["metadata"]
+    assert meta["mode_selection_limited_by_time_step"] is True
+    assert f"deck deflection {100 * meta['mode_selection_estimates']['deck_deflection']:.2g} %" in note
+    # The deflection is estimated at a few per cent (measured below 0.3 %), the filtered deck acceleration at
+    # tens: no single "estimated error 100 %" for a run whose deflections are right.
+    assert meta["mode_selection_estimates"]["deck_deflection"] < 0.05 < meta["mode_selection_estimates"][
+        "deck_acceleration"]
 
     js = tmp_path / "cmp.json"
     assert main(["compare", str(f), "--json", str(js)]) == 0
     out = capsys.readouterr().out
-    assert "V = 50 m/s (180 km/h)" in out and "f_EN = 30 Hz" in out and "kept only the modes" in out
+    assert "V = 50 m/s (180 km/h)" in out and "f_EN = 30 Hz" in out and "resolves modes up to 10 Hz" in out
+    assert "vsi compare" not in out  # not told to run what it is running
     rows = {r["quantity"]: r for r in json.loads(js.read_text())["rows"]}
     defl, acc = rows["bay1_mid max |deflection|"], rows["bay1_mid max |acceleration| ≤ 30 Hz"]
     # The cap at 10 Hz costs the deflection little and the filtered deck acceleration much.
@@ -115,8 +125,15 @@ def test_mode_cap_note_only_when_capped() -> None:
 
     assert mode_cap_note(meta(0.01, None)) is None
     assert mode_cap_note(meta(0.01, ModeSelectionInfo("rule", 0.01, False))) is None
-    note = mode_cap_note(meta(0.002, ModeSelectionInfo("rule", 0.2, True)))
-    assert "= 50 Hz (dt = 0.002 s)" in note and "estimated error 20%" in note
+    capped = ModeSelectionInfo("rule", 0.2, True, method="modal", estimates={"deck_deflection": 0.01,
+                               "deck_acceleration": 0.2, "contact_force": float("nan")}, tolerance=0.005,
+                               n_coordinates=5, max_frequency_hz=48.0, wanted_frequency_hz=80.0)
+    note = mode_cap_note(meta(0.002, capped))
+    assert note.startswith("note: dt = 2 ms resolves modes up to 50 Hz (10 steps per period)")
+    assert "80 Hz the automatic rule wanted (dt <= 1.25 ms)" in note and "with 5 coordinates up to 48 Hz" in note
+    assert "deck deflection 1 %, deck acceleration ≤ f_EN 20 % (tolerance 0.5 %)" in note
+    assert "contact force" not in note  # NaN: the passage has no such quantity
+    assert "`vsi compare`" in note and "`vsi compare`" not in mode_cap_note(meta(0.002, capped), in_compare=True)
 
 
 def test_vsi_run_list_prints_whole_descriptions(capsys: pytest.CaptureFixture) -> None:
