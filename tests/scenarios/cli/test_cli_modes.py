@@ -119,3 +119,29 @@ def test_frequency_tables_command_line_with_plots(tmp_path, capsys):
     pngs = sorted(p.name for p in out.glob("*.png"))
     assert "cracked_cantilever.png" in pngs and "section_5_1_cracked_frame_3_bay.png" in pngs
     assert len(pngs) == 17  # one per structure (the L1 = 1 m frame serves two tables)
+
+
+def test_modes_of_a_scenario_file_are_those_of_its_structure(tmp_path, capsys):
+    # The README's first example command: `vsi modes my_frame.toml --numbering` on a scenario file.
+    from scenarios.data import EXAMPLES_DIR
+    from scenarios.files.scenario_file import load_scenario
+    from scenarios.modal_analysis import analyse
+
+    example = EXAMPLES_DIR / "my_frame.toml"
+    out_json = tmp_path / "my_frame.json"
+    assert main(["modes", str(example), "--no-plots", "--json", str(out_json)]) == 0
+    text = capsys.readouterr().out
+    assert "my_frame: from" in text and "crack: member 1 at 12.5 m" in text
+    data = json.loads(out_json.read_text(encoding="utf-8"))
+    expected = analyse(load_scenario(example).structure, 8).modes.frequencies_hz
+    assert [m["frequency_hz"] for m in data["modes"]] == pytest.approx(list(expected), rel=1e-12)
+
+
+def test_the_dominant_kind_says_its_rule_and_names_mixed_modes(capsys):
+    # Mode 3 of the thesis's cracked 2-storey frame (§5.2): deck 0.44 of its kinetic energy, sway 0.463,
+    # vertical off the deck 0.097: the largest is sway, the deck within 0.9 of it, so "sway/deck".
+    assert main(["modes", "--name", "section_5_2_cracked_storey_frame_2_storey", "--no-plots"]) == 0
+    text = capsys.readouterr().out
+    row = next(line for line in text.splitlines() if line.strip().startswith("3 "))
+    assert row.split()[-1] == "sway/deck"
+    assert "dominant: the largest of three shares of the mode's kinetic energy" in " ".join(text.split())
