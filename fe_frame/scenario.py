@@ -12,6 +12,7 @@ from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
 from fe_frame.ranges import choice, integer, number, physical
+from fe_frame.reduction_choice import Reduction
 from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint
 from fe_frame.track.contact_law import ContactLaw, check_contact_law
@@ -60,7 +61,8 @@ class Scenario:
     integrator : {"newmark", "wilson"}
         Direct integrator of the reference back end.
     n_modes : int or None
-        Normal modes kept by reduced back ends (Exudyn); None lets the back end choose.
+        Normal modes kept by reduced back ends (Exudyn, the moving-load fast path): the same as
+        ``reduction = Reduction("modes", n_modes=n)``; None lets ``reduction`` (or the back end) choose.
     max_frequency_hz : float or None
         Highest structural frequency the run must resolve; dt must give ≥ 10 steps per period.
     name : str
@@ -75,6 +77,9 @@ class Scenario:
         that name thins what they record, and so the peaks.)
     train_model : {"multibody", "one-matrix"}
         How the Exudyn back end builds the train (`TRAIN_MODELS`); the reference assembles its matrices.
+    reduction : Reduction or None
+        The reduced structure of reduced back ends (`fe_frame.reduction_choice`); None: normal modes
+        of the automatic rule (or ``n_modes``).
     """
 
     structure: Structure
@@ -94,6 +99,7 @@ class Scenario:
     contact: ContactLaw = Constraint()
     record_every: int = 1
     train_model: str = TRAIN_MODELS[0]
+    reduction: Reduction | None = None
 
     def __post_init__(self) -> None:
         integer("Scenario.record_every", self.record_every)
@@ -107,6 +113,12 @@ class Scenario:
             positive("Scenario.t_end", self.t_end)
         if self.n_modes is not None:
             integer("Scenario.n_modes", self.n_modes)
+        if self.reduction is not None:
+            if not isinstance(self.reduction, Reduction):
+                raise ValueError(f"Scenario.reduction must be a Reduction or None, got {self.reduction!r}")
+            if self.n_modes is not None:
+                raise ValueError(f"give Scenario.n_modes = {self.n_modes} or Scenario.reduction, not both "
+                                 "(reduction.n_modes holds the mode count)")
         if not isinstance(self.integrator, str) or self.integrator not in ("newmark", "wilson"):
             raise ValueError(f"Scenario.integrator must be 'newmark' or 'wilson', got {self.integrator!r}")
         if self.damping is not None and not isinstance(self.damping, Rayleigh | Modal):

@@ -4,15 +4,16 @@
 spring: `is_moving_force_train`) on normal modes with the exact modal recursion
 (`fe_frame.solver.moving_load`) and returns the `fe_frame.results.Result` of the reference
 back end's conventions: t = 0 when the first axle is at ``scenario.entry``, samples
-t_k = k·dt up to the run's end (`fe_frame.solver.time_grid`), upward positive, histories at
+t_k = k·dt up to the run's end (`fe_frame.time_grid`), upward positive, histories at
 the scenario's output points, each force's position and its constant contact force.
 
 `sweep_peaks` gives the peaks of many trains at many speeds in arrays, without building a
 `Result` per run (the EN 1991-2 check, sweeps of force series).
 
-Modes: ``scenario.n_modes`` if set, else the automatic rule of
-`fe_frame.reduction.mode_selection.select` (normal modes, capped at what dt resolves) — the
-rule the Exudyn back end uses — plus the static correction of the rest.
+Modes: ``scenario.n_modes`` if set, else the scenario's ``[reduction]`` (normal modes only,
+`fe_frame.reduction.choose.reduce_structure`), else the band and static residual of the automatic
+rule (`fe_frame.reduction.mode_selection.select` without its error-driven growth, capped at what
+dt resolves) — plus the static correction of the rest.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from fe_frame.results import Result
 from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
-from fe_frame.solver.time_grid import sample_times, step_count
+from fe_frame.time_grid import sample_times, step_count
 from fe_frame.vehicles.motion import ConstantSpeed, run_duration
 from fe_frame.vehicles.train import Train, TrainMatrices, static_axle_loads, train_matrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics
@@ -100,10 +101,22 @@ def modal_model(
         if scenario.n_modes is not None:
             reduced = model.reduced(scenario.n_modes)
             info = ModeSelectionInfo(f"scenario.n_modes = {scenario.n_modes}")
+        elif scenario.reduction is not None:
+            from fe_frame.reduction.choose import reduce_structure
+
+            if scenario.reduction.method != "modes":
+                raise UnsupportedScenarioError(
+                    f"scenario {scenario.name!r}: the modal fast path integrates normal modes; [reduction] method = "
+                    f"{scenario.reduction.method!r} runs on the reference or exudyn back end")
+            sel = reduce_structure(model, scenario)
+            reduced, info = sel.reduced_model, sel.info()
         else:
             from fe_frame.reduction.mode_selection import select
 
-            sel = select(model, scenario, method="modal", on_time_step_limit="cap")
+            # Steps 1-2 of the rule (band and static residual), not its error-driven growth: every truncated
+            # mode's static response is added to the displacements here, and the EN check and the sweeps of
+            # moving forces keep the numbers and the speed of this choice.
+            sel = select(model, scenario, method="modal", on_time_step_limit="cap", estimate=False)
             reduced = sel.reduced_model
             info = sel.info()
     return MovingLoadModel(model, reduced, scenario.outputs, static_correction=static_correction), info
