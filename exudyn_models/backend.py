@@ -162,6 +162,7 @@ class ExudynSystem:
         self.jacobian_per_step = bool(jacobian_per_step)
         self.spectral_radius = float(spectral_radius)
         self.output_rows = np.asarray(model.output_matrix(scenario.outputs) @ reduced.basis)  # (p, r)
+        self.force_rows = np.asarray(model.force_matrix(scenario.member_forces) @ reduced.basis)  # member end forces
 
         self.SC = exu.SystemContainer()
         mbs = self.mbs = self.SC.AddSystem()
@@ -181,7 +182,7 @@ class ExudynSystem:
         setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node)
         self.train = add_train_body(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.contact: ContactComponent = component.build(setup, self.train)
-        self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
+        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, horizontal=scenario.longitudinal is not None)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
         self._q_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
@@ -189,7 +190,7 @@ class ExudynSystem:
         self._z_sensors = ([_sensor(mbs, eii.SensorNode(nodeNumber=self.train.body_node, outputVariableType=v))
                             for v in quantities] if self.train.body_node >= 0 else [])
         # Only the parts with work per step (a train of cars has no moving forces, a train of forces no contact).
-        self._step_work = [f for f, used in ((self.loads.apply, self.loads.axles.size),
+        self._step_work = [f for f, used in ((self.loads.apply, self.loads.active),
                                              (self.contact.apply, self.contact.n_c)) if used]
         mbs.SetPreStepUserFunction(self._pre_step)
         self._assembled = False
@@ -259,7 +260,7 @@ class ExudynSystem:
         n = step_count(sc.duration(L), sc.dt)
         mbs = self.mbs
         self._dt, self._n, self.error = sc.dt, n, None
-        self.loads.configure(sc.motion, sc.dt, n)
+        self.loads.configure(sc.motion, sc.dt, n, sc.longitudinal_loads(self.model.deck))
         self.contact.configure(sc.motion, sc.dt, n)
         if self.contact.starts_static:
             # Free wheels (penalty / Hertz) start on the rail by their own rule (PenaltyContact.configure).
@@ -327,7 +328,7 @@ class ExudynSystem:
             vehicle_dof_names=b.z_names,
             vehicle_displacement=z[0], vehicle_velocity=z[1], vehicle_acceleration=z[2],
             wheel_names=b.wheel_names, wheel_x=wx, contact_force=cf,
-            t_leave=t_leave,
+            t_leave=t_leave, force_names=tuple(f.name for f in sc.member_forces), member_force=self.force_rows @ q[0],
             metadata=RunMetadata(
                 backend=f"exudyn-{self.reduced.kind}-{self.reduced.n}", scenario=sc.name,
                 integrator="generalized-alpha", dt_s=sc.dt, speed_m_s=sc.speed, n_structure_dofs=self.reduced.n,

@@ -52,7 +52,7 @@ from exudyn_models.modal_body import StructureBodies, matrix_container, zero_jac
 from exudyn_models.reseat import Reseater, pieces, reseat_nodes
 from exudyn_models.train_body import TrainBody
 from fe_frame.track.irregularity import Irregularity
-from fe_frame.vehicles.motion import TrainMotion, constant_speed
+from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
 #: "auto" picks "scaling" for one body while n_c·r² (wheels × coordinates²) stays below this,
@@ -293,8 +293,7 @@ class ConstraintContact:
         self.kinematics = WheelKinematics(self.rows.deck, motion, self.train.wheel_s[self.wheels])
         self._all_wheels = WheelKinematics(self.rows.deck, motion, self.train.wheel_s)
         self.dt, self.n_steps = float(dt), int(n_steps)
-        speed = constant_speed(motion, "re-seating of the constraint contact")
-        self.reseater.reset(speed, self.dt)
+        self.reseater.reset(motion, self.dt)
         if not self.n_c:
             return
         self._several = self.per_body
@@ -313,7 +312,7 @@ class ConstraintContact:
         self._write(self._step(0))
         x0 = self._x[0]
         # The structure starts undeformed at rest (q = q̇ = 0): each wheel is at r(x), moving with V·r'(x).
-        y0, v0 = self.reseater.rail(x0, 0), speed * self.reseater.rail(x0, 1)
+        y0, v0 = self.reseater.rail(x0, 0), float(motion.velocity(0.0)) * self.reseater.rail(x0, 1)
         tb = self.train
         if len(tb.wheel_nodes) == 1:
             self.mbs.SetNodeParameter(tb.wheel_node, "initialCoordinates", y0.tolist())
@@ -356,7 +355,7 @@ class ConstraintContact:
         if b > a:
             wheel, x_old, b_old, b_new, w_new, w_old = self._reseats
             self.reseater.apply(mbs, wheel[a:b], x_old[a:b], b_old[a:b], b_new[a:b], first=k == 1,
-                                weights=(w_new[:, a:b], w_old[:, a:b]))
+                                weights=(w_new[:, a:b], w_old[:, a:b]), t=(k - 1) * self.dt)
 
     def _record_lambda(self) -> None:
         lam = np.asarray(self.mbs.systemData.GetAECoordinates(configuration=exu.ConfigurationType.Current))

@@ -1,8 +1,11 @@
-"""Moving forces on the deck: axle loads without a body, as generalised forces on the structure.
+"""Moving forces on the deck: axle loads without a body, and horizontal (braking, traction) forces,
+as generalised forces on the structure.
 
 A moving force P at x(t) on the deck loads the reduced structure with −P·G(x)ᵀ (G the
 deck rows, downward P): the moving axle loads of `fe_frame.vehicles.wheel_kinematics`
-(`step_loads`) on the rows of each body. The loads of every step are computed in blocks
+(`step_loads`) on the rows of each body. A horizontal force F_x at x loads it with F_x·H(x)ᵀ,
+H the deck's horizontal rows (axial, and the slope for a force at rail level), the forces being
+the scenario's prescribed history (`fe_frame.vehicles.longitudinal`). The loads of every step are computed in blocks
 before the solver reaches them and copied into the bodies' ``forceVector`` in the PreStep;
 a body is written only while a force is on it or has just left it. Static wheel loads of vehicles
 with bodies are not here: they are constant loads on the wheel coordinates
@@ -17,6 +20,7 @@ import numpy as np
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies
 from exudyn_models.train_body import TrainBody
+from fe_frame.vehicles.longitudinal import LongitudinalLoads
 from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length, step_loads
 
@@ -32,23 +36,37 @@ class MovingLoads:
         Rows on each deck element's body coordinates, in the body's coordinate order.
     element_body : ndarray of int, shape (n_deck_elements,)
     train : TrainBody
+    horizontal : bool
+        Whether runs carry horizontal deck forces (`configure` gets them).
     """
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
-                 train: TrainBody) -> None:
+                 train: TrainBody, horizontal: bool = False) -> None:
         self.mbs, self.structure, self.rows = mbs, structure, rows
         self.element_body = np.asarray(element_body, dtype=int)
         self.axles = np.flatnonzero(~train.contact)
         self.loads = train.static_loads[self.axles]
         self.s = train.wheel_s[self.axles]
+        self.horizontal = bool(horizontal)
+        self.longitudinal: LongitudinalLoads | None = None
         self.kinematics: WheelKinematics | None = None
         self.dt, self.n_steps = 1.0, 0
 
-    def configure(self, motion: TrainMotion, dt: float, n_steps: int) -> None:
-        """Set a run's motion and time grid and write the t = 0 loads (before `Assemble` or a re-run)."""
+    @property
+    def active(self) -> bool:
+        """Whether there is work per step: moving-force axles or horizontal forces."""
+        return bool(self.axles.size) or self.horizontal
+
+    def configure(self, motion: TrainMotion, dt: float, n_steps: int,
+                  longitudinal: LongitudinalLoads | None = None) -> None:
+        """Set a run's motion, its horizontal forces and time grid and write the t = 0 loads (before `Assemble`
+        or a re-run)."""
         self.kinematics = WheelKinematics(self.rows.deck, motion, self.s)
         self.dt, self.n_steps = float(dt), int(n_steps)
-        if not self.axles.size:
+        if (longitudinal is not None) != self.horizontal:
+            raise ValueError("MovingLoads: a run's horizontal forces must match the system built for them")
+        self.longitudinal = longitudinal
+        if not self.active:
             return
         self._block_size = block_length(self.n_steps + 1, self.structure.n_bodies * self.rows.n_loc)
         self._block = -1
@@ -66,11 +84,16 @@ class MovingLoads:
         columns = body[:, None] * n_loc + np.arange(n_loc)
         f = step_loads(wheels.step, -self.loads[wheels.wheel], columns, self.rows.values(wheels.points), k.size,
                        n_bodies * n_loc)
+        if self.longitudinal is not None:
+            step, points, fx = self.longitudinal.forces(k * self.dt)
+            columns = self.element_body[points.element][:, None] * n_loc + np.arange(n_loc)
+            f = f + step_loads(step, fx, columns, self.rows.horizontal_values(points, self.longitudinal.height),
+                               k.size, n_bodies * n_loc)
         self._block, self._f = block, f.toarray().reshape(k.size, n_bodies, n_loc)
 
     def apply(self, mbs: exu.MainSystem, k: int) -> None:
         """Write step k's loads into the bodies' force vectors (PreStep of step k)."""
-        if not self.axles.size:
+        if not self.active:
             return
         block, j = divmod(k, self._block_size)
         if block != self._block:

@@ -4,7 +4,9 @@
 the deck operator's rows (`fe_frame.fem.deck`) times the reduced basis.
 Each deck element's rows touch only the coordinates of the body it belongs to (all of q
 for one modal body; a substructure's modes and interface DOFs for a component-mode
-model), so the rows are stored on those ``element_coords`` only.
+model), so the rows are stored on those ``element_coords`` only. Horizontal forces along the
+deck (braking, traction) use the deck operator's horizontal rows
+(`fe_frame.fem.deck.DeckPath.horizontal_rows`: the axial DOFs and the slope) on the same coordinates.
 """
 
 from __future__ import annotations
@@ -43,8 +45,8 @@ class DeckRows:
         if element_coords is None:
             element_coords = np.broadcast_to(np.arange(reduced.n), (n_e, reduced.n))
         self.element_coords = np.asarray(element_coords, dtype=int)
-        dofs = deck.dofs
-        basis = np.where((dofs >= 0)[..., None], reduced.basis[np.where(dofs >= 0, dofs, 0)], 0.0)  # (n_e, 4, r)
+        dofs = deck.dofs if deck.axial_dofs is None else np.hstack([deck.axial_dofs, deck.dofs])
+        basis = np.where((dofs >= 0)[..., None], reduced.basis[np.where(dofs >= 0, dofs, 0)], 0.0)  # (n_e, 6, r)
         pad = self.element_coords < 0
         local = np.take_along_axis(basis, np.where(pad, 0, self.element_coords)[:, None, :], axis=2)
         local[np.broadcast_to(pad[:, None, :], local.shape)] = 0.0  # (n_e, 4, n_loc)
@@ -53,7 +55,9 @@ class DeckRows:
             e = int(np.argmax(np.max(outside, axis=1)))
             raise ValueError(f"deck element {e}: the basis is non-zero outside the coordinates its body holds")
         self.length = np.diff(deck.x_start)  # (n_e,)
-        self.local_basis = local
+        # Bending DOFs (u_y1, θ1, u_y2, θ2) and, first, the axial DOFs (u_x1, u_x2), each (n_e, ·, n_loc).
+        self.local_basis = local[:, -4:]
+        self.local_all = local
 
     @property
     def n_loc(self) -> int:
@@ -76,6 +80,12 @@ class DeckRows:
         element ``element``, continued beyond it where x lies outside (what re-seating needs).
         """
         return self.of(self.deck.points(x, derivatives=n_derivatives - 1, element=element))
+
+    def horizontal_values(self, points: DeckPoints, height: float) -> np.ndarray:
+        """Generalised forces of unit forces along +x at ``points``, ``height`` [m] above the neutral axis,
+        on each point's body coordinates, shape (n_points, n_loc)."""
+        _, vals = self.deck.horizontal_rows(points, height)  # (p, 6): u_x1, u_x2, then u_y1, θ1, u_y2, θ2
+        return np.einsum("pj,pjr->pr", vals, np.take(self.local_all, points.element, axis=0))
 
     def values(self, points: DeckPoints) -> np.ndarray:
         """Deflection rows of the deck operator ``points``, shape (n_points, n_loc).

@@ -28,6 +28,7 @@ import numpy as np
 from exudyn_models.deck_rows import DeckRows
 from fe_frame.fem.mesh import Mesh
 from fe_frame.track.irregularity import Irregularity
+from fe_frame.vehicles.motion import ConstantSpeed, TrainMotion
 
 #: Interior deck nodes are re-seated where the curvature of the static deflection under a
 #: unit load at the node jumps by more than this fraction (`curvature_jumps`). Measured on
@@ -107,12 +108,11 @@ class Reseater:
         self.wheel_mass = np.asarray(wheel_mass, dtype=float)
         self.q_index = np.zeros(0, dtype=int)
         self.wheel_index = np.zeros(0, dtype=int)
-        self.speed = self.dt = 0.0
-        self.reset(0.0, 1.0)
+        self.reset(ConstantSpeed(0.0, 0.0), 1.0)
 
-    def reset(self, speed: float, dt: float) -> None:
-        """Start a run at ``speed`` [m/s] with step ``dt`` [s]."""
-        self.speed, self.dt = float(speed), float(dt)
+    def reset(self, motion: TrainMotion, dt: float) -> None:
+        """Start a run of the train's ``motion`` (any speed history) with step ``dt`` [s]."""
+        self.motion, self.dt = motion, float(dt)
         self.n_reseats = 0
         self.time_s = 0.0
         self.initial_force_correction = np.zeros(self.wheel_mass.size)
@@ -136,20 +136,23 @@ class Reseater:
         return out
 
     def deck_part(self, x: np.ndarray, branch: np.ndarray, state: tuple[np.ndarray, ...],
-                  weights: np.ndarray | None = None) -> np.ndarray:
-        """Deck part of the prescribed wheel motion on rail piece ``branch`` at x, shape (4, n).
+                  weights: np.ndarray | None = None, t: float = 0.0) -> np.ndarray:
+        """Deck part of the prescribed wheel motion on rail piece ``branch`` at x, at time ``t``, shape (4, n).
 
-        Rows (y, ẏ, ÿ, y⃛) = (G q, G q̇ + V G' q, G q̈ + 2V G' q̇ + V² G'' q,
-        3V G' q̈ + 3V² G⁽²⁾ q̇ + V³ G⁽³⁾ q) with G the cubic of deck element ``branch``
-        continued to x (' = d/dx, ẋ = V); zero off the deck. ``state`` is (q, q̇, q̈) of the
-        whole reduced model. The G q⃛ part of y⃛ is left out: q⃛ is not in the state, and
+        Rows (y, ẏ, ÿ, y⃛) = (G q, G q̇ + V G' q, G q̈ + 2V G' q̇ + V² G'' q + A G' q,
+        3V G' q̈ + 3V² G⁽²⁾ q̇ + V³ G⁽³⁾ q + 3A G' q̇ + 3VA G'' q) with G the cubic of deck element
+        ``branch`` continued to x (' = d/dx, ẋ = V, ẍ = A, the train's speed and acceleration at t;
+        `fe_frame.solver.coupled` derives the terms); zero off the deck. ``state`` is (q, q̇, q̈) of
+        the whole reduced model. The jerk term ȦG'q of y⃛ is left out (zero for a constant
+        acceleration and between the corners of a speed profile), and so is G q⃛: q⃛ is not in the state, and
         estimating it from the modes' algorithmic lead (a − q̈)/((α_m − α_f)·h) amplified their
         ringing 2·10⁴ times (contact force of cars on the cracked frame 0.39 % of its peak off
         the reference instead of 0.011 %); where pieces meet, G q⃛ hardly jumps. ``weights``: those of
         `weights` at (x, branch), if already at hand.
         """
         out = np.zeros((4, x.size))
-        rows, V = self.rows, self.speed
+        rows = self.rows
+        V, A = float(self.motion.velocity(t)), float(self.motion.acceleration(t))
         if weights is None:
             weights = self.weights(x, branch)
         q3 = np.stack(state, axis=1)  # (r, 3): q, q̇, q̈
@@ -159,21 +162,23 @@ class Reseater:
             W = weights[:, p] @ (rows.local_basis[e][:, c >= 0] @ q3[c[c >= 0]])  # (4 derivatives, 3 states)
             out[0, p] = W[0, 0]
             out[1, p] = W[0, 1] + V * W[1, 0]
-            out[2, p] = W[0, 2] + 2 * V * W[1, 1] + V**2 * W[2, 0]
-            out[3, p] = 3 * V * W[1, 2] + 3 * V**2 * W[2, 1] + V**3 * W[3, 0]
+            out[2, p] = W[0, 2] + 2 * V * W[1, 1] + V**2 * W[2, 0] + A * W[1, 0]
+            out[3, p] = 3 * V * W[1, 2] + 3 * V**2 * W[2, 1] + V**3 * W[3, 0] + 3 * A * (W[1, 1] + V * W[2, 0])
         return out
 
     def apply(self, mbs: exu.MainSystem, wheels: np.ndarray, x: np.ndarray, old: np.ndarray, new: np.ndarray,
-              first: bool, weights: tuple[np.ndarray, np.ndarray] | None = None) -> None:
-        """Move contact wheels ``wheels`` at x (their positions at t_n = t_{k−1}) from piece ``old`` to ``new``.
+              first: bool, weights: tuple[np.ndarray, np.ndarray] | None = None, t: float = 0.0) -> None:
+        """Move contact wheels ``wheels`` at x (their positions at t_n = t_{k−1} = ``t``) from piece ``old`` to ``new``.
 
         ``weights``: `weights` of (x, new) and (x, old), if computed ahead.
 
         On a piece the prescribed motion is smooth; the new piece's, continued back to t_n, is
 
-            y = G q + r,  ẏ = G q̇ + V G' q + V r',  ÿ = G q̈ + 2V G' q̇ + V² G'' q + V² r''
+            y = G q + r,  ẏ = G q̇ + V G' q + V r',
+            ÿ = G q̈ + 2V G' q̇ + V² G'' q + A G' q + V² r'' + A r'
 
-        on deck element e (G its cubic, ' = d/dx, ẋ = V), or the rail's r, V r', V² r''.
+        on deck element e (G its cubic, ' = d/dx, ẋ = V and ẍ = A at t_n), or the rail's r, V r',
+        V² r'' + A r'.
         Riding a smooth prescribed motion, Exudyn's generalised-α state (y, v, ÿ, a), with a the
         algorithmic acceleration, is not the exact one: with D = α_m − α_f and
         C = 1/6 − β − D/2 (inserting a cubic y(t) into the update formulas; C = −0.084 at
@@ -212,16 +217,18 @@ class Reseater:
         am, af, beta, gamma = solver.alphaM, solver.alphaF, solver.newmarkBeta, solver.newmarkGamma
         D = am - af
         C = 1.0 / 6.0 - beta - 0.5 * D
-        V, h = self.speed, self.dt
+        h = self.dt
+        V, A = float(self.motion.velocity(t)), float(self.motion.acceleration(t))
         iq, idx = self.q_index, self.wheel_index[wheels]
         state = (X[iq], Xd[iq], Xdd[iq])
         w_new, w_old = (None, None) if weights is None else weights
         if first:
-            jump = self.deck_part(x, new, state, w_new)
-            rail = np.stack([self.rail(x, 0), V * self.rail(x, 1), V**2 * self.rail(x, 2), np.zeros_like(x)])
-            if self.irregularity is not None:
+            jump = self.deck_part(x, new, state, w_new, t)
+            r1, r2 = self.rail(x, 1), self.rail(x, 2)
+            rail = np.stack([self.rail(x, 0), V * r1, V**2 * r2 + A * r1, 3 * V * A * r2])
+            if self.irregularity is not None and V > 0:
                 e = 0.5 * V * h  # the profiles give derivatives up to 2: r⁽³⁾ by a central difference
-                rail[3] = V**3 * (self.rail(x + e, 2) - self.rail(x - e, 2)) / (2 * e)
+                rail[3] += V**3 * (self.rail(x + e, 2) - self.rail(x - e, 2)) / (2 * e)
             target = rail + jump  # (y, ẏ, ÿ, y⃛) of the smooth ride
             y_t, v_t = target[0], target[1] + C * h**2 * target[3]
             ydd_t, a_t = target[2], target[2] + D * h * target[3]
@@ -230,7 +237,7 @@ class Reseater:
             self.initial_force_correction[wheels] = self.wheel_mass[wheels] * (ydd_t - Xdd[idx])
         else:
             both_w = None if weights is None else np.concatenate([w_new, w_old], axis=1)
-            both = self.deck_part(np.concatenate([x, x]), np.concatenate([new, old]), state, both_w)
+            both = self.deck_part(np.concatenate([x, x]), np.concatenate([new, old]), state, both_w, t)
             jump = both[:, : x.size] - both[:, x.size :]
             y_t, v_t = X[idx] + jump[0], Xd[idx] + jump[1] + C * h**2 * jump[3]
             ydd_t, a_t = Xdd[idx] + jump[2], a_alg[idx] + jump[2] + D * h * jump[3]

@@ -47,6 +47,10 @@ RANGES: dict[str, tuple[float, float, str]] = {
     "contact_radius": (1.0e-3, 1.0e3, "m"),  # wheel rolling radius, rail-head crown radius
     "hunt_crossley": (0.0, 10.0, "s/m"),  # χ; steel impacts 0.08-0.32 s/m
     "rail_transition": (0.0, 1.0e3, "m"),
+    # A train's acceleration: service braking ~0.5-1, emergency ~1.5-2.5 m/s²; 1 g is beyond any train.
+    "acceleration": (-10.0, 10.0, "m/s²"),
+    # Wheel-rail adhesion μ of braking / traction: 0.05 (wet leaves) to 0.4; 1 is beyond any rail.
+    "friction": (0.0, 1.0, "-"),
 }
 
 

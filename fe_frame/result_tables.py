@@ -21,12 +21,14 @@ def column_unit(column: str) -> str:
     head, _, quantity = column.rpartition(".")
     if quantity == "contact_force":
         return "N"
+    if quantity == "force":
+        return "N"  # a member end force
     if quantity == "x":
         return "m"
     if quantity in UNITS:
         return (ROTATION_UNITS if head.endswith(".theta") else UNITS)[quantity]
     raise ValueError(f"column {column!r} has no known quantity (displacement, velocity, acceleration, x, "
-                     "contact_force)")
+                     "contact_force, force)")
 
 
 def to_dataframe(result: Any) -> Any:

@@ -39,6 +39,10 @@ class Result:
     metadata : RunMetadata or None
         What the back end reports about the run (`fe_frame.run_metadata`); None for a result
         not made by a back end.
+    force_names : tuple of str
+        Member end forces recorded (`fe_frame.fem.member_forces.MemberForce`).
+    member_force : ndarray, shape (n_forces, n_t)
+        Their histories [N], channel ``<name>.force``.
     """
 
     t: np.ndarray
@@ -55,6 +59,14 @@ class Result:
     contact_force: np.ndarray
     t_leave: float
     metadata: RunMetadata | None = None
+    force_names: tuple[str, ...] = ()
+    member_force: np.ndarray | None = None
+
+    def force(self, name: str) -> np.ndarray:
+        """History of member end force ``name`` [N]."""
+        if name not in self.force_names:
+            raise KeyError(f"no member force {name!r}; have {list(self.force_names)}")
+        return self.member_force[self.force_names.index(name)]
 
     def point(self, name: str, quantity: str = "displacement") -> np.ndarray:
         """History of structure point ``name``; ``quantity`` displacement, velocity or acceleration."""
@@ -88,7 +100,12 @@ class Result:
         for name, h in zip(self.wheel_names, self.contact_force):
             out[f"{name}.contact_force.max"] = float(h.max())
             out[f"{name}.contact_force.min"] = float(h.min())
+        for name, h in zip(self.force_names, self._forces()):
+            out[f"{name}.force"] = float(np.max(np.abs(h))) if h.size else 0.0
         return out
+
+    def _forces(self) -> np.ndarray:
+        return np.zeros((0, self.t.size)) if self.member_force is None else self.member_force
 
     def columns(self) -> dict[str, np.ndarray]:
         """Every history as a named column (the CSV layout)."""
@@ -101,6 +118,8 @@ class Result:
         for name, x, f in zip(self.wheel_names, self.wheel_x, self.contact_force):
             cols[f"{name}.x"] = x
             cols[f"{name}.contact_force"] = f
+        for name, h in zip(self.force_names, self._forces()):
+            cols[f"{name}.force"] = h
         return cols
 
     def to_dataframe(self):  # noqa: ANN201 (pandas is imported lazily)
@@ -140,7 +159,7 @@ class Result:
 
         summary = {
             "metadata": {} if self.metadata is None else self.metadata.to_dict(),
-            "t_leave_s": self.t_leave,
+            "t_leave_s": self.t_leave if np.isfinite(self.t_leave) else None,  # None: the train stops on the deck
             "n_steps": int(self.t.size - 1),
             "peaks": self.peaks(),
             "loss_of_contact": [{"wheel": w_, "t_s": t_} for w_, t_ in self.loss_of_contact()],

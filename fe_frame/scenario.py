@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal
@@ -10,13 +11,25 @@ import numpy as np
 
 from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
+from fe_frame.fem.member_forces import MemberForce
 from fe_frame.fem.points import OutputPoint
-from fe_frame.ranges import integer, number, physical
+from fe_frame.ranges import RANGES, integer, number, physical
 from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint
 from fe_frame.track.contact_law import ContactLaw, check_contact_law
 from fe_frame.track.irregularity import Irregularity
-from fe_frame.vehicles.motion import ConstantSpeed, leave_time, run_duration
+from fe_frame.fem.deck import DeckPath
+from fe_frame.vehicles.longitudinal import LongitudinalForce, LongitudinalLoads, check_longitudinal
+from fe_frame.vehicles.motion import (
+    ConstantAcceleration,
+    ConstantSpeed,
+    SpeedProfile,
+    TrainMotion,
+    check_speed_profile,
+    deck_speeds,
+    leave_time,
+    run_duration,
+)
 from fe_frame.vehicles.train import Train, train_matrices
 
 #: A run of more steps than this is refused: it would take hours and its histories would
@@ -26,19 +39,20 @@ MAX_STEPS = 2_000_000
 
 @dataclass(frozen=True)
 class Scenario:
-    """A train crossing a structure at constant speed.
+    """A train crossing a structure at a constant or a changing speed.
 
     Time t = 0 when the train's first axle is at x = ``entry`` (0: the deck's left end;
     negative: on the approach track before the deck). The run ends at ``t_end`` if given,
-    else ``free_vibration`` seconds after the last axle has left the deck. Both back ends move
-    the wheels by `motion` (`fe_frame.vehicles.motion`) from their places `wheel_s`.
+    else ``free_vibration`` seconds after the last axle has left the deck (or, for a train
+    that stops on the deck, after it has come to rest). Both back ends move the wheels by
+    `motion` (`fe_frame.vehicles.motion`) from their places `wheel_s`.
 
     Parameters
     ----------
     structure : PlaneFrame, SimplySupportedBeam or Cantilever
     train : Train
     speed : float
-        V [m/s], > 0.
+        V [m/s] at t = 0, > 0 (≥ 0 when ``acceleration`` > 0 or a ``speed_profile`` moves the train).
     dt : float
         Time step [s].
     damping : Rayleigh, Modal or None
@@ -64,6 +78,16 @@ class Scenario:
         (built in: `fe_frame.track.contact`'s Constraint, LinearPenalty, Hertz); the default
         `Constraint` holds every wheel on the rail (the thesis's model, the only one the
         reference back end runs).
+    acceleration : float
+        a [m/s²] from the entry speed (`fe_frame.vehicles.motion.ConstantAcceleration`; < 0:
+        braking, the train stops at V/|a|); 0: constant speed.
+    speed_profile : tuple of (t [s], v [m/s]) or None
+        A piecewise-linear speed history instead (`fe_frame.vehicles.motion.SpeedProfile`);
+        ``speed`` must then be its speed at t = 0.
+    longitudinal : AxleBraking, TrainInertia, EN1991Longitudinal or None
+        Braking or traction forces of the train on the deck (`fe_frame.vehicles.longitudinal`).
+    member_forces : tuple of MemberForce
+        Member end forces recorded (column base shears, `fe_frame.fem.member_forces`).
     """
 
     structure: Structure
@@ -81,9 +105,14 @@ class Scenario:
     max_frequency_hz: float | None = None
     name: str = "scenario"
     contact: ContactLaw = Constraint()
+    acceleration: float = 0.0
+    speed_profile: tuple[tuple[float, float], ...] | None = None
+    longitudinal: LongitudinalForce | None = None
+    member_forces: tuple[MemberForce, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        physical("Scenario.speed", self.speed, "speed", lo_open=True)
+        physical("Scenario.acceleration", self.acceleration, "acceleration")
+        self._check_speed_change()
         positive("Scenario.dt", self.dt)
         non_negative("Scenario.free_vibration", self.free_vibration)
         if number("Scenario.entry", self.entry, unit="m") > 0:
@@ -103,9 +132,14 @@ class Scenario:
         if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
             raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))
-        names = [p.name for p in self.outputs]
+        if isinstance(self.member_forces, str) or not all(isinstance(f, MemberForce) for f in self.member_forces):
+            raise ValueError(f"Scenario.member_forces must be MemberForce objects, got {self.member_forces!r}")
+        object.__setattr__(self, "member_forces", tuple(self.member_forces))
+        names = [p.name for p in self.outputs] + [f.name for f in self.member_forces]
         if len(set(names)) != len(names):
             raise ValueError(f"Scenario.outputs names must be unique, got {names}")
+        if self.longitudinal is not None:
+            check_longitudinal(self.longitudinal, self.wheel_s.size, self.train.length, "Scenario.longitudinal")
         deck_len = self.deck_length()
         for p in self.outputs:
             if p.deck_x is not None and p.deck_x > deck_len * (1 + 1e-12):
@@ -114,6 +148,7 @@ class Scenario:
         if self.max_frequency_hz is not None:
             positive("Scenario.max_frequency_hz", self.max_frequency_hz)
             check_time_step(self.dt, self.max_frequency_hz, "Scenario.max_frequency_hz")
+        self._check_motion(deck_len)
         span = self.duration(self.deck_length())
         steps = span / self.dt
         if steps > MAX_STEPS:
@@ -151,9 +186,73 @@ class Scenario:
         return self.entry + float(np.min(self.wheel_s))
 
     @cached_property
-    def motion(self) -> ConstantSpeed:
-        """The train's prescribed motion: its front end at x_lead0 + speed·t (`fe_frame.vehicles.motion`)."""
+    def motion(self) -> TrainMotion:
+        """The train's prescribed motion (`fe_frame.vehicles.motion`): its front end from x_lead0 at ``speed``,
+        changed by ``acceleration`` or ``speed_profile``."""
+        if self.speed_profile is not None:
+            t, v = zip(*self.speed_profile)
+            return SpeedProfile(self.x_lead0, t, v)
+        if self.acceleration != 0.0:
+            return ConstantAcceleration(self.x_lead0, self.speed, self.acceleration)
         return ConstantSpeed(self.x_lead0, self.speed)
+
+    def longitudinal_loads(self, deck: DeckPath) -> LongitudinalLoads | None:
+        """The train's horizontal forces on ``deck`` over time (None without ``longitudinal``): what every back
+        end applies to its own structure model."""
+        if self.longitudinal is None:
+            return None
+        loads = train_matrices(self.train).static_loads
+        return LongitudinalLoads(self.longitudinal, deck, self.motion, self.wheel_s, loads, self.train.length)
+
+    @property
+    def varying_speed(self) -> bool:
+        """Whether the speed changes during the run (``acceleration`` or ``speed_profile``)."""
+        return self.motion.constant_speed is None
+
+    @property
+    def max_speed(self) -> float:
+        """The largest speed [m/s] while an axle is on the deck (what sets the axles' distance per step)."""
+        L = self.deck_length()
+        return float(self.motion.max_speed(min(self.leave_time(L), self.duration(L))))
+
+    def deck_speeds(self) -> tuple[float, float | None]:
+        """(entry, exit) speeds [m/s] as the first axle reaches the deck and the last leaves it (exit None:
+        the train stops on the deck)."""
+        return deck_speeds(self.motion, self.deck_length(), self.entry, self.train_span)
+
+    def _check_speed_change(self) -> None:
+        """The speed at t = 0, the acceleration and the speed profile, each alone and together."""
+        if self.speed_profile is None:
+            physical("Scenario.speed", self.speed, "speed", lo_open=not self.acceleration > 0.0)
+            return
+        if self.acceleration != 0.0:
+            raise ValueError(f"Scenario: give acceleration = {self.acceleration!r} m/s² or a speed_profile, not both")
+        pairs = check_speed_profile(self.speed_profile, "Scenario.speed_profile")
+        object.__setattr__(self, "speed_profile", pairs)
+        v0 = float(SpeedProfile(0.0, *zip(*pairs)).velocity(0.0))
+        if not math.isclose(physical("Scenario.speed", self.speed, "speed"), v0, rel_tol=1e-9, abs_tol=1e-12):
+            raise ValueError(f"Scenario.speed = {self.speed!r} m/s must be the speed_profile's speed at t = 0, "
+                             f"{v0:g} m/s")
+
+    def _check_motion(self, deck_length: float) -> None:
+        """A changing speed: the train reaches the deck, and stays within the speed range over the run."""
+        if not self.varying_speed:
+            return
+        what = (f"acceleration = {self.acceleration:g} m/s² (from speed = {self.speed:g} m/s)"
+                if self.speed_profile is None else f"speed_profile = {[list(p) for p in self.speed_profile]}")
+        if self.entry < 0 and not np.isfinite(self.motion.travel_time(-self.entry)):
+            reach = float(self.motion.position(self.motion.stop_time) - self.motion.position(0.0))
+            raise ValueError(f"Scenario {self.name!r}: {what} stops the train after {reach:.4g} m, before its first "
+                             f"axle reaches the deck {-self.entry:g} m ahead (entry = {self.entry:g} m)")
+        if self.t_end is None and not np.isfinite(self.motion.stop_time) and not np.isfinite(
+                self.leave_time(deck_length)):
+            raise ValueError(f"Scenario {self.name!r}: with {what} the train neither leaves the deck nor stops; "
+                             "give t_end")
+        lo, hi, unit = RANGES["speed"]
+        v_max = float(self.motion.max_speed(self.duration(deck_length)))
+        if v_max > hi:
+            raise ValueError(f"Scenario {self.name!r}: {what} reaches {v_max:.4g} m/s by the end of the run, beyond "
+                             f"the speed range (0, {hi:g}] {unit}")
 
     def leave_time(self, deck_length: float) -> float:
         """t at which the last axle leaves the deck [s]."""
@@ -172,11 +271,14 @@ def max_step_for_elements(speed: float, min_element: float) -> float:
 
 
 def check_element_crossing(scenario: Scenario, min_element: float) -> None:
-    """Refuse a step that lets an axle cross more than one deck element (shortest ``min_element`` [m])."""
-    dt_max = max_step_for_elements(scenario.speed, min_element)
+    """Refuse a step that lets an axle cross more than one deck element (shortest ``min_element`` [m]) at the
+    run's largest speed."""
+    speed = scenario.max_speed
+    dt_max = max_step_for_elements(speed, min_element)
     if scenario.dt > dt_max * (1 + 1e-9):
+        largest = "" if not scenario.varying_speed else " (the run's largest speed)"
         raise ValueError(
-            f"Scenario {scenario.name!r}: dt = {scenario.dt} s lets an axle at V = {scenario.speed} m/s cross more "
+            f"Scenario {scenario.name!r}: dt = {scenario.dt} s lets an axle at V = {speed:g} m/s{largest} cross more "
             f"than one deck element ({min_element:.4g} m) per step; use dt <= {dt_max:.3g} s"
         )
 

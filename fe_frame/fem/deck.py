@@ -11,6 +11,12 @@ x along the deck, `DeckPath.points` finds each point's element, ξ and Hermite w
 turns point forces there into consistent nodal loads (eq. 2.14). Points off the deck get
 zero rows: the rigid approach track. Every back end locates wheels through it, so "on the
 deck", "which element" and "which rail piece" have one answer.
+
+Horizontal forces along the deck (braking, traction) use the same points: the deck's axial
+displacement u(x) = (1 − ξ)·u_x1 + ξ·u_x2 (the linear axial shape functions of eq. 2.6) takes a
+force F_x at the deck's axis, and a force at rail level, a height e above the neutral axis, adds
+the moment M = −e·F_x, whose consistent load is M·N'(x)ᵀ on (u_y, θ) (virtual work M·δw'). Both
+together are one row block per point (`DeckPath.horizontal_rows`).
 """
 
 from __future__ import annotations
@@ -99,12 +105,16 @@ class DeckPath:
         Free-DOF indices of (u_y1, θ1, u_y2, θ2) of each element, -1 where the DOF is fixed.
     n_free : int
         Free DOFs of the structure (the columns of the deck operator).
+    axial_dofs : ndarray of int, shape (n, 2), or None
+        Free-DOF indices of u_x at each element's two nodes, -1 where fixed (None: a deck
+        without axial rows, which refuses horizontal forces).
     """
 
     elements: np.ndarray
     x_start: np.ndarray
     dofs: np.ndarray
     n_free: int
+    axial_dofs: np.ndarray | None = None
 
     @classmethod
     def from_mesh(cls, mesh: Mesh, dofs: DofMap) -> DeckPath:
@@ -118,7 +128,7 @@ class DeckPath:
         x0 = xa[0, 0]
         x_start = np.r_[xa[:, 0], xb[-1, 0]] - x0
         glob = np.stack([3 * a + 1, 3 * a + 2, 3 * b + 1, 3 * b + 2], axis=1)
-        return cls(els, x_start, dofs.index[glob], int(dofs.n_free))
+        return cls(els, x_start, dofs.index[glob], int(dofs.n_free), dofs.index[np.stack([3 * a, 3 * b], axis=1)])
 
     @property
     def length(self) -> float:
@@ -193,6 +203,35 @@ class DeckPath:
             mask *= on[:, None]
         weights *= mask  # zero at fixed DOFs (and off the deck)
         return DeckPoints(x, k, xi, on, np.take(self._columns, k, axis=0), weights, self.n_free)
+
+    def horizontal_rows(self, points: DeckPoints, height: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Consistent nodal loads of unit forces along +x at ``points``, ``height`` [m] above the neutral axis.
+
+        Row p holds the axial weights (1 − ξ, ξ) at the element's u_x and −height·N'(ξ) at its
+        (u_y1, θ1, u_y2, θ2) (module notes); zero off the deck and at fixed DOFs. ``points`` must
+        carry the weights of w' (`points` with ``derivatives`` ≥ 1) when ``height`` ≠ 0.
+
+        Returns
+        -------
+        columns : ndarray of int, shape (n_points, 6)
+            Free DOFs (u_x1, u_x2, u_y1, θ1, u_y2, θ2); a fixed one sent to 0 with a zero value.
+        values : ndarray, shape (n_points, 6)
+            Loads per newton of F_x [N/N, N·m/N].
+        """
+        if self.axial_dofs is None:
+            raise ValueError("this deck path has no axial rows (built without axial DOFs): it takes no horizontal "
+                             "forces")
+        k = points.element
+        axial = np.take(self.axial_dofs, k, axis=0)
+        mask = (axial >= 0) & points.on[:, None]
+        values = np.zeros((k.size, 6))
+        values[:, 0] = (1.0 - points.xi) * mask[:, 0]
+        values[:, 1] = points.xi * mask[:, 1]
+        if height != 0.0:
+            if points.weights.shape[0] < 2:
+                raise ValueError("horizontal_rows at a height needs the deck points' slope weights (derivatives >= 1)")
+            values[:, 2:] = -float(height) * points.weights[1]
+        return np.hstack([np.where(axial >= 0, axial, 0), points.columns]), values
 
     def probes(self, x: np.ndarray | float, derivative: int = 0) -> sp.csr_matrix:
         """The sparse (n_points, n_free) matrix evaluating w^(derivative) at x on the deck."""

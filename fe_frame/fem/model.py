@@ -17,6 +17,7 @@ import numpy as np
 from fe_frame.fem.assembly import Assembled, assemble
 from fe_frame.fem.damping import DampingModel, Modal, Rayleigh, damping_model
 from fe_frame.fem.deck import DeckPath
+from fe_frame.fem.member_forces import MemberForce, force_matrix
 from fe_frame.fem.mesh import Mesh, mesh_structure
 from fe_frame.fem.modal import Modes, solve_modes
 from fe_frame.fem.points import OutputPoint, output_matrix
@@ -95,6 +96,10 @@ class StructureModel:
     def output_matrix(self, points: tuple[OutputPoint, ...]):  # noqa: ANN201
         """Sparse (n_points, n_free) map from free DOFs to the points' displacements."""
         return output_matrix(self.mesh, self.system.dofs, self.deck, points)
+
+    def force_matrix(self, forces: tuple[MemberForce, ...]):  # noqa: ANN201
+        """Sparse (n_forces, n_free) map from free DOFs to member end forces (`fe_frame.fem.member_forces`)."""
+        return force_matrix(self.mesh, self.system.dofs, forces)
 
     def reduced(self, n_modes: int) -> ReducedModel:
         """Normal-mode model on the first ``n_modes`` modes (more are computed if needed)."""

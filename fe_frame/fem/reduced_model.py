@@ -62,6 +62,12 @@ class ReducedModel:
         """The deck operator at ``points`` on the reduced coordinates, shape (n_derivatives, n_points, r)."""
         return np.einsum("kpj,pjr->kpr", points.weights, np.take(self.basis, points.columns, axis=0))
 
+    def horizontal_rows(self, points: DeckPoints, height: float = 0.0) -> np.ndarray:
+        """Generalised forces of unit forces along +x at ``points``, ``height`` [m] above the deck's neutral
+        axis (`fe_frame.fem.deck.DeckPath.horizontal_rows` projected on the basis), shape (n_points, r)."""
+        cols, vals = self.deck.horizontal_rows(points, height)
+        return np.einsum("pj,pjr->pr", vals, np.take(self.basis, cols, axis=0))
+
 
 def select_modes(
     modes: Modes,

@@ -1,27 +1,33 @@
 """The coupled vehicle–structure system with wheels held on the rail (thesis eq. 3.9, 3.29, 3.50).
 
 Unknowns X = (u, z): structure DOFs u (full FE or reduced) and the free vehicle DOFs z.
-Each wheel follows the deck: y_i = G_i(t)·u + r(x_i), where G_i holds the deck
-interpolation at the wheel's position x_i(t) = x_lead(t) − s_i (zero off the deck: rigid
-approach track), both from the one wheel kinematics (`fe_frame.vehicles.wheel_kinematics`)
-of the train's prescribed motion. With ẋ_i = V (a constant speed),
+Each wheel follows the deck: y_i = G(x_i)·u + r(x_i), where G holds the deck interpolation at
+the wheel's position x_i(t) = x_lead(t) − s_i (zero off the deck: rigid approach track), both
+from the one wheel kinematics (`fe_frame.vehicles.wheel_kinematics`) of the train's prescribed
+motion, with ẋ_i = v(t) and ẍ_i = a(t) the train's speed and acceleration. With ' = d/dx,
+dG/dt = v G' and dv/dt = a, so
 
-    ẏ = G u̇ + V G' u + V r',      ÿ = G ü + 2V G' u̇ + V² G'' u + V² r'',
+    ẏ = G u̇ + v G' u + v r',
+    ÿ = G ü + 2v G' u̇ + v² G'' u + a G' u + v² r'' + a r'
 
-and eliminating y gives (eq. 3.9 generalised to every vehicle model)
+(the derivative of v G' u is a G' u + v² G'' u + v G' u̇; that of G u̇ adds v G' u̇). The
+convective terms 2v G' u̇ and v² G'' u are the moving contact point on a moving, deflected deck;
+a G' u and a r' come from the change of speed, zero at constant speed. Eliminating y gives
+(eq. 3.9 generalised to every vehicle model and to a changing speed)
 
     M(t) Ẍ + C(t) Ẋ + K(t) X = f(t),
 
-whose structure block gains G^T m G (mass), G^T (2V m G' + c G) (convective damping) and
-G^T (V² m G'' + V c G' + k G) (stiffness). Vehicle DOFs are measured from static
-equilibrium on a level track, so the wheels press the deck with their static loads W
-plus the dynamic part.
+whose structure block gains G^T m G (mass), G^T (2v m G' + c G) (convective damping) and
+G^T (v² m G'' + a m G' + v c G' + k G) (stiffness), m, c, k the wheel's mass and the dampers and
+springs on it. Vehicle DOFs are measured from static equilibrium on a level track, so the wheels
+press the deck with their static loads W plus the dynamic part. A prescribed horizontal load
+history on the deck (braking, traction: `fe_frame.vehicles.longitudinal`) adds to f(t).
 
 The effective matrix A(t) = M + c_c·C + c_k·K of an implicit step differs from its
-constant structure part A0 only through G, G', G'' of the wheels on the deck. For the
-full FE model the step solves with A0's factorisation (done once) and a Woodbury
-correction of rank = number of wheels on the deck, using a cache of A0⁻¹ columns at the
-deck DOFs. No factorisation of the full system happens inside the time loop.
+constant structure part A0 only through G, G', G'' of the wheels on the deck (and v, a). For
+the full FE model the step solves with A0's factorisation (done once) and a Woodbury
+correction of rank = number of wheels on the deck, using the columns of A0⁻¹ at the deck DOFs
+(`fe_frame.solver.deck_columns`). No factorisation of the full system happens inside the time loop.
 """
 
 from __future__ import annotations
@@ -31,19 +37,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from fe_frame.fem.deck import transpose_rows
+from fe_frame.solver.deck_columns import DeckColumns
 from fe_frame.solver.structure_operator import FullStructure, StructureOperator
 from fe_frame.track.irregularity import Irregularity
-from fe_frame.vehicles.motion import ConstantSpeed, TrainMotion, constant_speed
+from fe_frame.vehicles.longitudinal import LongitudinalLoads
+from fe_frame.vehicles.motion import ConstantSpeed, TrainMotion
 from fe_frame.vehicles.train import TrainMatrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
 
 @dataclass
 class Kinematics:
-    """Wheel positions and rail interpolation at one time.
+    """Wheel positions, rail interpolation and the train's speed at one time.
 
     ``on`` (n_w,) marks wheels on the deck; ``idx`` (p, k) and ``G`` (3, p, k) are the row
-    blocks of the p wheels on the deck; ``r`` (3, n_w) holds r, r', r'' at every wheel.
+    blocks of the p wheels on the deck; ``r`` (3, n_w) holds r, r', r'' at every wheel; ``v``
+    [m/s] and ``a`` [m/s²] are the train's speed and acceleration; ``h`` the horizontal deck
+    loads (row blocks (q, k), their values and forces (q,)), or None.
     """
 
     x: np.ndarray
@@ -51,6 +61,9 @@ class Kinematics:
     idx: np.ndarray
     G: np.ndarray
     r: np.ndarray
+    v: float = 0.0
+    a: float = 0.0
+    h: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
 
 class CoupledSystem:
@@ -61,27 +74,35 @@ class CoupledSystem:
     structure : FullStructure or ReducedStructure
     train : TrainMatrices
     motion : TrainMotion
-        The train's prescribed motion (`fe_frame.vehicles.motion`), at a constant speed V.
+        The train's prescribed motion (`fe_frame.vehicles.motion`), at any speed history.
     irregularity : callable or None
         r(x, derivative) [m]; None for a smooth rail.
+    longitudinal : LongitudinalLoads or None
+        Horizontal forces of the train on the deck (braking, traction), added to f(t).
     """
 
     def __init__(self, structure: StructureOperator, train: TrainMatrices, motion: TrainMotion,
-                 irregularity: Irregularity | None = None) -> None:
+                 irregularity: Irregularity | None = None, longitudinal: LongitudinalLoads | None = None) -> None:
         self.s = structure
         self.tr = train
         self.motion = motion
-        self.V = constant_speed(motion, "the coupled system (its convective terms hold V fixed)")
         self.wheels = WheelKinematics(structure.deck, motion, train.wheel_s)
         self.irr = irregularity
+        self.longitudinal = longitudinal
         self.n_s = structure.n
         self.n_z = train.n_z
         self.n = self.n_s + self.n_z
         self._coeffs: tuple[float, float] | None = None
-        self.n_column_solves = 0
+        self._columns: DeckColumns | None = None
+        self._solves_before = 0
         self._kin_cache: tuple[float, Kinematics] | None = None
         self._grid: tuple[float, float, tuple[float, ...], int] | None = None
         self._blocks: dict[float, tuple[int, list[Kinematics]]] = {}
+
+    @property
+    def n_column_solves(self) -> int:
+        """Solves of the structure for the wheels' deck columns (`fe_frame.solver.deck_columns`)."""
+        return self._solves_before + (self._columns.n_column_solves if self._columns is not None else 0)
 
     # -- kinematics ---------------------------------------------------------------------
     def set_time_grid(self, t0: float, dt: float, phases: tuple[float, ...], n_steps: int) -> None:
@@ -138,11 +159,23 @@ class CoupledSystem:
         else:
             r_all = np.stack([self.irr(x, d) for d in range(3)])
         ends = np.cumsum(counts)
+        speeds, accelerations = blk.velocity.tolist(), blk.acceleration.tolist()
+        h = self._horizontal(times)
         out = []
         for i in range(times.size):
             a, b = ends[i] - counts[i], ends[i]
-            out.append(Kinematics(x[i], on[i], idx_all[a:b], G_all[:, a:b], r_all[:, i]))
+            out.append(Kinematics(x[i], on[i], idx_all[a:b], G_all[:, a:b], r_all[:, i], speeds[i], accelerations[i],
+                                  None if h is None else h[i]))
         return out
+
+    def _horizontal(self, times: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]] | None:
+        """Per time, the horizontal deck loads as (row columns (q, k), row values (q, k), forces (q,)), or None."""
+        if self.longitudinal is None:
+            return None
+        step, points, fx = self.longitudinal.forces(times)
+        cols, vals = self.s.horizontal_rows(points, self.longitudinal.height)
+        ends = np.searchsorted(step, np.arange(times.size + 1))
+        return [(cols[a:b], vals[a:b], fx[a:b]) for a, b in zip(ends[:-1], ends[1:])]
 
     def _g(self, kin: Kinematics, d: int, u: np.ndarray) -> np.ndarray:
         """G^(d) u for the wheels on the deck, shape (p,)."""
@@ -153,18 +186,18 @@ class CoupledSystem:
         return transpose_rows(kin.idx, kin.G[0], w, self.n_s)
 
     def wheel_motion(self, kin: Kinematics, u, v, a=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # noqa: ANN001
-        """(y, ẏ, ÿ) of every wheel, each (n_w,), from the structure state (u, v, a); a = None: ü = 0."""
-        V = self.V
+        """(y, ẏ, ÿ) of every wheel, each (n_w,), from the structure state (u, v, a); a = None: ü = 0 (module notes)."""
+        V, A = kin.v, kin.a
         y = kin.r[0].copy()
         yd = V * kin.r[1]
-        ydd = V**2 * kin.r[2]
+        ydd = V**2 * kin.r[2] + A * kin.r[1]
         if kin.idx.size:
             on, idx = kin.on, kin.idx
             gu = np.einsum("dpk,pk->dp", kin.G, u[idx])
             gv = np.einsum("dpk,pk->dp", kin.G[:2], v[idx])
             y[on] += gu[0]
             yd[on] += gv[0] + V * gu[1]
-            ydd[on] += 2 * V * gv[1] + V**2 * gu[2]
+            ydd[on] += 2 * V * gv[1] + V**2 * gu[2] + A * gu[1]
             if a is not None:
                 ydd[on] += self._g(kin, 0, a)
         return y, yd, ydd
@@ -186,6 +219,8 @@ class CoupledSystem:
         b_u = -self.s.damping_stiffness_matvec(v, u)
         if kin.idx.size:
             b_u -= self._gt(kin, P[kin.on])
+        if kin.h is not None and kin.h[2].size:
+            b_u += transpose_rows(kin.h[0], kin.h[1], kin.h[2], self.n_s)
         tr = self.tr
         b_z = -(tr.Czz @ zd + tr.Kzz @ z + tr.Cwz.T @ yd + tr.Kwz.T @ y)
         return np.concatenate([b_u, b_z])
@@ -203,83 +238,41 @@ class CoupledSystem:
         if self.n_z:
             AzF = self.Azz_inv @ self.F.T  # Azz⁻¹ Fᵀ, (n_z, n_w)
             self.Q0 = self.F @ AzF  # F Azz⁻¹ Fᵀ
-            self.Q1 = ck * self.V * (self.F @ (self.Azz_inv @ tr.Cwz.T))
+            self._FAC = self.F @ (self.Azz_inv @ tr.Cwz.T)  # Q1 = ck·v·F Azz⁻¹ Cwzᵀ at speed v
         else:
             self.Q0 = np.zeros((tr.n_w, tr.n_w))
-            self.Q1 = np.zeros((tr.n_w, tr.n_w))
-        V = self.V
+            self._FAC = np.zeros((tr.n_w, tr.n_w))
         self.pa = cm * tr.m_w + cc * tr.c_w + ck * tr.k_w
-        self.pb = 2 * cc * V * tr.m_w + ck * V * tr.c_w
-        self.pc = ck * V**2 * tr.m_w
         # Wheels that change the effective matrix: a moving force (no mass, no spring) does not,
-        # so a moving-force run needs no Woodbury correction at all.
-        self._coupled = (
-            (self.pa != 0) | (self.pb != 0) | (self.pc != 0) | np.any(self.Q0 != 0, 1) | np.any(self.Q1 != 0, 1)
-        )
+        # so a moving-force run needs no Woodbury correction at all. At constant speed the terms
+        # are those of that speed; a changing speed takes every term that some speed makes non-zero.
+        V = self.motion.constant_speed
+        pb, pc, Q1 = self._speed_terms(V, 0.0) if V is not None else self._speed_terms(1.0, 1.0)
+        self._coupled = (self.pa != 0) | (pb != 0) | (pc != 0) | np.any(self.Q0 != 0, 1) | np.any(Q1 != 0, 1)
         if isinstance(self.s, FullStructure):
             self.A0 = self.s.factor(cm, cc, ck)
-            # Deck DOFs in the order the train meets them, for look-ahead batches of columns.
-            order = self.s.deck.dofs.ravel()
-            order = order[order >= 0]
-            _, first = np.unique(order, return_index=True)
-            self._deck_order = order[np.sort(first)]
-            self._order_pos = np.full(self.n_s, -1, dtype=int)
-            self._order_pos[self._deck_order] = np.arange(self._deck_order.size)
-            # Keep the columns of every DOF between the first and the last wheel, plus batches,
-            # so each column is solved once per run; memory n_deck × (train span / element).
+            if self._columns is not None:
+                self._solves_before += self._columns.n_column_solves
             span = float(tr.wheel_s.max() - tr.wheel_s.min()) if tr.n_w else 0.0
-            per_m = self._deck_order.size / max(self.s.deck.length, 1e-12)
-            size = min(int(per_m * span) + 4 * self.COLUMN_BATCH + 8 * max(tr.n_w, 1), self._deck_order.size)
-            self._pool = np.zeros((size, self._deck_order.size))
-            self._slot = np.full(self.n_s, -1, dtype=int)
-            self._slot_dof = np.full(size, -1, dtype=int)
-            self._last_used = np.zeros(size, dtype=np.int64)
-            self._clock = 0
+            self._columns = DeckColumns(self.A0, self.s.deck, self.n_s, span, tr.n_w)
         else:
             self.A0_dense = self.s.effective(cm, cc, ck)
 
-    #: Columns of A0⁻¹ are solved in batches along the deck: a multi-right-hand-side
-    #: SuperLU solve costs ~4× less per column than single solves (measured, 3000 DOFs).
-    COLUMN_BATCH = 32
+    def _speed_terms(self, V: float, A: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(pb, pc, Q1) of the effective matrix at speed V [m/s] and acceleration A [m/s²] (module notes):
+        the wheels' G' and G'' weights 2cc·V·m + ck·V·c + ck·A·m and ck·V²·m, and ck·V·F Azz⁻¹ Cwzᵀ."""
+        cc, ck = self._coeffs
+        tr = self.tr
+        pb = 2 * cc * V * tr.m_w + ck * V * tr.c_w + ck * A * tr.m_w
+        return pb, ck * V**2 * tr.m_w, ck * V * self._FAC
 
-    def _block(self, dofs: np.ndarray) -> np.ndarray:
-        """(A0⁻¹)[dofs, dofs] for deck DOFs ``dofs``, shape (n, n), from cached columns.
-
-        Columns are kept at the deck DOFs only (n_deck values each) in a fixed pool, so the
-        cache costs n_deck × (train span / element size) numbers; the least recently used
-        columns are overwritten.
-        """
-        self._clock += 1
-        slots = self._slot[dofs]
-        missing = dofs[slots < 0]
-        if missing.size:
-            start = int(self._order_pos[missing].min())
-            ahead = self._deck_order[start : start + self.COLUMN_BATCH]
-            batch = np.unique(np.concatenate([missing, ahead[self._slot[ahead] < 0]]))
-            E = np.zeros((self.n_s, batch.size), order="F")
-            E[batch, np.arange(batch.size)] = 1.0
-            X = self.A0.solve(E)[self._deck_order]  # rows in deck order
-            self.n_column_solves += int(batch.size)
-            # Overwrite the least recently used slots (never those in use this step).
-            self._last_used[self._slot[dofs[slots >= 0]]] = self._clock
-            free = np.argsort(self._last_used, kind="stable")[: batch.size]
-            if np.any(self._last_used[free] == self._clock):
-                raise RuntimeError("column cache too small for the wheels on the deck")
-            old = self._slot_dof[free]
-            self._slot[old[old >= 0]] = -1
-            self._pool[free] = X.T
-            self._slot[batch] = free
-            self._slot_dof[free] = batch
-            slots = self._slot[dofs]
-        self._last_used[slots] = self._clock
-        return self._pool[np.ix_(slots, self._order_pos[dofs])].T
-
-    def _lambda(self, on: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """P0, P1, P2 (p, p) of W = P0 G + P1 G' + P2 G'' for the wheels ``on`` (cached by set)."""
-        key = on.tobytes()
+    def _lambda(self, kin: Kinematics, on: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """P0, P1, P2 (p, p) of W = P0 G + P1 G' + P2 G'' for the wheels ``on`` at the speed of ``kin``
+        (cached by set and speed)."""
+        key = (on.tobytes(), kin.v, kin.a)
         if self._lambda_cache is not None and self._lambda_cache[0] == key:
             return self._lambda_cache[1]
-        P = self._lambda_uncached(on)
+        P = self._lambda_uncached(on, *self._speed_terms(kin.v, kin.a))
         self._lambda_cache = (key, P)
         return P
 
@@ -288,10 +281,11 @@ class CoupledSystem:
         sel = self._coupled[kin.on]
         return kin.on & self._coupled, kin.idx[sel], kin.G[:, sel]
 
-    def _lambda_uncached(self, on: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _lambda_uncached(self, on: np.ndarray, pb: np.ndarray, pc: np.ndarray,
+                         Q1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         P0 = np.diag(self.pa[on]) - self.Q0[np.ix_(on, on)]
-        P1 = np.diag(self.pb[on]) - self.Q1[np.ix_(on, on)]
-        P2 = np.diag(self.pc[on])
+        P1 = np.diag(pb[on]) - Q1[np.ix_(on, on)]
+        P2 = np.diag(pc[on])
         return P0, P1, P2
 
     def solve(self, t: float, b: np.ndarray) -> np.ndarray:
@@ -319,7 +313,7 @@ class CoupledSystem:
                 ga[on] = self._g(kin, 0, a_u)
                 gpa[on] = self._g(kin, 1, a_u)
             ck = self._coeffs[1]
-            hz = self.F.T @ ga + ck * self.V * (self.tr.Cwz.T @ gpa)
+            hz = self.F.T @ ga + ck * kin.v * (self.tr.Cwz.T @ gpa)
             a_z = Azb - self.Azz_inv @ hz
         else:
             a_z = np.zeros(0)
@@ -329,7 +323,7 @@ class CoupledSystem:
         A = self.A0_dense.copy()
         on, _, G = self._coupled_rows(kin)
         if G.shape[1]:
-            P = self._lambda(on)
+            P = self._lambda(kin, on)
             # (p, r) rows: idx is 0..r-1 in every row of a reduced model
             A += G[0].T @ (P[0] @ G[0] + P[1] @ G[1] + P[2] @ G[2])
         return np.linalg.solve(A, c)
@@ -341,13 +335,13 @@ class CoupledSystem:
             return y
         p, k = idx.shape
         f, inv = np.unique(idx.ravel(), return_inverse=True)  # active DOFs; (p k,) -> f
-        S = self._block(f)  # A0⁻¹ restricted to the active DOFs, (n_f, n_f)
+        S = self._columns.block(f)  # A0⁻¹ restricted to the active DOFs, (n_f, n_f)
         # Row blocks as (n_f, p) matrices: B_d[f(i,l), i] += G_d[i, l]
         owner = np.repeat(np.arange(p), k)
         B = np.zeros((3, f.size, p))
         np.add.at(B, (slice(None), inv, owner), G.reshape(3, -1))
         X = S @ B[0]  # (n_f, p): A0⁻¹ Gᵀ at the active DOFs
-        P = self._lambda(on)
+        P = self._lambda(kin, on)
         cap = np.eye(p) + sum(P[d] @ (B[d].T @ X) for d in range(3))
         yf = y[f]
         s = np.linalg.solve(cap, sum(P[d] @ (B[d].T @ yf) for d in range(3)))

@@ -8,7 +8,9 @@ t_k = k·dt up to the run's end (`fe_frame.solver.time_grid`), upward positive, 
 the scenario's output points, each force's position and its constant contact force.
 
 `sweep_peaks` gives the peaks of many trains at many speeds in arrays, without building a
-`Result` per run (the EN 1991-2 check, sweeps of force series).
+`Result` per run (the EN 1991-2 check, sweeps of force series), at constant speeds. A scenario
+whose speed changes runs here too: its loads are computed step by step from its motion, so the
+recursion stays exact for a load linear over each step.
 
 Modes: ``scenario.n_modes`` if set, else the automatic rule of
 `fe_frame.reduction.mode_selection.select` (normal modes, capped at what dt resolves) — the
@@ -82,6 +84,16 @@ def not_applicable_reason(scenario: Scenario, train: TrainMatrices | None = None
         kinds = sorted({type(v).__name__ for v in scenario.train.vehicles})
         return (f"scenario {scenario.name!r}: the modal fast path needs a train of moving forces only (no mass, "
                 f"spring or damper), got vehicles {', '.join(kinds)}; use --backend reference or exudyn")
+    if scenario.longitudinal is not None:
+        # Its loads are the vertical axle forces on the deck's bending DOFs, and its static correction
+        # is built on those DOFs alone: a horizontal force along the deck has no place in it.
+        return (f"scenario {scenario.name!r}: longitudinal = {scenario.longitudinal!r} (braking or traction forces "
+                "along the deck) cannot be represented on the modal fast path, which carries vertical axle forces "
+                "only; use --backend reference or exudyn")
+    if scenario.member_forces:
+        return (f"scenario {scenario.name!r}: member_forces = {[f.name for f in scenario.member_forces]} (member end "
+                "forces) are not computed by the modal fast path, which records output points only; use --backend "
+                "reference or exudyn")
     return None
 
 

@@ -105,7 +105,7 @@ def run_reference(
         op = FullStructure(model.system.M, model.system.K, model.damping, model.deck)
         basis = None
     tm = train_matrices(scenario.train)
-    system = CoupledSystem(op, tm, scenario.motion, scenario.irregularity)
+    system = CoupledSystem(op, tm, scenario.motion, scenario.irregularity, scenario.longitudinal_loads(model.deck))
     t_end = scenario.duration(model.deck.length)
     n = system.n
     # Vehicle wheels on the deck at t = 0 start on its static deflection (CoupledSystem.initial_state).
@@ -113,14 +113,16 @@ def run_reference(
     solver = INTEGRATORS[scenario.integrator](system, 0.0, X0, np.zeros(n), t_end, scenario.dt)
 
     R = model.output_matrix(scenario.outputs)
+    RF = model.force_matrix(scenario.member_forces)  # member end forces, linear in u
     if basis is not None:
-        R = np.asarray(R @ basis)
+        R, RF = np.asarray(R @ basis), np.asarray(RF @ basis)
     ns = system.n_s
     n_keep = solver.n_total // record_every + 1
     t_hist = np.empty(n_keep)
     hist = {k: np.empty((R.shape[0], n_keep)) for k in ("d", "v", "a")}
     vz = {k: np.empty((tm.n_z, n_keep)) for k in ("d", "v", "a")}
     cf = np.empty((tm.n_w, n_keep))
+    mf = np.empty((RF.shape[0], n_keep))
     coords = {k: np.empty((ns, n_keep)) for k in ("d", "a")} if keep_coordinates else None
     wx = np.empty((tm.n_w, n_keep))
 
@@ -129,6 +131,7 @@ def run_reference(
         u, v, a = X[:ns], Xd[:ns], Xdd[:ns]
         t_hist[j] = solver.t
         hist["d"][:, j], hist["v"][:, j], hist["a"][:, j] = (R @ np.column_stack([u, v, a])).T
+        mf[:, j] = RF @ u
         vz["d"][:, j], vz["v"][:, j], vz["a"][:, j] = X[ns:], Xd[ns:], Xdd[ns:]
         kin = system.kinematics(solver.t)
         y, yd, ydd = system.wheel_motion(kin, u, v, a)
@@ -157,6 +160,7 @@ def run_reference(
         vehicle_displacement=vz["d"][:, keep], vehicle_velocity=vz["v"][:, keep], vehicle_acceleration=vz["a"][:, keep],
         wheel_names=tm.wheel_names, wheel_x=wx[:, keep], contact_force=cf[:, keep],
         t_leave=scenario.leave_time(model.deck.length),
+        force_names=tuple(f.name for f in scenario.member_forces), member_force=mf[:, keep],
         metadata=RunMetadata(
             backend="reference" if reduced is None else f"reference-reduced-{reduced.kind}-{reduced.n}",
             scenario=scenario.name, integrator=scenario.integrator, dt_s=scenario.dt, speed_m_s=scenario.speed,

@@ -3,7 +3,8 @@
 Both expose the deck operator at points (`fe_frame.fem.deck.DeckPoints`) as row blocks
 ``idx`` (p, k) and ``vals`` (3, p, k) with w^(d)(x_i) = Σ_k vals[d, i, k]·u[idx[i, k]]. For the
 full FE model k = 4 (the element's u_y, θ at both nodes); for a reduced model k = r and
-idx = 0..r-1.
+idx = 0..r-1. Horizontal forces along the deck (`fe_frame.fem.deck.DeckPath.horizontal_rows`)
+come as row blocks of the same kind: k = 6 (u_x at both nodes, then u_y, θ) or k = r.
 """
 
 from __future__ import annotations
@@ -38,6 +39,9 @@ class FullStructure:
 
     def deck_rows(self, points: DeckPoints) -> tuple[np.ndarray, np.ndarray]:
         return points.columns, points.weights
+
+    def horizontal_rows(self, points: DeckPoints, height: float) -> tuple[np.ndarray, np.ndarray]:
+        return self.deck.horizontal_rows(points, height)
 
     def __post_init__(self) -> None:
         d = self.damping
@@ -165,6 +169,10 @@ class ReducedStructure:
         vals = self.model.rows(points)
         idx = np.broadcast_to(np.arange(self.n), vals.shape[1:])
         return idx, vals
+
+    def horizontal_rows(self, points: DeckPoints, height: float) -> tuple[np.ndarray, np.ndarray]:
+        vals = self.model.horizontal_rows(points, height)
+        return np.broadcast_to(np.arange(self.n), vals.shape), vals
 
     def damping_matvec(self, v: np.ndarray) -> np.ndarray:
         return self.model.D @ v

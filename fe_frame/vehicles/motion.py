@@ -27,6 +27,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from fe_frame._checks import non_negative
+from fe_frame.ranges import number, physical
 
 
 @runtime_checkable
@@ -214,21 +215,10 @@ class SpeedProfile:
         if not math.isfinite(float(self.x0)):
             raise ValueError(f"SpeedProfile.x0 must be a finite number, got {self.x0!r}")
         object.__setattr__(self, "x0", float(self.x0))
-        t, v = list(self.times), list(self.speeds)
-        if not t or len(t) != len(v):
-            raise ValueError(f"SpeedProfile needs as many times as speeds (at least one), got {len(t)} times and "
-                             f"{len(v)} speeds")
-        for k, (tk, vk) in enumerate(zip(t, v)):
-            if isinstance(tk, bool) or not math.isfinite(float(tk)):
-                raise ValueError(f"SpeedProfile.times[{k}] must be a finite number [s], got {tk!r}")
-            if isinstance(vk, bool) or not math.isfinite(float(vk)) or vk < 0.0:
-                raise ValueError(f"SpeedProfile.speeds[{k}] must be a finite number >= 0 m/s, got {vk!r}")
-            if k and tk <= t[k - 1]:
-                what = (f"a jump of the speed from {v[k - 1]!r} to {vk!r} m/s" if tk == t[k - 1]
-                        else f"a time before the one it follows ({t[k - 1]!r} s)")
-                raise ValueError(f"SpeedProfile.times[{k}] = {tk!r} s: times must increase strictly, got {what}")
-        if max(v) == 0.0:
-            raise ValueError("SpeedProfile: every speed is 0 m/s, the train never moves")
+        if len(self.times) != len(self.speeds):
+            raise ValueError(f"SpeedProfile needs as many times as speeds, got {len(self.times)} times and "
+                             f"{len(self.speeds)} speeds")
+        t, v = zip(*check_speed_profile(tuple(zip(self.times, self.speeds)), "SpeedProfile"))
         T, V = np.array(t, dtype=float), np.array(v, dtype=float)
         object.__setattr__(self, "times", tuple(T.tolist()))
         object.__setattr__(self, "speeds", tuple(V.tolist()))
@@ -297,6 +287,31 @@ class SpeedProfile:
         T, V, _, _ = self._knots
         ends = self.velocity(np.array([0.0, max(float(t_end), 0.0)]))
         return float(max(np.max(ends), np.max(V[(T >= 0.0) & (T <= t_end)], initial=0.0)))
+
+
+def check_speed_profile(points: object, field: str) -> tuple[tuple[float, float], ...]:
+    """``points`` [(t [s], v [m/s]), …] as float pairs, or ValueError naming ``field``, the index and the value.
+
+    Refused: anything but pairs of numbers, no pair, a speed outside [0, 200] m/s
+    (`fe_frame.ranges.RANGES`), times that do not increase strictly (equal times: a jump of the
+    speed), and a profile whose every speed is 0.
+    """
+    if isinstance(points, str) or not isinstance(points, tuple | list) or not points:
+        raise ValueError(f"{field} must be a non-empty list of pairs [t [s], v [m/s]], got {points!r}")
+    out: list[tuple[float, float]] = []
+    for k, tv in enumerate(points):
+        if isinstance(tv, str) or not isinstance(tv, tuple | list) or len(tv) != 2:
+            raise ValueError(f"{field}[{k}] must be a pair [t [s], v [m/s]], got {tv!r}")
+        tk = number(f"{field}[{k}] time", tv[0], unit="s")
+        vk = physical(f"{field}[{k}] speed", tv[1], "speed")
+        if out and tk <= out[-1][0]:
+            what = (f"a jump of the speed from {out[-1][1]:g} to {vk:g} m/s at t = {tk:g} s" if tk == out[-1][0]
+                    else f"a time before the one it follows ({out[-1][0]:g} s)")
+            raise ValueError(f"{field}[{k}] = {list(tv)!r}: times must increase strictly, got {what}")
+        out.append((tk, vk))
+    if max(v for _, v in out) == 0.0:
+        raise ValueError(f"{field}: every speed is 0 m/s, the train never moves")
+    return tuple(out)
 
 
 def time_at(motion: TrainMotion, x: np.ndarray | float) -> np.ndarray:

@@ -59,7 +59,7 @@ from typing import Any, Literal
 import numpy as np
 
 from fe_frame.scenario import Scenario
-from fe_frame.solver.moving_load_run import is_moving_force_train
+from fe_frame.solver.moving_load_run import is_moving_force_train, not_applicable_reason
 from fe_frame.vehicles.models import MovingForce
 from scenarios.files.scenario_file import scenario_from_mapping
 from scenarios.files.sweep_checks import validate_cases
@@ -211,8 +211,10 @@ class SweepFile:
 
     def case_backend(self, scenario: Scenario, params: Mapping[str, Any]) -> str:
         """The back end a case runs on: "modal" (the moving-load fast path) for moving forces unless the
-        ``superposition`` option is "off", else `backend_of`."""
-        if self.options.superposition != "off" and is_moving_force_train(scenario.train):
+        ``superposition`` option is "off" or the case has what that path does not model (braking forces,
+        member forces), else `backend_of`."""
+        if self.options.superposition != "off" and is_moving_force_train(scenario.train) and (
+                self.options.superposition == "on" or not_applicable_reason(scenario) is None):
             return "modal"
         return self.backend_of(params)
 

@@ -226,7 +226,7 @@ def _power_and_energy(model: StructureModel, ev: CoupledSystem, tm: TrainMatrice
     M, K = model.system.M, model.system.K
     e = (0.5 * v @ (M @ v) + 0.5 * u @ (K @ u) + 0.5 * zd @ tm.Mzz @ zd + 0.5 * np.sum(tm.m_w * yd**2)
          + 0.5 * z @ tm.Kzz @ z + y @ tm.Kwz @ z + 0.5 * np.sum(tm.k_w * y**2) + np.sum(tm.static_loads * y))
-    return float(np.sum(P * ev.V * slope)), float(e)
+    return float(np.sum(P * kin.v * slope)), float(e)
 
 
 def _energy_closure(model: StructureModel, ev: CoupledSystem, tm: TrainMatrices, states: list) -> float:

@@ -17,7 +17,14 @@ from fe_frame.fem.model import StructureModel
 from fe_frame.fem.structure_library import NEVES_SECTION
 from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.structure_operator import ReducedStructure
-from fe_frame.vehicles.motion import ConstantSpeed, TrainMotion, leave_time, run_duration, time_at
+from fe_frame.vehicles.motion import (
+    ConstantAcceleration,
+    ConstantSpeed,
+    TrainMotion,
+    leave_time,
+    run_duration,
+    time_at,
+)
 from fe_frame.vehicles.train import train_matrices
 
 
@@ -101,13 +108,20 @@ class _Braking:
         return None
 
 
-def test_a_varying_speed_motion_fits_the_interface_and_constant_speed_models_refuse_it() -> None:
-    m = _Braking(0.0, 20.0, 4.0)  # stops after 5 s and 50 m
-    assert isinstance(m, TrainMotion)
-    assert float(m.position(10.0)) == pytest.approx(50.0) and float(time_at(m, 30.0)) == pytest.approx(
-        (20.0 - np.sqrt(400.0 - 240.0)) / 4.0)
-    assert np.isinf(m.travel_time(60.0))  # it never gets there
+def test_constant_acceleration_matches_braking_written_out_by_hand() -> None:
+    """ConstantAcceleration(a < 0) against the kinematics of uniform deceleration written out above."""
+    ref = _Braking(0.0, 20.0, 4.0)  # stops after 5 s and 50 m
+    m = ConstantAcceleration(0.0, 20.0, -4.0)
+    assert isinstance(m, TrainMotion) and m.constant_speed is None
+    t = np.linspace(0.0, 8.0, 33)
+    np.testing.assert_allclose(m.position(t), ref.position(t), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(m.velocity(t), ref.velocity(t), rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(m.acceleration(t), ref.acceleration(t))
+    d = np.array([0.0, 10.0, 30.0, 49.999, 50.0])
+    np.testing.assert_allclose(m.travel_time(d), ref.travel_time(d), rtol=1e-12, atol=1e-12)
+    assert np.isinf(m.travel_time(60.0)) and m.stop_time == 5.0 and m.stop_distance == 50.0
     model = StructureModel.build(SimplySupportedBeam(20.0, NEVES_SECTION, 2.0))
     tm = train_matrices(Train.of(MovingForce(1e4), 1))
-    with pytest.raises(ValueError, match="constant speed"):
-        CoupledSystem(ReducedStructure(model.reduced(3)), tm, m)
+    system = CoupledSystem(ReducedStructure(model.reduced(3)), tm, m)  # a changing speed is taken
+    kin = system.kinematics(1.0)
+    assert kin.v == pytest.approx(16.0) and kin.a == -4.0
