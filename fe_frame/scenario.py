@@ -11,6 +11,7 @@ import numpy as np
 
 from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
+from fe_frame.fem.deck import DeckPath
 from fe_frame.fem.member_forces import MemberForce
 from fe_frame.fem.points import OutputPoint
 from fe_frame.ranges import RANGES, integer, number, physical
@@ -18,7 +19,6 @@ from fe_frame.structure.frames import Structure
 from fe_frame.track.contact import Constraint
 from fe_frame.track.contact_law import ContactLaw, check_contact_law
 from fe_frame.track.irregularity import Irregularity
-from fe_frame.fem.deck import DeckPath
 from fe_frame.vehicles.longitudinal import LongitudinalForce, LongitudinalLoads, check_longitudinal
 from fe_frame.vehicles.motion import (
     ConstantAcceleration,
