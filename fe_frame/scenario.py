@@ -129,6 +129,12 @@ class Scenario:
         if not isinstance(self.train, Train):
             raise ValueError(f"Scenario.train must be a Train, got {self.train!r}")
         check_contact_law(self.contact, field="Scenario.contact")
+        kinks = getattr(self.irregularity, "kinks", None)
+        if kinks is not None and kinks() and self.contact.model == "constraint":
+            raise ValueError(f"Scenario.irregularity = {self.irregularity!r} has a jump or a sharp corner at x = "
+                             f"{list(kinks())} m, an infinite impulse for a wheel held on the rail (contact model "
+                             "'constraint'): smooth it (a step or joint with a length) or free the wheels "
+                             "([contact] model = 'hertz' or 'linear')")
         if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
             raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))

@@ -32,6 +32,8 @@ DEFLECTION_FRACTION = 1.0 / 100.0
 CONTACT_FACTOR = 5.0
 #: Points of the deck interpolation per irregularity wavelength the mesh must give [-].
 ELEMENTS_PER_WAVELENGTH = 2
+#: Steps over which a rail profile's shortest feature (a rounded corner) must be passed [-].
+FEATURE_STEPS = 4
 
 
 def longest_span(scenario: Scenario) -> float:
@@ -59,16 +61,22 @@ def assess(result: Result, scenario: Scenario, model: StructureModel) -> Plausib
             warnings.append(f"wheel {name!r}: max |contact force| = {peak / 1e3:.4g} kN exceeds {CONTACT_FACTOR:g} × "
                             f"its static load {w / 1e3:.4g} kN")
     irr = scenario.irregularity
+    speed = scenario.max_speed
     if isinstance(irr, Sinusoid):
-        period = irr.wavelength / scenario.speed
+        period = irr.wavelength / speed
         if period < STEPS_PER_PERIOD * scenario.dt:
             warnings.append(f"irregularity.wavelength = {irr.wavelength:g} m is passed in {period:.3g} s at "
-                            f"{scenario.speed:g} m/s: fewer than {STEPS_PER_PERIOD} steps of dt = {scenario.dt:g} s "
+                            f"{speed:g} m/s: fewer than {STEPS_PER_PERIOD} steps of dt = {scenario.dt:g} s "
                             "per wavelength; the rail input is not resolved")
         h = model.min_deck_element()
         if irr.wavelength < ELEMENTS_PER_WAVELENGTH * h:
             warnings.append(f"irregularity.wavelength = {irr.wavelength:g} m is shorter than {ELEMENTS_PER_WAVELENGTH}"
                             f" deck elements ({h:.3g} m each): the deck cannot follow it")
+    feature = getattr(irr, "feature_length", None)
+    if feature is not None and feature / speed < FEATURE_STEPS * scenario.dt:
+        warnings.append(f"the rail profile changes over {feature:g} m (irregularity.smoothing or the spacing of its "
+                        f"points), passed in {feature / speed:.3g} s at {speed:g} m/s: fewer than {FEATURE_STEPS} "
+                        f"steps of dt = {scenario.dt:g} s; the rail input is sampled, not followed")
     try:
         part = participation(model.mesh, model.system, model.modes)
         f_en: float | None = deck_cutoff_hz(model.modes.frequencies_hz, part.deck_vertical)

@@ -137,7 +137,7 @@ def random_profile_for(scenario, spectrum: Spectrum, *, seed: int, dx: float | N
 # --- deterministic shapes ------------------------------------------------------------------
 
 
-def _smoothstep(xi: np.ndarray, derivative: int) -> np.ndarray:
+def smoothstep(xi: np.ndarray, derivative: int) -> np.ndarray:
     """S(ξ) = 10ξ³ − 15ξ⁴ + 6ξ⁵ on [0, 1] (0 before, 1 after) and its derivatives in ξ."""
     x = np.clip(xi, 0.0, 1.0)
     inside = (xi > 0.0) & (xi < 1.0)
@@ -150,7 +150,7 @@ def _smoothstep(xi: np.ndarray, derivative: int) -> np.ndarray:
     raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
 
 
-def _smoothstep_integral(xi: np.ndarray) -> np.ndarray:
+def smoothstep_integral(xi: np.ndarray) -> np.ndarray:
     """∫₀^ξ S: 0 before 0, 2.5ξ⁴ − 3ξ⁵ + ξ⁶ on [0, 1], ξ − 1/2 after."""
     x = np.clip(xi, 0.0, 1.0)
     return np.where(xi > 1.0, xi - 0.5, x**4 * (2.5 - 3 * x + x**2))
@@ -175,7 +175,7 @@ class Step:
     def __call__(self, x: np.ndarray, derivative: int = 0) -> np.ndarray:
         _check_derivative(derivative)
         xi = (np.asarray(x, dtype=float) - self.position) / self.length
-        return self.height * _smoothstep(xi, derivative) / self.length**derivative
+        return self.height * smoothstep(xi, derivative) / self.length**derivative
 
 
 @dataclass(frozen=True)
@@ -203,8 +203,8 @@ class Ramp:
         xi2 = (x - self.position - ell + b / 2) / b
         slope = self.height / ell
         if derivative == 0:
-            return slope * b * (_smoothstep_integral(xi1) - _smoothstep_integral(xi2))
-        return slope * (_smoothstep(xi1, derivative - 1) - _smoothstep(xi2, derivative - 1)) / b ** (derivative - 1)
+            return slope * b * (smoothstep_integral(xi1) - smoothstep_integral(xi2))
+        return slope * (smoothstep(xi1, derivative - 1) - smoothstep(xi2, derivative - 1)) / b ** (derivative - 1)
 
 
 @dataclass(frozen=True)
@@ -258,3 +258,13 @@ class ProfileSum:
     def __call__(self, x: np.ndarray, derivative: int = 0) -> np.ndarray:
         _check_derivative(derivative)
         return sum(p(x, derivative) for p in self.parts)
+
+    def kinks(self) -> tuple[float, ...]:
+        """x [m] where a part is not smooth (`fe_frame.track.joints`)."""
+        return tuple(x for p in self.parts if hasattr(p, "kinks") for x in p.kinks())
+
+    @property
+    def feature_length(self) -> float | None:
+        """The shortest `feature_length` [m] of the parts that state one."""
+        lengths = [p.feature_length for p in self.parts if getattr(p, "feature_length", None) is not None]
+        return min(lengths) if lengths else None

@@ -8,7 +8,7 @@ from __future__ import annotations
 import re
 
 from fe_frame.run_metadata import RunMetadata
-from fe_frame.scenario import STEPS_PER_PERIOD
+from fe_frame.scenario import STEPS_PER_PERIOD, Scenario
 
 #: km/h per m/s.
 KMH_PER_M_S = 3.6
@@ -19,6 +19,21 @@ PLAUSIBLE_MAX_M_S = 150.0
 def speed_text(speed_m_s: float) -> str:
     """"V = 50 m/s (180 km/h)" for a speed [m/s]."""
     return f"V = {speed_m_s:.4g} m/s ({speed_m_s * KMH_PER_M_S:.4g} km/h)"
+
+
+def motion_text(scenario: Scenario) -> str:
+    """`speed_text` of a constant speed; for a changing one, the speeds as the train enters and leaves the deck."""
+    if not scenario.varying_speed:
+        return speed_text(scenario.speed)
+    v_in, v_out = scenario.deck_speeds()
+    how = (f"acceleration {scenario.acceleration:g} m/s²" if scenario.speed_profile is None
+           else f"speed profile of {len(scenario.speed_profile)} points")
+    text = f"{how}: entering the deck at {speed_text(v_in)[4:]}"
+    if v_out is not None:
+        return text + f", leaving it at {speed_text(v_out)[4:]}"
+    t_stop = scenario.motion.stop_time
+    front = float(scenario.motion.position(t_stop)) - float(scenario.wheel_s.min())
+    return text + f", stopping on the deck at t = {t_stop:.4g} s (first axle at x = {front:.4g} m)"
 
 
 def speed_range_text(speeds_m_s: list[float]) -> str:

@@ -19,7 +19,7 @@ from fe_frame.post.wheel_unloading import contact_summary
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
-from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
+from scenarios.cli.notes import mode_cap_note, motion_text, speed_warning
 from scenarios.cli.output import claim, out_arg
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
@@ -92,22 +92,25 @@ def run(args: argparse.Namespace) -> int:
             print(text)
         return 0
     scenario = resolve(args)
-    warning = speed_warning(scenario.speed, field="run.speed")
+    warning = speed_warning(max(scenario.speed, scenario.max_speed), field="run.speed")
     if warning:
         print(warning, file=sys.stderr)
-    out = claim(out_arg(args.out, DEFAULT_OUT), ("histories.csv", "summary.json", "histories.png"))  # refuse at once
+    out = claim(out_arg(args.out, DEFAULT_OUT), ("histories.csv", "summary.json", "histories.png",
+                                                  "profile.png"))  # refuse at once
     result = simulate(scenario, args.backend)
     unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
     out = result.write(out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.n_steps} steps, "
-          f"{result.metadata.wall_time_s:.2f} s; {speed_text(scenario.speed)}")
+          f"{result.metadata.wall_time_s:.2f} s; {motion_text(scenario)}")
     note = mode_cap_note(result.metadata)
     if note:
         print(textwrap.fill(note, 100, initial_indent="  ", subsequent_indent="    "))
     plaus = result.metadata.plausibility
     filtered = plaus.filtered_peaks
     f_en = plaus.cutoff_hz
+    for name in result.force_names:
+        print(f"  {name:<28} max |F| = {peaks[f'{name}.force'] / 1e3:9.3f} kN (member end force)")
     for name in result.point_names:
         key = f"{name}.acceleration"
         flt = f"   ≤ f_EN: {filtered[key]:8.4f} m/s²" if key in filtered else ""
@@ -131,5 +134,9 @@ def run(args: argparse.Namespace) -> int:
 
         png = plot_histories(result, out / "histories.png", title=f"{scenario.name} ({args.backend})")
         print(f"  plot: {png}")
+        if scenario.irregularity is not None or scenario.varying_speed:
+            from scenarios.plotting.rail_profile import plot_rail_profile
+
+            print(f"  rail profile and speed: {plot_rail_profile(scenario, out / 'profile.png')}")
     print(f"  wrote {out / 'histories.csv'} and {out / 'summary.json'}")
     return 0

@@ -17,7 +17,10 @@
     # loads = [50.0, 50.0]  with  spacing = 1.0  or  positions = [0.0, 1.0]   [N], [m]
 
     [run]
-    speed = 50.0                # [m/s]  (or speed_kmh)
+    speed = 50.0                # [m/s]  (or speed_kmh): the speed at t = 0
+    # acceleration = -1.0       # [m/s²] from that speed (< 0: braking; the train may stop on the deck)
+    # speed_profile = [[0.0, 50.0], [20.0, 30.0]]   # or v(t) piecewise linear: [t [s], v [m/s]] pairs
+    # speed_profile_kmh = [[0.0, 180.0], [20.0, 108.0]]   # ... in km/h (no speed key then)
     dt = 0.005                  # time step [s]
     free_vibration = 2.0        # [s] after the last axle leaves (or t_end = ... [s])
     entry = 0.0                 # x of the first axle at t = 0 [m], <= 0
@@ -30,10 +33,14 @@
     zeta = 0.02
     modes = [1, 2]
 
-    [irregularity]              # optional
-    type = "sinusoid"           # r(x) = amplitude·sin(2πx/wavelength)
+    [irregularity]              # optional: "sinusoid", "points" (x, r or file), "ramp", "step",
+    type = "sinusoid"           # "dipped_joint", "random" (scenarios/files/irregularity_file.py)
     amplitude = 0.5e-3          # [m]
     wavelength = 5.0            # [m]
+
+    [braking]                   # optional: longitudinal forces of the train on the deck
+    type = "inertia"            # −(W/g)·a(t) per axle; or "adhesion" (mu, action, axles) or "en1991" (action)
+    height = 1.5                # rail level above the deck's neutral axis [m] (default 0: at the axis)
 
     [contact]                   # optional; default model = "constraint" (wheels held on the rail)
     model = "hertz"             # unilateral Hertz: coefficient = C_H [N/m^1.5], or the geometry:
@@ -49,27 +56,51 @@
     name = "p2"                 # or member = i with xi = fraction; direction "vertical" or "horizontal"
     deck_x = 45.0
 
+    [[outputs]]                 # a member end force [N]: channel <name>.force
+    name = "base0"
+    member = 0                  # 0-based member index
+    force = "horizontal"        # or "vertical" (global x / y force on the member)
+    end = "bottom"              # "start", "end", "bottom", "top"
+
 Every mistake raises ValueError naming the file, the field and its value.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from fe_frame.fem.damping import Modal, Rayleigh
+from fe_frame.fem.member_forces import COMPONENTS, ENDS, MemberForce
 from fe_frame.fem.points import OutputPoint
 from fe_frame.scenario import Scenario
 from fe_frame.track.contact_law import CONTACT_LAWS, ContactLaw, contact_law
-from fe_frame.track.irregularity import Sinusoid
+from fe_frame.track.profiles import wheel_path
+from fe_frame.vehicles.longitudinal import ACTIONS, LONGITUDINAL_TYPES, LongitudinalForce
+from fe_frame.vehicles.motion import SpeedProfile, check_speed_profile
 from fe_frame.vehicles.train_file import train_from_mapping
+from scenarios.files.irregularity_file import irregularity_from_mapping
 from scenarios.files.structure_file import structure_from_mapping
-from scenarios.files.values import RANGES, array, in_physical_range, integer, parse_toml, read_text, real, string
+from scenarios.files.values import (
+    RANGES,
+    array,
+    in_physical_range,
+    integer,
+    parse_toml,
+    read_text,
+    real,
+    string,
+)
 
-_TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact"}
-_RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
+_TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact",
+        "braking"}
+_RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz",
+        "acceleration", "speed_profile", "speed_profile_kmh"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
+_FORCE = {"name", "member", "force", "end"}
+_BRAKING = {"inertia": {"height"}, "adhesion": {"mu", "action", "axles", "height"}, "en1991": {"action", "height"}}
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -79,16 +110,22 @@ def load_scenario(path: str | Path) -> Scenario:
 
 
 def parse_scenario(text: str, *, source: str = "<string>", default_name: str = "scenario") -> Scenario:
-    """Parse scenario TOML ``text``; errors are prefixed by ``source``."""
+    """Parse scenario TOML ``text``; errors are prefixed by ``source`` (files it names are read beside it)."""
     data = parse_toml(text, source)
     try:
-        return scenario_from_mapping(data, default_name=default_name)
+        return scenario_from_mapping(data, default_name=default_name, base_dir=source_dir(source))
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{source}: {exc}") from None
 
 
-def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scenario") -> Scenario:
-    """Build a `Scenario` from a parsed description."""
+def source_dir(source: str) -> Path:
+    """The folder of a file the text was read from (``source``), or the working folder for a string."""
+    return Path(source).parent if source and not source.startswith("<") else Path.cwd()
+
+
+def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scenario",
+                          base_dir: Path | None = None) -> Scenario:
+    """Build a `Scenario` from a parsed description (``base_dir``: where a profile file is looked for)."""
     _keys(data, _TOP, "the top level")
     for table in ("structure", "train", "run"):
         if table not in data:
@@ -97,15 +134,25 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
     structure = structure_from_mapping(data["structure"], source="[structure]", label=name).structure
     run = data["run"]
     _keys(run, _RUN, "[run]")
-    if "speed" in run and "speed_kmh" in run:
-        raise ValueError("[run] give speed [m/s] or speed_kmh, not both")
+    given = [k for k in ("speed", "speed_kmh", "speed_profile", "speed_profile_kmh") if k in run]
+    if len(given) > 1:
+        raise ValueError(f"[run] give one of speed [m/s], speed_kmh, speed_profile, speed_profile_kmh, got "
+                         f"{' and '.join(given)}")
+    profile = _speed_profile(run)
+    acceleration = 0.0
+    if "acceleration" in run:
+        if profile is not None:
+            raise ValueError("[run] give acceleration or a speed profile, not both")
+        acceleration = in_physical_range("run.acceleration", run["acceleration"], "acceleration")
     if "speed" in run:
-        speed = in_physical_range("run.speed", run["speed"], "speed", lo_open=True)
+        speed = in_physical_range("run.speed", run["speed"], "speed", lo_open=acceleration <= 0)
     elif "speed_kmh" in run:
-        speed = real("run.speed_kmh", run["speed_kmh"], lo=0.0, hi=3.6 * RANGES["speed"][1], lo_open=True,
-                     unit="km/h") / 3.6
+        speed = real("run.speed_kmh", run["speed_kmh"], lo=0.0, hi=3.6 * RANGES["speed"][1],
+                     lo_open=acceleration <= 0, unit="km/h") / 3.6
+    elif profile is not None:
+        speed = float(SpeedProfile(0.0, *zip(*profile)).velocity(0.0))  # the profile's speed at t = 0
     else:
-        raise ValueError("run.speed is missing (train speed [m/s], or speed_kmh)")
+        raise ValueError("run.speed is missing (train speed [m/s], or speed_kmh, speed_profile, speed_profile_kmh)")
     if "dt" not in run:
         raise ValueError("run.dt is missing (time step [s])")
     kwargs: dict[str, Any] = {
@@ -121,11 +168,61 @@ def scenario_from_mapping(data: Mapping[str, Any], *, default_name: str = "scena
     if "max_frequency_hz" in run:
         kwargs["max_frequency_hz"] = _num("run.max_frequency_hz", run["max_frequency_hz"])
     train = train_from_mapping(data["train"], where="train")
-    return Scenario(
-        structure=structure, train=train, speed=speed, damping=_damping(data.get("damping")),
-        irregularity=_irregularity(data.get("irregularity")), outputs=_outputs(data.get("outputs", [])),
-        name=name, contact=_contact(data.get("contact")), **kwargs,
+    if profile is not None:
+        kwargs["speed_profile"] = profile
+    outputs, forces = _outputs(data.get("outputs", []))
+    scenario = Scenario(
+        structure=structure, train=train, speed=speed, damping=_damping(data.get("damping")), outputs=outputs,
+        member_forces=forces, name=name, contact=_contact(data.get("contact")), acceleration=acceleration,
+        longitudinal=_braking(data.get("braking")), **kwargs,
     )
+    irregularity = irregularity_from_mapping(data.get("irregularity"), base_dir=base_dir or Path.cwd(),
+                                             wheel_path=lambda: wheel_path(scenario))
+    return scenario if irregularity is None else replace(scenario, irregularity=irregularity)
+
+
+def _speed_profile(run: Mapping[str, Any]) -> tuple[tuple[float, float], ...] | None:
+    """``speed_profile`` [[t, v], …] in m/s (or ``speed_profile_kmh`` in km/h) as checked (t [s], v [m/s]) pairs."""
+    for key, scale in (("speed_profile", 1.0), ("speed_profile_kmh", 1 / 3.6)):
+        if key in run:
+            rows = array(f"run.{key}", run[key])
+            pairs = []
+            for k, tv in enumerate(rows):
+                pair = array(f"run.{key}[{k}]", tv)
+                if len(pair) != 2:
+                    raise ValueError(f"run.{key}[{k}] must be a pair [t [s], v [{'m/s' if scale == 1 else 'km/h'}]], "
+                                     f"got {tv!r}")
+                v = real(f"run.{key}[{k}][1]", pair[1], unit="m/s" if scale == 1.0 else "km/h")
+                pairs.append((real(f"run.{key}[{k}][0]", pair[0], unit="s"), v * scale))
+            return check_speed_profile(pairs, f"run.{key}")
+    return None
+
+
+def _braking(b: Any) -> LongitudinalForce | None:
+    if b is None:
+        return None
+    if not isinstance(b, Mapping):
+        raise ValueError(f"[braking] must be a table, got {b!r}")
+    kind = b.get("type")
+    if kind not in _BRAKING:
+        raise ValueError(f"braking.type must be one of {', '.join(map(repr, _BRAKING))}, got {kind!r}")
+    _keys(b, _BRAKING[kind] | {"type"}, f"[braking] of type {kind!r}")
+    kw: dict[str, Any] = {}
+    if "height" in b:
+        kw["height"] = real("braking.height", b["height"], unit="m")
+    if "action" in b:
+        action = string("braking.action", b["action"])
+        if action not in ACTIONS:
+            raise ValueError(f"braking.action must be 'braking' or 'traction', got {action!r}")
+        kw["action"] = action
+    if kind == "adhesion":
+        if "mu" not in b:
+            raise ValueError("braking.mu is missing (adhesion coefficient μ: F = μ·W per braking axle)")
+        kw["mu"] = in_physical_range("braking.mu", b["mu"], "friction", lo_open=True)
+        if "axles" in b:
+            kw["axles"] = tuple(integer(f"braking.axles[{i}]", a, lo=0)
+                                for i, a in enumerate(array("braking.axles", b["axles"])))
+    return LONGITUDINAL_TYPES[kind](**kw)
 
 
 def _keys(table: Any, allowed: set[str], where: str) -> None:
@@ -161,20 +258,6 @@ def _damping(d: Any) -> Rayleigh | Modal | None:
     raise ValueError(f"damping.type must be 'rayleigh' or 'modal', got {kind!r}")
 
 
-def _irregularity(r: Any) -> Sinusoid | None:
-    if r is None:
-        return None
-    _keys(r, {"type", "amplitude", "wavelength", "phase"}, "[irregularity]")
-    if r.get("type") != "sinusoid":
-        raise ValueError(f"irregularity.type must be 'sinusoid', got {r.get('type')!r}")
-    for k in ("amplitude", "wavelength"):
-        if k not in r:
-            raise ValueError(f"irregularity.{k} is missing")
-    return Sinusoid(in_physical_range("irregularity.amplitude", r["amplitude"], "amplitude"),
-                    in_physical_range("irregularity.wavelength", r["wavelength"], "wavelength"),
-                    real("irregularity.phase", r.get("phase", 0.0), unit="rad"))
-
-
 def _contact(c: Any) -> ContactLaw:
     if c is None:
         return contact_law("constraint")
@@ -185,11 +268,14 @@ def _contact(c: Any) -> ContactLaw:
     return contact_law(c["model"], **{k: v for k, v in c.items() if k != "model"})
 
 
-def _outputs(items: Any) -> tuple[OutputPoint, ...]:
+def _outputs(items: Any) -> tuple[tuple[OutputPoint, ...], tuple[MemberForce, ...]]:
     if not isinstance(items, list):
         raise ValueError(f"outputs must be an array of tables [[outputs]], got {items!r}")
-    out = []
+    out, forces = [], []
     for i, o in enumerate(items):
+        if isinstance(o, Mapping) and "force" in o:
+            forces.append(_member_force(o, f"outputs[{i}]"))
+            continue
         _keys(o, _OUTPUT, f"outputs[{i}]")
         if "name" not in o:
             raise ValueError(f"outputs[{i}].name is missing")
@@ -204,4 +290,20 @@ def _outputs(items: Any) -> tuple[OutputPoint, ...]:
         if "deck_x" in o:
             kw["deck_x"] = real(f"outputs[{i}].deck_x", o["deck_x"], lo=0.0, unit="m")
         out.append(OutputPoint(**kw))
-    return tuple(out)
+    return tuple(out), tuple(forces)
+
+
+def _member_force(o: Mapping[str, Any], where: str) -> MemberForce:
+    """A member end force: ``force`` = "horizontal" | "vertical" at ``end`` of ``member``."""
+    _keys(o, _FORCE, f"{where} (a member force)")
+    for key in ("name", "member"):
+        if key not in o:
+            raise ValueError(f"{where}.{key} is missing (a member force needs name, member, force)")
+    component = string(f"{where}.force", o["force"])
+    if component not in COMPONENTS:
+        raise ValueError(f"{where}.force must be one of {', '.join(map(repr, COMPONENTS))}, got {component!r}")
+    end = string(f"{where}.end", o.get("end", "bottom"))
+    if end not in ENDS:
+        raise ValueError(f"{where}.end must be one of {', '.join(map(repr, ENDS))}, got {end!r}")
+    return MemberForce(string(f"{where}.name", o["name"]), integer(f"{where}.member", o["member"], lo=0), end,
+                       component)

@@ -46,6 +46,7 @@ def history_channels(scenario: Scenario) -> set[str]:
         names.update(f"{z}.{q}" for z in tm.z_names)
     for w in tm.wheel_names:
         names.update((f"{w}.x", f"{w}.contact_force"))
+    names.update(f"{f.name}.force" for f in scenario.member_forces)
     return names
 
 

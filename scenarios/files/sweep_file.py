@@ -33,8 +33,8 @@
     span = 1.0                  # L₁ of Sv and Lf/L [m] (default: the first bay)
 
 The cases are the product of the axes, in the order the axes are written (the last
-varies fastest). Parameters (`PARAMETERS`): speed, spacing (Lf, distance between the
-front ends of consecutive vehicles or forces), cars (number of vehicles or forces; the
+varies fastest). Parameters (`PARAMETERS`): speed, acceleration (from that speed [m/s²]),
+spacing (Lf, distance between the front ends of consecutive vehicles or forces), cars (number of vehicles or forces; the
 train's sequence is repeated), crack_point (thesis point number) / crack_deck_x (x on the
 deck) / crack_member + crack_position (member index, distance from its start), crack_depth
 (a/h), bays, storeys (every bay / storey as the first), backend, n_modes, dt,
@@ -61,7 +61,7 @@ import numpy as np
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load_run import is_moving_force_train, not_applicable_reason
 from fe_frame.vehicles.models import MovingForce
-from scenarios.files.scenario_file import scenario_from_mapping
+from scenarios.files.scenario_file import scenario_from_mapping, source_dir
 from scenarios.files.sweep_checks import validate_cases
 from scenarios.files.sweep_params import (
     _CHOICES,
@@ -249,20 +249,21 @@ def parse_sweep(text: str, *, source: str = "<string>", default_name: str = "swe
     """Parse sweep TOML ``text``; errors are prefixed by ``source`` and name the field and value."""
     data = parse_toml(text, source)
     try:
-        return sweep_from_mapping(data, text=text, default_name=default_name)
+        return sweep_from_mapping(data, text=text, default_name=default_name, base_dir=source_dir(source))
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{source}: {exc}") from None
 
 
-def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name: str = "sweep") -> SweepFile:
-    """Build a `SweepFile` from a parsed description."""
+def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name: str = "sweep",
+                       base_dir: Path | None = None) -> SweepFile:
+    """Build a `SweepFile` from a parsed description (``base_dir``: where files it names are read)."""
     if "sweep" not in data:
         raise ValueError("[sweep] is missing: a sweep file is a scenario file with a [sweep] table of parameters")
     table = data["sweep"]
     if not isinstance(table, Mapping):
         raise ValueError(f"sweep must be a table, got {table!r}")
     scenario_data = {k: v for k, v in data.items() if k != "sweep"}
-    base = scenario_from_mapping(scenario_data, default_name=default_name)
+    base = scenario_from_mapping(scenario_data, default_name=default_name, base_dir=base_dir)
     options = _options(table.get("options", {}))
     axes: list[Axis] = []
     constants: dict[str, Any] = {}

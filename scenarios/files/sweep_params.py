@@ -1,4 +1,4 @@
-"""How a sweep case's parameters change the base scenario: speed, train (cars, spacing), structure
+"""How a sweep case's parameters change the base scenario: speed and acceleration, train (cars, spacing), structure
 (bays, storeys, the crack's place and depth), damping and run settings.
 
 `apply_params` is what `scenarios.files.sweep_file.SweepFile.case_scenario` calls for every case.
@@ -23,7 +23,8 @@ __all__ = ["PARAMETERS", "STRUCTURE_AXES", "TRAIN_ONLY", "apply_params", "retrai
 
 #: Sweepable parameters: name -> (value type, description with unit).
 PARAMETERS: dict[str, tuple[type, str]] = {
-    "speed": (float, "train speed V [m/s]"),
+    "speed": (float, "train speed V (at t = 0 when the speed changes) [m/s]"),
+    "acceleration": (float, "train acceleration a from the entry speed, < 0 braking [m/s^2]"),
     "spacing": (float, "Lf: distance between the front ends of consecutive vehicles / forces [m]"),
     "cars": (int, "number of vehicles (or moving forces) in the train"),
     "crack_point": (int, "thesis point number of the cracked element centre"),
@@ -73,7 +74,8 @@ def apply_params(base: Scenario, params: Mapping[str, Any]) -> Scenario:
         if damping is None:
             raise ValueError(f"sweep parameter zeta = {params['zeta']!r} needs a [damping] table in the scenario")
         damping = replace(damping, zeta=float(params["zeta"]))
-    run = {k: params[k] for k in ("speed", "dt", "n_modes", "free_vibration", "integrator") if k in params}
+    run = {k: params[k] for k in ("speed", "acceleration", "dt", "n_modes", "free_vibration", "integrator")
+           if k in params}
     label = ",".join(f"{k}={params[k]}" for k in params)
     return replace(base, structure=structure, train=train, damping=damping,
                    name=f"{base.name}[{label}]" if label else base.name, **run)
