@@ -32,6 +32,7 @@ refused naming the field and the value, and for a profile file the file and the 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -161,9 +162,8 @@ def _random(r: Mapping[str, Any], where: str, wheel_path: Callable[[], tuple[flo
         lo = in_physical_range(f"{where}.band[0]", band[0], "wavelength")
         hi = in_physical_range(f"{where}.band[1]", band[1], "wavelength")
         if lo >= hi:
-            raise ValueError(f"{where}.band must be [shortest, longest] wavelength with shortest < longest, got {band!r}")
-        spectrum = type(spectrum)(*[getattr(spectrum, f) for f in spectrum.__dataclass_fields__ if f != "band"],
-                                  band=(lo, hi))
+            raise ValueError(f"{where}.band must be [shortest, longest] wavelength, shortest first, got {band!r}")
+        spectrum = replace(spectrum, band=(lo, hi))
     seed = integer(f"{where}.seed", r.get("seed", 0), lo=0)
     dx = real(f"{where}.dx", r["dx"], lo=0.0, lo_open=True, unit="m") if "dx" in r else None
     h = spectrum.band[0] / 16 if dx is None else dx
