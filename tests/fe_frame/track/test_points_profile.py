@@ -6,8 +6,9 @@
   Neves beam): cubic at λ/32 within 1e-5 (deflection), 1e-4 (body acceleration), 1e-3 (dynamic contact
   force) of their peaks (measured 2e-7, 2e-6, 2e-4, converging like h⁴, h⁴, h²); linear with every
   corner rounded over the point spacing converges like h² on deflection and body acceleration (measured
-  1.2e-3 → 3.0e-4 and 1.5e-2 → 3.8e-3 from λ/16 to λ/32). Its contact force keeps a ripple at every corner (5 % of the dynamic
-  part at any spacing): the wheel's inertia on each rounded kink, which is what a polygonal rail is;
+  1.2e-3 → 3.0e-4 and 1.5e-2 → 3.8e-3 from λ/16 to λ/32). Its contact force keeps a ripple at every
+  corner (5 % of the dynamic part at any spacing): the wheel's inertia on each rounded kink, which is
+  what a polygonal rail is;
 * the limit of a sharp corner: a wheel of mass m_w at speed V over a slope jump Δs takes the impulse
   m_w·V·Δs. With the corner rounded over ℓ the body's motion tends to that of the sharp profile (solved
   exactly, piece by piece) like ℓ² (measured 1.6e-3, 3.9e-4, 9.7e-5 of its peak at ℓ = 0.4, 0.2, 0.1 m),
@@ -142,7 +143,8 @@ def test_profile_files_and_their_refusals(tmp_path) -> None:  # noqa: ANN001
     cases = {
         "one column": ("0.0\n1.0\n", r"row 1 has 1 column\(s\) \['0.0'\]; expected two"),
         "nan": ("0.0,0.0\n1.0,nan\n2.0,0.0\n", r"row 2: x and r must be finite numbers, got \['1.0', 'nan'\]"),
-        "backwards": ("0.0,0.0\n2.0,0.0\n1.0,0.0\n", r"row 3: x = 1 m does not increase \(the row before has x = 2 m\)"),
+        "backwards": ("0.0,0.0\n2.0,0.0\n1.0,0.0\n",
+                      r"row 3: x = 1 m does not increase \(the row before has x = 2 m\)"),
         "mm": ("0.0,0.0\n1.0,0.05\n2.0,2.0\n", r"row 3: r = 2 m is beyond 0.1 m: the heights must be in metres"),
         "text": ("0.0,0.0\n1.0,abc\n", r"row 2: x and r must be numbers"),
         "short": ("x,r\n0.0,0.0\n", "1 data row"),
