@@ -100,6 +100,8 @@ def _one(r: Any, where: str, base_dir: Path, wheel_path: Callable[[], tuple[floa
                         real(f"{where}.phase", r.get("phase", 0.0), unit="rad"))
     if kind == "points":
         return _points(r, where, base_dir)
+    if kind == "random":
+        return _random(r, where, wheel_path, need)
     position = real(f"{where}.position", need("position"), unit="m")
     if kind == "ramp":
         return Ramp(height("height"), position, length("length"), length("rounding"))
@@ -109,15 +111,13 @@ def _one(r: Any, where: str, base_dir: Path, wheel_path: Callable[[], tuple[floa
         if h == 0.0:
             raise ValueError(f"{where}.height must be a non-zero rise [m], got 0")
         return Step(h, position, ell) if ell > 0 else RailStep(position, h)
-    if kind == "dipped_joint":
-        depth = real(f"{where}.depth", need("depth"), lo=0.0, lo_open=True, unit="m")
-        in_physical_range(f"{where}.depth", depth, "amplitude")
-        shape = string(f"{where}.shape", r.get("shape", "smooth"))
-        if shape not in ("smooth", "v"):
-            raise ValueError(f"{where}.shape must be 'smooth' or 'v', got {shape!r}")
-        ell = length("length")
-        return DippedJoint(depth, position, ell) if shape == "smooth" else VJoint(position, depth, ell / 2)
-    return _random(r, where, wheel_path, need)
+    depth = real(f"{where}.depth", need("depth"), lo=0.0, lo_open=True, unit="m")  # the dipped joint
+    in_physical_range(f"{where}.depth", depth, "amplitude")
+    shape = string(f"{where}.shape", r.get("shape", "smooth"))
+    if shape not in ("smooth", "v"):
+        raise ValueError(f"{where}.shape must be 'smooth' or 'v', got {shape!r}")
+    ell = length("length")
+    return DippedJoint(depth, position, ell) if shape == "smooth" else VJoint(position, depth, ell / 2)
 
 
 def _points(r: Mapping[str, Any], where: str, base_dir: Path) -> PointsProfile:
