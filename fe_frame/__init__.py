@@ -27,6 +27,7 @@ from fe_frame.codes.hslm import HSLM_A, hslm_trains
 from fe_frame.dynamic_check.en1991_sweep import run_check
 from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.damping import Modal, Rayleigh
+from fe_frame.fem.member_forces import MemberForce
 from fe_frame.fem.mesh import mesh_structure
 from fe_frame.fem.modal import Modes, participation, solve_modes
 from fe_frame.fem.model import StructureModel
@@ -52,10 +53,13 @@ from fe_frame.solver.reference import run_reference
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.section import Section
 from fe_frame.track.irregularity import Sinusoid
+from fe_frame.track.points_profile import PointsProfile
 from fe_frame.track.profiles import DippedJoint, Ramp, Step, random_profile
 from fe_frame.track.spectra import spectrum_by_name
 from fe_frame.vehicles.library import VEHICLE_NAMES, train_by_names, vehicle_by_name
+from fe_frame.vehicles.longitudinal import AxleBraking, EN1991Longitudinal, TrainInertia
 from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
+from fe_frame.vehicles.motion import ConstantAcceleration, ConstantSpeed, SpeedProfile
 from fe_frame.vehicles.real_trains import real_trains
 from fe_frame.vehicles.train import Train
 from fe_frame.vehicles.train_file import load_train
@@ -66,10 +70,12 @@ __version__ = package_version()
 __all__ = [
     "__version__",
     "HSLM_A", "STRUCTURE_NAMES", "VEHICLE_NAMES",
-    "BogieCoach", "Cantilever", "CheckResult", "CheckSettings", "Crack", "DippedJoint", "Modal", "ModeSelection",
-    "Modes", "MovingForce", "OutputPoint", "PlaneFrame", "Ramp", "Rayleigh", "ReducedModel", "Result", "RunMetadata",
-    "Scenario", "Section", "SimplySupportedBeam", "SimulationError", "Sinusoid", "SprungMass", "Step", "Structure",
-    "StructureModel", "Train", "TwoAxleCar", "UnsupportedScenarioError",
+    "AxleBraking", "BogieCoach", "Cantilever", "CheckResult", "CheckSettings", "ConstantAcceleration",
+    "ConstantSpeed", "Crack", "DippedJoint", "EN1991Longitudinal", "MemberForce", "Modal", "ModeSelection", "Modes",
+    "MovingForce", "OutputPoint", "PlaneFrame", "PointsProfile", "Ramp", "Rayleigh", "ReducedModel", "Result",
+    "RunMetadata", "Scenario", "Section", "SimplySupportedBeam", "SimulationError", "Sinusoid", "SpeedProfile",
+    "SprungMass", "Step", "Structure", "StructureModel", "Train", "TrainInertia", "TwoAxleCar",
+    "UnsupportedScenarioError",
     "acceleration_cutoff_hz", "cancellation_speeds", "comfort_level", "crack_at_point", "craig_bampton",
     "critical_speeds", "dynamic_magnification_factor", "free_vibration_spectrum", "hslm_trains", "impact_factor",
     "load_train", "lowpass", "max_static_response", "mesh_structure", "modal_reduction", "participation",

@@ -11,7 +11,7 @@ import pytest
 from fe_frame.fem.member_forces import MemberForce
 from fe_frame.track.joints import RailStep
 from fe_frame.track.points_profile import PointsProfile
-from fe_frame.track.profiles import DippedJoint, ProfileSum, RandomProfile, Ramp, Step
+from fe_frame.track.profiles import DippedJoint, ProfileSum, Ramp, RandomProfile, Step
 from fe_frame.vehicles.longitudinal import AxleBraking, EN1991Longitudinal, TrainInertia
 from fe_frame.vehicles.motion import ConstantAcceleration, ConstantSpeed, SpeedProfile
 from scenarios.files.scenario_file import load_scenario, parse_scenario
@@ -86,7 +86,8 @@ def test_member_force_outputs() -> None:
     assert sc.member_forces == (MemberForce("V0", 0), MemberForce("N2", 2, "top", "vertical"))
     assert [p.name for p in sc.outputs] == ["sway"]
     for table, message in [('name = "V"\nmember = 0\nforce = "moment"', "outputs\\[0\\].force must be one of"),
-                           ('name = "V"\nmember = 0\nforce = "horizontal"\nend = "middle"', "outputs\\[0\\].end must be"),
+                           ('name = "V"\nmember = 0\nforce = "horizontal"\nend = "middle"',
+                            "outputs\\[0\\].end must be"),
                            ('name = "V"\nforce = "horizontal"', r"outputs\[0\].member is missing"),
                            ('name = "V"\nmember = 9\nforce = "horizontal"', "member = 9 does not exist"),
                            ('name = "V"\nmember = 1\nforce = "horizontal"\nend = "bottom"', "member 1 is horizontal")]:
