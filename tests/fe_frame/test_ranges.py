@@ -140,6 +140,7 @@ README_ROWS = {
     "Hertz constant `coefficient` / penalty `stiffness`": ("contact_coefficient", "contact_stiffness"),
     "contact radii `wheel_radius, rail_profile_radius`": ("contact_radius",),
     "Hunt–Crossley `damping` / `rail_transition`": ("hunt_crossley", "rail_transition"),
+    "train `acceleration` / braking adhesion `mu`": ("acceleration", "friction"),
 }
 
 
@@ -149,7 +150,7 @@ def _numbers(text: str) -> list[float]:
     out = []
     for interval in re.findall(r"[\[(]([^\])]+)\]", text):
         for end in interval.split(","):
-            m = re.fullmatch(r"\s*(?:(?:(\d+(?:\.\d+)?)·)?10([⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+)|(\d+(?:\.\d+)?))\s*", end)
+            m = re.fullmatch(r"\s*(?:(?:(\d+(?:\.\d+)?)·)?10([⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+)|(-?\d+(?:\.\d+)?))\s*", end.replace("−", "-"))
             assert m, (text, end)
             if m.group(3):
                 out.append(float(m.group(3)))
