@@ -31,7 +31,7 @@ def plot_sway(per: dict, frame: str, path: Path) -> Path:
     ax.set_title(f"{frame}: braking at 1 m/s² from the start of each bay, against the vertical-only model",
                  fontsize=9)
     av.set_ylabel("speed [m/s]")
-    av.set_xlabel("time t [s] (0: the first axle on the deck)")
+    av.set_xlabel(f"time t [s] (0: the first axle {-per['entry_m']:g} m before the deck)")
     av.grid(alpha=0.3)
     save_figure(fig, path, dpi=120)
     plt.close(fig)

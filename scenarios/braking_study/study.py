@@ -6,7 +6,8 @@ modes of these frames are the columns' sway. Two frames: the thesis's 3-bay viad
 ``section_5_2_storey_frame_3_storey``: one 25 m bay, three 25 m storeys), Rayleigh ζ = 2 % on modes 1–2,
 under the thesis's §4.2 train, five 10-DOF coaches (Lou et al. 2005) entering at 50 m/s. Cases per frame:
 
-* ``vertical``: the thesis's model, 50 m/s throughout and vertical wheel forces only;
+* ``vertical``: the thesis's model, 50 m/s throughout and vertical wheel forces only, the first axle
+  starting 20 m before the deck (`ENTRY`);
 * ``braking bay k``: 50 m/s until the first axle reaches the start of bay k, then braking at 1 m/s²
   (a speed profile), with the train's inertia on the rail, F = −(W/g)·a on every axle on the deck
   (`fe_frame.vehicles.longitudinal.TrainInertia`: a rigid train decelerating as prescribed), at rail
@@ -24,6 +25,16 @@ vertical-only value.
 
 Run ``python -m scenarios.braking_study [--quick] [--backend reference|exudyn] --out DIR``: ``braking_study.md``
 (the table), ``braking_study.json`` and the figures (`scenarios.braking_study.figures`) go to DIR.
+
+Found (reference back end, full run): the change of speed alone leaves sway and deflection as they are
+(≤ 1 % and ≤ 2 %). The braking force sways the viaduct 6.5–8.7 times as far as the vertical-only model
+(24.5–32.5 mm against 3.7 mm; its static sway under the whole train's 275 kN is 25 mm) and raises the
+summed base shear 2.2–3.3 times (346–509 kN against 156 kN); the later the braking starts, the more of
+the train is on the deck when its force comes on, and the larger the peak. The 3-storey frame, whose
+sway period (5.0 s) is longer than the train's stay on it, sways 62 mm against 0.69 mm (its static sway
+under 275 kN: 158 mm), base shear 154 against 15 kN. The deck deflection hardly changes (≤ 3 %). EN
+1991-2's characteristic braking (20 kN/m, 2.4 MN on the viaduct's loaded length) sways these soft frames
+(E = 2.87 GPa) 204 and 534 mm: the code's load case is an order of magnitude above a train's service braking.
 """
 
 from __future__ import annotations
@@ -55,6 +66,9 @@ DECELERATION = 1.0  # [m/s²]
 #: and rail (assumed; the thesis gives no track).
 RAIL_HEIGHT = 1.75
 DT = 0.005  # [s], as the built-in ``coaches_3_bay_viaduct``
+#: The first axle starts this far before the deck [m]: every force then comes onto the deck axle by axle,
+#: none is switched on at t = 0 with the train already on it.
+ENTRY = -20.0
 FREE_VIBRATION = 2.0  # [s]
 
 
@@ -77,13 +91,12 @@ def cases(frame: str, *, quick: bool = False) -> dict[str, Scenario]:
     outputs, bases = channels(structure)
     train = Train.of(vehicle_by_name("lou2005_coach"), 2 if quick else 5)
     base = Scenario(structure, train, speed=SPEED, dt=DT, free_vibration=0.5 if quick else FREE_VIBRATION,
-                    damping=Rayleigh(0.02), outputs=outputs, member_forces=bases, n_modes=20, name=frame)
+                    damping=Rayleigh(0.02), outputs=outputs, member_forces=bases, n_modes=20, entry=ENTRY, name=frame)
     out = {"vertical": base}
     starts = np.concatenate([[0.0], np.cumsum(structure.bay_lengths)[:-1]])
     for k, x in enumerate(starts, start=1):
-        t_k = float(x) / SPEED  # the first axle is at x = 0 at t = 0
-        points = ((0.0, SPEED), (t_k, SPEED)) if t_k > 0 else ((0.0, SPEED),)
-        profile = points + ((t_k + SPEED / DECELERATION, 0.0),)
+        t_k = (float(x) - ENTRY) / SPEED  # when the first axle reaches the bay's start
+        profile = ((0.0, SPEED), (t_k, SPEED), (t_k + SPEED / DECELERATION, 0.0))
         moving = dataclasses.replace(base, speed_profile=profile, name=f"{frame} decelerating bay {k}")
         out[f"decelerating bay {k}"] = moving
         out[f"braking bay {k}"] = dataclasses.replace(moving, longitudinal=TrainInertia(RAIL_HEIGHT),
@@ -130,6 +143,7 @@ def run(out: str | Path, *, quick: bool = False, backend: str = "reference") -> 
         W = train_matrices(scenarios["vertical"].train).static_loads
         per["train_mass_kg"] = float(W.sum() / GRAVITY)
         per["cars"] = len(scenarios["vertical"].train.vehicles)
+        per["entry_m"] = ENTRY
         per["braking_force_N"] = per["train_mass_kg"] * DECELERATION
         per["sway_figure"] = str(plot_sway(per, frame, out / f"{frame}_sway.png"))
         results[frame] = per
