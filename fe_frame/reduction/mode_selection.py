@@ -127,8 +127,9 @@ def _band(model: StructureModel, scenario: Scenario, modes: Modes, cases: Static
     s = np.unique(np.round(train_matrices(scenario.train).wheel_s, 9))
     gaps = np.diff(s)
     gaps = gaps[gaps > 1e-9]
-    f_axle = float(scenario.speed / gaps.min()) if gaps.size else 0.0
-    f_elem = float(scenario.speed / model.min_deck_element())
+    speed = scenario.max_speed  # the largest speed on the deck: a changing speed excites up to it
+    f_axle = float(speed / gaps.min()) if gaps.size else 0.0
+    f_elem = float(speed / model.min_deck_element())
     cut = max(
         BAND_FACTOR * f_en,
         EXCITATION_MARGIN * float(f[k_dom]),

@@ -150,7 +150,8 @@ def _numbers(text: str) -> list[float]:
     out = []
     for interval in re.findall(r"[\[(]([^\])]+)\]", text):
         for end in interval.split(","):
-            m = re.fullmatch(r"\s*(?:(?:(\d+(?:\.\d+)?)·)?10([⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+)|(-?\d+(?:\.\d+)?))\s*", end.replace("−", "-"))
+            end = end.replace("−", "-")  # the README's minus sign
+            m = re.fullmatch(r"\s*(?:(?:(\d+(?:\.\d+)?)·)?10([⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+)|(-?\d+(?:\.\d+)?))\s*", end)
             assert m, (text, end)
             if m.group(3):
                 out.append(float(m.group(3)))
