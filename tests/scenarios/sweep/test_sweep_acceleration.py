@@ -71,3 +71,43 @@ def test_braking_cases_leave_the_fast_path(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match=r"longitudinal = AxleBraking\(mu=0.2.*cannot be represented on the modal "
                                          r"fast path"):
         parse_sweep(forced)
+
+
+def test_a_braking_sweep_records_base_shears_and_trains_that_stop(tmp_path: Path) -> None:
+    """Coaches braking on the 1-bay viaduct over an acceleration axis, down to a stop on the deck: the table
+    holds every case's base shear, and a case whose train never leaves the deck is an ordinary row."""
+    text = """name = "brake"
+[structure]
+name = "table_4_2_viaduct_1_bay"
+[train]
+vehicle = "neves_sprung_mass"
+count = 2
+[run]
+speed = 20.0
+dt = 0.004
+free_vibration = 0.2
+n_modes = 10
+[braking]
+type = "inertia"
+[[outputs]]
+name = "sway"
+member = 1
+xi = 0.0
+direction = "horizontal"
+[[outputs]]
+name = "V0"
+member = 0
+force = "horizontal"
+[sweep]
+acceleration = [-2.0, -8.0]
+[sweep.options]
+spectrum_bins = 0
+"""
+    sweep = parse_sweep(text)
+    out = tmp_path / "out"
+    run_sweep(sweep, out, workers=1)
+    rows = sweep_rows(out)
+    assert [r["status"] for r in rows] == ["ok", "ok"], [r["error"] for r in rows]
+    assert all(float(r["V0.force"]) > 0 for r in rows)
+    t_leave = [float(r["t_leave_s"]) for r in rows]
+    assert t_leave[0] < 10 and not t_leave[1] < 10  # at 8 m/s² the train stops after 25 m, on the 30 m deck
