@@ -169,7 +169,7 @@ HEAVY = (
     "tests/exudyn_models/test_exudyn_crosscheck.py::test_exudyn_matches_reference",
     "tests/exudyn_models/test_exudyn_crosscheck.py::test_reduced_matches_full_fe",
     "tests/fe_frame/solver/test_accelerating_load.py",
-    "tests/exudyn_models/test_varying_speed.py::test_deck_ramp_accelerating_against_the_modal_solution_and_between_back_ends",
+    "tests/exudyn_models/test_exudyn_varying_speed.py::test_deck_ramp_accelerating_against_the_modal_solution_and_between_back_ends",
 )
 
 
