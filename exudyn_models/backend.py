@@ -164,6 +164,7 @@ class ExudynSystem:
         self.spectral_radius = float(spectral_radius)
         self.train_model = train_model
         self.output_rows = np.asarray(model.output_matrix(scenario.outputs) @ reduced.basis)  # (p, r)
+        self.force_rows = np.asarray(model.force_matrix(scenario.member_forces) @ reduced.basis)  # member end forces
 
         self.SC = exu.SystemContainer()
         mbs = self.mbs = self.SC.AddSystem()
@@ -185,7 +186,7 @@ class ExudynSystem:
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows
         self.contact: ContactComponent = component.build(setup, self.train)
-        self.loads = MovingLoads(mbs, st, rows, element_body, self.train)
+        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, horizontal=scenario.longitudinal is not None)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
         self._q_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
@@ -196,7 +197,7 @@ class ExudynSystem:
                            for n in z_nodes]
         self._z_pick = [(z_nodes.index(n), j) for n, j in self.train.z_coordinates]
         # Only the parts with work per step (a train of cars has no moving forces, a train of forces no contact).
-        self._step_work = [f for f, used in ((self.loads.apply, self.loads.axles.size),
+        self._step_work = [f for f, used in ((self.loads.apply, self.loads.active),
                                              (self.contact.apply, self.contact.n_c)) if used]
         mbs.SetPreStepUserFunction(self._pre_step)
         self._static = False  # the PreStep idles while Exudyn solves the static start
@@ -269,7 +270,7 @@ class ExudynSystem:
         n = step_count(sc.duration(L), sc.dt)
         mbs = self.mbs
         self._dt, self._n, self.error = sc.dt, n, None
-        self.loads.configure(sc.motion, sc.dt, n)
+        self.loads.configure(sc.motion, sc.dt, n, sc.longitudinal_loads(self.model.deck))
         self.contact.configure(sc.motion, sc.dt, n)
         if not self._assembled:
             mbs.Assemble()
@@ -344,7 +345,7 @@ class ExudynSystem:
             vehicle_dof_names=b.z_names,
             vehicle_displacement=z[0], vehicle_velocity=z[1], vehicle_acceleration=z[2],
             wheel_names=b.wheel_names, wheel_x=wx, contact_force=cf,
-            t_leave=t_leave,
+            t_leave=t_leave, force_names=tuple(f.name for f in sc.member_forces), member_force=self.force_rows @ q[0],
             metadata=RunMetadata(
                 backend=f"exudyn-{self.reduced.kind}-{self.reduced.n}", scenario=sc.name,
                 integrator="generalized-alpha", dt_s=sc.dt, speed_m_s=sc.speed, n_structure_dofs=self.reduced.n,

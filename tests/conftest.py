@@ -170,6 +170,8 @@ HEAVY = (
     "tests/exudyn_models/test_exudyn_crosscheck.py::test_reduced_matches_full_fe",
     "tests/scenarios/plotting/test_figures.py::test_histories_separate_directions_filter_accelerations_and_summarise",
     "tests/scenarios/plotting/test_figures.py::test_the_other_sweep_figures",
+    "tests/fe_frame/solver/test_accelerating_load.py",
+    "tests/exudyn_models/test_exudyn_varying_speed.py::test_deck_ramp_accelerating_against_the_modal_solution_and_between_back_ends",
 )
 
 

@@ -20,8 +20,9 @@ stands on its static deflection).
 
 `Passage` holds one scenario's time grid, wheel positions, rail and output rows; `Passage.coordinates`
 integrates a structure (`ModalSet`) under wheel forces, and `Passage.answer` gives its histories at the
-output points and under the wheels: y, ẏ = G u̇ + V G′u and ÿ = G ü + 2V G′u̇ + V² G″u along each
-wheel's path, as the coupled system has them (`fe_frame.solver.coupled`).
+output points and under the wheels: y, ẏ = G u̇ + V G′u and ÿ = G ü + 2V G′u̇ + V² G″u + a G′u along each
+wheel's path (V(t), a(t) the train's speed and acceleration: every wheel of a rigid train shares them), as
+the coupled system has them (`fe_frame.solver.coupled`).
 """
 
 from __future__ import annotations
@@ -38,7 +39,6 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.bands import modes_up_to
 from fe_frame.scenario import Scenario
 from fe_frame.time_grid import sample_times
-from fe_frame.vehicles.motion import constant_speed
 from fe_frame.vehicles.train import train_matrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, step_loads
 
@@ -146,8 +146,9 @@ class Passage:
         self.model = model
         self.scenario = scenario
         self.dt = float(scenario.dt)
-        self.speed = constant_speed(scenario.motion, "the error estimate of a reduced structure")
         self.t = sample_times(scenario.duration(model.deck.length), self.dt)
+        self.speed = np.asarray(scenario.motion.velocity(self.t), dtype=float)  # (n_t,) V(t) [m/s]
+        self.accel = np.asarray(scenario.motion.acceleration(self.t), dtype=float)  # (n_t,) a(t) [m/s²]
         self.train = train_matrices(scenario.train)
         deck = model.deck
         dd = deck.dofs[deck.dofs >= 0]
@@ -164,8 +165,9 @@ class Passage:
         if irr is None:
             self.rail = tuple(np.zeros_like(x) for _ in range(3))
         else:
-            V = self.speed
-            self.rail = (irr(x, 0), V * irr(x, 1), V**2 * irr(x, 2))
+            V, A = self.speed, self.accel
+            r1 = irr(x, 1)
+            self.rail = (irr(x, 0), V * r1, V**2 * irr(x, 2) + A * r1)
         self.points = tuple(points)
         self.out_rows = model.output_matrix(self.points)  # (n_p, n_free), sparse
         self._lu = None
@@ -244,7 +246,7 @@ class Passage:
     def answer(self, structure: ModalSet, coords: Coordinates, subset: np.ndarray | None = None) -> Answer:
         """Histories at the output points and under the wheels of ``structure`` from its ``coords``
         (only the oscillators ``subset``, and no static residual, if given)."""
-        dt, V = self.dt, self.speed
+        dt = self.dt
         pick = slice(None) if subset is None else np.asarray(subset, dtype=int)
         q, qd, qdd = coords.q[pick], coords.qd[pick], coords.qdd[pick]
         out, deck = structure.out[:, pick], structure.deck[:, pick]
@@ -274,7 +276,9 @@ class Passage:
             w0, w1, w2 = self._w[0][sel], self._w[1][sel], self._w[2][sel]
             su, sv, sa = ud[cols, st[:, None]], vd[cols, st[:, None]], ad[cols, st[:, None]]
             y[wh, st + k0] = np.einsum("pk,pk->p", w0, su)
-            yd[wh, st + k0] = np.einsum("pk,pk->p", w0, sv) + V * np.einsum("pk,pk->p", w1, su)
+            V, A = self.speed[st + k0], self.accel[st + k0]
+            slope_u = np.einsum("pk,pk->p", w1, su)
+            yd[wh, st + k0] = np.einsum("pk,pk->p", w0, sv) + V * slope_u
             ydd[wh, st + k0] = (np.einsum("pk,pk->p", w0, sa) + 2 * V * np.einsum("pk,pk->p", w1, sv)
-                                + V**2 * np.einsum("pk,pk->p", w2, su))
+                                + V**2 * np.einsum("pk,pk->p", w2, su) + A * slope_u)
         return Answer(u, a, y, yd, ydd)

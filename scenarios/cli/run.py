@@ -22,7 +22,7 @@ from fe_frame.result_tables import FORMATS, check_format, check_record_every
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
-from scenarios.cli.notes import speed_text, speed_warning
+from scenarios.cli.notes import motion_text, speed_warning
 from scenarios.cli.output import claim, out_arg
 from scenarios.cli.reduction_plan import reduction_plan
 from scenarios.data import BUILTIN_DIR
@@ -101,13 +101,14 @@ def run(args: argparse.Namespace) -> int:
             print(text)
         return 0
     scenario = resolve(args)
-    warning = speed_warning(scenario.speed, field="run.speed")
+    warning = speed_warning(max(scenario.speed, scenario.max_speed), field="run.speed")
     if warning:
         print(warning, file=sys.stderr)
     every = check_record_every(scenario.record_every if args.record_every is None else args.record_every,
                                "--record-every")
     histories = f"histories{FORMATS[check_format(args.format)]}"  # refused before the run, not after it
-    out = claim(out_arg(args.out, DEFAULT_OUT), (histories, "summary.json", "histories.png"))  # refuse at once
+    out = claim(out_arg(args.out, DEFAULT_OUT), (histories, "summary.json", "histories.png",
+                                                  "profile.png"))  # refuse at once
     model = structure_model(scenario.structure, scenario.damping)
     options, plan = reduction_plan(scenario, args.backend, model)  # the reduced structure, said before the run
     if plan:
@@ -118,10 +119,12 @@ def run(args: argparse.Namespace) -> int:
                        record_every=every, format=args.format)
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.n_steps} steps, "
-          f"{result.metadata.wall_time_s:.2f} s; {speed_text(scenario.speed)}")
+          f"{result.metadata.wall_time_s:.2f} s; {motion_text(scenario)}")
     plaus = result.metadata.plausibility
     filtered = plaus.filtered_peaks
     f_en = plaus.cutoff_hz
+    for name in result.force_names:
+        print(f"  {name:<28} max |F| = {peaks[f'{name}.force'] / 1e3:9.3f} kN (member end force)")
     for name in result.point_names:
         key = f"{name}.acceleration"
         flt = f"   ≤ f_EN: {filtered[key]:8.4f} m/s²" if key in filtered else ""
@@ -146,5 +149,9 @@ def run(args: argparse.Namespace) -> int:
         png = plot_histories(result, out / "histories.png", title=f"{scenario.name} ({args.backend})",
                              outputs=scenario.outputs)
         print(f"  plot: {png}")
+        if scenario.irregularity is not None or scenario.varying_speed:
+            from scenarios.plotting.rail_profile import plot_rail_profile
+
+            print(f"  rail profile and speed: {plot_rail_profile(scenario, out / 'profile.png')}")
     print(f"  wrote {out / histories} and {out / 'summary.json'}")
     return 0

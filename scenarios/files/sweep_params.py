@@ -1,4 +1,4 @@
-"""How a sweep case's parameters change the base scenario: speed, train (cars, spacing), structure
+"""How a sweep case's parameters change the base scenario: speed and acceleration, train (cars, spacing), structure
 (bays, storeys, the crack's place and depth), damping, run settings and the reduction (method, size).
 
 `apply_params` is what `scenarios.files.sweep_file.SweepFile.case_scenario` calls for every case.
@@ -24,8 +24,9 @@ __all__ = ["PARAMETERS", "SPEED_AXES", "STRUCTURE_AXES", "TRAIN_ONLY", "apply_pa
 
 #: Sweepable parameters: name -> (value type, description with unit).
 PARAMETERS: dict[str, tuple[type, str]] = {
-    "speed": (float, "train speed V [m/s]"),
+    "speed": (float, "train speed V (at t = 0 when the speed changes) [m/s]"),
     "speed_kmh": (float, "train speed V [km/h]"),
+    "acceleration": (float, "train acceleration a from the entry speed, < 0 braking [m/s^2]"),
     "spacing": (float, "Lf: distance between the front ends of consecutive vehicles / forces [m]"),
     "cars": (int, "number of vehicles (or moving forces) in the train"),
     "crack_point": (int, "thesis point number of the cracked element centre"),
@@ -80,7 +81,8 @@ def apply_params(base: Scenario, params: Mapping[str, Any]) -> Scenario:
         if damping is None:
             raise ValueError(f"sweep parameter zeta = {params['zeta']!r} needs a [damping] table in the scenario")
         damping = replace(damping, zeta=float(params["zeta"]))
-    run = {k: params[k] for k in ("speed", "dt", "n_modes", "free_vibration", "integrator") if k in params}
+    run = {k: params[k] for k in ("speed", "acceleration", "dt", "n_modes", "free_vibration", "integrator")
+           if k in params}
     if "speed_kmh" in params:
         if "speed" in params:
             raise ValueError("give sweep parameter speed [m/s] or speed_kmh [km/h], not both")
