@@ -18,50 +18,78 @@ A passage in a few lines::
 
 Everything here is pure numpy/scipy: the Exudyn back end is `exudyn_models`, the studies,
 files and command line are `scenarios`.
+
+The public names below are imported on first use (a module ``__getattr__``): ``import fe_frame``
+loads no submodule, so the ``vsi`` command and worker processes start in a fraction of a second and
+load only what they run.
 """
 
-from fe_frame._version import package_version
-from fe_frame.codes.en1990 import acceleration_cutoff_hz, comfort_level
-from fe_frame.codes.en1991_settings import CheckResult, CheckSettings
-from fe_frame.codes.hslm import HSLM_A, hslm_trains
-from fe_frame.dynamic_check.en1991_sweep import run_check
-from fe_frame.errors import SimulationError, UnsupportedScenarioError
-from fe_frame.fem.damping import Modal, Rayleigh
-from fe_frame.fem.mesh import mesh_structure
-from fe_frame.fem.modal import Modes, participation, solve_modes
-from fe_frame.fem.model import StructureModel
-from fe_frame.fem.points import OutputPoint
-from fe_frame.fem.reduced_model import ReducedModel, craig_bampton, modal_reduction
-from fe_frame.fem.structure_library import NAMES as STRUCTURE_NAMES
-from fe_frame.fem.structure_library import crack_at_point, structure_by_name
-from fe_frame.post.filters import lowpass
-from fe_frame.post.passage_measures import (
-    cancellation_speeds,
-    critical_speeds,
-    dynamic_magnification_factor,
-    free_vibration_spectrum,
-    impact_factor,
-    max_static_response,
-)
-from fe_frame.reduction.mode_selection import ModeSelection
-from fe_frame.reduction.mode_selection import select as select_reduced_model
-from fe_frame.results import Result
-from fe_frame.run_metadata import RunMetadata
-from fe_frame.scenario import Scenario
-from fe_frame.solver.reference import run_reference
-from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
-from fe_frame.structure.section import Section
-from fe_frame.track.irregularity import Sinusoid
-from fe_frame.track.profiles import DippedJoint, Ramp, Step, random_profile
-from fe_frame.track.spectra import spectrum_by_name
-from fe_frame.vehicles.library import VEHICLE_NAMES, train_by_names, vehicle_by_name
-from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
-from fe_frame.vehicles.real_trains import real_trains
-from fe_frame.vehicles.train import Train
-from fe_frame.vehicles.train_file import load_train
+from __future__ import annotations
 
-#: Version of the installed frame-vsi distribution (pyproject.toml), e.g. "0.1.0".
-__version__ = package_version()
+from importlib import import_module
+from typing import Any
+
+#: Public name -> the module that defines it, or (module, its name there).
+_EXPORTS: dict[str, str | tuple[str, str]] = {
+    "acceleration_cutoff_hz": "fe_frame.codes.en1990",
+    "comfort_level": "fe_frame.codes.en1990",
+    "CheckResult": "fe_frame.codes.en1991_settings",
+    "CheckSettings": "fe_frame.codes.en1991_settings",
+    "HSLM_A": "fe_frame.codes.hslm",
+    "hslm_trains": "fe_frame.codes.hslm",
+    "run_check": "fe_frame.dynamic_check.en1991_sweep",
+    "SimulationError": "fe_frame.errors",
+    "UnsupportedScenarioError": "fe_frame.errors",
+    "Modal": "fe_frame.fem.damping",
+    "Rayleigh": "fe_frame.fem.damping",
+    "mesh_structure": "fe_frame.fem.mesh",
+    "Modes": "fe_frame.fem.modal",
+    "participation": "fe_frame.fem.modal",
+    "solve_modes": "fe_frame.fem.modal",
+    "StructureModel": "fe_frame.fem.model",
+    "OutputPoint": "fe_frame.fem.points",
+    "ReducedModel": "fe_frame.fem.reduced_model",
+    "craig_bampton": "fe_frame.fem.reduced_model",
+    "modal_reduction": "fe_frame.fem.reduced_model",
+    "STRUCTURE_NAMES": ("fe_frame.fem.structure_library", "NAMES"),
+    "crack_at_point": "fe_frame.fem.structure_library",
+    "structure_by_name": "fe_frame.fem.structure_library",
+    "lowpass": "fe_frame.post.filters",
+    "cancellation_speeds": "fe_frame.post.passage_measures",
+    "critical_speeds": "fe_frame.post.passage_measures",
+    "dynamic_magnification_factor": "fe_frame.post.passage_measures",
+    "free_vibration_spectrum": "fe_frame.post.passage_measures",
+    "impact_factor": "fe_frame.post.passage_measures",
+    "max_static_response": "fe_frame.post.passage_measures",
+    "ModeSelection": "fe_frame.reduction.mode_selection",
+    "select_reduced_model": ("fe_frame.reduction.mode_selection", "select"),
+    "Result": "fe_frame.results",
+    "RunMetadata": "fe_frame.run_metadata",
+    "Scenario": "fe_frame.scenario",
+    "run_reference": "fe_frame.solver.reference",
+    "Cantilever": "fe_frame.structure.frames",
+    "Crack": "fe_frame.structure.frames",
+    "PlaneFrame": "fe_frame.structure.frames",
+    "SimplySupportedBeam": "fe_frame.structure.frames",
+    "Structure": "fe_frame.structure.frames",
+    "Section": "fe_frame.structure.section",
+    "Sinusoid": "fe_frame.track.irregularity",
+    "DippedJoint": "fe_frame.track.profiles",
+    "Ramp": "fe_frame.track.profiles",
+    "Step": "fe_frame.track.profiles",
+    "random_profile": "fe_frame.track.profiles",
+    "spectrum_by_name": "fe_frame.track.spectra",
+    "VEHICLE_NAMES": "fe_frame.vehicles.library",
+    "train_by_names": "fe_frame.vehicles.library",
+    "vehicle_by_name": "fe_frame.vehicles.library",
+    "BogieCoach": "fe_frame.vehicles.models",
+    "MovingForce": "fe_frame.vehicles.models",
+    "SprungMass": "fe_frame.vehicles.models",
+    "TwoAxleCar": "fe_frame.vehicles.models",
+    "real_trains": "fe_frame.vehicles.real_trains",
+    "Train": "fe_frame.vehicles.train",
+    "load_train": "fe_frame.vehicles.train_file",
+}
 
 __all__ = [
     "__version__",
@@ -76,3 +104,22 @@ __all__ = [
     "random_profile", "real_trains", "run_check", "run_reference", "select_reduced_model", "solve_modes",
     "spectrum_by_name", "structure_by_name", "train_by_names", "vehicle_by_name",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        from fe_frame._version import package_version
+
+        value: Any = package_version()  # the installed frame-vsi distribution's version, e.g. "0.1.0"
+    elif name in _EXPORTS:
+        where = _EXPORTS[name]
+        module, attr = (where, name) if isinstance(where, str) else where
+        value = getattr(import_module(module), attr)
+    else:
+        raise AttributeError(f"module 'fe_frame' has no attribute {name!r}")
+    globals()[name] = value  # resolved once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

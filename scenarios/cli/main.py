@@ -2,14 +2,18 @@
 
 `SUBCOMMANDS` maps each subcommand to the module that implements it. Such a module
 provides ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``; adding a
-subcommand is one entry here. Modules are imported only when the parser is built, and
-should import heavy back ends (Exudyn) inside ``run``.
+subcommand is one entry here. `main` imports only the module of the command it runs: the
+others are listed with their ``HELP`` read from their source (`help_line`), so ``vsi --help``
+and ``vsi --version`` load no study, back end or plotting library (importing every
+subcommand took seconds). Modules should import heavy back ends (Exudyn) inside ``run``.
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import importlib
+import importlib.util
 import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -31,8 +35,36 @@ SUBCOMMANDS: dict[str, str] = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``vsi`` parser with every registered subcommand."""
+def help_line(module_path: str) -> str:
+    """The ``HELP`` string of subcommand module ``module_path``, read from its source without importing it.
+
+    A module whose ``HELP`` is not a literal string is imported for it.
+    """
+    spec = importlib.util.find_spec(module_path)
+    if spec is not None and spec.origin is not None and spec.origin.endswith(".py"):
+        with open(spec.origin, encoding="utf-8") as fh:
+            tree = ast.parse(fh.read(), filename=spec.origin)
+        for node in tree.body:
+            if (isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "HELP" for t in node.targets)
+                    and isinstance(node.value, ast.Constant) and isinstance(node.value.value, str)):
+                return node.value.value
+    return importlib.import_module(module_path).HELP
+
+
+def command_of(argv: Sequence[str]) -> str | None:
+    """The subcommand ``argv`` runs: its first word that is not an option (``vsi`` has no option taking a value)."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The ``vsi`` parser with every registered subcommand.
+
+    Parameters
+    ----------
+    only : str, optional
+        Import and give arguments to this subcommand alone (the one being run; "" for none): the
+        others are listed with their `help_line`. Default: every subcommand, each imported.
+    """
     parser = argparse.ArgumentParser(
         prog="vsi",
         description="Train–bridge (vehicle–structure) interaction on plane frames.",
@@ -42,6 +74,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, module_path in SUBCOMMANDS.items():
+        if only is not None and name != only:
+            sub.add_parser(name, help=help_line(module_path))
+            continue
         module = importlib.import_module(module_path)
         p = sub.add_parser(
             name, help=module.HELP, description=module.__doc__,
@@ -61,8 +96,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     (`SimulationError`) as ``vsi COMMAND: simulation failed: ...`` with exit code 3, never as a
     traceback; argparse usage errors exit with 2 as usual.
     """
+    argv = sys.argv[1:] if argv is None else list(argv)
     with printable_console():
-        parser = build_parser()
+        command = command_of(argv)
+        parser = build_parser(command if command in SUBCOMMANDS else "")
         args = parser.parse_args(argv)
         try:
             return int(args._run(args) or 0)
