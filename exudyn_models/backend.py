@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Iterator, Sequence
 
 import exudyn as exu
 import exudyn.itemInterface as eii
@@ -32,7 +33,7 @@ from exudyn_models.contact import ConstraintMode
 from exudyn_models.contact_models import ContactComponent, ContactSetup, component_for
 from exudyn_models.deck_loads import MovingLoads
 from exudyn_models.deck_rows import DeckRows
-from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures
+from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substructures, check_reduced
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
@@ -46,30 +47,6 @@ from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.time_grid import step_count, step_times
-
-
-def check_reduced(reduced: ReducedModel, name: str) -> None:
-    """Refuse a reduced model Exudyn would integrate into nonsense without failing.
-
-    A mass matrix that is not symmetric positive definite (e.g. a negative entry) lets the
-    solve run to the end with displacements of 1e12 m; non-finite entries fail inside Exudyn
-    with a less helpful message.
-
-    Raises
-    ------
-    ValueError
-        Naming the scenario and the offending matrix.
-    """
-    for label in ("M", "K", "D"):
-        A = getattr(reduced, label)
-        if A.shape != (reduced.n, reduced.n) or not np.all(np.isfinite(A)):
-            raise ValueError(f"Scenario {name!r}: ReducedModel.{label} must be a finite {reduced.n}×{reduced.n} matrix")
-        if not np.allclose(A, A.T, rtol=1e-10, atol=1e-12 * max(float(np.max(np.abs(A))), 1e-300)):
-            raise ValueError(f"Scenario {name!r}: ReducedModel.{label} is not symmetric")
-    try:
-        np.linalg.cholesky(reduced.M)
-    except np.linalg.LinAlgError:
-        raise ValueError(f"Scenario {name!r}: ReducedModel.M is not positive definite") from None
 
 
 def _sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int:
@@ -377,8 +354,42 @@ def run_exudyn(
     return sweep.run(record_every=record_every)
 
 
+def run_exudyn_many(scenarios: Sequence[Scenario], *, model: StructureModel | None = None,
+                    ) -> Iterator[tuple[int, Result | Exception]]:
+    """`run_exudyn` of every scenario of ``scenarios`` (one structure and damping: ``model``), one system reused.
+
+    Consecutive scenarios that differ only in speed and keep the same modes re-run one assembled
+    `ExudynSystem` (the same numbers as a fresh one, to the last bit). The automatic mode rule
+    depends on the speed: it is applied per scenario, and other modes get another system.
+    Yields ``(i, Result)``, or ``(i, the exception scenario i raised)``.
+    """
+    system: ExudynSystem | None = None
+    built_for: tuple | None = None
+    for i, sc in enumerate(scenarios):
+        try:
+            model = StructureModel.build(sc.structure, sc.damping) if model is None else model
+            selection = None
+            if sc.n_modes is None:
+                from fe_frame.reduction.mode_selection import select
+
+                selection = select(model, sc, method="modal", on_time_step_limit="cap")
+            key = (dataclasses.replace(sc, speed=1.0), selection and tuple(selection.reduced_model.mode_numbers))
+            try:  # a rail profile held as arrays has no truth value of ==: another system
+                same = system is not None and bool(key == built_for)
+            except (ValueError, TypeError):
+                same = False
+            if not same:
+                system = ExudynSystem(sc, model=model, reduced=selection and selection.reduced_model)
+                built_for = key
+            system.selection = selection  # this speed's own rule and estimate in its metadata
+            yield i, system.run(sc.speed)
+        except Exception as exc:  # noqa: BLE001 - handed to the caller with its scenario
+            yield i, exc
+
+
 class ExudynBackend:
-    """The Exudyn back end in the registry (`scenarios.backends`): `run_exudyn`."""
+    """The Exudyn back end in the registry (`scenarios.backends`): `run_exudyn`, and `run_exudyn_many` for a batch."""
 
     name = "exudyn"
     run = staticmethod(run_exudyn)
+    run_many = staticmethod(run_exudyn_many)

@@ -32,6 +32,30 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.reduction.component_modes import ComponentModes
 
 
+def check_reduced(reduced: ReducedModel, name: str) -> None:
+    """Refuse a reduced model Exudyn would integrate into nonsense without failing.
+
+    A mass matrix that is not symmetric positive definite (e.g. a negative entry) lets the
+    solve run to the end with displacements of 1e12 m; non-finite entries fail inside Exudyn
+    with a less helpful message.
+
+    Raises
+    ------
+    ValueError
+        Naming the scenario and the offending matrix.
+    """
+    for label in ("M", "K", "D"):
+        A = getattr(reduced, label)
+        if A.shape != (reduced.n, reduced.n) or not np.all(np.isfinite(A)):
+            raise ValueError(f"Scenario {name!r}: ReducedModel.{label} must be a finite {reduced.n}×{reduced.n} matrix")
+        if not np.allclose(A, A.T, rtol=1e-10, atol=1e-12 * max(float(np.max(np.abs(A))), 1e-300)):
+            raise ValueError(f"Scenario {name!r}: ReducedModel.{label} is not symmetric")
+    try:
+        np.linalg.cholesky(reduced.M)
+    except np.linalg.LinAlgError:
+        raise ValueError(f"Scenario {name!r}: ReducedModel.M is not positive definite") from None
+
+
 def matrix_container(A: np.ndarray) -> exu.MatrixContainer:
     """``A`` (n, n) as an Exudyn sparse-triplet matrix, exact zeros dropped."""
     mc = exu.MatrixContainer()

@@ -8,6 +8,11 @@ usually ``run`` is the back end's own function as a static method
 besides ``model`` (`backend_options`); an unknown one is refused by `check_options`, naming the
 back end and the option. The back ends are registered by name in `scenarios.backends`.
 
+A back end may also provide ``run_many(scenarios, *, model)``: the scenarios of one structure
+and damping as one batch, yielding ``(index, Result or the exception it raised)`` as each
+finishes (`fe_frame.solver.moving_load_run.moving_load_results`,
+`exudyn_models.backend.run_exudyn_many`); `scenarios.backends.simulate_many` uses it.
+
 Every back end ends its run with `finish`: the plausibility check of
 `fe_frame.post.plausibility.assess` goes into the result's metadata, and a result no linear model
 can mean raises `fe_frame.errors.SimulationError`, however the back end was called.

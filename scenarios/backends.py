@@ -17,6 +17,7 @@ class itself); the command line, the sweep files and the studies then accept it 
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 from fe_frame.backend import Backend, check_options
@@ -66,3 +67,33 @@ def simulate(scenario: Scenario, backend: str = "reference", *, model: Structure
     if model is None:
         model = structure_model(scenario.structure, scenario.damping)
     return cls.run(scenario, model=model, **options)
+
+
+def simulate_many(scenarios: Sequence[Scenario], backend: str = "reference", *, model: StructureModel | None = None,
+                  ) -> Iterator[tuple[int, Result | Exception]]:
+    """Run ``scenarios`` (one structure and damping: ``model``, built from the first if omitted) on ``backend``.
+
+    A back end with a ``run_many(scenarios, *, model)`` (`fe_frame.backend.Backend`) runs them
+    as one batch: the modal fast path integrates passages of one set of modes together, the
+    Exudyn back end re-runs one assembled system at every speed. Any other runs them one by one.
+
+    Yields
+    ------
+    (i, result) : int, Result or Exception
+        Index into ``scenarios`` and its result, or the exception it raised (one failing
+        scenario does not stop the others), in the order the back end finishes them.
+    """
+    scenarios = tuple(scenarios)
+    cls = BACKENDS.resolve(backend, field="backend")
+    if model is None and scenarios:
+        model = structure_model(scenarios[0].structure, scenarios[0].damping)
+    run_many = getattr(cls, "run_many", None)
+    if run_many is not None:
+        yield from run_many(scenarios, model=model)
+        return
+    for i, scenario in enumerate(scenarios):
+        try:
+            result: Result | Exception = cls.run(scenario, model=model)
+        except Exception as exc:  # noqa: BLE001 - handed to the caller with its scenario
+            result = exc
+        yield i, result

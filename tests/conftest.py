@@ -104,6 +104,49 @@ def assert_same_tables(a: Path, b: Path) -> None:
                 assert float(x[k]) == pytest.approx(float(y[k]), rel=1e-12, abs=1e-300), (x["case_id"], k)
 
 
+def on_each_case(monkeypatch: pytest.MonkeyPatch, before) -> None:  # noqa: ANN001
+    """Call ``before(scenario)`` as each sweep case's result comes back from its back end (in the worker).
+
+    ``before`` may raise an ``Exception`` (that case fails, the others go on) or KeyboardInterrupt (the
+    sweep stops there, as Ctrl-C stops it). It wraps `scenarios.sweep.case.simulate_batch`, the batch
+    hook every case goes through.
+    """
+    from scenarios.sweep import case as sweep_case
+
+    real = sweep_case.simulate_batch
+
+    def batch(scenarios, backend, model):  # noqa: ANN001, ANN202
+        for i, result in real(scenarios, backend, model):
+            try:
+                before(scenarios[i])
+            except Exception as exc:  # noqa: BLE001 - the case's failure
+                result = exc
+            yield i, result
+
+    monkeypatch.setattr(sweep_case, "simulate_batch", batch)
+
+
+def stored_cases(out: Path) -> dict[str, str]:
+    """Case id → status of every case stored in sweep folder ``out`` (`scenarios.sweep.store.scan`)."""
+    from scenarios.sweep.store import scan
+
+    return {cid: entry.status for cid, entry in scan(out)[0].items()}
+
+
+def drop_cases(out: Path, case_ids: set[str]) -> None:
+    """Remove the records of ``case_ids`` from the store of ``out`` (their batches rewritten without them)."""
+    from scenarios.sweep.store import batch_file, load_arrays, scan, write_batch
+
+    stored, _ = scan(out)
+    for path in {batch_file(out, cid) for cid in case_ids}:
+        keep = [dict(e.record, arrays=load_arrays(e)) for cid, e in stored.items()
+                if e.batch == path and cid not in case_ids]
+        path.unlink()
+        path.with_suffix(".npz").unlink(missing_ok=True)
+        if keep:
+            write_batch(out, keep)
+
+
 # --- regression pins ------------------------------------------------------------------------------
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -146,8 +147,30 @@ class Participation:
         return out
 
 
+#: Participations kept by `participation` (every run's plausibility check asks for its model's).
+PARTICIPATION_CACHE_SIZE = 16
+_PARTICIPATIONS: OrderedDict[tuple[int, int, int], tuple[tuple[Mesh, Assembled, Modes], Participation]] = OrderedDict()
+
+
 def participation(mesh: Mesh, system: Assembled, modes: Modes) -> Participation:
-    """Energy shares of each mode: Σ (m·L/2)·φ² over element ends, per direction, normalised."""
+    """Energy shares of each mode: Σ (m·L/2)·φ² over element ends, per direction, normalised.
+
+    Kept per process for the last `PARTICIPATION_CACHE_SIZE` (mesh, system, modes) objects: models are
+    shared read-only (`fe_frame.fem.model_cache`), so a sweep computes each model's shares once.
+    """
+    key = (id(mesh), id(system), id(modes))
+    hit = _PARTICIPATIONS.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], (mesh, system, modes))):
+        _PARTICIPATIONS.move_to_end(key)
+        return hit[1]
+    shares = _participation(mesh, system, modes)
+    _PARTICIPATIONS[key] = ((mesh, system, modes), shares)  # the objects held: their ids stay theirs
+    while len(_PARTICIPATIONS) > PARTICIPATION_CACHE_SIZE:
+        _PARTICIPATIONS.popitem(last=False)
+    return shares
+
+
+def _participation(mesh: Mesh, system: Assembled, modes: Modes) -> Participation:
     full = system.dofs.expand(modes.shapes)  # (n_dofs, n_modes)
     half_mass = np.array(
         [mesh.element_section(e).mass_per_length * mesh.element_length(e) / 2 for e in range(mesh.n_elements)]

@@ -24,8 +24,10 @@ per mode.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -47,6 +49,36 @@ COUPLING_TOLERANCE = 1e-8
 #: gain nothing (the IIR and the products run per mode or per run anyway) and pay for fresh
 #: pages: 160 MB batches made a cold 57-speed HSLM sweep 2.4x slower.
 BATCH_FLOATS = 2_000_000
+#: Output operators kept by `output_operators` (one per structure and set of output points in use).
+OPERATOR_CACHE_SIZE = 32
+_OPERATORS: OrderedDict[tuple[int, tuple[OutputPoint, ...], bool], tuple[Any, Any, np.ndarray | None]] = OrderedDict()
+
+
+def output_operators(model: StructureModel, outputs: tuple[OutputPoint, ...],
+                     static_correction: bool) -> tuple[Any, np.ndarray | None]:
+    """(R, Z): the sparse map R (n_p, n_free) from free DOFs to the ``outputs``, and with ``static_correction``
+    Z = (K⁻¹Rᵀ)ᵀ on the deck DOFs, shape (n_p, n_dd) (else None).
+
+    Kept per process for each structure's matrices (models that differ in damping share them) and set
+    of points: the factorisation of K is the dearest part of a `MovingLoadModel`, and it depends on
+    neither the speed, the train nor the damping.
+    """
+    key = (id(model.system), tuple(outputs), bool(static_correction))
+    hit = _OPERATORS.get(key)
+    if hit is not None and hit[0] is model.system:
+        _OPERATORS.move_to_end(key)
+        return hit[1], hit[2]
+    R = model.output_matrix(tuple(outputs))
+    Z = None
+    if static_correction and outputs:
+        deck = model.deck
+        deck_dofs = np.unique(deck.dofs[deck.dofs >= 0])
+        lu = spla.splu(model.system.K.tocsc())
+        Z = lu.solve(np.asarray(R.T.todense()))[deck_dofs].T  # K⁻¹Rᵀ on the deck DOFs
+    _OPERATORS[key] = (model.system, R, Z)  # the model's matrices held: their id stays theirs
+    while len(_OPERATORS) > OPERATOR_CACHE_SIZE:
+        _OPERATORS.popitem(last=False)
+    return R, Z
 
 
 @dataclass(frozen=True)
@@ -128,26 +160,20 @@ class MovingLoadModel:
         free = deck.dofs[deck.dofs >= 0]
         self.deck_dofs = np.unique(free)  # (n_dd,) free DOFs the axles load
         self.basis_deck = np.asarray(reduced.basis[self.deck_dofs])  # (n_dd, r)
-        R = model.output_matrix(self.outputs)
+        R, Z = output_operators(model, self.outputs, self.static_correction)
         self.rows = np.asarray(R @ reduced.basis)  # (n_p, r)
-        if self.static_correction and self.outputs:
-            lu = spla.splu(model.system.K.tocsc())
-            Z = lu.solve(np.asarray(R.T.todense()))  # K⁻¹Rᵀ, (n_free, n_p)
-            self.residual = Z[self.deck_dofs].T - (self.rows / self.omega**2) @ self.basis_deck.T
+        if Z is not None:
+            self.residual = Z - (self.rows / self.omega**2) @ self.basis_deck.T
         else:
             self.residual = np.zeros((len(self.outputs), self.deck_dofs.size))
-        self._recursions: dict[float, ModalRecursion] = {}
 
     @property
     def n_modes(self) -> int:
         return int(self.omega.size)
 
     def recursion(self, dt: float) -> ModalRecursion:
-        """The `ModalRecursion` of the kept modes at step ``dt`` [s] (built once per step)."""
-        rec = self._recursions.get(float(dt))
-        if rec is None:
-            rec = self._recursions[float(dt)] = ModalRecursion.build(self.omega, self.zeta, dt)
-        return rec
+        """The `ModalRecursion` of the kept modes at step ``dt`` [s] (`ModalRecursion.cached`)."""
+        return ModalRecursion.cached(self.omega, self.zeta, dt)
 
     # -- loads ------------------------------------------------------------------------------
     def deck_loads(self, axles: AxleSet, motion: TrainMotion, n_t: int, dt: float) -> sp.csr_matrix:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -91,9 +91,14 @@ def axle_set(train: Train | TrainMatrices) -> AxleSet:
 
 
 def modal_model(
-    scenario: Scenario, model: StructureModel, reduced: ReducedModel | None = None, *, static_correction: bool = True
+    scenario: Scenario, model: StructureModel, reduced: ReducedModel | None = None, *, static_correction: bool = True,
+    built: dict[tuple, MovingLoadModel] | None = None,
 ) -> tuple[MovingLoadModel, ModeSelectionInfo | None]:
-    """The `MovingLoadModel` for ``scenario`` and how its modes were chosen (None: ``reduced`` given)."""
+    """The `MovingLoadModel` for ``scenario`` and how its modes were chosen (None: ``reduced`` given).
+
+    ``built`` (a dict the caller keeps) holds the models made so far by their modes and outputs:
+    scenarios that keep the same modes get the same model (`moving_load_results` batches them).
+    """
     info = None
     if reduced is None:
         if scenario.n_modes is not None:
@@ -105,7 +110,12 @@ def modal_model(
             sel = select(model, scenario, method="modal", on_time_step_limit="cap")
             reduced = sel.reduced_model
             info = sel.info()
-    return MovingLoadModel(model, reduced, scenario.outputs, static_correction=static_correction), info
+    if built is None:
+        return MovingLoadModel(model, reduced, scenario.outputs, static_correction=static_correction), info
+    key = (reduced.kind, tuple(np.asarray(reduced.mode_numbers).tolist()), scenario.outputs, bool(static_correction))
+    if key not in built:
+        built[key] = MovingLoadModel(model, reduced, scenario.outputs, static_correction=static_correction)
+    return built[key], info
 
 
 def run_moving_load(
@@ -132,6 +142,10 @@ def run_moving_load(
         A model already built for these outputs (a sweep's cache); overrides ``reduced`` and
         ``static_correction``, and its structure stands for ``model`` when that is None.
 
+    What does not depend on the speed is built once per process and reused by the next call
+    (`moving_load_results`): the output operators with the factorised stiffness and the modal
+    recursion's coefficients.
+
     Returns
     -------
     Result
@@ -146,31 +160,92 @@ def run_moving_load(
     SimulationError
         If the result is implausible beyond any linear model.
     """
+    for _, result in moving_load_results((scenario,), model=model, reduced=reduced,
+                                         static_correction=static_correction, modal=modal):
+        if isinstance(result, Exception):
+            raise result
+        return result
+    raise AssertionError("moving_load_results yields one result per scenario")  # pragma: no cover
+
+
+def moving_load_results(
+    scenarios: Sequence[Scenario],
+    *,
+    model: StructureModel | None = None,
+    reduced: ReducedModel | None = None,
+    static_correction: bool = True,
+    modal: MovingLoadModel | None = None,
+) -> Iterator[tuple[int, Result | Exception]]:
+    """`run_moving_load` of every scenario of ``scenarios`` on one structure, the passages batched.
+
+    The scenarios share ``model`` (their structure and damping; built from the first if None) and
+    may differ in speed, train, time step, run length and outputs. Those with the same modes,
+    outputs and step are integrated together (`MovingLoadModel.histories`: one recursion call per
+    mode for the whole batch), so that a speed sweep costs what `sweep_peaks` costs per passage
+    plus its `Result`s. Results come one at a time, as their batch finishes, never all held.
+
+    Yields
+    ------
+    (i, result) : int, Result or Exception
+        Index into ``scenarios`` and its `Result`, or the exception that scenario raised
+        (`run_moving_load` lists them): one failing scenario does not stop the others.
+    """
+    scenarios = tuple(scenarios)
+    if model is None and scenarios:
+        model = modal.model if modal is not None else StructureModel.build(scenarios[0].structure,
+                                                                           scenarios[0].damping)
+    groups: dict[tuple[int, float], list[tuple[int, MovingLoadModel, ModeSelectionInfo | None, TrainMatrices]]] = {}
+    models: dict[tuple, MovingLoadModel] = {}
+    for i, sc in enumerate(scenarios):
+        try:
+            tm = train_matrices(sc.train)
+            reason = not_applicable_reason(sc, tm)
+            if reason is not None:
+                raise UnsupportedScenarioError(reason)
+            m, info = (modal, None) if modal is not None else modal_model(sc, model, reduced,
+                                                                           static_correction=static_correction,
+                                                                           built=models)
+        except Exception as exc:  # noqa: BLE001 - handed to the caller with its scenario
+            yield i, exc
+            continue
+        groups.setdefault((id(m), float(sc.dt)), []).append((i, m, info, tm))
+    for (_, dt), members in groups.items():
+        m = members[0][1]
+        runs = []
+        for i, _, _, tm in members:
+            sc = scenarios[i]
+            runs.append((axle_set(tm), sc.motion, step_count(sc.duration(m.deck.length), dt) + 1))
+        t_wall = time.perf_counter()
+        for k, u, v, a, _ in m.histories(runs, dt):
+            i, _, info, tm = members[k]
+            # The batch's time is shared out by steps: what the passage's own recursion costs.
+            wall = (time.perf_counter() - t_wall) * runs[k][2] / max(sum(r[2] for r in runs), 1)
+            try:
+                yield i, _result(scenarios[i], model, m, info, tm, u, v, a, wall)
+            except Exception as exc:  # noqa: BLE001 - an implausible result fails its scenario only
+                yield i, exc
+
+
+def _result(scenario: Scenario, model: StructureModel, modal: MovingLoadModel, info: ModeSelectionInfo | None,
+            tm: TrainMatrices, u: np.ndarray, v: np.ndarray, a: np.ndarray, wall: float) -> Result:
+    """The `Result` of one passage from its output histories (`moving_load_results`)."""
     t_wall = time.perf_counter()
-    tm = train_matrices(scenario.train)
-    reason = not_applicable_reason(scenario, tm)
-    if reason is not None:
-        raise UnsupportedScenarioError(reason)
-    info = None
-    if model is None:
-        model = modal.model if modal is not None else StructureModel.build(scenario.structure, scenario.damping)
-    if modal is None:
-        modal, info = modal_model(scenario, model, reduced, static_correction=static_correction)
     L = modal.deck.length
     t = sample_times(scenario.duration(L), scenario.dt)
     n_t = t.size
-    _, u, v, a, _ = next(modal.histories([(axle_set(tm), scenario.motion, n_t)], scenario.dt))
     wheel_x = WheelKinematics(modal.deck, scenario.motion, tm.wheel_s).positions(t).T
     empty = np.zeros((0, n_t))
     result = Result(
         t=t, point_names=tuple(p.name for p in scenario.outputs), displacement=u, velocity=v, acceleration=a,
         vehicle_dof_names=(), vehicle_displacement=empty, vehicle_velocity=empty, vehicle_acceleration=empty,
-        wheel_names=tm.wheel_names, wheel_x=wheel_x, contact_force=np.repeat(tm.static_loads[:, None], n_t, axis=1),
+        # A moving force's contact force is its load at every step: one row per force, broadcast (read-only).
+        wheel_names=tm.wheel_names, wheel_x=wheel_x, contact_force=np.broadcast_to(tm.static_loads[:, None],
+                                                                                   (tm.n_w, n_t)),
         t_leave=scenario.leave_time(L),
         metadata=RunMetadata(
             backend=f"{BACKEND}-{modal.n_modes}", scenario=scenario.name, integrator="modal-recursion",
             dt_s=scenario.dt, speed_m_s=scenario.speed, n_structure_dofs=modal.n_modes, n_vehicle_dofs=0,
-            n_wheels=tm.n_w, n_steps=n_t - 1, wall_time_s=time.perf_counter() - t_wall,
+            n_wheels=tm.n_w, n_steps=n_t - 1, wall_time_s=wall + time.perf_counter() - t_wall,
             contact_model=scenario.contact.model, mode_selection=info,
             extras=ModalExtras("moving-load fast path: exact modal recursion (load linear over each step)"
                                + (", static correction of the truncated modes" if modal.static_correction else ""),
@@ -181,10 +256,12 @@ def run_moving_load(
 
 
 class ModalBackend:
-    """The modal fast path in the back-end registry (`scenarios.backends`): `run_moving_load`."""
+    """The modal fast path in the back-end registry (`scenarios.backends`): `run_moving_load`, and
+    `moving_load_results` for a batch."""
 
     name = BACKEND
     run = staticmethod(run_moving_load)
+    run_many = staticmethod(moving_load_results)
 
 
 @dataclass(frozen=True)

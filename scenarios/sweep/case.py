@@ -1,6 +1,10 @@
-"""The worker side of a sweep: run a case (or a group of moving-force cases) and reduce it to a table row.
+"""The worker side of a sweep: run a batch of cases and reduce each to a table row.
 
-A task is a tuple of cases run in one worker process. A Result never leaves the worker:
+A task is a batch of cases run in one worker process (`scenarios.sweep.plan`). Its cases go to
+their back end together, grouped by structure and damping (`scenarios.backends.simulate_many`):
+moving forces of one set of modes are integrated in one recursion call over all their speeds
+and trains, coupled cases that differ only in speed re-run one assembled Exudyn system. A Result
+never leaves the worker:
 what comes back is, per case, a row of scalars (the peaks and derived figures) and the
 few arrays asked for (histories, the free-vibration spectrum), so the main process and
 the network carry a few kilobytes per case whatever the length of the run.
@@ -37,7 +41,7 @@ from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
-from scenarios.backends import simulate
+from scenarios.backends import simulate, simulate_many
 from scenarios.files.sweep_file import Case, SweepFile, SweepOptions
 from scenarios.sweep.post import car_body_comfort, lumped_static_response, match_mode
 
@@ -167,30 +171,61 @@ def case_backend(sweep: SweepFile, scenario: Scenario, params: dict[str, Any]) -
     return sweep.case_backend(scenario, params)
 
 
-def run_task(sweep: SweepFile, cases: tuple[Case, ...], superposed: bool,
-             spectrum_f_max: float | None) -> list[dict[str, Any]]:
-    """Run ``cases`` (one, or a group of moving-force cases) and return one record per case.
+class BatchInterrupted(KeyboardInterrupt):
+    """Ctrl-C inside a batch: the records of its cases finished so far travel with it (the engine stores them)."""
 
-    ``superposed`` marks a group of cases that differ only in their moving-force train
-    (spacing, count): they run one after the other in this worker on the fast path, which
-    shares the structure model between them.
+    def __init__(self, records: list[dict[str, Any]] | None = None) -> None:
+        super().__init__("interrupted")
+        self.records = list(records or [])
 
-    A case that raises an ``Exception`` is recorded with status "error" and its message;
-    the others go on. KeyboardInterrupt and SystemExit propagate (they stop the sweep).
+
+def simulate_batch(scenarios: list[Scenario], backend: str, model: Any) -> Any:
+    """`scenarios.backends.simulate_many` of one batch group (the hook tests replace)."""
+    return simulate_many(scenarios, backend, model=model)
+
+
+def run_task(sweep: SweepFile, cases: tuple[Case, ...], spectrum_f_max: float | None) -> list[dict[str, Any]]:
+    """Run the batch ``cases`` and return one record per case, in their order.
+
+    The cases are grouped by back end, structure and damping; each group goes to its back end as
+    one batch (`simulate_batch`) on this worker's cached structure model. A case that raises an
+    ``Exception`` is recorded with status "error" and its message; the others go on.
+    KeyboardInterrupt and SystemExit stop the batch: a `BatchInterrupted` carries the records of
+    the cases finished before it.
     """
-    out = []
-    for case in cases:
-        t0 = time.perf_counter()
-        try:
-            scenario = sweep.case_scenario(case.params)
-            result = simulate_case(scenario, case_backend(sweep, scenario, case.params))
-            row, arrays = case_row(scenario, result, sweep.options, spectrum_f_max=spectrum_f_max,
-                                   spacing=case.params.get("spacing", sweep.constants.get("spacing")))
-        except Exception as exc:  # a failing case is recorded, the sweep goes on
-            out.append(_record(case, "error", error=_error_text(exc), wall=time.perf_counter() - t0))
-            continue
-        out.append(_record(case, "ok", row=row, arrays=arrays, wall=time.perf_counter() - t0))
-    return out
+    records: dict[str, dict[str, Any]] = {}
+    groups: dict[tuple, list[tuple[Case, Scenario]]] = {}
+    try:
+        for case in cases:
+            t0 = time.perf_counter()
+            try:
+                scenario = sweep.case_scenario(case.params)
+                key = (case_backend(sweep, scenario, case.params), scenario.structure, scenario.damping)
+            except Exception as exc:  # a failing case is recorded, the sweep goes on
+                records[case.case_id] = _record(case, "error", error=_error_text(exc), wall=time.perf_counter() - t0)
+                continue
+            groups.setdefault(key, []).append((case, scenario))
+        for (backend, structure, damping), members in groups.items():
+            model = structure_model(structure, damping)
+            for i, result in simulate_batch([sc for _, sc in members], backend, model):
+                case, scenario = members[i]
+                records[case.case_id] = _case_record(sweep, case, scenario, result, spectrum_f_max)
+    except (KeyboardInterrupt, SystemExit):
+        raise BatchInterrupted([records[c.case_id] for c in cases if c.case_id in records]) from None
+    return [records[c.case_id] for c in cases]
+
+
+def _case_record(sweep: SweepFile, case: Case, scenario: Scenario, result: Result | Exception,
+                 spectrum_f_max: float | None) -> dict[str, Any]:
+    t0 = time.perf_counter()
+    if isinstance(result, Exception):
+        return _record(case, "error", error=_error_text(result))
+    try:
+        row, arrays = case_row(scenario, result, sweep.options, spectrum_f_max=spectrum_f_max,
+                               spacing=case.params.get("spacing", sweep.constants.get("spacing")))
+    except Exception as exc:  # a failing case is recorded, the sweep goes on
+        return _record(case, "error", error=_error_text(exc), wall=result.metadata.wall_time_s)
+    return _record(case, "ok", row=row, arrays=arrays, wall=result.metadata.wall_time_s + time.perf_counter() - t0)
 
 
 def spectrum_f_max(sweep: SweepFile) -> float | None:

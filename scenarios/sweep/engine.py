@@ -1,65 +1,64 @@
-"""The sweep engine: plan tasks, run them in parallel (local processes or Dask), store each case.
+"""The sweep engine: plan batches, run them in parallel (local processes or Dask), store each batch.
 
 `run_sweep` runs every case of a `SweepFile` (format: `scenarios.files.sweep_file`) and writes
 into the output folder:
 
-* ``cases/<case_id>.json`` (+ ``.npz`` for kept arrays), one per case, written as soon as
-  the case finishes (atomically: a file is complete or absent). A rerun skips the cases
-  whose file exists, so an interrupted sweep resumes where it stopped; a failing case is
-  stored with status "error" and its message (``retry_failed`` runs it again).
-* ``sweep.toml`` (the sweep file as given), ``manifest.json`` (software version, git
-  commit, axes, counts, times), and the table (`scenarios.sweep.table`).
+* ``cases/<batch_id>.jsonl`` (+ ``.npz`` for kept arrays): the records of one batch of cases,
+  written as soon as the batch finishes (atomically: a file is complete or absent;
+  `scenarios.sweep.store`). A rerun skips the stored cases, so an interrupted sweep resumes where
+  it stopped; a failing case is stored with status "error" and its message (``retry_failed`` runs
+  it again); a damaged file's cases are recomputed and reported.
+* ``sweep.toml`` (the sweep file as given), ``manifest.json`` (software version, git commit,
+  axes, counts, times), and the table (`scenarios.sweep.table`).
 
-Cases run in a pool of processes (`fe_frame.parallel.process_pool`, one BLAS thread each, 2 by
-default), serially in this process for ``workers=1``, or on a Dask cluster given a
-scheduler address (dask.distributed's concurrent.futures interface, so the loop is one).
-At most a few tasks per worker are in flight: memory stays flat however many cases.
-Moving-force trains run on the moving-load fast path (`scenarios.sweep.case.case_backend`);
-swept over spacing or car count they are grouped, one task per group, so that a worker
-builds the structure's modal model once for all of them.
+Before any case runs, the pending cases are costed and cut into batches (`scenarios.sweep.plan`):
+a sweep beyond its limits (memory per case, disk, CPU hours) is refused with the numbers. A batch
+holds cases of one structure and goes to the back end together (`scenarios.sweep.case.run_task`:
+moving forces integrated in one recursion call, an Exudyn system re-run at every speed). Batches run
+in a pool of processes (2 by default; one pool per command with `executors.shared_workers`),
+serially in this process for ``workers=1``, or on a Dask cluster given a scheduler address
+(`scenarios.sweep.executors`). At most a few batches per worker are in flight: memory stays flat
+however many cases. A batch still running past its time limit (a frozen worker) is recorded as
+failed, its worker killed, and the sweep goes on. SIGTERM and SIGHUP stop it as Ctrl-C does:
+finished batches are stored, running ones killed, and `SweepInterrupted` is raised.
 """
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import json
+import signal
+import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
-from itertools import product
 from pathlib import Path
 from typing import Any
 
 from fe_frame.io_safety import claim, make_folder, write_text
-from fe_frame.parallel import process_pool
 from fe_frame.vehicles.models import MovingForce
 from scenarios.files.sweep_file import Case, SweepFile
-from scenarios.files.sweep_params import STRUCTURE_AXES, TRAIN_ONLY
-from scenarios.sweep import case as sweep_case
+from scenarios.files.sweep_params import TRAIN_ONLY
 from scenarios.sweep.case import spectrum_f_max
-from scenarios.sweep.store import (
-    DAMAGED,
-    ERROR,
-    read_case,
-    software_version,
-    stored_status,
-    sweep_lock,
-    write_case,
-)
-
-#: Tasks kept in flight per worker: enough to hide the hand-over latency, few enough that
-#: pending work (and its memory) stays bounded.
-IN_FLIGHT_PER_WORKER = 4
+from scenarios.sweep.executors import make_executor
+from scenarios.sweep.loop import NO_WORKER_TIMEOUT_S, BatchLoop
+from scenarios.sweep.plan import SweepLimits, plan
+from scenarios.sweep.store import DAMAGED, ERROR, scan, set_aside, software_version, sweep_lock
 
 #: What a sweep writes into its folder (`fe_frame.io_safety.claim`): a folder without the tool's marker
-#: holding one of them is someone else's (the lock is refused as a link by `scenarios.sweep.store.sweep_lock`).
+#: holding one of them is someone else's (the lock is refused as a link by `scenarios.sweep.lock.sweep_lock`).
 SWEEP_FILES = ("sweep.csv", "sweep.nc", "speeds.csv", "mean_dmf.csv", "sweep.toml", "manifest.json", "cases",
                "cases/index.csv")
 
-#: With no result for this long [s] the engine asks the executor whether any worker is left.
-WATCHDOG_POLL_S = 5.0
-#: A Dask cluster without a worker for this long [s] ends the sweep (stored cases kept).
-NO_WORKER_TIMEOUT_S = 60.0
+
+class SweepInterrupted(KeyboardInterrupt):
+    """A sweep stopped by SIGTERM or SIGHUP (as Ctrl-C stops it): the finished cases are stored."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
 
 @dataclass(frozen=True)
 class SweepSummary:
@@ -79,7 +78,10 @@ class SweepSummary:
     table : dict
         Paths of the written table files (see `scenarios.sweep.table.write_table`).
     damaged : tuple of str
-        Case files found damaged (do not read back whole) and recomputed by this call: "<id>: why".
+        Damage found in the store and recomputed by this call: "<case id>: why", or "<file>: why"
+        for a file whose cases cannot be told.
+    estimate : str
+        The plan's estimate of the cases this call ran (`scenarios.sweep.plan.Plan.text`).
     """
 
     out: Path
@@ -90,17 +92,12 @@ class SweepSummary:
     wall_time_s: float
     table: dict
     damaged: tuple[str, ...] = ()
-
-
-# --- planning ----------------------------------------------------------------------------
+    estimate: str = ""
 
 
 def uses_superposition(sweep: SweepFile) -> bool:
-    """Whether moving-force cases that differ only in their train are grouped into one task.
-
-    "auto": the train is made of moving forces and spacing or cars is an axis; "on":
-    always (moving forces required); "off": never.
-    """
+    """Whether the sweep's moving-force cases differ in their train ("auto": spacing or cars is an axis; "on":
+    always, moving forces required; "off": never) — recorded in the manifest."""
     mode = sweep.options.superposition
     if mode == "off":
         return False
@@ -110,77 +107,23 @@ def uses_superposition(sweep: SweepFile) -> bool:
     return forces and any(a.name in TRAIN_ONLY and len(a.values) > 1 for a in sweep.axes)
 
 
-def plan_tasks(sweep: SweepFile, pending: Callable[[Case], bool]) -> Iterator[tuple[tuple[Case, ...], bool]]:
-    """Tasks (cases, superposed) covering every case for which ``pending(case)`` is true, lazily.
+@contextmanager
+def interrupt_on_signals() -> Iterator[None]:
+    """While the block runs, SIGTERM and SIGHUP raise `SweepInterrupted` in the main thread (as Ctrl-C does)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
 
-    Without superposition each case is a task. With it, the cases that share every
-    parameter but spacing and cars form one task. Tasks are issued with the axes that
-    change the structure (geometry, crack) varying slowest, so that a worker's cached
-    structure model serves many cases in a row; the table is in grid order regardless.
-    """
-    axes = sweep.axes
-    grouped = uses_superposition(sweep)
-    inner = [i for i, a in enumerate(axes) if grouped and a.name in TRAIN_ONLY]
-    rest = [i for i in range(len(axes)) if i not in inner]
-    outer = sorted(rest, key=lambda i: axes[i].name not in STRUCTURE_AXES)  # stable: file order otherwise
-    shape = sweep.shape
-    for o in product(*(range(shape[i]) for i in outer)):
-        group = []
-        for n in product(*(range(shape[i]) for i in inner)):
-            index = [0] * len(axes)
-            for i, v in zip(outer, o):
-                index[i] = v
-            for i, v in zip(inner, n):
-                index[i] = v
-            case = sweep.case(tuple(index))
-            if pending(case):
-                group.append(case)
-        if not group:
-            continue
-        if grouped:
-            yield tuple(group), True
-        else:
-            yield (group[0],), False
+    def stop(signum: int, frame: Any) -> None:  # noqa: ARG001
+        raise SweepInterrupted(signum)
 
-
-# --- execution ---------------------------------------------------------------------------
-
-
-class _Serial:
-    """The executor interface, running each task at submission in this process."""
-
-    def submit(self, fn: Callable, *args: Any) -> cf.Future:
-        fut: cf.Future = cf.Future()
-        try:
-            fut.set_result(fn(*args))
-        except Exception as exc:
-            fut.set_exception(exc)
-        return fut
-
-    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
-        pass
-
-
-def _executor(workers: int, scheduler: str | None) -> tuple[Any, int, Callable[[], None], Callable[[], int] | None]:
-    """(executor, worker count, close, live-worker count or None) for local processes, this process, or Dask.
-
-    Only Dask needs the live count: a process pool fails its futures when a worker dies
-    (BrokenProcessPool), while a Dask future waits for a worker that may never come.
-    """
-    if scheduler is not None:
-        try:
-            from dask.distributed import Client
-        except ImportError as exc:  # pragma: no cover - dask is a declared dependency
-            raise ValueError(f"--scheduler {scheduler!r} needs dask.distributed: {exc}") from None
-        client = Client(scheduler, timeout=30)
-        n = max(1, sum(client.nthreads().values()))
-        return client.get_executor(pure=False), n, client.close, lambda: len(client.nthreads())
-    if workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers!r}")
-    if workers == 1:
-        return _Serial(), 1, lambda: None, None
-    pool = process_pool(workers)
-    return pool, workers, lambda: pool.shutdown(wait=True, cancel_futures=True), None
+    wanted = [s for s in (getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None)) if s is not None]
+    saved = {s: signal.signal(s, stop) for s in wanted}
+    try:
+        yield
+    finally:
+        for s, handler in saved.items():
+            signal.signal(s, handler)
 
 
 def run_sweep(
@@ -193,6 +136,7 @@ def run_sweep(
     retry_failed: bool = False,
     on_record: Callable[[dict[str, Any]], None] | None = None,
     no_worker_timeout_s: float = NO_WORKER_TIMEOUT_S,
+    limits: SweepLimits | None = None,
 ) -> SweepSummary:
     """Run every case of ``sweep`` not yet stored in ``out``; write the table.
 
@@ -204,15 +148,19 @@ def run_sweep(
     workers : int
         Local worker processes (1: serially in this process). Ignored with ``scheduler``.
     scheduler : str, optional
-        Address of a Dask scheduler (e.g. "tcp://10.0.0.5:8786"); tasks run on its workers.
+        Address of a Dask scheduler (e.g. "tcp://10.0.0.5:8786"); batches run on its workers.
     progress : bool
-        Show a progress bar with the rate and ETA (tqdm, on stderr).
+        Show a progress bar of the cases with the rate and ETA (tqdm, on stderr), and the estimate
+        of a long sweep.
     retry_failed : bool
         Run again the cases stored with status "error".
     on_record : callable, optional
         Called with every record as it is stored (benchmarks measure memory with it).
     no_worker_timeout_s : float
         With a Dask scheduler: stop when it has had no worker for this long [s].
+    limits : SweepLimits, optional
+        Memory, disk and CPU time the sweep may ask for, and the time limit of a case (default
+        `SweepLimits()`).
 
     Returns
     -------
@@ -221,24 +169,27 @@ def run_sweep(
     Raises
     ------
     KeyboardInterrupt
-        Re-raised after the cases already finished are stored; rerun to resume.
+        Re-raised (a `SweepInterrupted` for SIGTERM / SIGHUP) after the finished batches are stored;
+        rerun to resume.
     BlockingIOError
-        If another process runs a sweep in ``out`` (`scenarios.sweep.store.sweep_lock`).
+        If another process runs a sweep in ``out`` (`scenarios.sweep.lock.sweep_lock`).
     RuntimeError
-        If a worker process died, or a Dask cluster has had no worker for ``no_worker_timeout_s``;
-        the cases finished until then are stored.
+        If a worker process died, a Dask cluster has had no worker for ``no_worker_timeout_s`` or its
+        scheduler is gone; the cases finished until then are stored.
     ValueError
-        If ``out`` holds files the tool did not write (no marker, `fe_frame.io_safety.claim`) or links.
+        If ``out`` holds files the tool did not write (no marker, `fe_frame.io_safety.claim`) or links,
+        or the sweep exceeds ``limits`` (`scenarios.sweep.plan.plan`).
     """
     out = claim(out, SWEEP_FILES)  # a folder holding someone else's table, or links, is refused
     make_folder(out / "cases")
-    with sweep_lock(out):
-        return _run_locked(sweep, out, workers, scheduler, progress, retry_failed, on_record, no_worker_timeout_s)
+    with sweep_lock(out), interrupt_on_signals():
+        return _run_locked(sweep, out, workers, scheduler, progress, retry_failed, on_record, no_worker_timeout_s,
+                           SweepLimits() if limits is None else limits)
 
 
 def _run_locked(sweep: SweepFile, out: Path, workers: int, scheduler: str | None, progress: bool,
                 retry_failed: bool, on_record: Callable[[dict[str, Any]], None] | None,
-                no_worker_timeout_s: float) -> SweepSummary:
+                no_worker_timeout_s: float, limits: SweepLimits) -> SweepSummary:
     from tqdm import tqdm
 
     from scenarios.sweep.table import write_table
@@ -246,104 +197,53 @@ def _run_locked(sweep: SweepFile, out: Path, workers: int, scheduler: str | None
     t0 = time.perf_counter()
     write_text(out / "sweep.toml", sweep.text)
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
-
-    # Read every stored case once: a file that does not read back whole is recomputed, not skipped.
-    bins = sweep.options.spectrum_bins
-    status = {c.case_id: stored_status(out, c.case_id, params=c.params, spectrum_bins=bins) for c in sweep.cases()}
-    damaged = tuple(f"{c.case_id}: {rec['error']}" for c in sweep.cases() if status[c.case_id] == DAMAGED
-                    for rec in [read_case(out, c.case_id, params=c.params, spectrum_bins=bins)] if rec is not None)
+    # Read the store once: a case that does not read back whole is recomputed, not skipped.
+    stored, unattributed = scan(out, {c.case_id: c.params for c in sweep.cases()},
+                                spectrum_bins=sweep.options.spectrum_bins)
+    damaged = tuple(f"{cid}: {e.record['error']}" for cid, e in stored.items() if e.status == DAMAGED)
+    damaged += tuple(f"{path.name}: {why}" for path, why in unattributed)
+    # A batch file with nothing sound in it is set aside: its cases are recomputed and may take its name.
+    sound = {e.batch for e in stored.values() if e.status != DAMAGED}
+    for path in {e.batch for e in stored.values() if e.status == DAMAGED} | {p for p, _ in unattributed}:
+        if path is not None and path not in sound:
+            set_aside(path)
 
     def pending(case: Case) -> bool:
-        s = status[case.case_id]
-        return s is None or s == DAMAGED or (retry_failed and s == ERROR)
+        s = stored.get(case.case_id)
+        return s is None or s.status == DAMAGED or (retry_failed and s.status == ERROR)
 
-    n_total = sweep.n_cases
-    n_pending = sum(1 for c in sweep.cases() if pending(c))
-    f_max = spectrum_f_max(sweep)
-    executor, n_workers, close, alive = _executor(workers, scheduler)
-    no_worker_since: float | None = None
-    bar = tqdm(total=n_total, initial=n_total - n_pending, unit="case", desc=sweep.scenario.name,
-               disable=not progress, dynamic_ncols=True, smoothing=0.1)
-    n_run = 0
-    tasks = plan_tasks(sweep, pending)
-    in_flight: dict[cf.Future, tuple[Case, ...]] = {}
-    limit = IN_FLIGHT_PER_WORKER * n_workers
-    interrupt: BaseException | None = None
-
-    def store(records: list[dict[str, Any]]) -> None:
-        nonlocal n_run
-        for rec in records:
-            write_case(out, rec)
-            if on_record is not None:
-                on_record(rec)
-        n_run += len(records)
-        bar.update(len(records))
-
+    executor, owned = make_executor(workers, scheduler)
     try:
-        exhausted = False
-        while True:
-            while not exhausted and len(in_flight) < limit:
-                try:
-                    cases, superposed = next(tasks)
-                except StopIteration:
-                    exhausted = True
-                    break
-                fut = executor.submit(sweep_case.run_task, sweep, cases, superposed, f_max)
-                in_flight[fut] = cases
-            if not in_flight:
-                break
-            done, _ = cf.wait(list(in_flight), timeout=WATCHDOG_POLL_S, return_when=cf.FIRST_COMPLETED)
-            if not done and alive is not None:
-                if alive() > 0:
-                    no_worker_since = None
-                else:
-                    no_worker_since = no_worker_since or time.perf_counter()
-                    if time.perf_counter() - no_worker_since >= no_worker_timeout_s:
-                        interrupt = RuntimeError(
-                            f"the Dask scheduler {scheduler} has had no worker for {no_worker_timeout_s:g} s; "
-                            f"{n_run} case(s) of this run are stored in {out / 'cases'}; start workers and rerun "
-                            "to resume")
-                        break
-            for fut in done:
-                cases = in_flight.pop(fut)
-                try:
-                    records = fut.result()
-                except cf.CancelledError:
-                    continue
-                except cf.process.BrokenProcessPool as exc:
-                    interrupt = RuntimeError(f"a worker process died ({exc}); stored cases are kept, rerun to resume")
-                    continue
-                except Exception as exc:  # the task itself failed (e.g. could not be sent): record its cases
-                    msg = f"{type(exc).__name__}: {exc}"
-                    records = [{"case_id": c.case_id, "index": list(c.index), "params": c.params,
-                                "status": ERROR, "error": msg, "wall_time_s": 0.0, "row": {}, "arrays": {}}
-                               for c in cases]
-                except BaseException as exc:  # KeyboardInterrupt / SystemExit inside a case: stop
-                    interrupt = exc
-                    continue
-                store(records)
-            if interrupt is not None:
-                break
-    except BaseException as exc:  # Ctrl-C in this process: keep what has finished
+        work = plan(sweep, pending, executor.n_workers, limits)
+        if progress and work.cpu_s > limits.announce_s:
+            print(f"{sweep.scenario.name}: {work.text()}", file=sys.stderr, flush=True)
+        f_max = spectrum_f_max(sweep) if work.tasks else None
+    except BaseException:
+        if owned:
+            executor.close(now=True)
+        raise
+    n_total = sweep.n_cases
+    bar = tqdm(total=n_total, initial=n_total - work.n_cases, unit="case", desc=sweep.scenario.name,
+               disable=not progress, dynamic_ncols=True, smoothing=0.1)
+    run = BatchLoop(sweep, out, executor, f_max, on_record, bar, no_worker_timeout_s, scheduler)
+    interrupt: BaseException | None = None
+    try:
+        run.loop(iter(work.tasks))
+    except BaseException as exc:  # Ctrl-C, a signal, a stop: keep what has finished
         interrupt = exc
     finally:
         if interrupt is not None:
-            for fut in list(in_flight):
-                fut.cancel()
-            for fut in [f for f in in_flight if f.done() and not f.cancelled()]:
-                try:
-                    store(fut.result())
-                except BaseException:  # noqa: B036 - already stopping; a second failure adds nothing
-                    pass
+            # Ctrl-C reaches the workers too: give their batches a moment to hand back what they finished.
+            run.store_finished(wait_s=2.0 if type(interrupt) is KeyboardInterrupt else 0.0)
         bar.close()
-        close()
-    _write_manifest(out, sweep, started, time.perf_counter() - t0, n_run, interrupted=interrupt is not None)
+        if owned or interrupt is not None:
+            executor.close(now=interrupt is not None)
+    _write_manifest(out, sweep, started, time.perf_counter() - t0, run.n_run, interrupted=interrupt is not None)
     if interrupt is not None:
         raise interrupt
     table = write_table(sweep, out)
-    n_ok = table["n_ok"]
-    n_failed = table["n_failed"]
-    return SweepSummary(out, n_total, n_run, n_ok, n_failed, time.perf_counter() - t0, table, damaged)
+    return SweepSummary(out, n_total, run.n_run, table["n_ok"], table["n_failed"], time.perf_counter() - t0, table,
+                        damaged, work.text())
 
 
 def _write_manifest(out: Path, sweep: SweepFile, started: str, wall: float, n_run: int, *, interrupted: bool) -> None:

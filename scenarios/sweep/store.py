@@ -1,20 +1,32 @@
-"""The case store of a sweep folder: one JSON file (+ ``.npz`` of kept arrays) per case.
+"""The case store of a sweep folder: the records of each finished task in one batch file.
 
-A case file is written atomically (a temporary file renamed into place), arrays first, so a
-``cases/<case_id>.json`` that exists marks a finished case. ``software_version`` identifies the
+A task of the sweep engine runs a batch of cases; its records go to ``cases/<batch_id>.jsonl``
+(JSON Lines: a header naming the batch and its case ids, then one record per case) and their
+kept arrays to ``cases/<batch_id>.npz`` (members ``<case_id>/<name>.npy``). ``batch_id`` hashes the
+case ids. Both are written atomically (`fe_frame.io_safety.write_file`: a temporary file renamed
+into place), the archive first, so a batch file that exists marks its cases done. A few hundred
+cases per file: a sweep of 10⁴ cases writes tens of files, not 2·10⁴.
+
+Reading (`scan`) checks every record against the case it is read for
+(`scenarios.sweep.record_checks`): a batch file or archive that does not read back whole (a disk
+that filled up, a copy cut short), a record that is not what it claims (another case's record, other
+parameters, a row of the wrong kind, a spectrum of the wrong length, arrays too large) marks its
+cases "damaged": the engine recomputes them and the table reports them. Only regular files are read
+(a link or a FIFO is damage, never followed or waited on). A case stored more than once (a retried
+failure, a recomputed damage) reads as its newest sound record. ``software_version`` identifies the
 code that wrote a folder.
 """
 
 from __future__ import annotations
 
-import fcntl
+import hashlib
 import json
 import os
-import stat
 import subprocess
 import zipfile
-from collections.abc import Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -22,26 +34,26 @@ from typing import Any
 import numpy as np
 
 from fe_frame.io_safety import check_target, make_folder, read_regular, write_file, write_text
+from scenarios.sweep import record_checks
+from scenarios.sweep.lock import LOCK_NAME, sweep_lock
+from scenarios.sweep.record_checks import DAMAGED, ERROR, OK, check_record, jsonable, member_name
 
-#: Status values of a stored case ("damaged": its files exist but do not read back whole).
-OK, ERROR, DAMAGED = "ok", "error", "damaged"
+__all__ = ["DAMAGED", "ERROR", "LOCK_NAME", "OK", "Stored", "batch_file", "load_arrays", "read_case", "scan",
+           "set_aside", "software_version", "stored_status", "sweep_lock", "write_batch"]
 
-#: The lock file of a sweep folder, holding the PID of the process that runs the sweep.
-LOCK_NAME = ".vsi-sweep.lock"
-
-#: Keys of a case row that hold text (`scenarios.sweep.case.case_row`); every other value is a number or null.
-TEXT_KEYS = ("backend_run", "comfort.worst")
-#: Suffixes of text row keys: the comfort level of each car body.
-TEXT_SUFFIXES = (".comfort",)
-
-#: A case's JSON record larger than this [bytes] is not read: a row of peaks is a few tens of kB.
-MAX_RECORD_BYTES = 16 * 2**20
-#: A case's ``.npz`` unpacking to more than this [bytes] is not read: 20 kept histories of 10⁶ steps are 160 MB.
-MAX_ARRAY_BYTES = 2**30
+#: First key of a batch file's header line, with the format's version.
+FORMAT = "vsi_sweep_batch"
+VERSION = 1
+#: A batch file larger than this [bytes] is not read (a few hundred rows of peaks are a few MB).
+MAX_BATCH_BYTES = 512 * 2**20
 
 
+@lru_cache(maxsize=1)
 def software_version() -> dict[str, str]:
-    """Installed ``frame-vsi`` version (importlib.metadata) and the git commit of the source, if any."""
+    """Installed ``frame-vsi`` version (importlib.metadata) and the git commit of the source, if any.
+
+    Asked once per process (two ``git`` calls): every table and manifest of a command carries it.
+    """
     try:
         version = metadata.version("frame-vsi")
     except metadata.PackageNotFoundError:
@@ -61,215 +73,256 @@ def software_version() -> dict[str, str]:
     return info
 
 
-# --- the case store -------------------------------------------------------------------
+# --- writing -----------------------------------------------------------------------------
 
 
-def case_file(out: Path, case_id: str) -> Path:
-    """The JSON file of case ``case_id`` in sweep folder ``out``."""
-    return Path(out) / "cases" / f"{case_id}.json"
+def batch_id(case_ids: Iterable[str]) -> str:
+    """16 hex digits naming the batch of ``case_ids`` (in their order)."""
+    return hashlib.sha256("\n".join(case_ids).encode()).hexdigest()[:16]
 
 
-def write_case(out: Path, record: dict[str, Any]) -> None:
-    """Store one case record: arrays in ``<id>.npz`` first, then ``<id>.json`` (its presence marks it done).
+def write_batch(out: Path, records: list[dict[str, Any]]) -> Path:
+    """Store the records of one task: arrays in ``<batch_id>.npz`` first, then ``<batch_id>.jsonl``.
 
     Both are written by `fe_frame.io_safety.write_file` (temporary file renamed into place; a
-    link in ``cases/``, or ``cases/`` itself a link, is refused).
+    link in ``cases/``, or ``cases/`` itself a link, is refused). Returns the batch file.
     """
-    path = case_file(out, record["case_id"])
+    ids = [r["case_id"] for r in records]
+    path = Path(out) / "cases" / f"{batch_id(ids)}.jsonl"
     make_folder(path.parent)
-    arrays = record.get("arrays") or {}
+    arrays = {member_name(r["case_id"], k)[: -len(".npy")]: np.asarray(v)
+              for r in records for k, v in (r.get("arrays") or {}).items()}
     if arrays:
-        write_file(path.with_suffix(".npz"), lambda fh: np.savez(fh, **{k: np.asarray(v) for k, v in arrays.items()}))
-    meta = {k: v for k, v in record.items() if k != "arrays"}
-    meta["arrays"] = sorted(arrays)
-    write_text(path, json.dumps(_jsonable(meta), allow_nan=True))
+        write_file(path.with_suffix(".npz"), lambda fh: np.savez(fh, **arrays))
+    lines = [json.dumps({FORMAT: VERSION, "batch": path.stem, "cases": ids})]
+    for r in records:
+        meta = {k: v for k, v in r.items() if k != "arrays"}
+        meta["arrays"] = sorted(r.get("arrays") or {})
+        lines.append(json.dumps(jsonable(meta), allow_nan=True))
+    write_text(path, "\n".join(lines) + "\n")
+    return path
+
+
+# --- reading -----------------------------------------------------------------------------
+
+
+@dataclass
+class Stored:
+    """A case as the store holds it.
+
+    Attributes
+    ----------
+    record : dict
+        Its record (`scenarios.sweep.case`: case_id, params, status, error, wall_time_s, row,
+        array names), or ``{"case_id", "status": "damaged", "error": why, "row": {}}``.
+    batch : Path or None
+        Its batch file (None: damage found before any file was attributed to it).
+    """
+
+    record: dict[str, Any]
+    batch: Path | None
+
+    @property
+    def status(self) -> str:
+        return str(self.record["status"])
+
+
+def scan(out: Path, cases: Mapping[str, Mapping[str, Any] | None] | None = None, *,
+         spectrum_bins: int | None = None) -> tuple[dict[str, Stored], list[tuple[Path, str]]]:
+    """Every case stored in sweep folder ``out``, checked; and the damage no case can be named for.
+
+    Parameters
+    ----------
+    cases : mapping case_id -> params (or None: parameters not checked), optional
+        The cases asked for; records of other cases (a narrowed range) are passed over. None:
+        every record, parameters unchecked.
+    spectrum_bins : int, optional
+        The length a kept spectrum must have.
+
+    Returns
+    -------
+    stored : dict case_id -> Stored
+        Per case its newest sound record, else why it is damaged.
+    unattributed : list of (Path, str)
+        (file, why) for batch files whose cases cannot be told from the file (cut before its
+        header line ended, not a batch file, a copy of another batch's file): their cases count as
+        not stored, and the damage is still reported.
+    """
+    folder = Path(out) / "cases"
+    stored: dict[str, Stored] = {}
+    unattributed: list[tuple[Path, str]] = []
+    if not folder.is_dir():
+        return stored, unattributed
+    files = []
+    for p in folder.glob("*.jsonl"):
+        try:
+            files.append((os.lstat(p).st_mtime_ns, p.name, p))
+        except FileNotFoundError:
+            continue
+    for _, _, path in sorted(files):  # oldest first: a newer sound record replaces an older one
+        damage = _read_batch(path, cases, spectrum_bins, stored)
+        if damage is not None:
+            unattributed.append((path, damage))
+    return stored, unattributed
+
+
+def _read_batch(path: Path, cases: Mapping[str, Any] | None, bins: int | None,
+                stored: dict[str, Stored]) -> str | None:
+    """Read one batch file into ``stored``; returns damage that names no case (None otherwise)."""
+    try:
+        lines = read_regular(path, limit=MAX_BATCH_BYTES).decode("utf-8").split("\n")
+        header = json.loads(lines[0])
+    except (ValueError, UnicodeDecodeError, OSError) as exc:  # JSONDecodeError is a ValueError
+        return f"does not read back ({type(exc).__name__}: {exc})"
+    ids = header.get("cases") if isinstance(header, dict) and header.get(FORMAT) == VERSION else None
+    if not isinstance(ids, list) or not all(isinstance(i, str) for i in ids):
+        return "holds no batch header (a file vsi did not write?)"
+    wanted = [i for i in ids if cases is None or i in cases]
+    if header.get("batch") != path.stem or batch_id(ids) != path.stem:
+        why = f"holds batch {header.get('batch')!r}, not {path.stem!r} (a copy of another batch's file?)"
+        for cid in wanted:
+            _keep(stored, cid, Stored(_damaged(cid, f"{path.name} {why}"), path))
+        return why
+    records: dict[str, Any] = {}
+    broken: list[str] = []
+    for k, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        try:
+            if len(line) > record_checks.MAX_RECORD_BYTES:
+                raise ValueError(f"{len(line)} bytes, more than {record_checks.MAX_RECORD_BYTES}")
+            rec = json.loads(line)
+        except ValueError as exc:
+            broken.append(f"line {k} does not read back ({type(exc).__name__}: {exc})")
+            continue
+        cid = rec.get("case_id") if isinstance(rec, dict) else None
+        if cid in records:
+            broken.append(f"line {k} holds case {cid!r} a second time (a copy of another case's record?)")
+        elif cid in ids:
+            records[cid] = rec
+        else:
+            broken.append(f"line {k} holds case {cid!r}, not one of its batch's cases")
+    archive = _Archive(path.with_suffix(".npz"), len(ids))
+    try:
+        for cid in wanted:
+            rec = records.get(cid)
+            if rec is None:
+                why = "holds no record of it" + (f" ({'; '.join(broken)})" if broken else "")
+                _keep(stored, cid, Stored(_damaged(cid, f"{path.name} {why}"), path))
+                continue
+            why = check_record(rec, cid, params=None if cases is None else cases[cid])
+            if why is None and rec["arrays"]:
+                why = archive.damage(cid, rec["arrays"], bins)
+                where = archive.path.name
+            else:
+                where = path.name
+            _keep(stored, cid, Stored(rec if why is None else _damaged(cid, f"{where} {why}"), path))
+    finally:
+        archive.close()
+    return None
+
+
+def _keep(stored: dict[str, Stored], case_id: str, entry: Stored) -> None:
+    old = stored.get(case_id)
+    if old is None or entry.status != DAMAGED or old.status == DAMAGED:
+        stored[case_id] = entry
+
+
+class _Archive:
+    """A batch's ``.npz``, opened and checked once for all its records."""
+
+    def __init__(self, path: Path, n_cases: int) -> None:
+        self.path = path
+        self.n_cases = max(1, n_cases)
+        self._zf: zipfile.ZipFile | None = None
+        self._why: str | None = None
+        self._opened = False
+
+    def open(self) -> zipfile.ZipFile | str:
+        if not self._opened:
+            self._opened = True
+            try:
+                check_target(self.path)
+                if not self.path.exists():
+                    self._why = "does not exist"
+                else:
+                    self._zf = zipfile.ZipFile(self.path)
+                    total = sum(i.file_size for i in self._zf.infolist())
+                    most = self.n_cases * record_checks.MAX_ARRAY_BYTES
+                    if total > most:  # before any member is decompressed (a zip bomb)
+                        self._why = (f"unpacks to {total} bytes, more than the {self.n_cases} × "
+                                     f"{record_checks.MAX_ARRAY_BYTES} its {self.n_cases} case(s) may keep")
+                    else:
+                        self._why = record_checks.archive_damage(self._zf)
+            except (OSError, ValueError, EOFError, zipfile.BadZipFile, zipfile.LargeZipFile) as exc:
+                self._why = f"does not read back ({type(exc).__name__}: {exc})"
+        return self._why if self._why is not None or self._zf is None else self._zf
+
+    def damage(self, case_id: str, names: list[str], bins: int | None) -> str | None:
+        zf = self.open()
+        if isinstance(zf, str):
+            return zf
+        try:
+            return record_checks.check_arrays(zf, case_id, names, spectrum_bins=bins)
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            return f"does not read back ({type(exc).__name__}: {exc})"
+
+    def close(self) -> None:
+        if self._zf is not None:
+            self._zf.close()
+
+
+def set_aside(path: Path) -> None:
+    """Rename a damaged batch file and its archive to ``<name>.damaged`` (kept for a look, no longer read),
+    so that its recomputed cases can take the name again."""
+    for p in (path, path.with_suffix(".npz")):
+        if os.path.lexists(p):
+            os.replace(p, p.with_name(p.name + ".damaged"))
+
+
+def load_arrays(entry: Stored) -> dict[str, np.ndarray]:
+    """The kept arrays of a sound stored case (read from its batch archive)."""
+    names = entry.record.get("arrays") or []
+    if not names or entry.batch is None:
+        return {}
+    with zipfile.ZipFile(entry.batch.with_suffix(".npz")) as zf:
+        return record_checks.read_arrays(zf, entry.record["case_id"], names)
 
 
 def read_case(out: Path, case_id: str, *, arrays: bool = False, params: Mapping[str, Any] | None = None,
               spectrum_bins: int | None = None) -> dict[str, Any] | None:
     """The stored record of ``case_id`` (with its arrays if asked), or None if it is not stored.
 
-    A case whose files do not read back whole (a disk that filled up, a copy cut short, an
-    editor), or that are not what they claim (`check_record`, `check_arrays`: another case's
-    file copied over, parameters other than the case's ``params``, a row value of the wrong
-    kind, a spectrum of other than ``spectrum_bins`` values, arrays too large), gives
-    ``{"case_id", "status": "damaged", "error": why}``: the engine recomputes it and the table
-    shows it, rather than a silent "missing" or another case's numbers. Only regular files are
-    read (a link or a FIFO is damage, never followed or waited on).
+    A damaged case (`scan`) gives ``{"case_id", "status": "damaged", "error": why}``.
     """
-    path = case_file(out, case_id)
-    try:
-        rec = json.loads(read_regular(path, limit=MAX_RECORD_BYTES).decode("utf-8"))
-    except FileNotFoundError:
+    stored, _ = scan(out, {case_id: params}, spectrum_bins=spectrum_bins)
+    entry = stored.get(case_id)
+    if entry is None:
         return None
-    except (ValueError, UnicodeDecodeError, OSError) as exc:  # JSONDecodeError is a ValueError
-        return _damaged(case_id, f"{path.name} does not read back ({type(exc).__name__}: {exc})")
-    why = check_record(rec, case_id, params=params)
-    if why:
-        return _damaged(case_id, f"{path.name} {why}")
-    names = rec["arrays"]
-    if names:
-        npz = path.with_suffix(".npz")
-        loaded = check_arrays(npz, names, spectrum_bins=spectrum_bins, load=arrays)
-        if isinstance(loaded, str):
-            return _damaged(case_id, f"{npz.name} {loaded}")
-        if arrays:
-            rec["arrays"] = loaded
-    elif arrays:
-        rec["arrays"] = {}
+    rec = dict(entry.record)
+    if arrays and rec["status"] != DAMAGED:
+        try:
+            rec["arrays"] = load_arrays(entry)
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            return _damaged(case_id, f"{entry.batch.with_suffix('.npz').name} does not read back "
+                                     f"({type(exc).__name__}: {exc})")
     return rec
 
 
-def is_text_key(key: str) -> bool:
-    """Whether row key ``key`` holds text (`scenarios.sweep.case.case_row`): the back end run and comfort levels."""
-    return key in TEXT_KEYS or key.endswith(TEXT_SUFFIXES)
+def batch_file(out: Path, case_id: str) -> Path | None:
+    """The batch file holding the stored record of ``case_id`` (None if it is not stored)."""
+    stored, _ = scan(out, {case_id: None})
+    entry = stored.get(case_id)
+    return None if entry is None else entry.batch
 
 
-def check_record(rec: Any, case_id: str, *, params: Mapping[str, Any] | None = None) -> str | None:
-    """Why the parsed case record ``rec`` is not the stored record of ``case_id`` (None if it is).
-
-    It must be an object with status "ok" or "error", its own ``case_id`` (a copy of another
-    case's file is not this case), the case's ``params`` when given, a ``row`` of numbers (or
-    null) keyed by text, text only under `is_text_key`, and a list of array names.
-    """
-    if not isinstance(rec, dict) or rec.get("status") not in (OK, ERROR):
-        return "holds no case record"
-    if rec.get("case_id") != case_id:
-        return f"holds case {rec.get('case_id')!r}, not {case_id!r} (a copy of another case's file?)"
-    if params is not None and rec.get("params") != _jsonable(dict(params)):
-        return f"holds the parameters {rec.get('params')!r}, the case has {_jsonable(dict(params))!r}"
-    row = rec.get("row", {})
-    if not isinstance(row, dict):
-        return f"holds a row of type {type(row).__name__}, not an object of named values"
-    for key, value in row.items():
-        if is_text_key(key):
-            if not (value is None or isinstance(value, str)):
-                return f"holds row[{key!r}] = {value!r}, not a text"
-        elif value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))):
-            return f"holds row[{key!r}] = {value!r}, not a number"
-    if not (rec.get("error") is None or isinstance(rec["error"], str)):
-        return f"holds error = {rec['error']!r}, not a text"
-    wall = rec.get("wall_time_s", 0.0)
-    if isinstance(wall, bool) or not isinstance(wall, (int, float)):
-        return f"holds wall_time_s = {wall!r}, not a number"
-    names = rec.setdefault("arrays", [])
-    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
-        return f"holds arrays = {names!r}, not a list of names"
-    return None
-
-
-def check_arrays(npz: Path, names: list[str], *, spectrum_bins: int | None = None,
-                 load: bool = False) -> dict[str, np.ndarray] | str:
-    """The arrays of ``npz`` (empty unless ``load``), or why they are not the ``names`` a record lists.
-
-    The sizes are checked from the archive's directory and each array's header before any
-    data is read (at most `MAX_ARRAY_BYTES` in all, plain numbers only, the data as long as
-    its header says; ``spectrum`` of ``spectrum_bins`` values; the histories one length),
-    then every member's checksum is verified without keeping it, and only with ``load`` are
-    the arrays read.
-    """
-    try:
-        check_target(npz)
-        if not npz.exists():
-            return "does not exist"
-        with zipfile.ZipFile(npz) as zf:
-            members = {i.filename: i for i in zf.infolist()}
-            held = sorted(m[: -len(".npy")] for m in members if m.endswith(".npy"))
-            if held != sorted(names) or len(members) != len(names):
-                return f"holds {sorted(members)}, the record lists {sorted(names)}"
-            total = sum(i.file_size for i in members.values())
-            if total > MAX_ARRAY_BYTES:
-                return f"unpacks to {total} bytes, more than the {MAX_ARRAY_BYTES} a case keeps"
-            shapes = {}
-            for name in names:
-                info = members[f"{name}.npy"]
-                with zf.open(info) as fh:
-                    version = np.lib.format.read_magic(fh)
-                    read_header = (np.lib.format.read_array_header_1_0 if version == (1, 0)
-                                   else np.lib.format.read_array_header_2_0)
-                    shape, _, dtype = read_header(fh)
-                    header = fh.tell() if fh.seekable() else None
-                if dtype.hasobject or dtype.kind not in "biuf":
-                    return f"holds {name} of dtype {dtype}, not numbers"
-                data = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
-                if header is not None and header + data != info.file_size:
-                    return f"holds {name} of shape {shape}, {data} bytes, but {info.file_size - header} stored"
-                shapes[name] = shape
-            bad = zf.testzip()
-            if bad is not None:
-                return f"has a damaged member {bad}"
-            why = _array_shapes(shapes, spectrum_bins)
-            if why:
-                return why
-            if not load:
-                return {}
-            with np.load(npz) as data:
-                return {k: data[k] for k in data.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, zipfile.LargeZipFile) as exc:
-        return f"does not read back ({type(exc).__name__}: {exc})"
-
-
-def _array_shapes(shapes: dict[str, tuple[int, ...]], spectrum_bins: int | None) -> str | None:
-    spectrum = shapes.pop("spectrum", None)
-    if spectrum is not None and spectrum_bins and spectrum != (spectrum_bins,):
-        return f"holds a spectrum of shape {spectrum}, the sweep keeps {spectrum_bins} values"
-    lengths = {s for s in shapes.values()}
-    if any(len(s) != 1 for s in lengths) or len(lengths) > 1:
-        return f"holds histories of shapes {sorted(lengths)}, not one length"
-    return None
+def stored_status(out: Path, case_id: str, *, params: Mapping[str, Any] | None = None,
+                  spectrum_bins: int | None = None) -> str | None:
+    """"ok", "error", "damaged" or None (not stored); the checks of `scan`, the arrays not loaded."""
+    rec = read_case(out, case_id, params=params, spectrum_bins=spectrum_bins)
+    return None if rec is None else rec.get("status")
 
 
 def _damaged(case_id: str, why: str) -> dict[str, Any]:
     return {"case_id": case_id, "status": DAMAGED, "error": why, "row": {}}
 
-
-def stored_status(out: Path, case_id: str, *, params: Mapping[str, Any] | None = None,
-                  spectrum_bins: int | None = None) -> str | None:
-    """"ok", "error", "damaged" or None (not stored); the checks of `read_case`, the arrays not loaded."""
-    rec = read_case(out, case_id, params=params, spectrum_bins=spectrum_bins)
-    return None if rec is None else rec.get("status")
-
-
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
-
-
-@contextmanager
-def sweep_lock(out: Path) -> Iterator[Path]:
-    """Hold the advisory lock of sweep folder ``out`` while the block runs (fcntl, released by the OS on exit).
-
-    Raises
-    ------
-    BlockingIOError
-        If another process holds it: two sweeps on one folder would compute every case twice
-        and race on the table. The message names that process's PID.
-    """
-    path = Path(out) / LOCK_NAME
-    make_folder(path.parent)
-    check_target(path)
-    try:  # never through a link, never blocking on a FIFO
-        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_NONBLOCK, 0o644)
-    except OSError as exc:
-        check_target(path)  # a link put there since: refused by name
-        raise OSError(exc.errno, f"cannot open {path}: {exc.strerror}") from exc
-    try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise ValueError(f"{path} is not a regular file; remove it")
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
-            raise BlockingIOError(
-                f"{out} is in use by another vsi sweep (PID {holder}); wait for it to finish, or give another --out"
-            ) from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-        yield path
-    finally:
-        os.close(fd)  # closing releases the lock; the file stays (removing it would race a waiting process)

@@ -15,7 +15,7 @@ Files written into the sweep folder by `write_table`:
   the cancellation speeds 2fL/(2i − 1) of the dominant free-vibration mode.
 * ``mean_dmf.csv`` (sweeps over speed): the mean DMF over the speeds, eq. 2.19.
 * ``cases/index.csv``: ``case_id``, ``status`` and the axis values of every case, beside
-  the case files ``cases/<case_id>.json`` it explains.
+  the batch files ``cases/<batch_id>.jsonl`` that hold them.
 
 Every variable and coordinate of ``sweep.nc`` carries CF ``long_name`` and (numbers)
 ``units`` (`scenarios.sweep.cf_attrs`).
@@ -44,7 +44,7 @@ from scenarios.files.sweep_file import SweepFile
 from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.cf_attrs import cf_attrs
 from scenarios.sweep.post import compare_speeds
-from scenarios.sweep.store import OK, read_case, software_version
+from scenarios.sweep.store import OK, load_arrays, scan, software_version
 
 #: A ``sweep.nc`` larger than this [bytes] is not read: a table of 10⁵ cases × 200 columns is 160 MB.
 MAX_TABLE_BYTES = 2**31
@@ -76,13 +76,17 @@ def collect(sweep: SweepFile, out: Path) -> tuple[dict[str, np.ndarray], np.ndar
             cols[a.name] = np.full(n, np.nan)
     bins = sweep.options.spectrum_bins
     spectra = None
+    stored, _ = scan(out, {c.case_id: c.params for c in sweep.cases()}, spectrum_bins=bins)
     for i, case in enumerate(sweep.cases()):
         cols["case_id"][i] = case.case_id
         for k, v in case.params.items():
             cols[k][i] = v
-        rec = read_case(out, case.case_id, arrays=bool(bins), params=case.params, spectrum_bins=bins)
-        if rec is None:
+        entry = stored.get(case.case_id)
+        if entry is None:
             continue
+        rec = dict(entry.record)
+        if bins and rec["status"] == OK:
+            rec["arrays"] = load_arrays(entry)
         cols["status"][i] = rec["status"]
         row = dict(rec.get("row") or {})
         row["wall_time_s"] = rec.get("wall_time_s", math.nan)
@@ -117,7 +121,7 @@ def write_table(sweep: SweepFile, out: str | Path) -> dict[str, Any]:
     paths["csv"] = _write_csv(out / "sweep.csv", cols)
     paths["netcdf"] = _write_netcdf(out / "sweep.nc", sweep, cols, spectra)
     if (out / "cases").is_dir():
-        # The case files are named by a hash; this index says which axis values each one holds.
+        # The batch files are named by a hash; this index says which axis values each case has.
         paths["index"] = _write_csv(out / "cases" / "index.csv",
                                     {k: cols[k] for k in (*LEAD, *sweep.axis_names)})
     if "speed" in sweep.axis_names:

@@ -7,9 +7,10 @@ import tempfile
 from pathlib import Path
 
 import pytest
+from conftest import stored_cases
 
 from scenarios.cli.main import main
-from scenarios.sweep.store import case_file
+from scenarios.sweep.store import batch_file
 
 SCENARIO = """
 name = "NAME"
@@ -68,13 +69,12 @@ def swept(tmp_path: Path) -> tuple[Path, list[str]]:
     toml.write_text(SWEEP, encoding="utf-8")
     out = tmp_path / "s"
     assert main(["sweep", str(toml), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
-    capsys_ids = sorted(p.stem for p in (out / "cases").glob("*.json"))
-    return out, capsys_ids
+    return out, sorted(stored_cases(out))
 
 
 def test_plot_case_on_a_truncated_npz_names_the_damage(swept, capsys) -> None:  # noqa: ANN001
     out, ids = swept
-    npz = case_file(out, ids[0]).with_suffix(".npz")
+    npz = batch_file(out, ids[0]).with_suffix(".npz")
     npz.write_bytes(npz.read_bytes()[:100])
     assert main(["plot", str(out), "--case", ids[0]]) == 2  # was KeyError: 'params'
     line = _one_error_line(capsys, "plot")

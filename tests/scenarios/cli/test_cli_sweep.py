@@ -6,10 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import assert_same_tables, frame_sweep_toml, sweep_rows
+from conftest import assert_same_tables, frame_sweep_toml, on_each_case, stored_cases, sweep_rows
 
 from scenarios.cli.main import main
-from scenarios.sweep import case as sweep_case
 
 #: 5 forces of 50 N on the Table 2.1 frame (the thesis's §2.3.1.3), 4 speeds × 3 spacings:
 #: 12 moving-force cases in 4 groups (one per speed) on the fast path, each a few hundred steps.
@@ -26,14 +25,11 @@ SWEEP_DIRECT = frame_sweep_toml(
 
 
 def _interrupt_at(speed: float, monkeypatch: pytest.MonkeyPatch) -> None:
-    real = sweep_case.simulate_case
-
-    def simulate(scenario, backend):  # noqa: ANN001, ANN202
+    def stop(scenario):  # noqa: ANN001, ANN202
         if scenario.speed == speed:
             raise KeyboardInterrupt
-        return real(scenario, backend)
 
-    monkeypatch.setattr(sweep_case, "simulate_case", simulate)
+    on_each_case(monkeypatch, stop)
 
 
 @pytest.mark.parametrize("workers", [1, 2])
@@ -46,26 +42,17 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_table(
     assert main(["sweep", str(f), "--out", str(full), "--workers", "1", "--no-progress"]) == 0
 
     with monkeypatch.context() as m:
-        _interrupt_at(60.0, m)  # the third of four speeds: half way
+        _interrupt_at(60.0, m)  # the third of four speeds
         assert main(["sweep", str(f), "--out", str(part), "--workers", str(workers), "--no-progress"]) == 130
-    stored = sorted((part / "cases").glob("*.json"))
-    assert 0 < len(stored) < 12
+    done_before = stored_cases(part)
+    assert 0 < len(done_before) < 12 and set(done_before.values()) == {"ok"}
     assert not (part / "sweep.csv").exists()  # no table from an interrupted run
-    if workers == 1:  # serial: exactly the speeds before the interruption are done
-        assert len(stored) == 6
 
     calls: list[float] = []
-    real = sweep_case.simulate_case
-
-    def counting(scenario, backend):  # noqa: ANN001, ANN202
-        calls.append(scenario.speed)
-        return real(scenario, backend)
-
-    monkeypatch.setattr(sweep_case, "simulate_case", counting)
+    on_each_case(monkeypatch, lambda scenario: calls.append(scenario.speed))
     assert main(["sweep", str(f), "--out", str(part), "--workers", "1", "--no-progress"]) == 0
-    done_before = {p.stem for p in stored}
-    # One fast-path run per missing case (a group is a speed's 3 spacings, stored together).
-    assert 60.0 in calls and len(calls) == 12 - 3 * (len(done_before) // 3)
+    # One run per missing case: those finished before the interruption are kept.
+    assert 60.0 in calls and len(calls) == 12 - len(done_before)
     assert_same_tables(full, part)
     # A third run has nothing left to do.
     calls.clear()
@@ -79,15 +66,13 @@ def test_a_failing_case_is_recorded_and_the_others_complete(
     f = tmp_path / "sweep.toml"
     f.write_text(SWEEP_DIRECT)
     out = tmp_path / "out"
-    real = sweep_case.simulate_case
 
-    def failing(scenario, backend):  # noqa: ANN001, ANN202
+    def failing(scenario):  # noqa: ANN001, ANN202
         if scenario.speed == 50.0 and len(scenario.train.vehicles) == 2:
             raise ValueError(f"made to fail at speed = {scenario.speed}")
-        return real(scenario, backend)
 
     with monkeypatch.context() as m:
-        m.setattr(sweep_case, "simulate_case", failing)
+        on_each_case(m, failing)
         assert main(["sweep", str(f), "--out", str(out), "--workers", "1", "--no-progress"]) == 1
     rows = sweep_rows(out)
     assert len(rows) == 8

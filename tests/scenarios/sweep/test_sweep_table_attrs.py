@@ -1,5 +1,5 @@
 """sweep.nc explains itself: CF units and long_name on every variable and coordinate; cases/index.csv
-names the axis values of every hashed case file."""
+names the axis values of every stored case."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ import xarray as xr
 
 from scenarios.cli.main import main
 from scenarios.sweep.cf_attrs import cf_attrs
+from scenarios.sweep.store import batch_file
 
 #: Two 2-axle cars over a cracked 3-bay viaduct, 2 speeds × 2 crack depths, with spectra and
 #: kept histories: every kind of column the case row writes (peaks, DMF, FFT, comfort).
@@ -72,13 +73,13 @@ def test_an_unknown_column_gets_a_long_name_but_no_invented_unit() -> None:
     assert cf_attrs("some.new_figure") == {"long_name": "some.new_figure"}
 
 
-def test_cases_index_gives_the_axis_values_of_every_case_file(sweep_dir: Path) -> None:
+def test_cases_index_gives_the_axis_values_of_every_stored_case(sweep_dir: Path) -> None:
     with open(sweep_dir / "cases" / "index.csv", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     assert [(float(r["speed"]), float(r["crack_depth"])) for r in rows] == [(30.0, 0.1), (30.0, 0.3), (50.0, 0.1),
                                                                          (50.0, 0.3)]
     for r in rows:
-        assert r["status"] == "ok" and (sweep_dir / "cases" / f"{r['case_id']}.json").exists()
+        assert r["status"] == "ok" and batch_file(sweep_dir, r["case_id"]).exists()
 
 
 def test_lines_break_across_unsampled_stretches() -> None:
