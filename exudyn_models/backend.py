@@ -358,7 +358,7 @@ def run_exudyn_many(scenarios: Sequence[Scenario], *, model: StructureModel | No
                     ) -> Iterator[tuple[int, Result | Exception]]:
     """`run_exudyn` of every scenario of ``scenarios`` (one structure and damping: ``model``), one system reused.
 
-    Consecutive scenarios that differ only in speed and keep the same modes re-run one assembled
+    Consecutive scenarios that differ only in speed (and name) and keep the same modes re-run one assembled
     `ExudynSystem` (the same numbers as a fresh one, to the last bit). The automatic mode rule
     depends on the speed: it is applied per scenario, and other modes get another system.
     Yields ``(i, Result)``, or ``(i, the exception scenario i raised)``.
@@ -373,7 +373,8 @@ def run_exudyn_many(scenarios: Sequence[Scenario], *, model: StructureModel | No
                 from fe_frame.reduction.mode_selection import select
 
                 selection = select(model, sc, method="modal", on_time_step_limit="cap")
-            key = (dataclasses.replace(sc, speed=1.0), selection and tuple(selection.reduced_model.mode_numbers))
+            modes = selection and tuple(selection.reduced_model.mode_numbers)
+            key = (dataclasses.replace(sc, speed=1.0, name=""), modes)
             try:  # a rail profile held as arrays has no truth value of ==: another system
                 same = system is not None and bool(key == built_for)
             except (ValueError, TypeError):
@@ -381,7 +382,7 @@ def run_exudyn_many(scenarios: Sequence[Scenario], *, model: StructureModel | No
             if not same:
                 system = ExudynSystem(sc, model=model, reduced=selection and selection.reduced_model)
                 built_for = key
-            system.selection = selection  # this speed's own rule and estimate in its metadata
+            system.template, system.selection = sc, selection  # this case's name, rule and estimate in its result
             yield i, system.run(sc.speed)
         except Exception as exc:  # noqa: BLE001 - handed to the caller with its scenario
             yield i, exc

@@ -131,6 +131,12 @@ def process_pool(
                                initargs=(os.getpid(), initializer, tuple(initargs)))
 
 
+def report_queue(start_method: str | None = None) -> Any:
+    """A queue the workers of a `process_pool` of ``start_method`` can put small messages on for the parent
+    (`multiprocessing.SimpleQueue`; give it to the workers through the pool's initializer)."""
+    return multiprocessing.get_context(start_method).SimpleQueue()
+
+
 def worker_pids(pool: ProcessPoolExecutor) -> list[int]:
     """PIDs of ``pool``'s live worker processes (started on the first submission)."""
     procs = getattr(pool, "_processes", None) or {}  # the executor's own table of its processes

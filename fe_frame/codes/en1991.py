@@ -20,6 +20,7 @@ from enum import StrEnum
 import numpy as np
 
 from fe_frame._checks import positive
+from fe_frame.ranges import RANGES
 from fe_frame.structure.frames import Structure
 
 
@@ -50,6 +51,10 @@ ADDITIONAL_DAMPING_MAX_SPAN = 30.0
 DECK_ACCELERATION_LIMIT = {TrackForm.BALLASTED: 3.5, TrackForm.DIRECT_FASTENING: 5.0}
 #: EN 1991-2 §6.4.6.2(1): maximum design speed = 1.2 × maximum line speed.
 DESIGN_SPEED_FACTOR = 1.2
+#: Speeds a dynamic check runs at most (the train × speed runs are held in arrays).
+MAX_DESIGN_SPEEDS = 5000
+
+
 def bridge_type(value: str | BridgeType) -> BridgeType:
     """Parse a bridge type ("steel-composite", "prestressed-concrete", "reinforced-concrete")."""
     try:
@@ -103,9 +108,19 @@ def design_speeds(line_speed_kmh: float, *, start_kmh: float, step_kmh: float) -
     v0 = positive("start_kmh", start_kmh)
     dv = positive("step_kmh", step_kmh)
     v_max = DESIGN_SPEED_FACTOR * v_line
+    top = RANGES["speed"][1] * 3.6
+    if v_max > top * (1 + 1e-12):
+        raise ValueError(f"line_speed_kmh = {v_line:g} km/h: its maximum design speed 1.2 × {v_line:g} = {v_max:g} "
+                         f"km/h is beyond the {top:g} km/h of any train the tool models (speed range (0, "
+                         f"{RANGES['speed'][1]:g}] m/s); give a line speed of at most "
+                         f"{top / DESIGN_SPEED_FACTOR:g} km/h")
     if v0 > v_max:
         raise ValueError(f"start_kmh = {v0} exceeds the maximum design speed 1.2 × {v_line} = {v_max:g} km/h")
     n = int(np.floor((v_max - v0) / dv + 1e-9))
+    if n + 1 > MAX_DESIGN_SPEEDS:
+        raise ValueError(f"step_kmh = {dv:g} km/h gives {n + 1} speeds from {v0:g} to {v_max:g} km/h, more than the "
+                         f"{MAX_DESIGN_SPEEDS} a check runs; give a larger step (EN 1991-2 asks for steps of a few "
+                         "km/h, finer around resonances)")
     v = v0 + dv * np.arange(n + 1)
     if v_max - v[-1] > 1e-9:
         v = np.append(v, v_max)

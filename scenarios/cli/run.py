@@ -19,6 +19,7 @@ from fe_frame.post.wheel_unloading import contact_summary
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
+from scenarios.cli.estimate import add_limit_arguments, check_run
 from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
 from scenarios.cli.output import claim, out_arg
 from scenarios.data import BUILTIN_DIR
@@ -42,6 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="full-FE direct integration (default) or the Exudyn modal co-simulation")
     parser.add_argument("--out", metavar="DIR", default=None, help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--no-plots", action="store_true", help="do not draw the histories")
+    add_limit_arguments(parser)
 
 
 def builtin_names() -> list[str]:
@@ -96,6 +98,7 @@ def run(args: argparse.Namespace) -> int:
     if warning:
         print(warning, file=sys.stderr)
     out = claim(out_arg(args.out, DEFAULT_OUT), ("histories.csv", "summary.json", "histories.png"))  # refuse at once
+    check_run(scenario, args.backend, max_memory_gib=args.max_memory)  # refused or announced before it runs
     result = simulate(scenario, args.backend)
     unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
     out = result.write(out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})

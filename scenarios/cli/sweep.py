@@ -4,7 +4,11 @@ SWEEP.toml is a scenario file with a [sweep] table (format: scenarios/files/swee
 the README): lists or ranges are axes, single values constants; the cases are the product
 of the axes. Every finished case is stored at once in DIR/cases/; rerunning the same
 command skips them, so an interrupted sweep (Ctrl-C, a lost machine) resumes where it
-stopped. A failing case is stored with its error and the sweep goes on.
+stopped. A failing case is stored with its error and the sweep goes on. Before any case runs,
+the sweep's cost is estimated: beyond its limits (--max-cases, --max-memory, --max-disk,
+--max-cpu-hours) it is refused with the numbers; a long one is announced. Ctrl-C, SIGTERM and
+SIGHUP stop it keeping every finished batch; a case still running past its time limit (a frozen
+worker) is recorded as failed and the sweep goes on.
 
 Writes DIR/sweep.csv and DIR/sweep.nc (one row / grid cell per case: parameters, every
 peak, DMF, impact factor, Sv, dominant free-vibration frequency and mode, comfort class),
@@ -20,7 +24,8 @@ import sys
 from scenarios.backends import BACKENDS
 from scenarios.cli.notes import speed_range_text, speed_warning
 from scenarios.cli.output import claim, default_out, out_arg
-from scenarios.files.sweep_file import load_sweep
+from scenarios.files.sweep_file import MAX_CASES, load_sweep
+from scenarios.sweep.plan import SweepLimits
 
 HELP = "run a scenario over a grid of parameters (resumable; local processes or Dask)"
 
@@ -37,13 +42,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="back end of every case (overrides the sweep's constant; not with a backend axis)")
     parser.add_argument("--retry-failed", action="store_true", help="run again the cases stored with an error")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    limits = SweepLimits()
+    parser.add_argument("--max-cases", type=int, default=MAX_CASES, metavar="N",
+                        help=f"refuse a sweep of more cases (default {MAX_CASES})")
+    parser.add_argument("--max-memory", type=float, default=limits.memory_gib, metavar="GIB",
+                        help=f"refuse a case that would hold more memory [GiB] (default {limits.memory_gib:g})")
+    parser.add_argument("--max-disk", type=float, default=limits.disk_gib, metavar="GIB",
+                        help=f"refuse kept arrays (spectra, histories) beyond this [GiB] (default {limits.disk_gib:g})")
+    parser.add_argument("--max-cpu-hours", type=float, default=limits.cpu_hours, metavar="H",
+                        help=f"refuse a sweep estimated to take longer [CPU hours] (default {limits.cpu_hours:g})")
+    parser.add_argument("--case-time-limit", type=float, default=None, metavar="S",
+                        help="record a case still running after S seconds as failed (default: 20 × its estimate, "
+                             "at least 120 s; 0: no limit)")
 
 
 def run(args: argparse.Namespace) -> int:
-    """Carry out ``vsi sweep``; returns the exit code (130 when interrupted)."""
-    from scenarios.sweep.engine import SWEEP_FILES, run_sweep
+    """Carry out ``vsi sweep``; returns the exit code (130 when interrupted by Ctrl-C, 128 + the signal's number
+    by SIGTERM or SIGHUP)."""
+    from scenarios.sweep.engine import SWEEP_FILES, SweepInterrupted, run_sweep
 
-    sweep = load_sweep(args.sweep)
+    limits = SweepLimits(memory_gib=args.max_memory, disk_gib=args.max_disk, cpu_hours=args.max_cpu_hours,
+                         case_time_limit_s=args.case_time_limit)
+    sweep = load_sweep(args.sweep, max_cases=args.max_cases)
     if args.backend is not None:
         sweep = sweep.with_constant("backend", args.backend)
     out = claim(out_arg(args.out, default_out("sweep", sweep.scenario.name)), SWEEP_FILES)  # refused at once
@@ -59,11 +79,12 @@ def run(args: argparse.Namespace) -> int:
         print(warning, file=sys.stderr)
     try:
         summary = run_sweep(sweep, out, workers=args.workers, scheduler=args.scheduler,
-                            progress=not args.no_progress, retry_failed=args.retry_failed)
-    except KeyboardInterrupt:
-        print(f"\ninterrupted: finished cases are stored in {out}/cases; run the same command to resume",
+                            progress=not args.no_progress, retry_failed=args.retry_failed, limits=limits)
+    except KeyboardInterrupt as exc:
+        by = f" by {exc}" if isinstance(exc, SweepInterrupted) else ""
+        print(f"\ninterrupted{by}: finished cases are stored in {out}/cases; run the same command to resume",
               file=sys.stderr)
-        return 130
+        return 128 + exc.signum if isinstance(exc, SweepInterrupted) else 130
     except RuntimeError as exc:  # a worker died or no Dask worker is left: the stored cases are kept
         print(f"vsi sweep: stopped: {exc}", file=sys.stderr)
         return 1

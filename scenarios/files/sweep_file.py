@@ -54,7 +54,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from itertools import product
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -63,6 +63,7 @@ from fe_frame.solver.moving_load_run import is_moving_force_train
 from fe_frame.vehicles.models import MovingForce
 from scenarios.files.scenario_file import scenario_from_mapping
 from scenarios.files.sweep_checks import validate_cases
+from scenarios.files.sweep_options import SweepOptions
 from scenarios.files.sweep_params import (
     _CHOICES,
     PARAMETERS,
@@ -70,6 +71,9 @@ from scenarios.files.sweep_params import (
 )
 from scenarios.files.values import parse_toml, read_text
 
+#: Cases a sweep may have unless ``max_cases`` says otherwise (`parse_sweep`): 10⁵ cases of 10 ms are
+#: 17 minutes, and a grid is checked case by case before any runs.
+MAX_CASES = 100_000
 _OPTION_KEYS = {"dmf_points", "static", "fft_point", "histories", "spectrum_bins", "spectrum_f_max",
                 "superposition", "span", "n_frequencies"}
 
@@ -80,60 +84,6 @@ class Axis:
 
     name: str
     values: tuple[Any, ...]
-
-
-@dataclass(frozen=True)
-class SweepOptions:
-    """Post-processing and execution options of a sweep (``[sweep.options]``).
-
-    Attributes
-    ----------
-    dmf_points : tuple of str or None
-        Outputs at which DMF and impact factor are computed; None: every vertical output.
-    static : {"crossing", "lumped"}
-        Static reference Rs: the largest static response as the train crosses the deck,
-        or the whole train's load at the point (thesis §2.3.1.3).
-    fft_point : str or None
-        Output whose free vibration is transformed; None: the first DMF point.
-    histories : tuple of str
-        Result channels (`Result.columns` names) kept for every case.
-    spectrum_bins : int
-        Samples of the kept free-vibration spectrum (0: keep none).
-    spectrum_f_max : float or None
-        Upper frequency of the kept spectrum [Hz]; None: 1.25 × the base structure's 6th mode.
-    superposition : {"auto", "on", "off"}
-        Moving-force trains: "auto" and "on" run them on the moving-load fast path (back end
-        "modal", the exact modal recursion; "on" requires moving forces), grouping spacing /
-        car-count variants per task; "off" runs every case on the sweep's back end.
-    span : float or None
-        L₁ [m] of Sv = πV/(ω₂L₁) and Lf/L₁; None: the first bay (or the beam) of each case.
-    n_frequencies : int
-        Natural frequencies recorded per case (f1_hz, f2_hz, ...).
-    """
-
-    dmf_points: tuple[str, ...] | None = None
-    static: Literal["crossing", "lumped"] = "crossing"
-    fft_point: str | None = None
-    histories: tuple[str, ...] = ()
-    spectrum_bins: int = 200
-    spectrum_f_max: float | None = None
-    superposition: Literal["auto", "on", "off"] = "auto"
-    span: float | None = None
-    n_frequencies: int = 6
-
-    def __post_init__(self) -> None:
-        if self.static not in ("crossing", "lumped"):
-            raise ValueError(f"sweep.options.static must be 'crossing' or 'lumped', got {self.static!r}")
-        if self.superposition not in ("auto", "on", "off"):
-            raise ValueError(f"sweep.options.superposition must be 'auto', 'on' or 'off', got {self.superposition!r}")
-        if isinstance(self.spectrum_bins, bool) or not isinstance(self.spectrum_bins, int) or self.spectrum_bins < 0:
-            raise ValueError(f"sweep.options.spectrum_bins must be an integer >= 0, got {self.spectrum_bins!r}")
-        if isinstance(self.n_frequencies, bool) or not isinstance(self.n_frequencies, int) or self.n_frequencies < 2:
-            raise ValueError(f"sweep.options.n_frequencies must be an integer >= 2, got {self.n_frequencies!r}")
-        for key in ("spectrum_f_max", "span"):
-            v = getattr(self, key)
-            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0):
-                raise ValueError(f"sweep.options.{key} must be a number > 0, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -237,23 +187,29 @@ def case_id(digest: str, params: Mapping[str, Any]) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
-def load_sweep(path: str | Path) -> SweepFile:
-    """Read a sweep file (format: module docstring)."""
+def load_sweep(path: str | Path, *, max_cases: int = MAX_CASES) -> SweepFile:
+    """Read a sweep file (format: module docstring); more than ``max_cases`` cases are refused."""
     p = Path(path)
-    return parse_sweep(read_text(p), source=str(p), default_name=p.stem)
+    return parse_sweep(read_text(p), source=str(p), default_name=p.stem, max_cases=max_cases)
 
 
-def parse_sweep(text: str, *, source: str = "<string>", default_name: str = "sweep") -> SweepFile:
+def parse_sweep(text: str, *, source: str = "<string>", default_name: str = "sweep",
+                max_cases: int = MAX_CASES) -> SweepFile:
     """Parse sweep TOML ``text``; errors are prefixed by ``source`` and name the field and value."""
     data = parse_toml(text, source)
     try:
-        return sweep_from_mapping(data, text=text, default_name=default_name)
+        return sweep_from_mapping(data, text=text, default_name=default_name, max_cases=max_cases)
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{source}: {exc}") from None
 
 
-def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name: str = "sweep") -> SweepFile:
-    """Build a `SweepFile` from a parsed description."""
+def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name: str = "sweep",
+                       max_cases: int = MAX_CASES) -> SweepFile:
+    """Build a `SweepFile` from a parsed description.
+
+    A sweep of more than ``max_cases`` cases (``vsi sweep --max-cases``) is refused before any axis
+    is built or any case checked: an axis of 10⁷ values would take minutes to check.
+    """
     if "sweep" not in data:
         raise ValueError("[sweep] is missing: a sweep file is a scenario file with a [sweep] table of parameters")
     table = data["sweep"]
@@ -270,6 +226,12 @@ def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name:
         if key not in PARAMETERS:
             raise ValueError(f"unknown sweep parameter {key!r}; known: {', '.join(PARAMETERS)} (and [sweep.options])")
         if isinstance(spec, list) or isinstance(spec, Mapping):
+            n = _axis_length(key, spec)
+            total = n * math.prod(len(a.values) for a in axes)
+            if total > max_cases:
+                sizes = " × ".join([f"{a.name}[{len(a.values)}]" for a in axes] + [f"{key}[{n}]"])
+                raise ValueError(f"the sweep has at least {total} cases ({sizes}), more than max_cases = "
+                                 f"{max_cases}; sweep fewer values, or raise the limit (vsi sweep --max-cases N)")
             values = _axis_values(key, spec)
             axes.append(Axis(key, values))
         else:
@@ -306,6 +268,22 @@ def _round(v: float) -> float:
     # Range arithmetic (start + i·step) leaves 0.30000000000000004 behind; 12 significant
     # digits keep values, coordinates and case hashes clean and reproducible.
     return float(f"{v:.12g}")
+
+
+def _axis_length(key: str, spec: Any) -> int:
+    """The number of values of axis ``key`` given as ``spec``, counted without building them (0 if malformed:
+    `_axis_values` then says what is wrong)."""
+    if isinstance(spec, list):
+        return len(spec)
+    step, num = spec.get("step"), spec.get("num")
+    try:
+        if num is not None and step is None:
+            return max(0, int(num))
+        if step is not None and num is None and step > 0:
+            return max(0, int(math.floor((spec["stop"] - spec["start"]) / step + 1e-9)) + 1)
+    except (TypeError, KeyError, ValueError, OverflowError):
+        pass
+    return 0
 
 
 def _axis_values(key: str, spec: Any) -> tuple[Any, ...]:

@@ -16,7 +16,6 @@ one. What differs is what can go wrong and what can be done about it:
 from __future__ import annotations
 
 import concurrent.futures as cf
-import multiprocessing
 import os
 import queue
 import time
@@ -24,7 +23,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from fe_frame.parallel import process_pool, stop_pool
+from fe_frame.parallel import process_pool, report_queue, stop_pool
 
 #: The queue a local worker reports the start of each batch to (set by `_init_worker`).
 _STARTS: dict[str, Any] = {}
@@ -72,8 +71,7 @@ class LocalPool:
 
     def __init__(self, workers: int) -> None:
         self.n_workers = workers
-        self._context = multiprocessing.get_context()
-        self._starts = self._context.SimpleQueue()
+        self._starts = report_queue()
         self._pool = process_pool(workers, initializer=_init_worker, initargs=(self._starts,))
         self._running: dict[int, tuple[int, float]] = {}
         self._seq = 0

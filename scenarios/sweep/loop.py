@@ -43,6 +43,7 @@ class BatchLoop:
         self.in_flight: dict[cf.Future, tuple[Task, float]] = {}
         self.n_run = 0
         self._no_worker_since: float | None = None
+        self._watched = time.perf_counter()
 
     def submit(self, task: Task) -> None:
         try:
@@ -82,7 +83,8 @@ class BatchLoop:
             for fut in done:
                 task, _ = self.in_flight.pop(fut)
                 self.collect(fut, task)
-            if not done:
+            if not done or time.perf_counter() - self._watched >= WATCHDOG_POLL_S:
+                self._watched = time.perf_counter()  # also while others finish: a frozen batch is found in time
                 self.watch()
 
     def collect(self, fut: cf.Future, task: Task) -> None:
