@@ -38,7 +38,8 @@ from fe_frame.fem.modal import participation
 from fe_frame.fem.reduced_model import modal_reduction
 from fe_frame.post.filters import lowpass
 from fe_frame.solver.moving_load import MovingLoadModel
-from fe_frame.solver.moving_load_run import axle_set, sweep_peaks
+from fe_frame.solver.moving_load_peaks import sweep_peaks
+from fe_frame.solver.moving_load_run import axle_set
 from fe_frame.solver.reference import run_reference
 
 

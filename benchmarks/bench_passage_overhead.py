@@ -33,7 +33,8 @@ from fe_frame.fem.modal import participation
 from fe_frame.fem.reduced_model import modal_reduction
 from fe_frame.fem.structure_library import NEVES_SECTION
 from fe_frame.solver.moving_load import MovingLoadModel
-from fe_frame.solver.moving_load_run import axle_set, modal_model, moving_load_results, run_moving_load, sweep_peaks
+from fe_frame.solver.moving_load_peaks import sweep_peaks
+from fe_frame.solver.moving_load_run import axle_set, modal_model, moving_load_results, run_moving_load
 from fe_frame.solver.time_grid import step_count
 
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Mapping
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import numpy as np
 
@@ -47,7 +48,8 @@ from fe_frame.post.filters import lowpass
 from fe_frame.post.passage_measures import max_static_response
 from fe_frame.scenario import max_step_for_elements
 from fe_frame.solver.moving_load import MovingLoadModel
-from fe_frame.solver.moving_load_run import axle_set, is_moving_force_train, sweep_peaks
+from fe_frame.solver.moving_load_peaks import hold_in_worker, sweep_peaks
+from fe_frame.solver.moving_load_run import axle_set, is_moving_force_train
 from fe_frame.structure.frames import Structure
 from fe_frame.vehicles.train import Train, train_matrices
 
@@ -166,17 +168,25 @@ def _run_vehicles(args: tuple) -> list[tuple]:
     return [(i, j, *_peaks(res.acceleration[:n_acc], res.displacement[n_acc:], dt, f_cut), body)]
 
 
-def _moving_force_peaks(model: StructureModel, trains: list[Train], speeds_kmh: np.ndarray, dt: float,
-                        n_keep: int, points: tuple[OutputPoint, ...], n_acc: int, settings: CheckSettings,
-                        f_cut: float, workers: int = 1) -> tuple[np.ndarray, ...]:
+def _init_check_worker(model: StructureModel, n_keep: int, zetas: tuple[float, ...], points: tuple[OutputPoint, ...],
+                       modal: MovingLoadModel | None) -> None:
+    """A worker of `run_check`'s one pool: the vehicle-model passages' models and the fast path's `modal`."""
+    _init_worker(model, n_keep, zetas, points)
+    if modal is not None:
+        hold_in_worker(modal)
+
+
+def _moving_force_peaks(modal: MovingLoadModel, trains: list[Train], speeds_kmh: np.ndarray, dt: float,
+                        n_acc: int, settings: CheckSettings, f_cut: float, pool: ProcessPoolExecutor | None,
+                        progress: Callable[[int], None]) -> tuple[np.ndarray, ...]:
     """(filtered peak |a|, raw peak |a|, index of the filtered peak's point, peak |u| per midspan) of
-    every moving-force train at every speed on ``model`` (damped on its ``n_keep`` modes), shapes
-    (n_tr, n_v) and (n_tr, n_v, n_s): the fast path."""
-    modal = MovingLoadModel(model, model.reduced(n_keep), points, static_correction=settings.static_correction)
+    every moving-force train at every speed on ``modal``, shapes (n_tr, n_v) and (n_tr, n_v, n_s): the
+    fast path (on ``pool``'s workers, which hold ``modal``, or in this process)."""
+    n_p = len(modal.outputs)
     pk = sweep_peaks(modal, [axle_set(t) for t in trains], speeds_kmh / 3.6, dt,
                      free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc),
-                     displacement_points=np.arange(n_acc, len(points)), velocity_points=np.arange(0),
-                     acceleration_points=np.arange(n_acc), workers=workers)
+                     displacement_points=np.arange(n_acc, n_p), velocity_points=np.arange(0),
+                     acceleration_points=np.arange(n_acc), pool=pool, progress=progress)
     filt = pk.acceleration_filtered[:, :, :n_acc]
     return (filt.max(axis=2), pk.acceleration[:, :, :n_acc].max(axis=2), filt.argmax(axis=2),
             pk.displacement[:, :, n_acc:])
@@ -211,9 +221,10 @@ def run_check(
     settings : CheckSettings
     workers : int
         Processes running passages in parallel (1: in this process), moving-force runs
-        (shared among them by `sweep_peaks`) and vehicle-model passages alike.
+        (shared among them by `sweep_peaks`) and vehicle-model passages alike: one pool for the
+        check, its workers started once.
     progress : callable(done, total), optional
-        Called after each passage.
+        Called with the runs finished (0 at the start) and the runs in all (trains × speeds), as they finish.
     irregularity : callable r(x, derivative), optional
         Rail profile for every run (it must cover every wheel's path: `required_profile_range`);
         it moves the vehicles of vehicle-model trains and leaves moving forces unchanged.
@@ -225,6 +236,15 @@ def run_check(
     positive_int("workers", workers)
     if not trains:
         raise ValueError("run_check needs at least one train, got none")
+    total = len(trains) * settings.speeds_kmh.size  # runs: every train at every speed
+    done = [0]
+
+    def advance(n: int) -> None:
+        done[0] += n
+        if progress is not None:
+            progress(done[0], total)
+
+    advance(0)  # the bar counts the runs from the start, before the modes are solved
     basis = modal_basis(structure)
     span = settings.span if settings.span is not None else max(spans(structure))
     if settings.damping_ratio is not None:
@@ -253,32 +273,35 @@ def run_check(
     a_f, a_raw, a_x, body = np.zeros(shape), np.zeros(shape), np.zeros(shape), np.full(shape, np.nan)
     disp = np.zeros(shape + (mids.size,))
     mf = np.flatnonzero(is_mf)
-    if mf.size:
-        af, ar, k, d = _moving_force_peaks(model, [trains[names[i]] for i in mf], speeds, dt, basis.n_keep,
-                                           points, x_acc.size, settings, basis.cutoff_hz, workers)
-        a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
     tasks = [(i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration, basis.cutoff_hz, x_acc.size,
               irregularity) for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]
-    total = len(tasks) + int(mf.size > 0)
-    if progress is not None and mf.size:
-        progress(1, total)
+    modal = (MovingLoadModel(model, model.reduced(basis.n_keep), points, static_correction=settings.static_correction)
+             if mf.size else None)
+    n_w = min(workers, os.cpu_count() or 1, total)
+    # One pool for the whole check: its workers start once, holding the fast path's model and the passages'.
+    pool = (process_pool(n_w, initializer=_init_check_worker,
+                         initargs=(undamped, basis.n_keep, (z_veh,), points, modal)) if n_w > 1 else None)
+    try:
+        if mf.size:
+            af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt, x_acc.size,
+                                               settings, basis.cutoff_hz, pool, advance)
+            a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
 
-    def collect(outs: list[tuple], done: int) -> None:
-        for i, j, af_, ar_, k_, d_, b_ in outs:
-            a_f[i, j], a_raw[i, j], a_x[i, j], disp[i, j], body[i, j] = af_, ar_, x_acc[k_], d_, b_
-        if progress is not None:
-            progress(done + int(mf.size > 0), total)
+        def collect(outs: list[tuple]) -> None:
+            for i, j, af_, ar_, k_, d_, b_ in outs:
+                a_f[i, j], a_raw[i, j], a_x[i, j], disp[i, j], body[i, j] = af_, ar_, x_acc[k_], d_, b_
+            advance(len(outs))
 
-    if tasks and workers == 1:
-        _init_worker(undamped, basis.n_keep, (z_veh,), points)
-        for done, a in enumerate(tasks, start=1):
-            collect(_run_vehicles(a), done)
-    elif tasks:
-        with process_pool(min(workers, os.cpu_count() or 1, len(tasks)), initializer=_init_worker,
-                          initargs=(undamped, basis.n_keep, (z_veh,), points)) as pool:
-            futures = [pool.submit(_run_vehicles, a) for a in tasks]
-            for done, fut in enumerate(futures, start=1):
-                collect(fut.result(), done)
+        if tasks and pool is None:
+            _init_worker(undamped, basis.n_keep, (z_veh,), points)
+            for a in tasks:
+                collect(_run_vehicles(a))
+        elif tasks:
+            for fut in as_completed([pool.submit(_run_vehicles, a) for a in tasks]):
+                collect(fut.result())
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
     routes = []
     if mf.size:
         routes.append(f"moving forces: modal fast path (exact recursion, {basis.n_keep} normal modes"

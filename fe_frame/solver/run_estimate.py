@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from fe_frame.scenario import Scenario
 from fe_frame.solver.time_grid import step_count
 from fe_frame.vehicles.train import train_matrices
@@ -82,10 +84,16 @@ def estimate_run(scenario: Scenario, backend: str, *, n_structure_dofs: int, n_m
     c = STEP_COST[kind]
     per_step = (c["step"] + c.get("mode", 0.0) * r + c.get("dof", 0.0) * n_structure_dofs
                 + c["wheel"] * (n_w + n_z) + c["channel"] * channels)
-    # The back ends' own per-step arrays, in floats per step.
-    own = {"modal": 5 * r + 8 * n_w, "exudyn": 3 * r + n_w * (r + 4), "reference": 4 * n_w + 2 * n_p}[kind]
+    # The back ends' own per-step arrays, in floats per step: the modal recursion's loads and states and
+    # its sparse loads of the axles on the deck (4 weights and indices each); Exudyn's sensors and contact
+    # rows (every wheel's row on the reduced coordinates, precomputed for every step); the reference's loads.
+    L = scenario.deck_length()
+    gaps = np.diff(np.sort(tm.wheel_s))
+    on_deck = min(n_w, int(L / max(float(gaps[gaps > 1e-9].min()) if np.any(gaps > 1e-9) else L, 1e-3)) + 1)
+    own = {"modal": 5 * r + 6 * on_deck, "exudyn": 3 * r + n_w * (r + 4), "reference": 4 * n_w + 2 * n_p}[kind]
+    held = channels - (n_w if kind == "modal" else 0)  # a moving force's constant contact force is one value
     model = n_structure_dofs * (60 + r)  # sparse K, M (~30 entries per row each) and the modes
-    memory = FLOAT * ((channels + own) * n_t + model)
+    memory = FLOAT * ((held + own) * n_t + model)
     return RunEstimate(n_steps, channels, int(memory), RUN_COST[kind] + per_step * n_steps)
 
 

@@ -53,7 +53,7 @@ def test_no_module_builds_a_process_pool_of_its_own() -> None:
             if re.search(r"ProcessPoolExecutor\(|multiprocessing\.Pool\(|get_context\(", path.read_text("utf-8")):
                 own.append(str(path.relative_to(REPO)))
     assert own == []
-    users = [p for p in ("fe_frame/solver/moving_load_run.py", "fe_frame/dynamic_check/en1991_sweep.py",
+    users = [p for p in ("fe_frame/solver/moving_load_peaks.py", "fe_frame/dynamic_check/en1991_sweep.py",
                          "scenarios/sweep/executors.py", "scenarios/reduction_study/study.py")
              if "process_pool(" in (REPO / p).read_text("utf-8")]
     assert len(users) == 4, users

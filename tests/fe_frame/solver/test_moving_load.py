@@ -18,7 +18,8 @@ from fe_frame import Modal, OutputPoint, Scenario, SimplySupportedBeam, Structur
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.solver.modal_recursion import ModalRecursion
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
-from fe_frame.solver.moving_load_run import run_moving_load, sweep_peaks
+from fe_frame.solver.moving_load_peaks import sweep_peaks
+from fe_frame.solver.moving_load_run import run_moving_load
 from fe_frame.vehicles.library import vehicle_by_name
 from tests.fe_frame.solver.test_moving_force import MID, SEC, L, P, fryba_series
 
