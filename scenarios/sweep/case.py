@@ -52,6 +52,12 @@ def _static_crossing(structure: Structure, train: Train, point: OutputPoint) -> 
     return max_static_response(structure_model(structure), train, point).value
 
 
+@lru_cache(maxsize=256)
+def _static_lumped(structure: Structure, point: OutputPoint, total: float) -> float:
+    # The whole train's load at the point: one static solve per structure, point and load, whatever the case.
+    return lumped_static_response(structure_model(structure), point, total)
+
+
 def simulate_case(scenario: Scenario, backend: str) -> Result:
     """Run one case on ``backend`` (`scenarios.backends.simulate`) with this worker's cached structure model."""
     return simulate(scenario, backend, model=structure_model(scenario.structure, scenario.damping))
@@ -114,7 +120,7 @@ def case_row(
         point = points[name]
         if options.static == "lumped":
             total = float(np.sum(train_matrices(scenario.train).static_loads))
-            rs = lumped_static_response(model, point, total)
+            rs = _static_lumped(scenario.structure, point, total)
         else:
             rs = _static_crossing(scenario.structure, scenario.train, point)
         row[f"{name}.static_m"] = rs

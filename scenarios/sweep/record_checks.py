@@ -84,17 +84,27 @@ def member_name(case_id: str, name: str) -> str:
     return f"{case_id}/{name}.npy"
 
 
+def archive_index(zf: zipfile.ZipFile) -> dict[str, dict[str, zipfile.ZipInfo]]:
+    """Case id → {member name without the case's prefix: its entry} of the batch archive ``zf``."""
+    index: dict[str, dict[str, zipfile.ZipInfo]] = {}
+    for info in zf.infolist():
+        case_id, _, name = info.filename.partition("/")
+        index.setdefault(case_id, {})[name] = info
+    return index
+
+
 def check_arrays(zf: zipfile.ZipFile, case_id: str, names: list[str], *,
-                 spectrum_bins: int | None = None) -> str | None:
+                 spectrum_bins: int | None = None, members: dict[str, zipfile.ZipInfo] | None = None) -> str | None:
     """Why the members of ``case_id`` in the open batch archive ``zf`` are not the ``names`` its record lists.
 
     Checked from the archive's directory and each array's header before any data is read: the
     members are exactly ``names``, at most `MAX_ARRAY_BYTES` in all, plain numbers only, each as long
     as its header says; ``spectrum`` of ``spectrum_bins`` values; the histories of one length. (The
-    checksums of the whole archive are verified once per archive, `archive_damage`.)
+    checksums of the whole archive are verified once per archive, `archive_damage`.) ``members``: the
+    case's entries of `archive_index`, when the caller has indexed the archive.
     """
-    prefix = f"{case_id}/"
-    members = {i.filename[len(prefix):]: i for i in zf.infolist() if i.filename.startswith(prefix)}
+    if members is None:
+        members = archive_index(zf).get(case_id, {})
     held = sorted(m[: -len(".npy")] for m in members if m.endswith(".npy"))
     if held != sorted(names) or len(members) != len(names):
         return f"holds {sorted(members)} for it, the record lists {sorted(names)}"

@@ -38,8 +38,8 @@ from scenarios.sweep import record_checks
 from scenarios.sweep.lock import LOCK_NAME, sweep_lock
 from scenarios.sweep.record_checks import DAMAGED, ERROR, OK, check_record, jsonable, member_name
 
-__all__ = ["DAMAGED", "ERROR", "LOCK_NAME", "OK", "Stored", "batch_file", "load_arrays", "read_case", "scan",
-           "set_aside", "software_version", "stored_status", "sweep_lock", "write_batch"]
+__all__ = ["DAMAGED", "ERROR", "LOCK_NAME", "OK", "Stored", "batch_file", "load_arrays", "load_arrays_of", "read_case",
+           "scan", "set_aside", "software_version", "stored_status", "sweep_lock", "write_batch"]
 
 #: First key of a batch file's header line, with the format's version.
 FORMAT = "vsi_sweep_batch"
@@ -237,6 +237,7 @@ class _Archive:
         self._zf: zipfile.ZipFile | None = None
         self._why: str | None = None
         self._opened = False
+        self._index: dict[str, dict[str, zipfile.ZipInfo]] = {}
 
     def open(self) -> zipfile.ZipFile | str:
         if not self._opened:
@@ -254,6 +255,7 @@ class _Archive:
                                      f"{record_checks.MAX_ARRAY_BYTES} its {self.n_cases} case(s) may keep")
                     else:
                         self._why = record_checks.archive_damage(self._zf)
+                        self._index = record_checks.archive_index(self._zf)
             except (OSError, ValueError, EOFError, zipfile.BadZipFile, zipfile.LargeZipFile) as exc:
                 self._why = f"does not read back ({type(exc).__name__}: {exc})"
         return self._why if self._why is not None or self._zf is None else self._zf
@@ -263,7 +265,8 @@ class _Archive:
         if isinstance(zf, str):
             return zf
         try:
-            return record_checks.check_arrays(zf, case_id, names, spectrum_bins=bins)
+            return record_checks.check_arrays(zf, case_id, names, spectrum_bins=bins,
+                                              members=self._index.get(case_id, {}))
         except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
             return f"does not read back ({type(exc).__name__}: {exc})"
 
@@ -282,11 +285,21 @@ def set_aside(path: Path) -> None:
 
 def load_arrays(entry: Stored) -> dict[str, np.ndarray]:
     """The kept arrays of a sound stored case (read from its batch archive)."""
-    names = entry.record.get("arrays") or []
-    if not names or entry.batch is None:
-        return {}
-    with zipfile.ZipFile(entry.batch.with_suffix(".npz")) as zf:
-        return record_checks.read_arrays(zf, entry.record["case_id"], names)
+    return load_arrays_of([entry]).get(entry.record["case_id"], {})
+
+
+def load_arrays_of(entries: Iterable[Stored]) -> dict[str, dict[str, np.ndarray]]:
+    """Case id → kept arrays of sound stored cases, each batch archive opened once."""
+    by_batch: dict[Path, list[Stored]] = {}
+    for e in entries:
+        if e.batch is not None and e.record.get("arrays"):
+            by_batch.setdefault(e.batch, []).append(e)
+    out: dict[str, dict[str, np.ndarray]] = {}
+    for batch, group in by_batch.items():
+        with zipfile.ZipFile(batch.with_suffix(".npz")) as zf:
+            for e in group:
+                out[e.record["case_id"]] = record_checks.read_arrays(zf, e.record["case_id"], e.record["arrays"])
+    return out
 
 
 def read_case(out: Path, case_id: str, *, arrays: bool = False, params: Mapping[str, Any] | None = None,

@@ -44,7 +44,7 @@ from scenarios.files.sweep_file import SweepFile
 from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.cf_attrs import cf_attrs
 from scenarios.sweep.post import compare_speeds
-from scenarios.sweep.store import OK, load_arrays, scan, software_version
+from scenarios.sweep.store import OK, load_arrays_of, scan, software_version
 
 #: A ``sweep.nc`` larger than this [bytes] is not read: a table of 10⁵ cases × 200 columns is 160 MB.
 MAX_TABLE_BYTES = 2**31
@@ -77,6 +77,7 @@ def collect(sweep: SweepFile, out: Path) -> tuple[dict[str, np.ndarray], np.ndar
     bins = sweep.options.spectrum_bins
     spectra = None
     stored, _ = scan(out, {c.case_id: c.params for c in sweep.cases()}, spectrum_bins=bins)
+    kept = load_arrays_of(e for e in stored.values() if e.status == OK) if bins else {}
     for i, case in enumerate(sweep.cases()):
         cols["case_id"][i] = case.case_id
         for k, v in case.params.items():
@@ -85,8 +86,7 @@ def collect(sweep: SweepFile, out: Path) -> tuple[dict[str, np.ndarray], np.ndar
         if entry is None:
             continue
         rec = dict(entry.record)
-        if bins and rec["status"] == OK:
-            rec["arrays"] = load_arrays(entry)
+        rec["arrays"] = kept.get(case.case_id, {})
         cols["status"][i] = rec["status"]
         row = dict(rec.get("row") or {})
         row["wall_time_s"] = rec.get("wall_time_s", math.nan)

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from fe_frame.io_safety import write_text
+from scenarios.sweep.executors import shared_workers
 from scenarios.thesis.compare import (
     RELATIVE_TOLERANCE,
     SPEED_TOLERANCE_M_S,
@@ -145,10 +146,11 @@ def run_report(out: str | Path, *, backend: str = "exudyn", quick: bool = False,
 
     # One bar over the studies above the sweeps' own bars: a long report says where it is.
     bar = tqdm(names, desc="thesis report", unit="study", disable=not progress, position=0)
-    for name in bar:
-        bar.set_postfix_str(name)
-        results.append(run_study(name, out / "studies" / name, backend=backend, quick=quick, workers=workers,
-                                 progress=progress))
+    with shared_workers(workers):  # every sweep of every study on one pool: its workers start once
+        for name in bar:
+            bar.set_postfix_str(name)
+            results.append(run_study(name, out / "studies" / name, backend=backend, quick=quick, workers=workers,
+                                     progress=progress))
     wall = time.perf_counter() - t0
     md = out / "thesis_report.md"
     write_text(md, report_markdown(results, out, backend=backend, quick=quick, wall_time_s=wall))

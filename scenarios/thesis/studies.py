@@ -17,6 +17,7 @@ from pathlib import Path
 from types import ModuleType
 
 from scenarios.backends import BACKENDS
+from scenarios.sweep.executors import shared_workers
 from scenarios.thesis.compare import ThesisStudyResult
 from scenarios.thesis.study_files import write_study
 
@@ -81,7 +82,8 @@ def run_study(name: str, out: str | Path, *, backend: str = "exudyn", quick: boo
     -------
     ThesisStudyResult
     """
-    result = study_module(name).run(Path(out), backend=backend, quick=quick, workers=workers, progress=progress)
+    with shared_workers(workers):  # the study's sweeps share one pool: its workers start once
+        result = study_module(name).run(Path(out), backend=backend, quick=quick, workers=workers, progress=progress)
     write_study(result, Path(out))
     return result
 
