@@ -397,9 +397,3 @@ def run_exudyn(
                         train_model=train_model, selection=selection)
     return sweep.run(record_every=record_every)
 
-
-class ExudynBackend:
-    """The Exudyn back end in the registry (`scenarios.backends`): `run_exudyn`."""
-
-    name = "exudyn"
-    run = staticmethod(run_exudyn)

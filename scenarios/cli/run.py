@@ -22,6 +22,7 @@ from fe_frame.result_tables import FORMATS, check_format, check_record_every
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
+from scenarios.cli.estimate import add_limit_arguments, check_run
 from scenarios.cli.notes import motion_text, speed_warning
 from scenarios.cli.output import claim, out_arg
 from scenarios.cli.reduction_plan import reduction_plan
@@ -51,6 +52,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "else 1); the peaks use every step")
     parser.add_argument("--format", choices=FORMATS, default="csv",
                         help="histories file: csv (default), netcdf (histories.nc) or parquet (needs pyarrow)")
+    add_limit_arguments(parser)
 
 
 def builtin_names() -> list[str]:
@@ -109,6 +111,7 @@ def run(args: argparse.Namespace) -> int:
     histories = f"histories{FORMATS[check_format(args.format)]}"  # refused before the run, not after it
     out = claim(out_arg(args.out, DEFAULT_OUT), (histories, "summary.json", "histories.png",
                                                   "profile.png"))  # refuse at once
+    check_run(scenario, args.backend, max_memory_gib=args.max_memory)  # refused or announced before it runs
     model = structure_model(scenario.structure, scenario.damping)
     options, plan = reduction_plan(scenario, args.backend, model)  # the reduced structure, said before the run
     if plan:
