@@ -37,10 +37,11 @@ from exudyn_models.run_info import ExudynExtras, exudyn_timers
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
 from exudyn_models.train_body import add_train_body
-from fe_frame.backend import finish
+from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
+from fe_frame.ranges import integer
 from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
@@ -127,6 +128,7 @@ class ExudynSystem:
         constraint: ConstraintMode = "auto",
         reseat_every_node: bool = False,
     ) -> None:
+        check_run_arguments(scenario, model)
         if not 0.0 <= spectral_radius <= 1.0:
             raise ValueError(f"spectral_radius must lie in [0, 1], got {spectral_radius!r}")
         if substructures is not None and (reduced is not None or n_modes is not None):
@@ -148,7 +150,7 @@ class ExudynSystem:
                 self.selection = select(model, scenario, method="modal", on_time_step_limit="cap")
                 reduced = self.selection.reduced_model
             else:
-                reduced = model.reduced(int(n))
+                reduced = model.reduced(integer("n_modes", n))  # 2.5, 0, NaN refused by name
         check_reduced(reduced, scenario.name)
         if reduced.basis.shape[0] != model.system.dofs.n_free:
             raise ValueError(
@@ -283,7 +285,8 @@ class ExudynSystem:
         self._solve_wall = time.perf_counter() - t_solve
         self._solve_cpu = time.process_time() - cpu_solve
         solver = mbs.sys["dynamicSolver"]
-        return finish(self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall), sc, self.model)
+        return finish(self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall), sc, self.model,
+                      self.reduced)
 
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")

@@ -22,6 +22,7 @@ from typing import Any, ClassVar, Protocol
 
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
+from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.post.plausibility import assess
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
@@ -50,6 +51,17 @@ def backend_options(backend: type[Backend]) -> tuple[str, ...]:
     return tuple(p.name for p in params if p.kind is inspect.Parameter.KEYWORD_ONLY and p.name != "model")
 
 
+def check_run_arguments(scenario: object, model: object) -> None:
+    """Refuse a ``scenario`` that is not a `Scenario` or a ``model`` that is neither None nor a `StructureModel`,
+    naming the argument and the value (before a back end reads them)."""
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a fe_frame.Scenario (scenarios.load_scenario reads a file), "
+                         f"got {scenario!r}")
+    if model is not None and not isinstance(model, StructureModel):
+        raise ValueError(f"model must be a fe_frame.fem.model.StructureModel of the scenario's structure or None, "
+                         f"got {model!r}")
+
+
 def check_options(backend: type[Backend], options: Mapping[str, Any]) -> None:
     """Refuse an option ``backend`` does not take, naming the back end, the option and the ones it takes."""
     allowed = backend_options(backend)
@@ -59,15 +71,16 @@ def check_options(backend: type[Backend], options: Mapping[str, Any]) -> None:
                          f"{', '.join(allowed) or 'none'}")
 
 
-def finish(result: Result, scenario: Scenario, model: StructureModel) -> Result:
-    """``result`` with the plausibility check of `fe_frame.post.plausibility.assess` in its metadata.
+def finish(result: Result, scenario: Scenario, model: StructureModel, reduced: ReducedModel | None = None) -> Result:
+    """``result`` with the plausibility check of `fe_frame.post.plausibility.assess` in its metadata
+    (``reduced``: the reduced basis a reduced back end ran on, whose modes the check looks at).
 
     Raises
     ------
     SimulationError
         If the result is beyond anything a linear model can mean (a deflection beyond the span).
     """
-    p = assess(result, scenario, model)
+    p = assess(result, scenario, model, reduced)
     if p.fatal:
         raise SimulationError(f"scenario {scenario.name!r}: implausible result: {'; '.join(p.fatal)}")
     return dataclasses.replace(result, metadata=result.metadata.with_plausibility(p))

@@ -28,10 +28,15 @@ MAX_INPUT_BYTES = 8 * 2**20
 MAX_TOML_DEPTH = 32
 
 
-def _path(path: Any) -> Path:
-    if not isinstance(path, str | os.PathLike) or isinstance(path, bytes):
-        raise ValueError(f"the file must be given as a path (str or pathlib.Path), got {path!r}")
+def input_path(path: Any, field: str = "path") -> Path:  # noqa: ANN401 (anything a caller passes is checked)
+    """``path`` as a `Path` if it is a text path (str or os.PathLike of str), else ValueError naming ``field``."""
+    if not isinstance(path, str | os.PathLike) or isinstance(path, bytes) or isinstance(os.fspath(path), bytes):
+        raise ValueError(f"{field}: the file must be given as a path (str or pathlib.Path), got {path!r}")
     return Path(path)
+
+
+def _path(path: Any) -> Path:  # noqa: ANN401
+    return input_path(path, "the file")
 
 
 def read_bytes(path: str | os.PathLike, *, max_bytes: int = MAX_INPUT_BYTES) -> bytes:

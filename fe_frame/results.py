@@ -12,6 +12,15 @@ import numpy as np
 
 from fe_frame.io_safety import check_target, make_folder, write_file, write_text
 from fe_frame.run_metadata import RunMetadata
+from fe_frame.track.contact_law import is_unilateral
+
+#: The quantities of a point or vehicle-DOF history.
+QUANTITIES = ("displacement", "velocity", "acceleration")
+
+
+def _check_quantity(quantity: object) -> None:
+    if quantity not in QUANTITIES:
+        raise ValueError(f"quantity must be one of {', '.join(map(repr, QUANTITIES))}, got {quantity!r}")
 
 
 @dataclass(frozen=True)
@@ -58,21 +67,31 @@ class Result:
 
     def point(self, name: str, quantity: str = "displacement") -> np.ndarray:
         """History of structure point ``name``; ``quantity`` displacement, velocity or acceleration."""
+        _check_quantity(quantity)
         if name not in self.point_names:
             raise KeyError(f"no output point {name!r}; have {list(self.point_names)}")
         return getattr(self, quantity)[self.point_names.index(name)]
 
     def vehicle(self, name: str, quantity: str = "displacement") -> np.ndarray:
-        """History of vehicle DOF ``name`` (e.g. "car1.body.y")."""
+        """History of vehicle DOF ``name`` (e.g. "car1.body.y"); ``quantity`` as for `point`."""
+        _check_quantity(quantity)
         if name not in self.vehicle_dof_names:
             raise KeyError(f"no vehicle DOF {name!r}; have {list(self.vehicle_dof_names)[:8]}...")
         return getattr(self, f"vehicle_{quantity}")[self.vehicle_dof_names.index(name)]
 
     def loss_of_contact(self) -> list[tuple[str, float]]:
-        """(wheel, first time) for every wheel whose contact force turns negative."""
+        """(wheel, first time) for every wheel that loses contact with the rail.
+
+        Under a law that holds the wheel on the rail (the constraint, a bilateral penalty) contact
+        is lost where the force turns negative (the rail would have to pull the wheel down); under a
+        unilateral law (Hertz: `fe_frame.track.contact_law.is_unilateral` of the metadata's
+        ``contact_model``) the force never turns negative, and contact is lost where it reaches
+        zero: the wheel flies.
+        """
+        free = self.metadata is not None and is_unilateral(self.metadata.contact_model)
         out = []
         for i, name in enumerate(self.wheel_names):
-            neg = np.flatnonzero(self.contact_force[i] < 0.0)
+            neg = np.flatnonzero(self.contact_force[i] <= 0.0 if free else self.contact_force[i] < 0.0)
             if neg.size:
                 out.append((name, float(self.t[neg[0]])))
         return out
@@ -127,6 +146,8 @@ class Result:
         ValueError
             If ``directory`` is a file (naming it), a link, or holds a link where a file goes.
         """
+        if not isinstance(directory, str | os.PathLike) or isinstance(os.fspath(directory), bytes):
+            raise ValueError(f"Result.write: directory must be a folder path (str or pathlib.Path), got {directory!r}")
         d = Path(directory)
         if os.path.lexists(d) and not d.is_symlink() and not d.is_dir():
             raise ValueError(f"Result.write: directory = {str(d)!r} is a file, not a folder")

@@ -40,20 +40,24 @@ class Plausibility:
     fatal : list of str
         Results no linear model can mean (deflection beyond the span itself): the run fails, so a
         finished run's metadata never holds any (they are not written to summary.json).
+    notes : list of str
+        What is worth knowing but not wrong (a filtered peak above the raw one, and why).
     """
 
     cutoff_hz: float | None
     filtered_peaks: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     fatal: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         return {"acceleration_cutoff_hz": self.cutoff_hz, "acceleration_filtered_peaks": self.filtered_peaks,
-                "read": READ_FILTERED, "warnings": self.warnings}
+                "read": READ_FILTERED, "warnings": self.warnings, "notes": self.notes}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Plausibility:
-        return cls(d["acceleration_cutoff_hz"], dict(d["acceleration_filtered_peaks"]), list(d["warnings"]))
+        return cls(d["acceleration_cutoff_hz"], dict(d["acceleration_filtered_peaks"]), list(d["warnings"]),
+                   notes=list(d.get("notes", [])))
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,10 @@ from fe_frame._checks import non_negative, positive
 from fe_frame.fem.damping import Modal, Rayleigh
 from fe_frame.fem.points import OutputPoint
 from fe_frame.ranges import integer, number, physical
-from fe_frame.structure.frames import Structure
+from fe_frame.structure.frames import Cantilever, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.track.contact import Constraint
 from fe_frame.track.contact_law import ContactLaw, check_contact_law
+from fe_frame.track.contact_step import check_contact_step
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import ConstantSpeed, leave_time, run_duration
 from fe_frame.vehicles.train import Train, train_matrices
@@ -83,6 +84,14 @@ class Scenario:
     contact: ContactLaw = Constraint()
 
     def __post_init__(self) -> None:
+        if not isinstance(self.structure, PlaneFrame | SimplySupportedBeam | Cantilever):
+            raise ValueError(f"Scenario.structure must be a PlaneFrame, SimplySupportedBeam or Cantilever, got "
+                             f"{self.structure!r}")
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise ValueError(f"Scenario.name must be a non-empty text, got {self.name!r}")
+        if self.irregularity is not None and not callable(self.irregularity):
+            raise ValueError(f"Scenario.irregularity must be a rail profile r(x, derivative) (fe_frame.track) or None, "
+                             f"got {self.irregularity!r}")
         physical("Scenario.speed", self.speed, "speed", lo_open=True)
         positive("Scenario.dt", self.dt)
         non_negative("Scenario.free_vibration", self.free_vibration)
@@ -97,9 +106,10 @@ class Scenario:
             raise ValueError(f"Scenario.integrator must be 'newmark' or 'wilson', got {self.integrator!r}")
         if self.damping is not None and not isinstance(self.damping, Rayleigh | Modal):
             raise ValueError(f"Scenario.damping must be Rayleigh, Modal or None, got {self.damping!r}")
+        check_contact_law(self.contact, field="Scenario.contact")
         if not isinstance(self.train, Train):
             raise ValueError(f"Scenario.train must be a Train, got {self.train!r}")
-        check_contact_law(self.contact, field="Scenario.contact")
+        check_contact_step(self.contact, train_matrices(self.train), self.dt)
         if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
             raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))

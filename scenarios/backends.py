@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from fe_frame.backend import Backend, check_options
+from fe_frame.backend import Backend, check_options, check_run_arguments
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.model_cache import structure_model
 from fe_frame.registry import Registry
@@ -61,6 +61,7 @@ def simulate(scenario: Scenario, backend: str = "reference", *, model: Structure
     warnings and the deck accelerations filtered at f_EN; a result no linear model can mean raises
     `fe_frame.errors.SimulationError`.
     """
+    check_run_arguments(scenario, model)
     cls = BACKENDS.resolve(backend, field="backend")
     check_options(cls, options)
     if model is None:

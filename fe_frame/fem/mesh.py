@@ -294,7 +294,12 @@ def check_mesh_size(structure: Structure) -> None:
 
 def mesh_structure(structure: Structure) -> Mesh:
     """The mesh of any structure description: frames in the thesis's point order, beams pinned-roller,
-    cantilevers clamped-free. Refused before any work when it would exceed `MAX_DOFS`."""
+    cantilevers clamped-free. Refused before any work when it would exceed `MAX_DOFS`, or when it is not a
+    structure description (naming what it got)."""
+    if not isinstance(structure, PlaneFrame | SimplySupportedBeam | Cantilever):
+        raise ValueError(f"structure must be a PlaneFrame, SimplySupportedBeam or Cantilever (fe_frame.structure; "
+                         "a thesis structure by name: fe_frame.fem.structure_library.structure_by_name), got "
+                         f"{structure!r}")
     check_mesh_size(structure)
     if isinstance(structure, PlaneFrame):
         return mesh_plane_frame(structure)

@@ -21,6 +21,7 @@ from fe_frame.fem.mesh import Mesh, mesh_structure
 from fe_frame.fem.modal import Modes, solve_modes
 from fe_frame.fem.points import OutputPoint, output_matrix
 from fe_frame.fem.reduced_model import ReducedModel, modal_reduction
+from fe_frame.ranges import integer
 from fe_frame.structure.frames import Structure
 
 #: Modes solved by default (and the fewest `StructureModel.build` solves).
@@ -97,7 +98,14 @@ class StructureModel:
         return output_matrix(self.mesh, self.system.dofs, self.deck, points)
 
     def reduced(self, n_modes: int) -> ReducedModel:
-        """Normal-mode model on the first ``n_modes`` modes (more are computed if needed)."""
+        """Normal-mode model on the first ``n_modes`` modes (more are computed if needed).
+
+        Raises
+        ------
+        ValueError
+            If ``n_modes`` is not an integer from 1 to the free DOFs (naming it).
+        """
+        integer("StructureModel.reduced: n_modes", n_modes, hi=self.system.dofs.n_free)
         modes = self.modes
         if n_modes > modes.n_modes:
             modes = self.lowest_modes(n_modes)

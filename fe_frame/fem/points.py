@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from dataclasses import dataclass
 from typing import Literal
@@ -17,6 +18,11 @@ from fe_frame.fem.mesh import Mesh
 
 #: Output-point names refused: the train's channel prefix ``car<N>.`` (vehicle DOFs and wheels) and the time ``t``.
 RESERVED_NAME = re.compile(r"t|car\d+\..*", re.DOTALL)
+
+
+def _real(value: object) -> bool:
+    """Whether ``value`` is a real number (a boolean or a string is not)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 @dataclass(frozen=True)
@@ -57,9 +63,10 @@ class OutputPoint:
             lo = 1 if field_name == "point" else 0
             if v is not None and (isinstance(v, bool) or int(v) != v or v < lo):
                 raise ValueError(f"OutputPoint {self.name!r}: {field_name} must be an integer >= {lo}, got {v!r}")
-        if self.xi is not None and not 0.0 <= float(self.xi) <= 1.0:
+        if self.xi is not None and not (_real(self.xi) and 0.0 <= float(self.xi) <= 1.0):
             raise ValueError(f"OutputPoint {self.name!r}: xi must lie in [0, 1] along the member, got {self.xi!r}")
-        if self.deck_x is not None and not (math.isfinite(float(self.deck_x)) and float(self.deck_x) >= 0.0):
+        if self.deck_x is not None and not (_real(self.deck_x) and math.isfinite(float(self.deck_x))
+                                            and float(self.deck_x) >= 0.0):
             raise ValueError(f"OutputPoint {self.name!r}: deck_x must be a finite number >= 0 m, got {self.deck_x!r}")
 
     def locate(self, mesh: Mesh, deck: DeckPath) -> tuple[int, float]:

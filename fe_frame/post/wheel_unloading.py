@@ -54,8 +54,14 @@ class WheelContact:
 
     @property
     def flight_time(self) -> float:
-        """Total time in the air [s] (to the end of the run for an open flight)."""
+        """Total time in the air over all flights [s] (a flight still open at the end of the run not counted)."""
         return float(sum(b - a for a, b in self.flights if math.isfinite(b)))
+
+    @property
+    def longest_flight(self) -> tuple[float, float] | None:
+        """(lift-off, landing) [s] of the longest single flight that landed; None if none landed."""
+        landed = [f for f in self.flights if math.isfinite(f[1])]
+        return max(landed, key=lambda f: f[1] - f[0]) if landed else None
 
 
 def unloading_ratio(force: np.ndarray, static_load: np.ndarray | float) -> np.ndarray:
@@ -147,19 +153,37 @@ def wheel_contacts(result: Result, static_loads: np.ndarray, exponent: float = 1
     return tuple(out)
 
 
+def _duration(flight: tuple[float, float] | None) -> float | None:
+    return None if flight is None else flight[1] - flight[0]
+
+
 def contact_summary(result: Result, static_loads: np.ndarray, exponent: float = 1.0) -> dict:
-    """JSON-ready summary: max ΔQ/Q₀ (and its wheel), flights and landing forces per wheel."""
+    """JSON-ready summary: max ΔQ/Q₀ (and its wheel), flights and landing forces per wheel.
+
+    ``longest_flight`` is the longest single flight (wheel, lift-off time, duration [s]);
+    ``most_time_in_air`` the wheel with the largest total flight time (its sum over its flights,
+    ``flight_time_s``, and their number); both None without a landed flight.
+    """
     wheels = wheel_contacts(result, static_loads, exponent)
     worst = max(wheels, key=lambda w: w.max_unloading) if wheels else None
     landing = [f for w in wheels for f in w.landing_forces if math.isfinite(f)]
+    landed = [(w, w.longest_flight) for w in wheels if w.longest_flight is not None]
+    longest = max(landed, key=lambda x: x[1][1] - x[1][0]) if landed else None
+    most = max((w for w, _ in landed), key=lambda w: w.flight_time) if landed else None
     return {
         "max_unloading": worst.max_unloading if worst else 0.0,
         "max_unloading_wheel": worst.name if worst else None,
         "n_flights": sum(len(w.flights) for w in wheels),
+        "n_flying_wheels": sum(bool(w.flights) for w in wheels),
         "max_landing_force_N": max(landing) if landing else None,
+        "longest_flight": None if longest is None else {
+            "wheel": longest[0].name, "lift_off_s": longest[1][0], "duration_s": _duration(longest[1])},
+        "most_time_in_air": None if most is None else {
+            "wheel": most.name, "flight_time_s": most.flight_time, "n_flights": len(most.flights)},
         "wheels": [
             {"wheel": w.name, "static_load_N": w.static_load, "min_force_N": w.min_force, "max_force_N": w.max_force,
              "max_unloading": w.max_unloading, "flight_time_s": w.flight_time,
+             "longest_flight_s": _duration(w.longest_flight),
              "flights_s": [[a, b if math.isfinite(b) else None] for a, b in w.flights],
              "landing_forces_N": [f if math.isfinite(f) else None for f in w.landing_forces]}
             for w in wheels if w.flights or w is worst

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.backend import finish
+from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
@@ -146,6 +146,7 @@ def run_moving_load(
     SimulationError
         If the result is implausible beyond any linear model.
     """
+    check_run_arguments(scenario, model)
     t_wall = time.perf_counter()
     tm = train_matrices(scenario.train)
     reason = not_applicable_reason(scenario, tm)
@@ -177,7 +178,9 @@ def run_moving_load(
                                modal.n_modes, modal.static_correction),
         ),
     )
-    return finish(result, scenario, model)
+    # With the static correction the truncated modes' quasi-static deck response is kept: the kept modes'
+    # shares do not matter then.
+    return finish(result, scenario, model, None if modal.static_correction else modal.reduced)
 
 
 class ModalBackend:

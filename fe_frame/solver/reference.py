@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.backend import finish
+from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
@@ -85,6 +85,7 @@ def run_reference(
     UnsupportedScenarioError
         For a contact law other than the constraint.
     """
+    check_run_arguments(scenario, model)
     t_wall = time.perf_counter()
     if scenario.contact.model != "constraint":
         # The reference is the linear check where wheels stay on: a free wheel on a contact
@@ -164,7 +165,7 @@ def run_reference(
             wall_time_s=time.perf_counter() - t_wall, contact_model=scenario.contact.model, extras=extras,
         ),
     )
-    return finish(result, scenario, model)
+    return finish(result, scenario, model, reduced)
 
 
 class ReferenceBackend:

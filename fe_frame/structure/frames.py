@@ -8,6 +8,8 @@ element index + 1 is the thesis's element-centre point number.
 
 from __future__ import annotations
 
+import numbers
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -78,9 +80,10 @@ class PlaneFrame:
     cracks: tuple[Crack, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "bay_lengths", tuple(float(v) for v in self.bay_lengths))
-        object.__setattr__(self, "storey_heights", tuple(float(v) for v in self.storey_heights))
-        object.__setattr__(self, "cracks", tuple(self.cracks))
+        object.__setattr__(self, "bay_lengths", _lengths("PlaneFrame.bay_lengths", self.bay_lengths))
+        object.__setattr__(self, "storey_heights", _lengths("PlaneFrame.storey_heights", self.storey_heights))
+        _check_sections("PlaneFrame", beam_section=self.beam_section, column_section=self.column_section)
+        object.__setattr__(self, "cracks", _cracks("PlaneFrame.cracks", self.cracks))
         if len(self.bay_lengths) == 0:
             raise ValueError("PlaneFrame.bay_lengths must hold at least one bay, got 0 bays")
         if len(self.storey_heights) == 0:
@@ -147,8 +150,9 @@ class SimplySupportedBeam:
     def __post_init__(self) -> None:
         positive("SimplySupportedBeam.length", self.length)
         positive("SimplySupportedBeam.element_size", self.element_size)
+        _check_sections("SimplySupportedBeam", section=self.section)
         check_member_length(self.section, self.length, "SimplySupportedBeam.length")
-        object.__setattr__(self, "cracks", tuple(self.cracks))
+        object.__setattr__(self, "cracks", _cracks("SimplySupportedBeam.cracks", self.cracks))
         if self.element_size > self.length * (1 + 1e-12):
             raise ValueError(
                 f"SimplySupportedBeam.element_size = {self.element_size} m is larger than the "
@@ -168,8 +172,9 @@ class Cantilever:
     def __post_init__(self) -> None:
         positive("Cantilever.length", self.length)
         positive("Cantilever.element_size", self.element_size)
+        _check_sections("Cantilever", section=self.section)
         check_member_length(self.section, self.length, "Cantilever.length")
-        object.__setattr__(self, "cracks", tuple(self.cracks))
+        object.__setattr__(self, "cracks", _cracks("Cantilever.cracks", self.cracks))
         if self.element_size > self.length * (1 + 1e-12):
             raise ValueError(
                 f"Cantilever.element_size = {self.element_size} m is larger than the member "
@@ -178,3 +183,30 @@ class Cantilever:
 
 
 Structure = PlaneFrame | SimplySupportedBeam | Cantilever
+
+
+def _lengths(field_name: str, values: object) -> tuple[float, ...]:
+    """``values`` as a tuple of floats, each a number (not a boolean or a string; `positive` checks the sign later)."""
+    if isinstance(values, str | bytes) or not isinstance(values, Iterable):
+        raise ValueError(f"{field_name} must be a sequence of lengths [m], got {values!r}")
+    values = list(values)
+    for i, v in enumerate(values):
+        if isinstance(v, bool) or not isinstance(v, numbers.Real):
+            raise ValueError(f"{field_name}[{i}] must be a length [m], got {v!r}")
+    return tuple(float(v) for v in values)
+
+
+def _check_sections(owner: str, **sections: object) -> None:
+    for name, sec in sections.items():
+        if not isinstance(sec, Section):
+            raise ValueError(f"{owner}.{name} must be a fe_frame.Section, got {sec!r}")
+
+
+def _cracks(field_name: str, cracks: object) -> tuple[Crack, ...]:
+    if isinstance(cracks, str | bytes) or not isinstance(cracks, Iterable):
+        raise ValueError(f"{field_name} must be a sequence of fe_frame.Crack, got {cracks!r}")
+    cracks = tuple(cracks)
+    for i, c in enumerate(cracks):
+        if not isinstance(c, Crack):
+            raise ValueError(f"{field_name}[{i}] must be a fe_frame.Crack, got {c!r}")
+    return cracks

@@ -50,6 +50,7 @@ class Constraint:
     """Every wheel held on the rail (thesis §1.2): no contact stiffness, no flight."""
 
     model = "constraint"  # a class attribute, not a field (as on the other laws)
+    unilateral = False  # the force may turn negative: it then flags a loss of contact
 
     @property
     def exponent(self) -> float:
@@ -82,6 +83,7 @@ class LinearPenalty:
     damping: float = 0.0
     rail_transition: float = 0.0
     model = "linear"
+    unilateral = False  # bilateral: the wheel never leaves the rail, its force may turn negative
 
     def __post_init__(self) -> None:
         physical("contact.stiffness", self.stiffness, "contact_stiffness")
@@ -148,6 +150,7 @@ class Hertz:
     rail_transition: float = 0.0
     damping: float = 0.0
     model = "hertz"
+    unilateral = True  # zero force in tension: a wheel at zero force flies
 
     def __post_init__(self) -> None:
         physical("contact.coefficient", self.coefficient, "contact_coefficient")

@@ -8,7 +8,10 @@ bad ones (`check_fields`). `Scenario` accepts any registered law (`check_contact
 scenario file reads any by name (`contact_law`); each back end decides which laws it runs (the
 Exudyn back end through `exudyn_models.contact_models.CONTACT_COMPONENTS`). A law whose wheels
 are free masses on a contact spring also implements `FreeWheelLaw`, the force law the Exudyn
-component for free wheels evaluates.
+component for free wheels evaluates. A law whose wheels may leave the rail (zero force in
+flight, never a negative one) says so with a class attribute ``unilateral = True``: a contact
+force of zero then counts as a loss of contact (`fe_frame.results.Result.loss_of_contact`), and
+the time step must resolve the wheel on its spring (`fe_frame.track.contact_step`).
 
 The built-in laws are `fe_frame.track.contact`'s: "constraint", "linear", "hertz". A new law
 registers itself with ``CONTACT_LAWS.register(name, cls)``; nothing else needs editing.
@@ -84,6 +87,13 @@ CONTACT_LAWS: Registry[type[ContactLaw]] = Registry("contact.model", protocol="f
 CONTACT_LAWS.register("constraint", "fe_frame.track.contact:Constraint")
 CONTACT_LAWS.register("linear", "fe_frame.track.contact:LinearPenalty")
 CONTACT_LAWS.register("hertz", "fe_frame.track.contact:Hertz")
+
+
+def is_unilateral(law: object) -> bool:
+    """Whether ``law`` (a law, its class, or a registered law's name) lets wheels leave the rail (``unilateral``)."""
+    if isinstance(law, str):
+        law = CONTACT_LAWS[law] if law in CONTACT_LAWS else None
+    return bool(getattr(law, "unilateral", False))
 
 
 def check_fields(model: str, fields: Mapping[str, Any], allowed: Iterable[str]) -> None:

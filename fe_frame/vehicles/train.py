@@ -28,6 +28,10 @@ class Train:
     offsets: tuple[float, ...]
 
     def __post_init__(self) -> None:
+        if isinstance(self.vehicles, str) or not isinstance(self.vehicles, Sequence):
+            raise ValueError(f"Train.vehicles must be a sequence of vehicles, got {self.vehicles!r}")
+        for i, v in enumerate(self.vehicles):
+            check_vehicle(v, f"Train.vehicles[{i}]")
         object.__setattr__(self, "vehicles", tuple(self.vehicles))
         object.__setattr__(self, "offsets", tuple(float(o) for o in self.offsets))
         if len(self.vehicles) == 0:
@@ -45,6 +49,7 @@ class Train:
     @classmethod
     def of(cls, vehicle: Vehicle, count: int) -> Train:
         """``count`` identical vehicles coupled end to end."""
+        check_vehicle(vehicle, "Train.of: vehicle")
         positive_int("count", count)
         # Refuse before building the tuple: a count of 10⁶ took 89 s to reach the check in __post_init__.
         check_wheel_count(count * wheel_count(vehicle), f"count = {count} × {wheel_count(vehicle)} per vehicle")
@@ -56,6 +61,10 @@ class Train:
     @classmethod
     def coupled(cls, vehicles: Sequence[Vehicle]) -> Train:
         """Mixed vehicles coupled end to end, in order."""
+        if isinstance(vehicles, str) or not isinstance(vehicles, Sequence):
+            raise ValueError(f"Train.coupled: vehicles must be a sequence of vehicles, got {vehicles!r}")
+        for i, v in enumerate(vehicles):
+            check_vehicle(v, f"Train.coupled: vehicles[{i}]")
         for v in list(vehicles)[:-1]:
             _require_length(v, "Train.coupled")
         offs = np.concatenate([[0.0], np.cumsum([v.layout().length for v in vehicles])[:-1]])
@@ -89,6 +98,14 @@ class Train:
     def length(self) -> float:
         """From the front end of the first vehicle to the rear end of the last [m]."""
         return self.offsets[-1] + self.vehicles[-1].layout().length
+
+
+def check_vehicle(vehicle: object, field: str) -> None:
+    """Refuse anything but a vehicle (an object with a ``layout()``, `fe_frame.vehicles.models`), naming ``field``."""
+    if not callable(getattr(vehicle, "layout", None)):
+        hint = " (a vehicle's name: fe_frame.vehicle_by_name)" if isinstance(vehicle, str) else ""
+        raise ValueError(f"{field} must be a vehicle (e.g. fe_frame.vehicles.models.SprungMass), got {vehicle!r}"
+                         f"{hint}")
 
 
 def wheel_count(vehicle: Vehicle) -> int:

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.input_files import parse_toml, read_text
+from fe_frame.input_files import input_path, parse_toml, read_text
 from fe_frame.ranges import array, integer, number, physical, string
 from fe_frame.vehicles.library import vehicle_by_name
 from fe_frame.vehicles.models import VEHICLE_TYPES, MovingForce, SprungMass, Vehicle, check_vehicle_fields
@@ -135,7 +135,7 @@ def _vehicle_item(where: str, item: Any) -> tuple[Vehicle, int]:
 
 def load_train(path: str | Path) -> tuple[str, Train]:
     """Read a train file (``.csv`` or ``.toml``); returns (name, train). The name defaults to the file stem."""
-    p = Path(path)
+    p = input_path(path, "load_train: path")
     if p.suffix.lower() == ".csv":
         return p.stem, read_axle_csv(p)
     if p.suffix.lower() != ".toml":
@@ -152,7 +152,7 @@ def load_train(path: str | Path) -> tuple[str, Train]:
 
 def read_axle_csv(path: str | Path) -> Train:
     """Moving forces from a CSV file with columns ``s`` [m] and ``P`` [N] (or ``P_kN``), rows sorted by s."""
-    p = Path(path)
+    p = input_path(path, "read_axle_csv: path")
     rows = [r for r in csv.reader(io.StringIO(read_text(p), newline=""))
             if r and not r[0].lstrip().startswith("#")]
     if not rows:

@@ -84,6 +84,11 @@ def check_scenario(
     irregularity=None,  # noqa: ANN001 (callable r(x, derivative))
 ) -> CheckResult:
     """Run the EN 1991-2 sweep on ``scenario``'s structure (its damping and speed are not used)."""
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"check_scenario: scenario must be a fe_frame.Scenario, got {scenario!r}")
+    if not isinstance(settings, CheckSettings):
+        raise ValueError(f"check_scenario: settings must be a fe_frame.codes.en1991_settings.CheckSettings, "
+                         f"got {settings!r}")
     chosen = select_trains(scenario, trains, extra)
     bars: list = []
 

@@ -130,7 +130,8 @@ def run(args: argparse.Namespace) -> int:
     out = claim(out_arg(args.out, default_out("check", scenario.name)),
                 ("report.md", "check.json", "acceleration.png", "dynamic_factor.png"))
     print(f"vsi check {scenario.name}: speeds {settings.speeds_kmh[0]:g} … {settings.speeds_kmh[-1]:g} km/h, "
-          f"{settings.bridge_type.value}, {settings.track.value} track (limit {settings.acceleration_limit:g} m/s²)")
+          f"{settings.bridge_type.value}, {settings.track.value} track (limit {settings.acceleration_limit:g} m/s²)",
+          flush=True)  # at once, before the runs: a piped stdout would hold it until they end
     result = check_scenario(scenario, settings, trains=args.trains, extra=extra, workers=args.jobs,
                             progress_bar=not args.no_progress, irregularity=irregularity)
     report = write_report(result, out, title=scenario.name, description=description,

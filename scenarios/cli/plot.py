@@ -209,10 +209,15 @@ def _replot_case(d: Path, ds, case_id: str, args: argparse.Namespace, out: Path)
     if rec["status"] == "damaged":
         raise ValueError(f"--case {case_id!r}: {rec['error']}; rerun `vsi sweep` to recompute it")
     scenario = sweep.case_scenario(case.params)
-    backend = sweep.backend_of(case.params)
+    backend = sweep.case_backend(scenario, case.params)  # the sweep's own choice (moving forces: the fast path)
     label = ", ".join(f"{k} = {v}" for k, v in case.params.items())
-    print(f"  case {case_id} ({label}): running it again on {backend} ...", flush=True)
+    stored = rec.get("row", {}).get("backend_run")
+    print(f"  case {case_id} ({label}): running it again on {backend}, the back end the sweep ran it on"
+          + (f" ({stored})" if stored else "") + " ...", flush=True)
     result = simulate_case(scenario, backend)
+    if stored and result.metadata.backend != stored:
+        print(f"  note: the sweep stored this case from {stored}, the run again is {result.metadata.backend}: "
+              "its numbers may differ from the table's", flush=True)
     model = structure_model(scenario.structure, scenario.damping)
     # File names keep the hash (unique, as in cases/); titles and cases/index.csv give the axis values.
     paths = [plot_histories(result, out / f"case_{case_id}_histories.png",

@@ -5,17 +5,27 @@ without one, the built-in default (5 coaches over the thesis's 3-bay viaduct at 
 runs. Writes DIR/histories.csv (one column per channel, SI units), DIR/summary.json (the
 peak of every channel, loss-of-contact events, the wheel unloading ΔQ/Q0 with flights and
 landing forces, the run's metadata) and DIR/histories.png. The contact models "linear"
-and "hertz" ([contact] in the scenario) run on the exudyn back end only.
+and "hertz" ([contact] in the scenario) run on the exudyn back end only; ``--backend modal``
+runs trains of moving forces on the exact modal recursion. ``--verify-step`` runs the passage
+again at dt/2 and compares its peaks (`scenarios.validation.step_check`), warning about every
+one that moves by more than `scenarios.validation.step_check.RUN_TOLERANCE`; the comparison
+goes into summary.json (``step_check``).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import re
 import sys
 import textwrap
 
+import numpy as np
+
+from fe_frame.fem.model_cache import structure_model
+from fe_frame.post.plausibility import deck_vertical_points
 from fe_frame.post.wheel_unloading import contact_summary
+from fe_frame.results import Result
 from fe_frame.scenario import Scenario
 from fe_frame.vehicles.train import train_matrices
 from scenarios.backends import BACKENDS, simulate
@@ -23,6 +33,7 @@ from scenarios.cli.notes import mode_cap_note, speed_text, speed_warning
 from scenarios.cli.output import claim, out_arg
 from scenarios.data import BUILTIN_DIR
 from scenarios.files.scenario_file import load_scenario
+from scenarios.validation.step_check import LANDING, RUN_TOLERANCE, StepCheck, check_step, passage_peaks
 
 HELP = "simulate one train passage (reference or Exudyn back end)"
 
@@ -30,6 +41,8 @@ DEFAULT_SCENARIO = "coaches_3_bay_viaduct"
 DEFAULT_OUT = "out/run"
 
 _NAME = re.compile(r"[A-Za-z0-9_-]+")
+#: ``--verify-step`` names at most this many changed peaks one per line, then their count.
+VERIFY_LINES = 4
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -39,9 +52,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     which.add_argument("--builtin", metavar="NAME", help=f"a built-in scenario (default {DEFAULT_SCENARIO})")
     which.add_argument("--list", action="store_true", help="list the built-in scenarios and exit")
     parser.add_argument("--backend", choices=BACKENDS, default="reference",
-                        help="full-FE direct integration (default) or the Exudyn modal co-simulation")
+                        help="reference: full-FE direct integration (default); exudyn: the Exudyn modal "
+                             "co-simulation (needed for the contact models linear and hertz); modal: the moving-load "
+                             "fast path, exact modal recursion (trains of moving forces only)")
     parser.add_argument("--out", metavar="DIR", default=None, help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--no-plots", action="store_true", help="do not draw the histories")
+    parser.add_argument("--verify-step", action="store_true",
+                        help=f"run again at dt/2 and compare every peak (landing forces, filtered deck accelerations, "
+                             f"contact forces, ...); warn about each that changes by more than "
+                             f"{100 * RUN_TOLERANCE:g} %%")
 
 
 def builtin_names() -> list[str]:
@@ -75,12 +94,42 @@ def _print_unloading(model: str, s: dict) -> None:
         line += f" ({s['max_unloading_wheel']})"
     print(line)
     if s["n_flights"]:
-        airborne = [w for w in s["wheels"] if w["flights_s"]]
-        longest = max(airborne, key=lambda w: w["flight_time_s"])
+        text = f"  {s['n_flights']} flights of {s['n_flying_wheels']} wheels"
+        longest, most = s["longest_flight"], s["most_time_in_air"]
+        if longest is not None:
+            text += (f"; longest single flight {longest['duration_s'] * 1e3:.2f} ms ({longest['wheel']}, lift-off at "
+                     f"t = {longest['lift_off_s']:.3f} s); most time in the air {most['wheel']}, "
+                     f"{most['flight_time_s'] * 1e3:.2f} ms in total over {most['n_flights']} flights")
         landing = s["max_landing_force_N"]
-        print(f"  {s['n_flights']} flights of {len(airborne)} wheels; longest in the air {longest['wheel']} "
-              f"{longest['flight_time_s'] * 1e3:.2f} ms"
-              + (f"; max landing force {landing / 1e3:.1f} kN" if landing is not None else ""))
+        print(text + (f"; max landing force {landing / 1e3:.1f} kN" if landing is not None else ""))
+
+
+def _verify_step(scenario: Scenario, backend: str, result: Result, loads: np.ndarray) -> StepCheck:
+    """Run ``scenario`` again at dt/2 on ``backend`` and compare the passage's peaks (`passage_peaks`)."""
+    exponent = scenario.contact.exponent
+    print(f"  verify step: running again at dt/2 = {scenario.dt / 2:g} s ...", flush=True)
+    runs: dict[float, Result] = {}
+
+    def peaks_at(dt: float) -> dict[str, float]:
+        runs[dt] = simulate(dataclasses.replace(scenario, dt=dt), backend)
+        return passage_peaks(runs[dt], loads, exponent)
+
+    check = check_step(peaks_at, scenario.dt, passage_peaks(result, loads, exponent), tolerance=RUN_TOLERANCE)
+    print(f"  {check.summary()}")
+    half = runs[scenario.dt / 2].metadata.backend
+    if half != result.metadata.backend:
+        print(f"  note: the dt/2 run kept another structure model ({half} against {result.metadata.backend}): "
+              "its changes include those of the modes, not only of the step")
+    beyond = check.beyond()  # the landing force first, then the largest changes
+    beyond.sort(key=lambda kv: kv[0] != LANDING)
+    for name, change in beyond[:VERIFY_LINES]:
+        what = f"{100 * change:.1f} %" if np.isfinite(change) else "from a non-zero value to 0"
+        print(f"WARNING: {scenario.name}: halving dt = {scenario.dt:g} s changes {name} by {what} "
+              f"({check.coarse[name]:.4g} at dt, {check.fine[name]:.4g} at dt/2)", file=sys.stderr)
+    if len(beyond) > VERIFY_LINES:
+        print(f"WARNING: {scenario.name}: {len(beyond) - VERIFY_LINES} more peaks change by more than "
+              f"{100 * RUN_TOLERANCE:g} % (summary.json: step_check)", file=sys.stderr)
+    return check
 
 
 def run(args: argparse.Namespace) -> int:
@@ -97,35 +146,42 @@ def run(args: argparse.Namespace) -> int:
         print(warning, file=sys.stderr)
     out = claim(out_arg(args.out, DEFAULT_OUT), ("histories.csv", "summary.json", "histories.png"))  # refuse at once
     result = simulate(scenario, args.backend)
-    unloading = contact_summary(result, train_matrices(scenario.train).static_loads, scenario.contact.exponent)
-    out = result.write(out, extra={"contact_model": scenario.contact.model, "wheel_unloading": unloading})
+    loads = train_matrices(scenario.train).static_loads
+    unloading = contact_summary(result, loads, scenario.contact.exponent)
     peaks = result.peaks()
     print(f"{scenario.name}: {args.backend} back end, {result.metadata.n_steps} steps, "
-          f"{result.metadata.wall_time_s:.2f} s; {speed_text(scenario.speed)}")
+          f"{result.metadata.wall_time_s:.2f} s; {speed_text(scenario.speed)}", flush=True)
     note = mode_cap_note(result.metadata)
     if note:
         print(textwrap.fill(note, 100, initial_indent="  ", subsequent_indent="    "))
     plaus = result.metadata.plausibility
     filtered = plaus.filtered_peaks
-    f_en = plaus.cutoff_hz
+    en_points = deck_vertical_points(scenario, structure_model(scenario.structure, scenario.damping))
     for name in result.point_names:
         key = f"{name}.acceleration"
-        flt = f"   ≤ f_EN: {filtered[key]:8.4f} m/s²" if key in filtered else ""
+        flt = f"   ≤ f_EN: {filtered[key]:8.4f} m/s²" if key in filtered and name in en_points else ""
         print(f"  {name:<28} max |u| = {peaks[f'{name}.displacement'] * 1e3:9.4f} mm   "
               f"max |a| raw = {peaks[key]:8.4f} m/s²{flt}")
-    if filtered:
-        print(f"  accelerations ≤ f_EN = {f_en:.1f} Hz are the ones to check against EN 1990 (3.5 / 5 m/s²); "
-              "the raw ones include higher modes")
+    if filtered and en_points:
+        print(f"  deck accelerations ≤ f_EN = {plaus.cutoff_hz:.1f} Hz (vertical points on the deck) are the ones to "
+              "check against EN 1990 (3.5 / 5 m/s²); the raw ones include higher modes")
+    for line in plaus.notes:
+        print(textwrap.fill(f"note: {line}", 100, initial_indent="  ", subsequent_indent="    "))
     for w in plaus.warnings:
         print(f"WARNING: {scenario.name}: {w}", file=sys.stderr)
     bodies = [n for n in result.vehicle_dof_names if n.endswith("body.y")]
     if bodies:
         worst = max(bodies, key=lambda n: peaks[f"{n}.acceleration"])
         print(f"  car bodies: max |a| = {peaks[f'{worst}.acceleration']:.4f} m/s² ({worst})")
-    lost = result.loss_of_contact()
+    lost = sorted(result.loss_of_contact(), key=lambda x: x[1])
     print(f"  contact force min {result.contact_force.min() / 1e3:.2f} kN"
-          + (f"; LOSS OF CONTACT at {lost[0][0]} t = {lost[0][1]:.3f} s" if lost else ""))
+          + (f"; LOSS OF CONTACT of {len(lost)} wheel(s), first {lost[0][0]} at t = {lost[0][1]:.3f} s" if lost
+             else ""))
     _print_unloading(scenario.contact.model, unloading)
+    extra = {"contact_model": scenario.contact.model, "wheel_unloading": unloading}
+    if args.verify_step:
+        extra["step_check"] = _verify_step(scenario, args.backend, result, loads).record()
+    out = result.write(out, extra=extra)
     if not args.no_plots:
         from scenarios.plotting.histories import plot_histories
 

@@ -20,7 +20,7 @@ import sys
 from scenarios.backends import BACKENDS
 from scenarios.cli.notes import speed_range_text, speed_warning
 from scenarios.cli.output import claim, default_out, out_arg
-from scenarios.files.sweep_file import load_sweep
+from scenarios.files.sweep_file import SweepFile, load_sweep
 
 HELP = "run a scenario over a grid of parameters (resumable; local processes or Dask)"
 
@@ -54,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
     speeds = ([float(v) for v in speed_axis.values] if speed_axis
               else [float(sweep.constants.get("speed", sweep.scenario.speed))])
     print(f"  {speed_range_text(speeds)}")
+    print(f"  {backend_text(sweep)}")
     warning = speed_warning(max(speeds), field="sweep.speed" if speed_axis else "run.speed")
     if warning:
         print(warning, file=sys.stderr)
@@ -88,6 +89,20 @@ def run(args: argparse.Namespace) -> int:
     return 0 if summary.n_failed == 0 else 1
 
 
+def backend_text(sweep: SweepFile) -> str:
+    """Which back end the cases of ``sweep`` run on, and why (`SweepFile.case_backend`)."""
+    if "backend" in sweep.axis_names:
+        return "back end: the backend axis of the sweep file"
+    chosen = sweep.backend_of({})
+    why = ("the sweep's backend" if "backend" in sweep.constants else
+           "the default; --backend or backend in [sweep] chooses another")
+    text = f"back end: {chosen} ({why})"
+    if sweep.case_backend(sweep.scenario, {}) == "modal" and chosen != "modal":
+        text += ("; trains of moving forces run on the modal fast path (exact modal recursion), "
+                 "[sweep.options] superposition = \"off\" keeps them on " + chosen)
+    return text
+
+
 def _print_speeds(path) -> None:  # noqa: ANN001
     import csv
 
@@ -103,7 +118,9 @@ def _print_speeds(path) -> None:  # noqa: ANN001
         peak = f"{float(r['speed_at_max_dmf']):.1f} (DMF {float(r['max_dmf']):.3f})"
         print(f"    {label or 'all'} {r['point']}: max at {peak}; mode {r['mode']} f = {float(r['f_hz']):.4g} Hz: "
               f"critical {crit or '-'}; cancellation {canc or '-'}")
+        if r.get("fft_outliers"):
+            print(f"      free vibration dominated by another mode at {r['fft_outliers']}")
 
 
-_SPEED_FIELDS = {"point", "mode", "f_hz", "Lf_m", "L_m", "max_dmf", "speed_at_max_dmf"}
+_SPEED_FIELDS = {"point", "mode", "f_hz", "Lf_m", "L_m", "max_dmf", "speed_at_max_dmf", "fft_outliers"}
 _SPEED_PREFIX = ("peak", "trough", "critical", "cancellation")

@@ -65,7 +65,17 @@ from fe_frame.track.contact_law import CONTACT_LAWS, ContactLaw, contact_law
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.train_file import train_from_mapping
 from scenarios.files.structure_file import structure_from_mapping
-from scenarios.files.values import RANGES, array, in_physical_range, integer, parse_toml, read_text, real, string
+from scenarios.files.values import (
+    RANGES,
+    array,
+    in_physical_range,
+    input_path,
+    integer,
+    parse_toml,
+    read_text,
+    real,
+    string,
+)
 
 _TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact"}
 _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz"}
@@ -74,7 +84,7 @@ _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read a scenario TOML file (format: module docstring)."""
-    p = Path(path)
+    p = input_path(path, "load_scenario: path")
     return parse_scenario(read_text(p), source=str(p), default_name=p.stem)
 
 

@@ -44,7 +44,7 @@ from fe_frame.fem.model_cache import mesh_of
 from fe_frame.fem.structure_library import crack_at_point, structure_by_name
 from fe_frame.structure.frames import Cantilever, Crack, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.structure.section import Section
-from scenarios.files.values import in_physical_range, integer, parse_toml, read_text, real, string
+from scenarios.files.values import in_physical_range, input_path, integer, parse_toml, read_text, real, string
 
 KINDS = ("frame", "simply_supported_beam", "cantilever")
 _SECTION_KEYS = {"E", "A", "I", "m", "rho", "b", "h", "nu"}
@@ -82,7 +82,7 @@ def load_structure(path: str | Path) -> StructureDescription:
     ValueError
         If it is not valid TOML or describes no valid structure (the message names the field).
     """
-    p = Path(path)
+    p = input_path(path, "load_structure: path")
     text = read_text(p)
     return parse_structure(text, source=str(p), label=p.stem)
 

@@ -68,7 +68,7 @@ from scenarios.files.sweep_params import (
     PARAMETERS,
     apply_params,
 )
-from scenarios.files.values import parse_toml, read_text
+from scenarios.files.values import input_path, parse_toml, read_text
 
 _OPTION_KEYS = {"dmf_points", "static", "fft_point", "histories", "spectrum_bins", "spectrum_f_max",
                 "superposition", "span", "n_frequencies"}
@@ -239,7 +239,7 @@ def case_id(digest: str, params: Mapping[str, Any]) -> str:
 
 def load_sweep(path: str | Path) -> SweepFile:
     """Read a sweep file (format: module docstring)."""
-    p = Path(path)
+    p = input_path(path, "load_sweep: path")
     return parse_sweep(read_text(p), source=str(p), default_name=p.stem)
 
 

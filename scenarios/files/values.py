@@ -9,13 +9,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from fe_frame.input_files import load_toml, parse_toml, read_text
+from fe_frame.input_files import input_path, load_toml, parse_toml, read_text
 from fe_frame.ranges import RANGES, array, integer, physical, string
 from fe_frame.ranges import number as real
 from fe_frame.vehicles.models import VEHICLE_FIELDS
 
-__all__ = ["RANGES", "VEHICLE_FIELDS", "array", "in_physical_range", "integer", "load_toml", "parse_toml",
-           "read_text", "real", "string"]
+__all__ = ["RANGES", "VEHICLE_FIELDS", "array", "in_physical_range", "input_path", "integer", "load_toml",
+           "parse_toml", "read_text", "real", "string"]
 
 
 def in_physical_range(field: str, value: Any, quantity: str, *, lo_open: bool = False) -> float:

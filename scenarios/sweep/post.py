@@ -6,7 +6,8 @@ module adds what a sweep needs on top of them:
 
 * passenger comfort class of a car body from its peak vertical acceleration
   (EN 1990 Annex A2, Table A2.9: 1.0 / 1.3 / 2.0 m/s² = very good / good / acceptable);
-* identification of the structural mode behind a spectral peak;
+* identification of the structural mode behind a spectral peak, and the speeds whose dominant
+  free-vibration mode is not the one most speeds share (`frequency_outliers`);
 * a "lumped" static reference (thesis §2.3.1.3: the whole train's load at the point);
 * the deck position of an output point;
 * numerical peaks and troughs of a response curve over speed, set beside the critical
@@ -74,6 +75,25 @@ def match_mode(frequency_hz: float, mode_frequencies_hz: np.ndarray) -> ModeMatc
         raise ValueError(f"frequency_hz must be > 0, got {frequency_hz!r}")
     k = int(np.argmin(np.abs(np.log(frequency_hz / f))))
     return ModeMatch(k + 1, float(f[k]), float((frequency_hz - f[k]) / f[k]))
+
+
+def frequency_outliers(speeds: np.ndarray, frequencies_hz: np.ndarray, modes: np.ndarray) -> str:
+    """The speeds whose dominant free-vibration mode differs from the one most speeds share, as text.
+
+    ``speeds`` [m/s], ``frequencies_hz`` (``fft.frequency_hz``) and ``modes`` (``fft.mode``, the mode
+    each matches), shape (n,), NaN where a case has none. A speed where the common mode's free
+    vibration nearly cancels (a cancellation speed) leaves a higher mode dominant: e.g.
+    "V = 20 m/s: 19.71 Hz, mode 8 (the others: mode 2)". Empty when every speed shares one mode.
+    """
+    m = np.asarray(modes, dtype=float)
+    ok = np.isfinite(m)
+    if ok.sum() < 2:
+        return ""
+    values, counts = np.unique(m[ok], return_counts=True)
+    common = values[int(np.argmax(counts))]
+    odd = np.flatnonzero(ok & (m != common))
+    return "; ".join(f"V = {float(speeds[i]):.4g} m/s: {float(frequencies_hz[i]):.4g} Hz, mode {int(m[i])}"
+                     for i in odd) + (f" (the others: mode {int(common)})" if odd.size else "")
 
 
 def point_deck_x(model: StructureModel, point: OutputPoint) -> float:

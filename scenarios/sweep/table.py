@@ -43,7 +43,7 @@ from fe_frame.io_safety import read_regular, write_bytes, write_file
 from scenarios.files.sweep_file import SweepFile
 from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.cf_attrs import cf_attrs
-from scenarios.sweep.post import compare_speeds
+from scenarios.sweep.post import compare_speeds, frequency_outliers
 from scenarios.sweep.store import OK, read_case, software_version
 
 #: A ``sweep.nc`` larger than this [bytes] is not read: a table of 10⁵ cases × 200 columns is 160 MB.
@@ -220,7 +220,8 @@ def speed_summary(sweep: SweepFile, cols: dict[str, np.ndarray]) -> list[dict[st
     """Critical / cancellation speeds beside the numerical DMF peaks and troughs (rows of ``speeds.csv``).
 
     The mode is the one the free vibration's FFT identifies at the largest DMF of the
-    group (mode 2, as the thesis, where the FFT is not available).
+    group (mode 2, as the thesis, where the FFT is not available); ``fft_outliers`` names the
+    speeds whose dominant free-vibration mode is another (`scenarios.sweep.post.frequency_outliers`).
     """
     _, groups = _groups(sweep)
     speeds = np.asarray(sweep.axes[sweep.axis_names.index("speed")].values, dtype=float)
@@ -240,6 +241,9 @@ def speed_summary(sweep: SweepFile, cols: dict[str, np.ndarray]) -> list[dict[st
             row: dict[str, Any] = dict(params)
             row.update({"point": p, "mode": int(mode), "f_hz": float(f), "Lf_m": cmp.spacing, "L_m": cmp.span,
                         "max_dmf": float(np.nanmax(y)), "speed_at_max_dmf": float(speeds[int(np.nanargmax(y))])})
+            nan = np.full(len(cols["case_id"]), np.nan)
+            row["fft_outliers"] = frequency_outliers(speeds, cols.get("fft.frequency_hz", nan)[idx].astype(float),
+                                                     cols.get("fft.mode", nan)[idx].astype(float))
             for j, (v, d) in enumerate(cmp.peaks, 1):
                 row[f"peak{j}_speed"], row[f"peak{j}_dmf"] = v, d
             for j, (v, d) in enumerate(cmp.troughs, 1):

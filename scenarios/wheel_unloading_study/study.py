@@ -67,7 +67,8 @@ from scenarios.files.scenario_file import load_scenario
 HERTZ = Hertz.from_geometry(wheel_radius=0.46, rail_profile_radius=0.3, young_modulus=2.1e11, poisson_ratio=0.3,
                             rail_transition=2.0)
 WAVELENGTH = 5.0  # [m], thesis eq. 3.19
-#: Time step [s]: ≥ 7 steps per period of the wheel on its Hertz spring (≈ 130 Hz at the static load).
+#: Time step [s]: 6.6 steps per period of the wheel on its Hertz spring (150 Hz at the static load,
+#: ω·dt = 0.95: within `fe_frame.track.contact_step.RESOLVED`).
 DT = 1e-3
 #: Cells where a wheel flies are run again at DT/REFINE: a landing stiffens the Hertz spring
 #: (k = 1.5·C_H^{2/3}·F^{1/3}), and at 1 MN its half period (≈ 2 ms for a 1.8 t wheelset) spans
