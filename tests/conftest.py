@@ -168,6 +168,9 @@ HEAVY = (
     "tests/fe_frame/reduction/test_default_mode_selection.py",
     "tests/exudyn_models/test_exudyn_crosscheck.py::test_exudyn_matches_reference",
     "tests/exudyn_models/test_exudyn_crosscheck.py::test_reduced_matches_full_fe",
+    "tests/scenarios/cli/test_cli_interface.py::test_vsi_sweep_says_which_back_end_it_runs_on",
+    "tests/scenarios/cli/test_cli_plot_case.py",
+    "tests/scenarios/sweep/test_sweep_post.py::test_the_example_sweep_flags_its_outlier_frequencies",
 )
 
 

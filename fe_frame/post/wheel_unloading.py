@@ -161,8 +161,8 @@ def contact_summary(result: Result, static_loads: np.ndarray, exponent: float = 
     """JSON-ready summary: max ΔQ/Q₀ (and its wheel), flights and landing forces per wheel.
 
     ``longest_flight`` is the longest single flight (wheel, lift-off time, duration [s]);
-    ``most_time_in_air`` the wheel with the largest total flight time (its sum over its flights,
-    ``flight_time_s``, and their number); both None without a landed flight.
+    ``most_time_in_air`` the wheel with the largest total flight time (its sum over its landed
+    flights, ``flight_time_s``, and their number ``n_landed``); both None without a landed flight.
     """
     wheels = wheel_contacts(result, static_loads, exponent)
     worst = max(wheels, key=lambda w: w.max_unloading) if wheels else None
@@ -179,7 +179,8 @@ def contact_summary(result: Result, static_loads: np.ndarray, exponent: float = 
         "longest_flight": None if longest is None else {
             "wheel": longest[0].name, "lift_off_s": longest[1][0], "duration_s": _duration(longest[1])},
         "most_time_in_air": None if most is None else {
-            "wheel": most.name, "flight_time_s": most.flight_time, "n_flights": len(most.flights)},
+            "wheel": most.name, "flight_time_s": most.flight_time,
+            "n_landed": sum(math.isfinite(b) for _, b in most.flights)},
         "wheels": [
             {"wheel": w.name, "static_load_N": w.static_load, "min_force_N": w.min_force, "max_force_N": w.max_force,
              "max_unloading": w.max_unloading, "flight_time_s": w.flight_time,

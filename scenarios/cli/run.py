@@ -99,7 +99,7 @@ def _print_unloading(model: str, s: dict) -> None:
         if longest is not None:
             text += (f"; longest single flight {longest['duration_s'] * 1e3:.2f} ms ({longest['wheel']}, lift-off at "
                      f"t = {longest['lift_off_s']:.3f} s); most time in the air {most['wheel']}, "
-                     f"{most['flight_time_s'] * 1e3:.2f} ms in total over {most['n_flights']} flights")
+                     f"{most['flight_time_s'] * 1e3:.2f} ms in total over {most['n_landed']} landed flights")
         landing = s["max_landing_force_N"]
         print(text + (f"; max landing force {landing / 1e3:.1f} kN" if landing is not None else ""))
 

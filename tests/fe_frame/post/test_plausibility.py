@@ -110,3 +110,42 @@ deck_x = 16.0
     cap = capsys.readouterr()
     assert "max |a| raw" in cap.out and "≤ f_EN" in cap.out and "ones to check against EN 1990" in cap.out
     assert "WARNING: w: wheel" in cap.err and "WARNING: w: irregularity.wavelength" in cap.err
+
+
+def test_contact_forces_beyond_five_times_the_static_load_are_one_line() -> None:
+    """Three stiff oscillators on the 0.05 m, 5 mm wave all exceed 5 W: one line, the worst wheel, the count."""
+    sc = _scenario(Train.of(SprungMass(Mv=1000.0, kv=1e9, mw=500.0, length=5.0), 3), irregularity=Sinusoid(5e-3, 0.05))
+    r = simulate(sc)
+    lines = [w for w in r.metadata.plausibility.warnings if f"exceeds {CONTACT_FACTOR:g} × its static load" in w]
+    W = 1500.0 * 9.81
+    ratio = np.max(np.abs(r.contact_force), axis=1) / W
+    assert np.all(ratio > CONTACT_FACTOR)
+    worst = r.wheel_names[int(np.argmax(ratio))]
+    assert len(lines) == 1 and lines[0].startswith(f"wheel {worst!r}") and "(3 of 3 wheels exceed" in lines[0]
+
+
+def test_a_filtered_peak_above_the_raw_one_gets_a_note(tmp_path: Path, capsys) -> None:  # noqa: ANN001
+    """Two 100 kN forces over the Yang beam at 20 m/s on the modal fast path, dt = 5 ms: the f_EN low-pass raises the
+    midspan acceleration peak by 0.26 %, although its gain is at most 1 at every frequency."""
+    from fe_frame.post.filters import filter_gain
+
+    beam = structure_by_name("yang_beam")
+    sc = Scenario(beam, Train.of(MovingForce(1e5, length=10.0), 2), speed=20.0, dt=5e-3, free_vibration=0.5,
+                  outputs=(OutputPoint("mid", deck_x=15.0),), name="yang")
+    r = simulate(sc, "modal")
+    p = r.metadata.plausibility
+    raw = float(np.max(np.abs(r.point("mid", "acceleration"))))
+    flt = float(np.max(np.abs(lowpass(r.point("mid", "acceleration"), sc.dt, p.cutoff_hz))))
+    assert flt > raw * 1.001
+    assert np.max(filter_gain(np.linspace(0.0, 0.5 / sc.dt, 1001), p.cutoff_hz)) <= 1.0
+    (note,) = p.notes
+    assert f"peaks at {flt:.4g} m/s², {100 * (flt / raw - 1):.2g} % above the raw {raw:.4g} m/s²" in note
+    assert "not a peak-reducing operation" in note
+    r.write(tmp_path)
+    assert json.loads((tmp_path / "summary.json").read_text())["metadata"]["plausibility"]["notes"] == [note]
+    toml = tmp_path / "y.toml"
+    toml.write_text('name = "yang"\n[structure]\nname = "yang_beam"\n[train]\nloads = [1e5, 1e5]\nspacing = 10.0\n'
+                    '[run]\nspeed = 20.0\ndt = 5e-3\nfree_vibration = 0.5\n[[outputs]]\nname = "mid"\ndeck_x = 15.0\n',
+                    encoding="utf-8")
+    assert main(["run", str(toml), "--backend", "modal", "--no-plots", "--out", str(tmp_path / "o")]) == 0
+    assert "note: point 'mid': the acceleration filtered at f_EN" in capsys.readouterr().out

@@ -14,7 +14,7 @@ import pytest
 
 from fe_frame import free_vibration_spectrum
 from fe_frame.codes.en1990 import worst_comfort
-from scenarios.sweep.post import car_body_comfort, compare_speeds, local_extrema, match_mode
+from scenarios.sweep.post import car_body_comfort, compare_speeds, frequency_outliers, local_extrema, match_mode
 
 
 def test_comfort_of_every_car_body_and_the_worst() -> None:
@@ -107,3 +107,41 @@ superposition = "on"
     far = np.abs(v - 2 * f2 / 3) > 4.0
     assert np.all(cols["fft.mode"][far] == 2)
     assert all(str(b).startswith("modal-") for b in cols["backend_run"])  # moving forces: the fast path
+
+
+def test_a_dominant_frequency_of_another_mode_is_flagged_with_its_mode() -> None:
+    speeds = np.array([10.0, 20.0, 30.0, 40.0])
+    f = np.array([3.106, 19.714, 3.107, np.nan])
+    modes = np.array([2.0, 8.0, 2.0, np.nan])  # the last case has no free vibration to read
+    assert frequency_outliers(speeds, f, modes) == "V = 20 m/s: 19.71 Hz, mode 8 (the others: mode 2)"
+    assert frequency_outliers(speeds, f, np.array([2.0, 2.0, 2.0, np.nan])) == ""
+    assert frequency_outliers(speeds[:1], f[:1], modes[:1]) == ""  # one speed: nothing to compare
+
+
+def test_the_example_sweep_flags_its_outlier_frequencies(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    """my_sweep.toml: at 20 m/s (a/h = 0) and 60 m/s (a/h = 0.4) another mode than mode 2 dominates the free
+    vibration; the speed summary names exactly the cases whose fft.mode differs, read here from sweep.csv."""
+    import csv
+
+    from scenarios.cli.main import main
+    from scenarios.data import EXAMPLES_DIR
+
+    out = tmp_path / "o"
+    assert main(["sweep", str(EXAMPLES_DIR / "my_sweep.toml"), "--out", str(out), "--workers", "1",
+                 "--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    with open(out / "sweep.csv", encoding="utf-8") as fh:
+        cases = list(csv.DictReader(fh))
+    with open(out / "speeds.csv", encoding="utf-8") as fh:
+        summary = {r["crack_depth"]: r["fft_outliers"] for r in csv.DictReader(fh)}
+    for depth, text in summary.items():
+        group = [c for c in cases if c["crack_depth"] == depth]
+        modes = [int(float(c["fft.mode"])) for c in group]
+        common = max(set(modes), key=modes.count)
+        odd = [c for c, m in zip(group, modes) if m != common]
+        expected = "; ".join(f"V = {float(c['speed']):.4g} m/s: {float(c['fft.frequency_hz']):.4g} Hz, mode "
+                             f"{int(float(c['fft.mode']))}" for c in odd)
+        assert text == (f"{expected} (the others: mode {common})" if odd else ""), depth
+        if odd:
+            assert f"free vibration dominated by another mode at {text}" in printed
+    assert sum(bool(t) for t in summary.values()) >= 1
