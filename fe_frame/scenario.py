@@ -14,7 +14,7 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.ranges import integer, number, physical
 from fe_frame.structure.frames import Cantilever, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.track.contact import Constraint
-from fe_frame.track.contact_law import ContactLaw, check_contact_law
+from fe_frame.track.contact_law import ContactLaw, check_contact_law, is_unilateral
 from fe_frame.track.contact_step import check_contact_step
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import ConstantSpeed, leave_time, run_duration
@@ -41,7 +41,8 @@ class Scenario:
     speed : float
         V [m/s], > 0.
     dt : float
-        Time step [s].
+        Time step [s]; under a contact law whose wheels may fly (Hertz) at least 2 steps per period of
+        each wheel on its contact spring (`fe_frame.track.contact_step`).
     damping : Rayleigh, Modal or None
         Structural damping (vehicle dampers are part of the vehicles).
     irregularity : callable r(x, derivative) or None
@@ -109,7 +110,8 @@ class Scenario:
         check_contact_law(self.contact, field="Scenario.contact")
         if not isinstance(self.train, Train):
             raise ValueError(f"Scenario.train must be a Train, got {self.train!r}")
-        check_contact_step(self.contact, train_matrices(self.train), self.dt)
+        if is_unilateral(self.contact):  # wheels that may fly: dt must resolve them on their contact springs
+            check_contact_step(self.contact, train_matrices(self.train), self.dt)
         if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
             raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))
