@@ -17,8 +17,7 @@ spring), the moving forces (`deck_loads`), the static start (`static_start`, Exu
 solve of the assembled system), the solver settings (`settings`). The Jacobian is renewed every
 step: the constraint rows change every step, and with the Jacobian kept Exudyn's modified
 Newton needs ≈5 iterations per step and leaves 0.3 % of the peak in deck-acceleration
-histories, against 1 iteration and 0.006 %. A failed solve raises
-`fe_frame.solver.reference.SimulationError` naming the scenario.
+histories, against 1 iteration and 0.006 %. A failed solve raises `SimulationError` naming the scenario.
 """
 
 from __future__ import annotations
@@ -40,10 +39,11 @@ from exudyn_models.one_matrix_train import add_one_matrix_train
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
-from fe_frame.backend import finish
+from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
+from fe_frame.ranges import integer
 from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.reduction.selection_result import ModeSelection
 from fe_frame.results import Result
@@ -84,8 +84,7 @@ class ExudynSystem:
         its model (its substructures for "cms") is run and its rule and estimates are the
         metadata's; excludes ``reduced``, ``n_modes`` and ``substructures``.
     jacobian_per_step : bool
-        Recompute the Newton Jacobian every step (Exudyn's ``modifiedNewtonJacUpdatePerStep``);
-        the constraint rows change every step, so a reused Jacobian costs extra iterations.
+        Renew the Newton Jacobian every step (``modifiedNewtonJacUpdatePerStep``; module notes).
     spectral_radius : float
         Generalised-α ρ∞ in [0, 1].
     constraint : {"auto", "scaling", "user-function"}
@@ -93,9 +92,8 @@ class ExudynSystem:
     reseat_every_node : bool
         Re-seat wheels at every deck node instead of only where the rail jumps (for checks).
     train_model : {"multibody", "one-matrix"}, optional
-        How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every
-        vehicle from its own description in Exudyn items, or the linear built-in vehicles as one
-        body of the reference's matrices (cheaper per step, for long sweeps).
+        How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every vehicle
+        in Exudyn items, or linear built-in vehicles as one body of the reference's matrices (cheaper).
 
     Raises
     ------
@@ -121,6 +119,7 @@ class ExudynSystem:
         reseat_every_node: bool = False,
         train_model: str | None = None,
     ) -> None:
+        check_run_arguments(scenario, model)
         train_model = scenario.train_model if train_model is None else train_model
         if train_model not in TRAIN_MODELS:
             raise ValueError(f"train_model must be one of {', '.join(map(repr, TRAIN_MODELS))}, got {train_model!r}")
@@ -140,7 +139,8 @@ class ExudynSystem:
             reduced = substructures.reduced
         elif reduced is None:
             if n_modes is not None or (scenario.reduction is None and scenario.n_modes is not None):
-                reduced = model.reduced(int(n_modes if n_modes is not None else scenario.n_modes))
+                n = n_modes if n_modes is not None else scenario.n_modes
+                reduced = model.reduced(integer("n_modes", n))  # 2.5, 0, NaN refused by name
             else:
                 # The scenario's [reduction], else the automatic rule (normal modes within what dt resolves,
                 # static-correction if they cannot reach the tolerance there): its rule and per-quantity
@@ -298,7 +298,8 @@ class ExudynSystem:
         self._solve_wall = time.perf_counter() - t_solve
         self._solve_cpu = time.process_time() - cpu_solve
         solver = mbs.sys["dynamicSolver"]
-        return finish(self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall), sc, self.model)
+        return finish(self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall), sc, self.model,
+                      self.reduced)
 
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")

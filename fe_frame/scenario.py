@@ -16,9 +16,10 @@ from fe_frame.fem.member_forces import MemberForce
 from fe_frame.fem.points import OutputPoint
 from fe_frame.ranges import RANGES, choice, integer, number, physical
 from fe_frame.reduction_choice import Reduction
-from fe_frame.structure.frames import Structure
+from fe_frame.structure.frames import Cantilever, PlaneFrame, SimplySupportedBeam, Structure
 from fe_frame.track.contact import Constraint
-from fe_frame.track.contact_law import ContactLaw, check_contact_law
+from fe_frame.track.contact_law import ContactLaw, check_contact_law, is_unilateral
+from fe_frame.track.contact_step import check_contact_step
 from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.longitudinal import LongitudinalForce, LongitudinalLoads, check_longitudinal
 from fe_frame.vehicles.motion import (
@@ -60,7 +61,8 @@ class Scenario:
     speed : float
         V [m/s] at t = 0, > 0 (≥ 0 when ``acceleration`` > 0 or a ``speed_profile`` moves the train).
     dt : float
-        Time step [s].
+        Time step [s]; under a contact law whose wheels may fly (Hertz) at least 2 steps per period of
+        each wheel on its contact spring (`fe_frame.track.contact_step`).
     damping : Rayleigh, Modal or None
         Structural damping (vehicle dampers are part of the vehicles).
     irregularity : callable r(x, derivative) or None
@@ -131,6 +133,14 @@ class Scenario:
     member_forces: tuple[MemberForce, ...] = field(default=())
 
     def __post_init__(self) -> None:
+        if not isinstance(self.structure, PlaneFrame | SimplySupportedBeam | Cantilever):
+            raise ValueError(f"Scenario.structure must be a PlaneFrame, SimplySupportedBeam or Cantilever, got "
+                             f"{self.structure!r}")
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise ValueError(f"Scenario.name must be a non-empty text, got {self.name!r}")
+        if self.irregularity is not None and not callable(self.irregularity):
+            raise ValueError(f"Scenario.irregularity must be a rail profile r(x, derivative) (fe_frame.track) or None, "
+                             f"got {self.irregularity!r}")
         integer("Scenario.record_every", self.record_every)
         physical("Scenario.acceleration", self.acceleration, "acceleration")
         self._check_speed_change()
@@ -153,6 +163,7 @@ class Scenario:
             raise ValueError(f"Scenario.integrator must be 'newmark' or 'wilson', got {self.integrator!r}")
         if self.damping is not None and not isinstance(self.damping, Rayleigh | Modal):
             raise ValueError(f"Scenario.damping must be Rayleigh, Modal or None, got {self.damping!r}")
+        check_contact_law(self.contact, field="Scenario.contact")
         if not isinstance(self.train, Train):
             raise ValueError(f"Scenario.train must be a Train, got {self.train!r}")
         check_contact_law(self.contact, field="Scenario.contact")
@@ -163,6 +174,8 @@ class Scenario:
                              f"{list(kinks())} m, an infinite impulse for a wheel held on the rail (contact model "
                              "'constraint'): smooth it (a step or joint with a length) or free the wheels "
                              "([contact] model = 'hertz' or 'linear')")
+        if is_unilateral(self.contact):  # wheels that may fly: dt must resolve them on their contact springs
+            check_contact_step(self.contact, train_matrices(self.train), self.dt)
         if isinstance(self.outputs, str) or not all(isinstance(p, OutputPoint) for p in self.outputs):
             raise ValueError(f"Scenario.outputs must be OutputPoint objects, got {self.outputs!r}")
         object.__setattr__(self, "outputs", tuple(self.outputs))

@@ -215,6 +215,9 @@ HEAVY = (
     "tests/scenarios/plotting/test_figures.py::test_the_other_sweep_figures",
     "tests/fe_frame/solver/test_accelerating_load.py",
     "tests/exudyn_models/test_exudyn_varying_speed.py::test_deck_ramp_accelerating_against_the_modal_solution_and_between_back_ends",
+    "tests/scenarios/cli/test_cli_interface.py::test_vsi_sweep_says_which_back_end_it_runs_on",
+    "tests/scenarios/cli/test_cli_plot_case.py",
+    "tests/scenarios/sweep/test_sweep_post.py::test_the_example_sweep_flags_its_outlier_frequencies",
 )
 
 

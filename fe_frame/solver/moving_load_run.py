@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.backend import finish
+from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
@@ -184,6 +184,7 @@ def run_moving_load(
     SimulationError
         If the result is implausible beyond any linear model.
     """
+    check_run_arguments(scenario, model)
     for _, result in moving_load_results((scenario,), model=model, reduced=reduced,
                                          static_correction=static_correction, modal=modal):
         if isinstance(result, Exception):
@@ -276,7 +277,9 @@ def _result(scenario: Scenario, model: StructureModel, modal: MovingLoadModel, i
                                modal.n_modes, modal.static_correction),
         ),
     )
-    return finish(result, scenario, model)
+    # With the static correction the truncated modes' quasi-static deck response is kept: the kept modes'
+    # shares do not matter then.
+    return finish(result, scenario, model, None if modal.static_correction else modal.reduced)
 
 
 class ModalBackend:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.backend import finish
+from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
@@ -86,6 +86,7 @@ def run_reference(
     UnsupportedScenarioError
         For a contact law other than the constraint, or a vehicle an Exudyn plug-in builds.
     """
+    check_run_arguments(scenario, model)
     t_wall = time.perf_counter()
     refuse_plugins(train_matrices(scenario.train), f"Scenario {scenario.name!r}")
     if scenario.contact.model != "constraint":
@@ -170,7 +171,7 @@ def run_reference(
             wall_time_s=time.perf_counter() - t_wall, contact_model=scenario.contact.model, extras=extras,
         ),
     )
-    return finish(result, scenario, model)
+    return finish(result, scenario, model, reduced)
 
 
 class ReferenceBackend:

@@ -101,6 +101,7 @@ from scenarios.files.values import (
     RANGES,
     array,
     in_physical_range,
+    input_path,
     integer,
     parse_toml,
     read_text,
@@ -120,7 +121,7 @@ _BRAKING = {"inertia": {"height"}, "adhesion": {"mu", "action", "axles", "height
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read a scenario TOML file (format: module docstring)."""
-    p = Path(path)
+    p = input_path(path, "load_scenario: path")
     return parse_scenario(read_text(p), source=str(p), default_name=p.stem)
 
 

@@ -71,7 +71,7 @@ from scenarios.files.sweep_params import (
     PARAMETERS,
     apply_params,
 )
-from scenarios.files.values import parse_toml, read_text
+from scenarios.files.values import input_path, parse_toml, read_text
 
 #: Cases a sweep may have unless ``max_cases`` says otherwise (`parse_sweep`): 10⁵ cases of 10 ms are
 #: 17 minutes, and a grid is checked case by case before any runs.
@@ -194,7 +194,7 @@ def case_id(digest: str, params: Mapping[str, Any]) -> str:
 
 def load_sweep(path: str | Path, *, max_cases: int = MAX_CASES) -> SweepFile:
     """Read a sweep file (format: module docstring); more than ``max_cases`` cases are refused."""
-    p = Path(path)
+    p = input_path(path, "load_sweep: path")
     return parse_sweep(read_text(p), source=str(p), default_name=p.stem, max_cases=max_cases)
 
 
