@@ -17,8 +17,7 @@ spring), the moving forces (`deck_loads`), the static start (`static_start`, Exu
 solve of the assembled system), the solver settings (`settings`). The Jacobian is renewed every
 step: the constraint rows change every step, and with the Jacobian kept Exudyn's modified
 Newton needs ≈5 iterations per step and leaves 0.3 % of the peak in deck-acceleration
-histories, against 1 iteration and 0.006 %. A failed solve raises `SimulationError` naming the scenario.
-"""
+histories, against 1 iteration and 0.006 %. A failed solve raises `SimulationError` naming the scenario."""
 
 from __future__ import annotations
 
@@ -282,7 +281,8 @@ class ExudynSystem:
             # Free wheels (penalty / Hertz) start on the rail by their own rule (PenaltyContact.configure).
             self._static = True
             try:
-                static_start(mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
+                with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0
+                    static_start(mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
             finally:
                 self._static = False
         settings = self.settings(n, sc.dt, record_every, timers)

@@ -14,6 +14,9 @@ with bodies are not here: their wheel coordinates carry them to the deck through
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 import exudyn as exu
 import numpy as np
 
@@ -71,6 +74,28 @@ class MovingLoads:
         self._block_size = block_length(self.n_steps + 1, self.structure.n_bodies * self.rows.n_loc)
         self._block = -1
         self._loaded = np.ones(self.structure.n_bodies, dtype=bool)  # write every body at t = 0
+        self.apply(self.mbs, 0)
+
+    @contextmanager
+    def vertical_only(self) -> Iterator[None]:
+        """The t = 0 loads without the horizontal forces while the body is in it: the static start is the
+        equilibrium under the weights, as the reference's (a braking or traction force is applied from t = 0
+        on, like a step); the full t = 0 loads are written back on leaving."""
+        saved = self.longitudinal
+        if saved is None or not self.active:
+            yield
+            return
+        try:
+            self.longitudinal = None
+            self._rewrite_start()
+            yield
+        finally:
+            self.longitudinal = saved
+            self._rewrite_start()
+
+    def _rewrite_start(self) -> None:
+        self._block = -1
+        self._loaded[:] = True
         self.apply(self.mbs, 0)
 
     def _fill(self, block: int) -> None:

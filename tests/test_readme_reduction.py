@@ -29,7 +29,7 @@ def test_readme_reduction_example_runs_and_its_estimate_holds(capsys: pytest.Cap
     # Within the tolerance by its own estimate; the filtered deck accelerations against the full FE model are
     # within that bound, relative to their largest peak over the spans (measured 0.27 % at most, bound 0.32 %).
     assert sel.estimated_error <= sel.tolerance
-    peaks = {r: [r.metadata.plausibility.filtered_peaks[f"{p.name}.acceleration"] for p in ns["spans"]]
-             for r in (cms, full)}
-    worst = max(abs(a - b) for a, b in zip(peaks[cms], peaks[full])) / max(peaks[full])
+    peaks = {k: [r.metadata.plausibility.filtered_peaks[f"{p.name}.acceleration"] for p in ns["spans"]]
+             for k, r in (("cms", cms), ("full", full))}
+    worst = max(abs(a - b) for a, b in zip(peaks["cms"], peaks["full"])) / max(peaks["full"])
     assert worst <= sel.estimates["deck_acceleration"]

@@ -39,6 +39,13 @@ class PreparedCase:
 #: sweeps reach 2.5·f_EN so that the error curves go past the rule's κ·f_EN (`KAPPA`).
 SWEEP_SPAN = 2.5
 
+#: The static-correction rule's model may set the reference's step up to this multiple of the band's
+#: cut-off: a finer step than its static vectors need (they answer quasi-statically), so that the
+#: reference every error is relative to is converged well below the 0.5 % target (on the 2-storey
+#: frame under forces, one deck element per step alone left 0.18 % between dt and dt/2), capped because
+#: on the 1 m steel frames the vectors reach 3 kHz and the step would be 30 µs.
+STATIC_SPAN = 4.0
+
 
 def prepare(case: StudyCase, *, quick: bool = False) -> PreparedCase:
     """Model, resonant speed, time step and the rule's selections of ``case``.
@@ -46,9 +53,9 @@ def prepare(case: StudyCase, *, quick: bool = False) -> PreparedCase:
     The speed is V = f_dom·L_f (k = 1 of V = f·L_f/k), f_dom the mode carrying most of the
     static deck deflection under the train: the loads then repeat at that mode's period. The
     time step is the smaller of one deck element per step and 1/(10·f_top), f_top covering
-    the sweeps (2.5·f_EN) and the band of both rules' start (their static vectors answer
-    quasi-statically and need no step of their own), so every variant runs at the reference's dt;
-    the rules' selections then grow within what that step resolves.
+    the sweeps (2.5·f_EN) and both rules' start models (the static-correction's up to `STATIC_SPAN`
+    times the cut-off), so every variant runs at the reference's dt; the rules' selections then grow
+    within what that step resolves.
     """
     structure = structure_by_name(case.structure)
     n_free = StructureModel.build(structure, None, n_modes=2).system.dofs.n_free
@@ -67,7 +74,8 @@ def prepare(case: StudyCase, *, quick: bool = False) -> PreparedCase:
     sel = {m: select(model, sc, method=m, max_frequency_hz=np.inf, estimate=False)
            for m in ("modal", "static-correction")}
     band = sel["modal"].band
-    f_top = max(SWEEP_SPAN * band.filter_hz, sel["modal"].step_frequency_hz, sel["static-correction"].step_frequency_hz)
+    f_top = max(SWEEP_SPAN * band.filter_hz, sel["modal"].step_frequency_hz,
+                min(sel["static-correction"].max_frequency_hz, STATIC_SPAN * band.cutoff_hz))
     dt = min(model.min_deck_element() / speed, 1.0 / (STEPS_PER_PERIOD * f_top))
     sc = replace(sc, dt=dt)
     sel = {m: select(model, sc, method=m, on_time_step_limit="cap") for m in ("modal", "static-correction")}

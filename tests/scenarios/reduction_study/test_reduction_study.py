@@ -58,7 +58,7 @@ def test_quick_study_errors_behave(quick):
         assert first[0]["err_deck_deflection"] > 0.5, c["case"]["key"]
         # All modes the step resolves: the deflection within 0.5 %.
         assert first[-1]["err_deck_deflection"] < 0.005, c["case"]["key"]
-        # The reference at dt/2 moves the peak deflection by far less than the target.
+        # The reference at dt/2 moves the peak deflection by far less than the 0.5 % target.
         assert c["reference"]["dt_sensitivity"]["deck_deflection"] < 1e-3, c["case"]["key"]
         shares = [d["deflection_share"] for d in c["modal_contributions"]]
         assert max(shares) > 0.5  # one mode dominates the resonant passage
@@ -150,9 +150,12 @@ def test_quick_cases_are_the_thesis_frames_at_their_resonance(quick):
                                                       1.5 * band["axle_hz"], 1.5 * band["element_hz"]), rel=1e-12)
         # The step moves at most one element and resolves f_top with 10 steps a period.
         assert c["dt_s"] <= 5.0 / v * (1 + 1e-12) and c["dt_s"] <= 1 / (10 * c["f_top_hz"]) * (1 + 1e-12)
+        # The rule starts from every mode up to the cut-off and adds the next ones while its estimate
+        # exceeds the tolerance, within what the step resolves: consecutive modes from the first.
         modal = c["selections"]["modal"]
-        n = int(np.count_nonzero(f <= band["cutoff_hz"]))
-        assert (modal["n"], modal["mode_numbers"], modal["max_frequency_hz"]) == (n, list(range(1, n + 1)), f[n - 1])
+        n0, n = int(np.count_nonzero(f <= band["cutoff_hz"])), modal["n"]
+        assert n >= n0 and modal["mode_numbers"] == list(range(1, n + 1)), key
+        assert f[n0 - 1] <= modal["max_frequency_hz"] <= 1 / (10 * c["dt_s"]) * (1 + 1e-12), key
         assert max(c["modal_contributions"], key=lambda d: d["deflection_share"])["mode"] == storeys + 1
 
 
@@ -164,9 +167,11 @@ def test_quick_study_rows_that_run_the_same_structure_agree(quick):
     study, _ = quick
     for c in study.cases:
         errors = [k for k in c["rows"][0] if k.startswith("err_")]
-        same = [("rule", "select(modal)", "cut-off", f"f <= {KAPPA:.4g} f_EN")]
+        # The rule's row runs the rule's selection (which grows past the κ·f_EN cut-off while its
+        # estimate exceeds the tolerance, so it is no longer one of the cut-off rows).
+        assert _row(c, "select(modal)")["n"] == c["selections"]["modal"]["n"], c["case"]["key"]
         # One substructure without an interface: its fixed-interface modes are the frame's modes.
-        same += [("component-modes", r["label"], "cut-off", "f <= f_EN" if "f_EN = " in r["label"] else
+        same = [("component-modes", r["label"], "cut-off", "f <= f_EN" if "f_EN = " in r["label"] else
                   f"f <= {KAPPA:.4g} f_EN") for r in c["rows"] if r["family"] == "component-modes"
                  and "0 interfaces" in r["label"]]
         for fam_a, a, fam_b, b in same:

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 
 from scenarios.cli.main import main
+from scenarios.sweep.table import read_rows
 
 #: Two forces over a 3-span frame whose middle span cracks from a/h = 0.6 to 0.8: its deck mode falls
 #: through the 7.56 Hz mode (between 0.7 and 0.75), so by frequency order f1 and f2 swap.
@@ -55,8 +55,7 @@ def test_a_crack_depth_sweep_keeps_each_frequency_column_one_mode(tmp_path: Path
     f = tmp_path / "crossing.toml"
     f.write_text(SWEEP)
     assert main(["sweep", str(f), "--out", str(tmp_path / "out"), "--workers", "1", "--no-progress"]) == 0
-    with open(tmp_path / "out" / "sweep.csv", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
+    rows = read_rows(tmp_path / "out" / "sweep.csv")  # by name: the headers carry their units
     f1 = np.array([float(r["f1_hz"]) for r in rows])
     f2 = np.array([float(r["f2_hz"]) for r in rows])
     # f1 is the mode the crack hardly touches (7.56 Hz within 0.01 %), f2 the cracked span's deck mode, falling

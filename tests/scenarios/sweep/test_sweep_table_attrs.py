@@ -66,7 +66,8 @@ def test_every_variable_and_coordinate_has_units_and_long_name(sweep_dir: Path) 
         assert ds["crack_depth"].attrs["units"] == "1"
         assert ds["car1.body.theta.acceleration"].attrs["units"] == "rad/s^2"
         assert ds["car1.wheel1.contact_force.min"].attrs["units"] == "N"
-        assert ds["f2_hz"].attrs == {"units": "Hz", "long_name": "natural frequency of mode 2"}
+        assert ds["f2_hz"].attrs == {"units": "Hz", "long_name": "natural frequency of mode 2 (mode 2 of the first "
+                                                           "case, followed across the sweep by its shape)"}
 
 
 def test_an_unknown_column_gets_a_long_name_but_no_invented_unit() -> None:
