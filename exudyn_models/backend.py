@@ -89,7 +89,7 @@ class ExudynSystem:
     constraint : {"auto", "scaling", "user-function"}
         How the wheel–rail constraint rows reach Exudyn (`exudyn_models.contact`).
     reseat_every_node : bool
-        Re-seat wheels at every deck node instead of only where the rail jumps (for checks).
+        Re-seat wheels at every deck node, not only where the rail jumps (always when the speed changes).
     train_model : {"multibody", "one-matrix"}, optional
         How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every vehicle
         in Exudyn items, or linear built-in vehicles as one body of the reference's matrices (cheaper).
@@ -180,7 +180,8 @@ class ExudynSystem:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node)
+        every_node = reseat_every_node or scenario.varying_speed  # crossings off the step grid: every node
+        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, every_node)
         add_train = add_multibody_train if train_model == "multibody" else add_one_matrix_train
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows
@@ -277,8 +278,7 @@ class ExudynSystem:
             self._assembled = True
         else:
             mbs.AssembleInitializeSystemCoordinates()
-        if self.contact.starts_static:
-            # Free wheels (penalty / Hertz) start on the rail by their own rule (PenaltyContact.configure).
+        if self.contact.starts_static:  # free wheels (penalty, Hertz) start by their own rule (PenaltyContact)
             self._static = True
             try:
                 with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0

@@ -38,7 +38,7 @@ def run_exudyn_many(scenarios: Sequence[Scenario], *, model: StructureModel | No
 
                 selection = reduce_structure(model, sc)
             basis = None if selection is None else selection.reduced_model.basis
-            key = (dataclasses.replace(sc, speed=1.0, name=""),
+            key = (dataclasses.replace(sc, speed=1.0, name="any"),
                    None if basis is None else (basis.shape, hashlib.sha1(np.ascontiguousarray(basis)).hexdigest()))
             try:  # a rail profile held as arrays has no truth value of ==: another system
                 same = system is not None and bool(key == built_for)

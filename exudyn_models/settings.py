@@ -43,6 +43,11 @@ def simulation_settings(n: int, dt: float, record_every: int, *, spectral_radius
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
     ti.newton.modifiedNewtonJacUpdatePerStep = jacobian_per_step
+    # The connectors' Jacobian without the derivative of their direction terms: the suspensions act along
+    # fixed axes of bodies that pitch by milliradians, so the term is second order. Measured (3-bay viaduct,
+    # 25 modes, 5 coaches, multibody train): one Newton iteration per step either way, histories equal to
+    # 1.5e-12 of the peak, the run 320 → 270 µs per step (CPU, load 3.9).
+    ti.newton.numericalDifferentiation.jacobianConnectorDerivative = False
     s.linearSolver.solverType = linear_solver(n_unknowns)
     # The Newton matrix keeps its sparsity pattern from step to step (connector rows keep their
     # zeros as entries): the sparse LU's ordering is computed once. Measured: bit-identical

@@ -9,11 +9,11 @@ reference's peak: the pier-top sway and its acceleration, the column base shears
 and the dynamic contact force within 1 % of its own peak. The braking must matter: it moves the sway and
 the base shears by more than ten times the tolerance.
 
-Exudyn re-seats the wheels at every deck node here. With its default choice of nodes
-(`exudyn_models.reseat.reseat_nodes`) a wheel that crosses an unselected node between two time steps
-rings at the Nyquist rate: 0.9–1.1 % of the dynamic contact force at a constant 43.7 or 47.3 m/s on the
-3-bay viaduct (0.24 % at 50 m/s, whose crossings fall on the step grid), and 1.4–1.9 % for any
-acceleration, whose crossings never do (measured). That is the re-seating's, not the braking's.
+Exudyn runs with its own defaults: when the speed changes it re-seats the wheels at every deck node. With
+the choice of nodes of a constant speed (`exudyn_models.reseat.reseat_nodes`) a wheel that crosses an
+unselected node between two time steps rings at the Nyquist rate: 0.9–1.1 % of the dynamic contact force at
+a constant 43.7 or 47.3 m/s on the 3-bay viaduct (0.24 % at 50 m/s, whose crossings fall on the step grid),
+and 1.4–1.9 % for any acceleration, whose crossings never do (measured); hence every node then.
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ def test_both_back_ends_agree_with_longitudinal_forces(key: str) -> None:
                   longitudinal=force)
     reduced = structure_model(sc.structure, sc.damping).reduced(10)
     ref = run_reference(sc, reduced=reduced)
-    exu = ExudynSystem(sc, reduced=reduced, reseat_every_node=True).run()
+    exu = ExudynSystem(sc, reduced=reduced).run()
     assert exu.force_names == ref.force_names == ("V_left", "V_right")
     for name in ("sway", "mid"):
         for q in ("displacement", "acceleration"):

@@ -160,7 +160,8 @@ def test_sharp_profiles_need_free_wheels() -> None:
     with pytest.raises(ValueError, match=r"has a jump or a sharp corner at x = \[10.0\] m, an infinite impulse for a "
                                          r"wheel held on the rail"):
         scenario(extra=sharp)
-    sc = scenario(extra=sharp + '[contact]\nmodel = "hertz"\ncoefficient = 1e11\n')
+    # free wheels need a step that resolves them on their contact springs (~150 Hz here: dt 1 ms)
+    sc = scenario("[run]\nspeed = 30.0\ndt = 0.001\n", extra=sharp + '[contact]\nmodel = "hertz"\ncoefficient = 1e11\n')
     assert isinstance(sc.irregularity, RailStep)
     v = '[irregularity]\ntype = "dipped_joint"\ndepth = 2e-3\nposition = 15.0\nlength = 1.0\nshape = "v"\n'
     with pytest.raises(ValueError, match="sharp corner"):

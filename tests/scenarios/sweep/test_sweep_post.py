@@ -121,19 +121,16 @@ def test_a_dominant_frequency_of_another_mode_is_flagged_with_its_mode() -> None
 def test_the_example_sweep_flags_its_outlier_frequencies(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     """my_sweep.toml: at 20 m/s (a/h = 0) and 60 m/s (a/h = 0.4) another mode than mode 2 dominates the free
     vibration; the speed summary names exactly the cases whose fft.mode differs, read here from sweep.csv."""
-    import csv
-
     from scenarios.cli.main import main
     from scenarios.data import EXAMPLES_DIR
+    from scenarios.sweep.table import read_rows
 
     out = tmp_path / "o"
     assert main(["sweep", str(EXAMPLES_DIR / "my_sweep.toml"), "--out", str(out), "--workers", "1",
                  "--no-progress"]) == 0
     printed = capsys.readouterr().out
-    with open(out / "sweep.csv", encoding="utf-8") as fh:
-        cases = list(csv.DictReader(fh))
-    with open(out / "speeds.csv", encoding="utf-8") as fh:
-        summary = {r["crack_depth"]: r["fft_outliers"] for r in csv.DictReader(fh)}
+    cases = read_rows(out / "sweep.csv")  # by name: the headers carry their units
+    summary = {r["crack_depth"]: r["fft_outliers"] for r in read_rows(out / "speeds.csv")}
     for depth, text in summary.items():
         group = [c for c in cases if c["crack_depth"] == depth]
         modes = [int(float(c["fft.mode"])) for c in group]
