@@ -1,0 +1,205 @@
+"""The part of a component-mode viaduct a run reaches, with the rest condensed onto its edges.
+
+A passage of a few seconds over a long viaduct loads only the bays its wheels cross in that
+time; the bays beyond are moved only through the interfaces at the ends of that stretch. This
+module keeps the substructures of a `ComponentModes` model whose deck a wheel reaches during the
+run, plus ``lead_bays`` on either side (the *window*), with all their coordinates, and replaces
+each stretch outside the window by a static condensation of that stretch onto the one interface
+node it shares with the window (Guyan 1965): with u_e the edge interface's coordinates and u_o all
+other coordinates of the stretch (its bays' fixed-interface modes, its inner interfaces),
+
+    u_o = T_o u_e,   T_o = −K_oo⁻¹ K_oe,
+    K_c = K_ee + K_eo T_o,   M_c = [I; T_o]ᵀ M [I; T_o],   D_c = [I; T_o]ᵀ D [I; T_o].
+
+The physics: the stretch beyond the window answers the edge's motion with its exact static
+stiffness (a continuous deck on its piers: the vertical and rotational restraint of the deck
+ahead, and the sway stiffness of all its piers, since the axially stiff deck carries them along)
+and with the inertia of that static shape (the deck ahead translating with the sway, the near
+bays following the edge rotation). What is left out is only the stretch's own vibration, its
+fixed-interface modes excited by the edge motion — small when the edge is ``lead_bays`` bays from
+the nearest wheel, because a bay's static influence on its neighbours decays by a factor of five to
+six per bay on a continuous deck on piers (measured on the thesis's viaduct section, 25 m bays). The windowed model is a Galerkin projection of the
+full component-mode model, q = R q_w (identity on the window, T_o on each condensed stretch), so it
+stays symmetric and positive definite, its highest frequency does not exceed the full model's (a
+step valid for one is valid for the other), and its static response to loads inside the window
+is the full model's exactly.
+
+Measured against the full component-mode model (5 coaches at 50 m/s, 2 s, 10 and 40 bays of
+25 m, ``lead_bays`` = 3; `benchmarks/bench_long_viaduct.py`): the peak deck deflection, the
+deflection and 30 Hz low-passed acceleration histories at points on the bays the wheels reach, and
+the contact forces agree within 0.5 % of their peaks. The bays further away do vibrate: waves run
+along the periodic deck, and their own response (≈1 % of the peak deflection, a few % of the
+peak acceleration at 10 bays) is what the condensation leaves out. Output points and member forces
+that read a condensed stretch's own coordinates are therefore refused: put them inside the window.
+
+Its cost does not grow with the viaduct: the window holds the bays the train reaches in the run
+(its length plus the distance it travels, plus 2·``lead_bays``) and each condensed stretch adds
+one interface node, however many bays it holds. A run long enough for the train to cross the
+whole viaduct keeps every bay.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from fe_frame.fem.model import StructureModel
+from fe_frame.reduction.component_modes import Component, ComponentModes
+from fe_frame.scenario import Scenario
+
+
+def _condense(cms: ComponentModes, members: range, keep: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple]:
+    """Static condensation of the components ``members`` onto their coordinates in ``keep``.
+
+    Returns the stretch's edge coordinates e (indices into q), T_o (n_o, n_e) on its other
+    coordinates o, and its condensed (M, K, D) on e.
+    """
+    coords = np.unique(np.concatenate([cms.components[s].coords for s in members]))
+    pos = {int(c): i for i, c in enumerate(coords)}
+    mats = [np.zeros((coords.size, coords.size)) for _ in range(3)]
+    for s in members:
+        c = cms.components[s]
+        loc = np.array([pos[int(k)] for k in c.coords])
+        for A, B in zip(mats, (c.M, c.K, c.D)):
+            A[np.ix_(loc, loc)] += B
+    is_edge = np.isin(coords, keep)
+    e, o = np.flatnonzero(is_edge), np.flatnonzero(~is_edge)
+    M, K, D = mats
+    T_o = -sla.cho_solve(sla.cho_factor(K[np.ix_(o, o)]), K[np.ix_(o, e)])
+    T = np.zeros((coords.size, e.size))
+    T[e] = np.eye(e.size)
+    T[o] = T_o
+    sym = [0.5 * (X + X.T) for X in (T.T @ M @ T, T.T @ K @ T, T.T @ D @ T)]
+    return coords[e], (coords[o], T_o), tuple(sym)
+
+
+def window_modes(cms: ComponentModes, first: int, last: int) -> ComponentModes:
+    """``cms`` with its components ``first`` … ``last`` (0-based, inclusive) kept and the rest condensed.
+
+    Each stretch outside the window becomes one component named "bays<i>-<j> condensed" on the
+    window's edge interface coordinates (module notes). Coordinates of the result: the window's, in
+    their order in ``cms``.
+
+    Raises
+    ------
+    ValueError
+        If ``first`` … ``last`` is not a non-empty range of ``cms``'s components.
+    """
+    S = len(cms.components)
+    if not (0 <= first <= last < S):
+        raise ValueError(f"window bays first = {first!r}, last = {last!r} must satisfy 0 <= first <= last < {S}")
+    keep = np.unique(np.concatenate([cms.components[s].coords for s in range(first, last + 1)]))
+    n_full, n_w = cms.reduced.n, keep.size
+    new_index = np.full(n_full, -1, dtype=int)
+    new_index[keep] = np.arange(n_w)
+    R = np.zeros((n_full, n_w))
+    R[keep, np.arange(n_w)] = 1.0
+    components: list[Component] = []
+    component_of = np.empty(S, dtype=int)
+
+    def add_condensed(members: range) -> None:
+        edge, (inner, T_o), (M, K, D) = _condense(cms, members, keep)
+        R[np.ix_(inner, new_index[edge])] = T_o
+        component_of[list(members)] = len(components)
+        lo, hi = members.start + 1, members.stop
+        groups = tuple(new_index[g] for g in cms.coordinate_groups if np.isin(g, edge).all())
+        components.append(Component(f"bays{lo}-{hi} condensed", np.concatenate(
+            [cms.components[s].elements for s in members]), new_index[edge], groups, M, K, D, np.zeros(0)))
+
+    if first > 0:
+        add_condensed(range(0, first))
+    for s in range(first, last + 1):
+        c = cms.components[s]
+        component_of[s] = len(components)
+        components.append(Component(c.name, c.elements, new_index[c.coords], tuple(new_index[g] for g in c.groups),
+                                    c.M, c.K, c.D, c.fixed_interface_hz))
+    if last < S - 1:
+        add_condensed(range(last + 1, S))
+    full = cms.reduced
+    M, K, D = (0.5 * (X + X.T) for X in (R.T @ full.M @ R, R.T @ full.K @ R, R.T @ full.D @ R))
+    omega = np.sqrt(np.maximum(sla.eigh(K, M, eigvals_only=True), 0.0))
+    reduced = type(full)(M=M, K=K, D=D, basis=full.basis @ R, dofs=full.dofs, deck=full.deck, kind=full.kind,
+                         omega=omega, mode_numbers=full.mode_numbers, dynamic_hz=full.dynamic_hz)
+    groups = tuple(new_index[g] for g in cms.coordinate_groups if np.isin(g, keep).all())
+    interfaces = [n for n, g in zip(cms.interface_nodes, cms.coordinate_groups[-cms.interface_nodes.size:])
+                  if np.isin(g, keep).all()] if cms.interface_nodes.size else []
+    return ComponentModes(reduced, tuple(components), np.asarray(interfaces, dtype=int), groups,
+                          component_of[cms.deck_component])
+
+
+def reached_components(cms: ComponentModes, scenario: Scenario) -> tuple[int, int]:
+    """The first and last component (0-based) whose deck any wheel of ``scenario`` reaches during its run.
+
+    The train's front never moves back, so the wheels cover [x_lead(0) − s_max, x_lead(T) − s_min]
+    over the run 0 ≤ t ≤ T (`Scenario.duration`), clipped to the deck.
+
+    Raises
+    ------
+    ValueError
+        If ``cms``'s deck is not the scenario's, or no wheel reaches the deck during the run.
+    """
+    deck = cms.reduced.deck
+    L = deck.length
+    if not np.isclose(L, scenario.deck_length(), rtol=1e-9):
+        raise ValueError(f"scenario {scenario.name!r}: its deck is {scenario.deck_length():.6g} m long, the "
+                         f"component-mode model's {L:.6g} m")
+    motion, s = scenario.motion, scenario.wheel_s
+    x_lo = float(motion.position(0.0)) - float(s.max())
+    x_hi = float(motion.position(scenario.duration(L))) - float(s.min())
+    if x_hi < 0.0 or x_lo > L:
+        raise ValueError(f"scenario {scenario.name!r}: no wheel reaches the deck during the run (wheels over "
+                         f"[{x_lo:.6g}, {x_hi:.6g}] m, deck [0, {L:.6g}] m); nothing to window")
+    x0, x1 = deck.x_start[:-1], deck.x_start[1:]
+    touched = np.flatnonzero((x1 >= max(x_lo, 0.0)) & (x0 <= min(x_hi, L)))
+    comps = cms.deck_component[touched]
+    return int(comps.min()), int(comps.max())
+
+
+def run_window(model: StructureModel, cms: ComponentModes, scenario: Scenario, *, lead_bays: int) -> ComponentModes:
+    """The window of ``scenario``'s run on ``cms``: the bays its wheels reach, ``lead_bays`` more each side.
+
+    Parameters
+    ----------
+    model : StructureModel
+        The structure ``cms`` reduces (its output and member-force operators).
+    cms : ComponentModes
+        The full component-mode model of the scenario's structure.
+    scenario : Scenario
+        Its train, motion and duration set the bays reached.
+    lead_bays : int
+        Substructures kept beyond the last (and before the first) one a wheel reaches, ≥ 1.
+
+    Returns
+    -------
+    ComponentModes
+        To run as ``substructures=`` of `exudyn_models.backend.ExudynSystem` (or its ``reduced`` on
+        the reference back end); ``cms`` itself when the window holds every bay.
+
+    Raises
+    ------
+    ValueError
+        For ``lead_bays`` not an integer ≥ 1, an output point or member force of the scenario that reads
+        a condensed stretch (naming it and the window), or as `reached_components`.
+    """
+    if isinstance(lead_bays, bool) or not isinstance(lead_bays, (int, np.integer)) or lead_bays < 1:
+        raise ValueError(f"lead_bays must be an integer >= 1, got {lead_bays!r}")
+    lo, hi = reached_components(cms, scenario)
+    first, last = max(0, lo - int(lead_bays)), min(len(cms.components) - 1, hi + int(lead_bays))
+    if first == 0 and last == len(cms.components) - 1:
+        return cms
+    window = window_modes(cms, first, last)
+    kept = np.unique(np.concatenate([cms.components[s].coords for s in range(first, last + 1)]))
+    condensed = np.setdiff1d(np.arange(cms.reduced.n), kept)
+    for what, items, rows in (("output point", scenario.outputs, model.output_matrix(scenario.outputs)),
+                              ("member force", scenario.member_forces, model.force_matrix(scenario.member_forces))):
+        rows = np.asarray(rows @ cms.reduced.basis)
+        if not rows.size:
+            continue
+        reads = np.abs(rows[:, condensed]).max(axis=1, initial=0.0) > 1e-12 * np.abs(rows).max(axis=1)
+        for item, bad in zip(items, reads):
+            if bad:
+                raise ValueError(
+                    f"scenario {scenario.name!r}: {what} {item.name!r} lies outside the window of bays {first + 1}-"
+                    f"{last + 1} (the bays its wheels reach, lead_bays = {lead_bays} more each side), where the "
+                    "condensed viaduct has no dynamics of its own; move it inside or run the full model")
+    return window
