@@ -18,11 +18,11 @@ and with the inertia of that static shape (the deck ahead translating with the s
 bays following the edge rotation). What is left out is only the stretch's own vibration, its
 fixed-interface modes excited by the edge motion — small when the edge is ``lead_bays`` bays from
 the nearest wheel, because a bay's static influence on its neighbours decays by a factor of five to
-six per bay on a continuous deck on piers (measured on the thesis's viaduct section, 25 m bays). The windowed model is a Galerkin projection of the
-full component-mode model, q = R q_w (identity on the window, T_o on each condensed stretch), so it
-stays symmetric and positive definite, its highest frequency does not exceed the full model's (a
-step valid for one is valid for the other), and its static response to loads inside the window
-is the full model's exactly.
+six per bay on a continuous deck on piers (measured on the thesis's viaduct section, 25 m bays).
+The windowed model is a Galerkin projection of the full component-mode model, q = R q_w (identity on
+the window, T_o on each condensed stretch), so it stays symmetric and positive definite, its highest
+frequency does not exceed the full model's (a step valid for one is valid for the other), and its
+static response to loads inside the window is the full model's exactly.
 
 Measured against the full component-mode model (5 coaches at 50 m/s, 2 s, 10 and 40 bays of
 25 m, ``lead_bays`` = 3; `benchmarks/bench_long_viaduct.py`): the peak deck deflection, the
