@@ -11,15 +11,22 @@ second of `ExudynSystem.run` (the system built beforehand), µs per step, and Ex
 (their shares of its total): where the time goes as the viaduct grows. The ratio 40 / 10 bays is the
 figure of merit (the target: below 2).
 
+``--window N`` runs each length a second time on the window of the run
+(`fe_frame.reduction.viaduct_window.run_window`, ``lead_bays`` = N: the bays the wheels reach plus N each
+side, the rest condensed onto the window's edges) and prints its cost, its 40 / 10 ratio and its errors
+against the full run, each over its quantity's peak: the peak deflection, the deflection and 30 Hz low-passed
+acceleration histories at the points of the bays the wheels reach, the contact forces.
+
 CPU time (`time.process_time`), BLAS on one thread, the best of ``--repeat`` runs; the load average
 is printed (the machine is shared).
 
-    PYTHONPATH=. python benchmarks/bench_long_viaduct.py [--bays 1,2,5,10,20,40] [--repeat 1]
+    PYTHONPATH=. python benchmarks/bench_long_viaduct.py [--bays 1,2,5,10,20,40] [--repeat 1] [--window 4]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import time
@@ -32,7 +39,9 @@ from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.structure_library import VIADUCT_SECTION
+from fe_frame.post.filters import lowpass
 from fe_frame.reduction.component_modes import component_modes
+from fe_frame.reduction.viaduct_window import reached_components, run_window
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import PlaneFrame
 from fe_frame.vehicles.library import vehicle_by_name
@@ -40,10 +49,32 @@ from fe_frame.vehicles.train import Train
 
 DAMPING = Rayleigh(0.02)
 #: Exudyn timers shown, in this order (the rest are folded into "other").
+#: EN 1990 low-pass of deck accelerations [Hz]: max(30 Hz, 1.5 f1, f3) is 30 Hz on these viaducts.
+F_EN_HZ = 30.0
 TIMERS = ("factorization", "totalJacobian", "reactionForces", "AERHS", "ODE2RHS", "python", "writeSolution")
 
 
-def run(bays: int, repeat: int) -> tuple[float, dict]:
+def _timed(system: ExudynSystem, repeat: int):  # noqa: ANN202
+    best, res = math.inf, None
+    for _ in range(repeat):
+        t = time.process_time()
+        res = system.run(timers=True)
+        best = min(best, time.process_time() - t)
+    return best, res
+
+
+def _errors(win, full, reached: np.ndarray, dt: float) -> str:  # noqa: ANN001
+    """The windowed run's errors against the full one, over each quantity's peak."""
+    w_full, w_win = full.displacement[reached], win.displacement[reached]
+    a_full, a_win = (lowpass(r.acceleration[reached], dt, F_EN_HZ) for r in (full, win))
+    peak = np.abs(full.displacement).max()
+    return (f"peak w {abs(np.abs(win.displacement).max() - peak) / peak:.1e}, "
+            f"w {np.abs(w_win - w_full).max() / np.abs(w_full).max():.1e}, "
+            f"a{F_EN_HZ:g}Hz {np.abs(a_win - a_full).max() / np.abs(a_full).max():.1e}, "
+            f"contact {np.abs(win.contact_force - full.contact_force).max() / np.abs(full.contact_force).max():.1e}")
+
+
+def run(bays: int, repeat: int, window: int | None = None) -> tuple[float, dict]:
     structure = PlaneFrame.regular(bays=bays, storeys=1, bay_length=25.0, storey_height=25.0,
                                    section=VIADUCT_SECTION, element_size=1.0)
     model = StructureModel.build(structure, DAMPING, n_modes=2)
@@ -55,14 +86,17 @@ def run(bays: int, repeat: int) -> tuple[float, dict]:
     sc = Scenario(structure, Train.of(vehicle_by_name("lou2005_coach"), 5), speed=50.0, dt=dt, damping=DAMPING,
                   outputs=points, t_end=2.0, name=f"{bays} bays")
     system = ExudynSystem(sc, model=model, substructures=cms)
-    best, res = math.inf, None
-    for _ in range(repeat):
-        t = time.process_time()
-        res = system.run(timers=True)
-        best = min(best, time.process_time() - t)
+    best, res = _timed(system, repeat)
     timers = res.metadata.extras.exudyn_timers_s
     info = {"dofs": model.system.dofs.n_free, "r": cms.reduced.n, "bodies": system.structure.n_bodies, "dt": dt,
             "steps": res.metadata.n_steps, "timers": timers}
+    if window is not None:
+        lo, hi = reached_components(cms, sc)
+        reached = np.arange(lo, hi + 1)  # the points of the bays the wheels reach; the others are refused
+        sc_w = dataclasses.replace(sc, outputs=tuple(points[i] for i in reached))
+        win_system = ExudynSystem(sc_w, model=model, substructures=run_window(model, cms, sc_w, lead_bays=window))
+        t_w, res_w = _timed(win_system, repeat)
+        info["window"] = (t_w, win_system.reduced.n, win_system.structure.n_bodies, _errors(res_w, res, reached, dt))
     return best, info
 
 
@@ -70,22 +104,30 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bays", default="1,2,5,10,20,40")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--window", type=int, default=None, help="also run the window of each run, lead_bays = N")
     args = ap.parse_args()
     threadpool_limits(1)
     print(f"load average {os.getloadavg()[0]:.2f}")
     print(f"{'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'dt':>7} {'s/sim s':>8} {'µs/step':>8}   Exudyn timers "
           f"(share of their total): " + ", ".join(TIMERS))
-    cost = {}
+    cost, cost_w = {}, {}
     for bays in (int(b) for b in args.bays.split(",")):
-        t, info = run(bays, args.repeat)
+        t, info = run(bays, args.repeat, args.window)
         cost[bays] = t / 2.0
         tm = info["timers"]
         total = max(tm.get("total", 0.0), 1e-12)
         shares = " ".join(f"{tm.get(k, 0.0) / total:5.0%}" for k in TIMERS)
         print(f"{bays:>4} {info['dofs']:>6} {info['r']:>5} {info['bodies']:>6} {info['dt']:7.4f} {t / 2.0:8.3f} "
               f"{t / info['steps'] * 1e6:8.0f}   {shares}")
+        if "window" in info:
+            t_w, r_w, bodies_w, errors = info["window"]
+            cost_w[bays] = t_w / 2.0
+            print(f"{'':>4} {'window':>6} {r_w:>5} {bodies_w:>6} {'':>7} {t_w / 2.0:8.3f} "
+                  f"{t_w / info['steps'] * 1e6:8.0f}   against the full run: {errors}")
     if 10 in cost and 40 in cost:
         print(f"cost per simulated second, 40 / 10 bays: {cost[40] / cost[10]:.2f}")
+        if cost_w:
+            print(f"with the window (lead_bays = {args.window}): {cost_w[40] / cost_w[10]:.2f}")
 
 
 if __name__ == "__main__":

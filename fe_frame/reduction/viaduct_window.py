@@ -24,12 +24,13 @@ the window, T_o on each condensed stretch), so it stays symmetric and positive d
 frequency does not exceed the full model's (a step valid for one is valid for the other), and its
 static response to loads inside the window is the full model's exactly.
 
-Measured against the full component-mode model (5 coaches at 50 m/s, 2 s, 10 and 40 bays of
-25 m, ``lead_bays`` = 3; `benchmarks/bench_long_viaduct.py`): the peak deck deflection, the
-deflection and 30 Hz low-passed acceleration histories at points on the bays the wheels reach, and
-the contact forces agree within 0.5 % of their peaks. The bays further away do vibrate: waves run
-along the periodic deck, and their own response (≈1 % of the peak deflection, a few % of the
-peak acceleration at 10 bays) is what the condensation leaves out. Output points and member forces
+Measured against the full component-mode model (5 coaches at 50 m/s, 2 s, 10, 20 and 40 bays of
+25 m, ``lead_bays`` = 4; `benchmarks/bench_long_viaduct.py`): the peak deck deflection within
+0.02 %, the deflection and 30 Hz low-passed acceleration histories at the points of the bays the
+wheels reach within 0.07 % and 0.3 % of their peaks, the contact forces within 0.007 %; with
+``lead_bays`` = 3 the accelerations reach up to 0.64 %. The bays further away do vibrate: waves run
+along the periodic deck, and their own response (≈1 % of the peak deflection, a few % of the peak
+acceleration at 10 bays) is what the condensation leaves out. Output points and member forces
 that read a condensed stretch's own coordinates are therefore refused: put them inside the window.
 
 Its cost does not grow with the viaduct: the window holds the bays the train reaches in the run
