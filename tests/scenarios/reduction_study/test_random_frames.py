@@ -7,9 +7,9 @@ difference is the reduction's. The estimate is an upper bound by design (the dec
 full modal set against the basis, `fe_frame.reduction.truncation`). For the automatic rule and the
 static-correction method it must hold for every quantity of every case that ran, within the noise floor
 the statistics allow (both below `NOISE` of the tolerance, where the integrators' own differences live);
-for CMS it held in 95 of 96 quantities of the 24-frame study (README), missing once where its estimate was
-already above the tolerance, so here only its claims are held to: a selection of any method that says it
-is within its tolerance must be.
+for CMS it held in 95 of 96 quantities of the 24-frame study (README; the miss 0.495 % against 0.37 %,
+inside the tolerance), so here only its claims are held to: a selection of any method that says it is
+within its tolerance must be.
 """
 
 from __future__ import annotations
