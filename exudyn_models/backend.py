@@ -40,6 +40,7 @@ from exudyn_models.one_matrix_train import add_one_matrix_train
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
+from exudyn_models.train_longitudinal import TrainLongitudinal
 from fe_frame.backend import finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
@@ -50,6 +51,7 @@ from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import TRAIN_MODELS, Scenario, check_element_crossing, check_time_step
 from fe_frame.time_grid import step_count, step_times
+from fe_frame.vehicles.longitudinal import TrainDynamics
 
 
 def _sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int:
@@ -186,7 +188,10 @@ class ExudynSystem:
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows
         self.contact: ContactComponent = component.build(setup, self.train)
-        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, horizontal=scenario.longitudinal is not None)
+        lf, where = scenario.longitudinal, f"scenario {scenario.name!r}"  # the train's dynamics, or a prescribed force
+        dynamics = TrainLongitudinal(mbs, st, rows, element_body, self.train, scenario.train, lf, where) if isinstance(
+            lf, TrainDynamics) else None
+        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, dynamics is None and lf is not None, dynamics)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
         self._q_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
@@ -270,7 +275,8 @@ class ExudynSystem:
         n = step_count(sc.duration(L), sc.dt)
         mbs = self.mbs
         self._dt, self._n, self.error = sc.dt, n, None
-        self.loads.configure(sc.motion, sc.dt, n, sc.longitudinal_loads(self.model.deck))
+        prescribed = sc.longitudinal_loads(self.model.deck) if self.loads.horizontal else None
+        self.loads.configure(sc.motion, sc.dt, n, prescribed)
         self.contact.configure(sc.motion, sc.dt, n)
         if not self._assembled:
             mbs.Assemble()

@@ -5,8 +5,10 @@ A moving force P at x(t) on the deck loads the reduced structure with −P·G(x)
 deck rows, downward P): the moving axle loads of `fe_frame.vehicles.wheel_kinematics`
 (`step_loads`) on the rows of each body. A horizontal force F_x at x loads it with F_x·H(x)ᵀ,
 H the deck's horizontal rows (axial, and the slope for a force at rail level), the forces being
-the scenario's prescribed history (`fe_frame.vehicles.longitudinal`). The loads of every step are computed in blocks
-before the solver reaches them and copied into the bodies' ``forceVector`` in the PreStep;
+the scenario's prescribed history (`fe_frame.vehicles.longitudinal`), or the wheels' longitudinal forces a
+train's own dynamics gives (`exudyn_models.train_longitudinal`, from the state the PreStep sees). The
+prescribed loads of every step are computed in blocks before the solver reaches them and copied into the
+bodies' ``forceVector`` in the PreStep;
 a body is written only while a force is on it or has just left it. Static wheel loads of vehicles
 with bodies are not here: their wheel coordinates carry them to the deck through the contact
 (`exudyn_models.train_body`).
@@ -16,10 +18,12 @@ from __future__ import annotations
 
 import exudyn as exu
 import numpy as np
+import scipy.sparse as sp
 
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies
 from exudyn_models.train_body import TrainBody
+from exudyn_models.train_longitudinal import TrainLongitudinal
 from fe_frame.vehicles.longitudinal import LongitudinalLoads
 from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length, step_loads
@@ -37,17 +41,21 @@ class MovingLoads:
     element_body : ndarray of int, shape (n_deck_elements,)
     train : TrainBody
     horizontal : bool
-        Whether runs carry horizontal deck forces (`configure` gets them).
+        Whether runs carry prescribed horizontal deck forces (`configure` gets them).
+    dynamics : TrainLongitudinal, optional
+        The train's longitudinal dynamics, whose wheel forces load the deck (and whose bodies' loads are set)
+        each step.
     """
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
-                 train: TrainBody, horizontal: bool = False) -> None:
+                 train: TrainBody, horizontal: bool = False, dynamics: TrainLongitudinal | None = None) -> None:
         self.mbs, self.structure, self.rows = mbs, structure, rows
         self.element_body = np.asarray(element_body, dtype=int)
         self.axles = np.flatnonzero(~train.contact)
         self.loads = train.static_loads[self.axles]
         self.s = train.wheel_s[self.axles]
         self.horizontal = bool(horizontal)
+        self.dynamics = dynamics
         self.longitudinal: LongitudinalLoads | None = None
         self.kinematics: WheelKinematics | None = None
         self.dt, self.n_steps = 1.0, 0
@@ -55,7 +63,7 @@ class MovingLoads:
     @property
     def active(self) -> bool:
         """Whether there is work per step: moving-force axles or horizontal forces."""
-        return bool(self.axles.size) or self.horizontal
+        return bool(self.axles.size) or self.horizontal or self.dynamics is not None
 
     def configure(self, motion: TrainMotion, dt: float, n_steps: int,
                   longitudinal: LongitudinalLoads | None = None) -> None:
@@ -66,6 +74,8 @@ class MovingLoads:
         if (longitudinal is not None) != self.horizontal:
             raise ValueError("MovingLoads: a run's horizontal forces must match the system built for them")
         self.longitudinal = longitudinal
+        if self.dynamics is not None:
+            self.dynamics.configure(motion, dt, n_steps)
         if not self.active:
             return
         self._block_size = block_length(self.n_steps + 1, self.structure.n_bodies * self.rows.n_loc)
@@ -82,8 +92,10 @@ class MovingLoads:
         n_loc, n_bodies = self.rows.n_loc, self.structure.n_bodies
         body = self.element_body[wheels.points.element]
         columns = body[:, None] * n_loc + np.arange(n_loc)
-        f = step_loads(wheels.step, -self.loads[wheels.wheel], columns, self.rows.values(wheels.points), k.size,
-                       n_bodies * n_loc)
+        f = sp.csr_matrix((k.size, n_bodies * n_loc))
+        if self.axles.size:
+            f = step_loads(wheels.step, -self.loads[wheels.wheel], columns, self.rows.values(wheels.points), k.size,
+                           n_bodies * n_loc)
         if self.longitudinal is not None:
             step, points, fx = self.longitudinal.forces(k * self.dt)
             columns = self.element_body[points.element][:, None] * n_loc + np.arange(n_loc)
@@ -98,8 +110,12 @@ class MovingLoads:
         block, j = divmod(k, self._block_size)
         if block != self._block:
             self._fill(block)
+        f = self._f[j]
+        if self.dynamics is not None:
+            self.dynamics.apply(mbs, k)
+            f = f + self.dynamics.deck_forces(k)
         for b, (obj, coords) in enumerate(zip(self.structure.objects, self.structure.body_coords)):
-            fb = self._f[j, b, : coords.size]
+            fb = f[b, : coords.size]
             loaded = bool(np.any(fb))
             if loaded or self._loaded[b]:
                 self.mbs.SetObjectParameter(obj, "forceVector", fb)

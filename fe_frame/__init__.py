@@ -60,7 +60,7 @@ from fe_frame.track.points_profile import PointsProfile
 from fe_frame.track.profiles import DippedJoint, Ramp, Step, random_profile
 from fe_frame.track.spectra import spectrum_by_name
 from fe_frame.vehicles.library import VEHICLE_NAMES, train_by_names, vehicle_by_name
-from fe_frame.vehicles.longitudinal import AxleBraking, EN1991Longitudinal, TrainInertia
+from fe_frame.vehicles.longitudinal import AxleBraking, EN1991Longitudinal, TrainDynamics, TrainInertia
 from fe_frame.vehicles.models import BogieCoach, MovingForce, SprungMass, TwoAxleCar
 from fe_frame.vehicles.motion import ConstantAcceleration, ConstantSpeed, SpeedProfile
 from fe_frame.vehicles.real_trains import real_trains
@@ -77,8 +77,8 @@ __all__ = [
     "ConstantSpeed", "Crack", "DippedJoint", "EN1991Longitudinal", "MemberForce", "Modal", "ModeSelection", "Modes",
     "MovingForce", "OutputPoint", "PlaneFrame", "PointsProfile", "Ramp", "Rayleigh", "ReducedModel", "Reduction",
     "Result", "RunMetadata", "Scenario", "Section", "SimplySupportedBeam", "SimulationError", "Sinusoid",
-    "SpeedProfile", "SprungMass", "Step", "Structure", "StructureModel", "Train", "TrainInertia", "TwoAxleCar",
-    "UnsupportedScenarioError",
+    "SpeedProfile", "SprungMass", "Step", "Structure", "StructureModel", "Train", "TrainDynamics", "TrainInertia",
+    "TwoAxleCar", "UnsupportedScenarioError",
     "acceleration_cutoff_hz", "cancellation_speeds", "comfort_level", "crack_at_point", "craig_bampton",
     "critical_speeds", "dynamic_magnification_factor", "free_vibration_spectrum", "hslm_trains", "impact_factor",
     "load_train", "lowpass", "max_static_response", "mesh_structure", "modal_reduction", "participation",

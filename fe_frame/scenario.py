@@ -100,7 +100,7 @@ class Scenario:
     speed_profile : tuple of (t [s], v [m/s]) or None
         A piecewise-linear speed history instead (`fe_frame.vehicles.motion.SpeedProfile`);
         ``speed`` must then be its speed at t = 0.
-    longitudinal : AxleBraking, TrainInertia, EN1991Longitudinal or None
+    longitudinal : AxleBraking, TrainInertia, EN1991Longitudinal, TrainDynamics or None
         Braking or traction forces of the train on the deck (`fe_frame.vehicles.longitudinal`).
     member_forces : tuple of MemberForce
         Member end forces recorded (column base shears, `fe_frame.fem.member_forces`).
@@ -173,7 +173,8 @@ class Scenario:
         if len(set(names)) != len(names):
             raise ValueError(f"Scenario.outputs names must be unique, got {names}")
         if self.longitudinal is not None:
-            check_longitudinal(self.longitudinal, self.wheel_s.size, self.train.length, "Scenario.longitudinal")
+            check_longitudinal(self.longitudinal, self.wheel_s.size, self.train.length, "Scenario.longitudinal",
+                               self.train.vehicles)
         deck_len = self.deck_length()
         for p in self.outputs:
             if p.deck_x is not None and p.deck_x > deck_len * (1 + 1e-12):

@@ -19,6 +19,7 @@ from fe_frame.scenario import Scenario, check_element_crossing, check_time_step
 from fe_frame.solver.coupled import CoupledSystem
 from fe_frame.solver.integrators import INTEGRATORS
 from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
+from fe_frame.vehicles.longitudinal import refuse_train_dynamics
 from fe_frame.vehicles.plugin import refuse_plugins
 from fe_frame.vehicles.train import train_matrices
 
@@ -88,6 +89,7 @@ def run_reference(
     """
     t_wall = time.perf_counter()
     refuse_plugins(train_matrices(scenario.train), f"Scenario {scenario.name!r}")
+    refuse_train_dynamics(scenario.longitudinal, f"Scenario {scenario.name!r}")
     if scenario.contact.model != "constraint":
         # The reference is the linear check where wheels stay on: a free wheel on a contact
         # spring (and a unilateral one above all) is the Exudyn back end's.

@@ -17,19 +17,21 @@ the deck they are an axial force and a moment −F_x·height (`fe_frame.fem.deck
 turns them into consistent nodal loads). Every back end takes the forces from `LongitudinalLoads`
 and applies them to its own structure model, like the wheels' positions.
 
-The forces are prescribed: the car bodies' longitudinal dynamics (their inertia passed through
-couplers and suspensions to the wheels) would make them an outcome of the vehicles' equations
-instead; `LongitudinalLoads` is then replaced by the wheels' computed longitudinal contact forces,
-each back end applying them through the same deck rows.
+These three are prescribed histories. A fourth, `TrainDynamics`, makes the forces an outcome of the
+vehicles' own longitudinal equations (the car bodies' and bogies' inertia passed through traction rods,
+primary guidance and couplers to the wheels): only a back end that builds the vehicles' bodies solves
+them (`exudyn_models.train_longitudinal`); `LongitudinalLoads` refuses it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 
+from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.deck import DeckPath, DeckPoints
 from fe_frame.ranges import number, physical
 from fe_frame.vehicles.models import GRAVITY
@@ -120,17 +122,96 @@ class EN1991Longitudinal:
         return EN1991_LONGITUDINAL[self.action]
 
 
-LongitudinalForce = AxleBraking | TrainInertia | EN1991Longitudinal
-LONGITUDINAL_TYPES = {"adhesion": AxleBraking, "inertia": TrainInertia, "en1991": EN1991Longitudinal}
+@dataclass(frozen=True)
+class TrainDynamics:
+    """The train's longitudinal dynamics: its bodies' inertia reaches the rail through the vehicles' links.
+
+    In the train's frame, which moves with the prescribed motion x(t) and so accelerates with a(t),
+    every car body and bogie carries the d'Alembert force −m·a(t) on its longitudinal coordinate; a
+    car body is tied to each of its bogies by a traction rod (``k_secondary``, ``c_secondary``),
+    a bogie — or a vehicle body without bogies (sprung mass, two-axle car) — to the track by the
+    primary longitudinal guidance of each of its axles (``k_primary``, ``c_primary``, per axle),
+    adjacent car bodies by a coupler (``k_coupler``, ``c_coupler``). The force in a body's primary
+    link is the longitudinal wheel–rail force of its axles, shared equally between them; a wheelset
+    has no longitudinal coordinate and puts its own −m_w·a(t) on the rail directly. In a steady
+    braking the deck receives Σm·|a| of the whole train, as with `TrainInertia`; after a change
+    of a(t) the links' oscillation adds to it. The brakes are applied at t = 0: the links are
+    unloaded then.
+
+    Defaults are typical orders of magnitude for a passenger coach, not measured values: primary
+    longitudinal guidance 1e7–5e7 N/m per wheelset (axle-box guidance bushes or links), a traction rod
+    5e6–1e7 N/m per bogie, a draw gear or coupler 1e6–1e8 N/m; dampings giving modal damping ratios of a
+    few per cent (rubber bushes, draft gear friction). For the Lou et al. (2005) coach (`lou2005_coach`)
+    they give a car-body mode of 2.32 Hz (ζ = 6.5 %) on the traction rods and bogie modes of 19.4 Hz
+    (ζ = 12 %) on the primary guidance.
+
+    Parameters
+    ----------
+    k_primary, c_primary : float
+        Primary longitudinal stiffness [N/m] (> 0) and damping [N·s/m] (≥ 0) per axle, bogie (or body
+        without bogies) to track.
+    k_secondary, c_secondary : float
+        Longitudinal stiffness [N/m] (> 0) and damping [N·s/m] (≥ 0) per car body–bogie link.
+    k_coupler, c_coupler : float
+        Coupler stiffness [N/m] and damping [N·s/m] (≥ 0; 0: the cars do not act on each other).
+    height : float
+        Rail level above the deck's neutral axis [m] (0: the forces act at the axis).
+    """
+
+    k_primary: float = 2.0e7
+    c_primary: float = 2.0e4
+    k_secondary: float = 5.0e6
+    c_secondary: float = 5.0e4
+    k_coupler: float = 1.0e7
+    c_coupler: float = 5.0e4
+    height: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("k_primary", "k_secondary"):
+            physical(f"TrainDynamics.{name}", getattr(self, name), "stiffness", lo_open=True)
+        physical("TrainDynamics.k_coupler", self.k_coupler, "stiffness")
+        for name in ("c_primary", "c_secondary", "c_coupler"):
+            physical(f"TrainDynamics.{name}", getattr(self, name), "damper")
+        _height("TrainDynamics", self.height)
 
 
-def check_longitudinal(force: object, n_axles: int, train_length: float, field: str) -> None:
-    """Refuse a longitudinal force model that does not fit the train, naming ``field`` and the value."""
-    if not isinstance(force, AxleBraking | TrainInertia | EN1991Longitudinal):
-        raise ValueError(f"{field} must be AxleBraking, TrainInertia, EN1991Longitudinal or None, got {force!r}")
+LongitudinalForce = AxleBraking | TrainInertia | EN1991Longitudinal | TrainDynamics
+LONGITUDINAL_TYPES = {"adhesion": AxleBraking, "inertia": TrainInertia, "en1991": EN1991Longitudinal,
+                      "dynamics": TrainDynamics}
+
+
+def refuse_train_dynamics(force: object, where: str) -> None:
+    """Refuse `TrainDynamics` on a back end without the vehicles' longitudinal coordinates, naming ``where``.
+
+    Raises
+    ------
+    UnsupportedScenarioError
+        If ``force`` is a `TrainDynamics`.
+    """
+    if isinstance(force, TrainDynamics):
+        raise UnsupportedScenarioError(
+            f"{where}: longitudinal = {force!r} makes the braking forces an outcome of the car bodies' and bogies' "
+            "longitudinal equations, which only the exudyn back end builds (vsi run --backend exudyn); here give a "
+            "prescribed force history (TrainInertia, AxleBraking, EN1991Longitudinal)")
+
+
+def check_longitudinal(force: object, n_axles: int, train_length: float, field: str,
+                       vehicles: Sequence[object] = ()) -> None:
+    """Refuse a longitudinal force model that does not fit the train (``vehicles``: its vehicles, front to
+    rear), naming ``field`` and the value."""
+    if not isinstance(force, AxleBraking | TrainInertia | EN1991Longitudinal | TrainDynamics):
+        raise ValueError(f"{field} must be AxleBraking, TrainInertia, EN1991Longitudinal, TrainDynamics or None, "
+                         f"got {force!r}")
     if isinstance(force, AxleBraking) and force.axles is not None and max(force.axles) >= n_axles:
         raise ValueError(f"{field}.axles = {list(force.axles)} names axle {max(force.axles)}, but the train has "
                          f"{n_axles} axles (0 … {n_axles - 1})")
+    if isinstance(force, TrainDynamics):
+        for i, v in enumerate(vehicles):
+            layout = getattr(v, "layout", None)
+            if layout is not None and layout().axle_loads:
+                raise ValueError(f"{field} = {force!r}: vehicle {i + 1} of the train ({v!r}) is a moving force, "
+                                 "without bodies to carry the train's inertia; give TrainInertia (the rigid "
+                                 "train's inertia at its axles) for a train of moving forces")
     if isinstance(force, EN1991Longitudinal) and not train_length > 0:
         raise ValueError(f"{field}: the EN 1991-2 load is spread over the train's length, which is "
                          f"{train_length!r} m")
@@ -154,6 +235,7 @@ class LongitudinalLoads:
 
     def __init__(self, force: LongitudinalForce, deck: DeckPath, motion: TrainMotion, wheel_s: np.ndarray,
                  axle_loads: np.ndarray, train_length: float) -> None:
+        refuse_train_dynamics(force, "LongitudinalLoads")
         self.force, self.deck, self.motion = force, deck, motion
         self.height = float(force.height)
         self.wheels = WheelKinematics(deck, motion, wheel_s)

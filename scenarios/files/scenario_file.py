@@ -42,7 +42,9 @@
     wavelength = 5.0            # [m]
 
     [braking]                   # optional: longitudinal forces of the train on the deck
-    type = "inertia"            # −(W/g)·a(t) per axle; or "adhesion" (mu, action, axles) or "en1991" (action)
+    type = "inertia"            # −(W/g)·a(t) per axle; or "adhesion" (mu, action, axles) or "en1991" (action),
+                                #   or "dynamics": the car bodies' own inertia through their links (exudyn only;
+                                #   k_/c_primary per axle, k_/c_secondary per bogie, k_/c_coupler [N/m, N·s/m])
     height = 1.5                # rail level above the deck's neutral axis [m] (default 0: at the axis)
 
     [contact]                   # optional; default model = "constraint" (wheels held on the rail)
@@ -115,7 +117,10 @@ _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integra
         "record_every", "train_model", "acceleration", "speed_profile", "speed_profile_kmh"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
 _FORCE = {"name", "member", "force", "end"}
-_BRAKING = {"inertia": {"height"}, "adhesion": {"mu", "action", "axles", "height"}, "en1991": {"action", "height"}}
+#: The links of the train's own longitudinal dynamics ([braking] type = "dynamics"), as `TrainDynamics` names them.
+_LINKS = ("k_primary", "c_primary", "k_secondary", "c_secondary", "k_coupler", "c_coupler")
+_BRAKING = {"inertia": {"height"}, "adhesion": {"mu", "action", "axles", "height"}, "en1991": {"action", "height"},
+            "dynamics": {"height", *_LINKS}}
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -238,6 +243,9 @@ def _braking(b: Any) -> LongitudinalForce | None:
         if action not in ACTIONS:
             raise ValueError(f"braking.action must be 'braking' or 'traction', got {action!r}")
         kw["action"] = action
+    for key in _LINKS:
+        if key in b:  # the range is TrainDynamics's, checked at construction
+            kw[key] = real(f"braking.{key}", b[key], unit="N/m" if key.startswith("k") else "N·s/m")
     if kind == "adhesion":
         if "mu" not in b:
             raise ValueError("braking.mu is missing (adhesion coefficient μ: F = μ·W per braking axle)")
