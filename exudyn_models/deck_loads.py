@@ -112,8 +112,7 @@ class MovingLoads:
             self._fill(block)
         f = self._f[j]
         if self.dynamics is not None:
-            self.dynamics.apply(mbs, k)
-            f = f + self.dynamics.deck_forces(k)
+            f = f + self.dynamics.step(mbs, k)
         for b, (obj, coords) in enumerate(zip(self.structure.objects, self.structure.body_coords)):
             fb = f[b, : coords.size]
             loaded = bool(np.any(fb))

@@ -22,11 +22,17 @@ level (`exudyn_models.deck_rows.DeckRows.horizontal_values`, as prescribed force
 them into the structure bodies' force vectors by `exudyn_models.deck_loads.MovingLoads`. Two
 approximations, both measured in tests/exudyn_models/test_train_dynamics.py:
 
-* the hold's deflection is ξ against the train's frame: the deck's own horizontal displacement
-  under the wheel (tenths of a millimetre against the links' millimetres) is left out, so the
-  vehicles drive the deck and the deck does not act back on them longitudinally;
+* the hold's deflection is ξ against the train's frame, not against the rail under the wheels: the
+  deck's own horizontal displacement there (the pier-top sway, 15 mm for two coaches braking at 1 m/s²
+  on the 3-bay viaduct) does not act back on the vehicles, so the train's mass does not follow the deck's
+  sway, as in `TrainInertia`. What that leaves out, estimated by adding the train's mass rigidly to that
+  deck: +1.7 % on the peak sway (first sway mode 0.426 → 0.411 Hz). Taken against the rail, the
+  deflection would jump at the deck's ends (rigid ground before, the swaying deck after): a track's
+  longitudinal resistance (track–bridge interaction), which is not modelled, belongs there;
 * the deck force of a step is the hold force at the step's start (the state the PreStep sees),
-  carried to its end by one Taylor term, F + dt·Ḟ with Ḟ = k·ξ̇ + c·ξ̈: an error of order dt².
+  carried to its end by one Taylor term, F + dt·Ḟ with Ḟ = k·ξ̇ + c·ξ̈ (predicted coordinates
+  ξ + dt·ξ̇, ξ̇ + dt·ξ̈). Halving dt = 2 ms moves the peak sway of that case by 2.9e-4 with it and 4.5e-4
+  without it, against 1.4e-4 for the prescribed `TrainInertia`.
 """
 
 from __future__ import annotations
@@ -168,24 +174,38 @@ class TrainLongitudinal:
         for load in self.loads:
             self.mbs.SetLoadParameter(load, "load", 0.0)
 
-    def apply(self, mbs: exu.MainSystem, k: int) -> None:
-        """Set the bodies' d'Alembert loads −m·a(t_k) (PreStep of step k)."""
-        for load, f in zip(self.loads, (-self.masses * self.acceleration[k]).tolist()):
-            mbs.SetLoadParameter(load, "load", f)
-
-    def wheel_forces(self, k: int) -> np.ndarray:
-        """Longitudinal force of each wheel on the rail at t_k [N] (+x: forward), shape (n_a,) (module notes)."""
-        if k == 0:
-            return np.zeros(self.wheels.size)
-        if self._index is None:  # after Assemble
-            self._index = np.array([self.mbs.GetNodeODE2Index(n) for n in self.primary_nodes], dtype=int)
+    def _predicted(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Coordinates and velocities at ``index`` (global ODE2), at the step's start or carried to its end."""
         data = self.mbs.systemData
-        x = np.asarray(data.GetODE2Coordinates())[self._index]
-        v = np.asarray(data.GetODE2Coordinates_t())[self._index]
-        hold = self.k * x + self.c * v
-        if self.predictor:
-            hold += self.dt * (self.k * v + self.c * np.asarray(data.GetODE2Coordinates_tt())[self._index])
-        return hold[self.owner] - self.wheel_mass * self.acceleration[k]
+        x = np.asarray(data.GetODE2Coordinates())[index]
+        v = np.asarray(data.GetODE2Coordinates_t())[index]
+        if not self.predictor:
+            return x, v
+        return x + self.dt * v, v + self.dt * np.asarray(data.GetODE2Coordinates_tt())[index]
+
+    def step(self, mbs: exu.MainSystem, k: int) -> np.ndarray:
+        """Set the bodies' loads of step k (PreStep of step k) and return the generalised forces of the wheels'
+        longitudinal forces at t_k on each structure body's coordinates, shape (n_bodies, n_loc)."""
+        block, j = divmod(k, self._block_size)
+        if block != self._block:
+            self._fill(block)
+        loads = -self.masses * self.acceleration[k]
+        out = np.zeros((self.structure.n_bodies, self.rows.n_loc))
+        a, b = self._step_ends[j], self._step_ends[j + 1]
+        self.forces = (self.wheels[:0], np.zeros(0))
+        if k and b > a:
+            if self._index is None:  # after Assemble
+                self._index = np.array([mbs.GetNodeODE2Index(n) for n in self.primary_nodes], dtype=int)
+            wheel = self._wheel[a:b]
+            owner = self.owner[wheel]
+            x, v = self._predicted(self._index)
+            x, v = x[owner], v[owner]
+            fx = self.k[owner] * x + self.c[owner] * v - self.wheel_mass[wheel] * self.acceleration[k]
+            np.add.at(out, self._body[a:b], fx[:, None] * self._values[a:b])
+            self.forces = (self.wheels[wheel], fx)
+        for load, f in zip(self.loads, loads.tolist()):
+            mbs.SetLoadParameter(load, "load", f)
+        return out
 
     def _fill(self, block: int) -> None:
         b = self._block_size
@@ -194,16 +214,3 @@ class TrainLongitudinal:
         self._block, self._step_ends = block, np.searchsorted(step, np.arange(k.size + 1))
         self._wheel, self._body = wheel, self.element_body[points.element]
         self._values = self.rows.horizontal_values(points, self.force.height)  # (p, n_loc)
-
-    def deck_forces(self, k: int) -> np.ndarray:
-        """Generalised forces of the wheels' longitudinal forces at t_k on each structure body's coordinates,
-        shape (n_bodies, n_loc)."""
-        block, j = divmod(k, self._block_size)
-        if block != self._block:
-            self._fill(block)
-        out = np.zeros((self.structure.n_bodies, self.rows.n_loc))
-        a, b = self._step_ends[j], self._step_ends[j + 1]
-        if b > a:
-            fx = self.wheel_forces(k)[self._wheel[a:b]]
-            np.add.at(out, self._body[a:b], fx[:, None] * self._values[a:b])
-        return out
