@@ -173,6 +173,7 @@ class TrainLongitudinal:
         self._block = -1
         for load in self.loads:
             self.mbs.SetLoadParameter(load, "load", 0.0)
+        self._set = 0.0  # the acceleration the loads hold
 
     def _predicted(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Coordinates and velocities at ``index`` (global ODE2), at the step's start or carried to its end."""
@@ -189,7 +190,6 @@ class TrainLongitudinal:
         block, j = divmod(k, self._block_size)
         if block != self._block:
             self._fill(block)
-        loads = -self.masses * self.acceleration[k]
         out = np.zeros((self.structure.n_bodies, self.rows.n_loc))
         a, b = self._step_ends[j], self._step_ends[j + 1]
         self.forces = (self.wheels[:0], np.zeros(0))
@@ -203,8 +203,10 @@ class TrainLongitudinal:
             fx = self.k[owner] * x + self.c[owner] * v - self.wheel_mass[wheel] * self.acceleration[k]
             np.add.at(out, self._body[a:b], fx[:, None] * self._values[a:b])
             self.forces = (self.wheels[wheel], fx)
-        for load, f in zip(self.loads, loads.tolist()):
-            mbs.SetLoadParameter(load, "load", f)
+        if self.acceleration[k] != self._set:  # constant a: set once
+            for load, f in zip(self.loads, (-self.masses * self.acceleration[k]).tolist()):
+                mbs.SetLoadParameter(load, "load", f)
+            self._set = self.acceleration[k]
         return out
 
     def _fill(self, block: int) -> None:

@@ -172,6 +172,7 @@ HEAVY = (
     "tests/scenarios/plotting/test_figures.py::test_the_other_sweep_figures",
     "tests/fe_frame/solver/test_accelerating_load.py",
     "tests/exudyn_models/test_exudyn_varying_speed.py::test_deck_ramp_accelerating_against_the_modal_solution_and_between_back_ends",
+    "tests/exudyn_models/test_train_dynamics.py::test_stiff_links_are_the_rigid_train_and_default_links_modulate_it",
 )
 
 

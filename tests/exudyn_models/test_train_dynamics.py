@@ -194,3 +194,34 @@ def test_scenario_file_braking_dynamics() -> None:
     table["braking"] = {"type": "dynamics", "mu": 0.1}
     with pytest.raises(ValueError, match="mu"):
         scenario_from_mapping(table)
+
+
+@pytest.mark.slow
+def test_the_approximations_of_the_deck_forces() -> None:
+    """The two approximations of `exudyn_models.train_longitudinal`, measured on the viaduct case.
+
+    The step's start state carried to its end: halving dt moves the peak sway by less than 1e-3 (measured
+    2.9e-4, against 1.4e-4 for the prescribed `TrainInertia` and 4.5e-4 without the Taylor term). The
+    train's mass left out of the deck's sway: added rigidly to the deck of the rigid-train model, it moves
+    the peak sway by less than 3 % (measured +1.7 %).
+    """
+    sc = _viaduct(TrainDynamics(height=1.5))
+    reduced = structure_model(sc.structure, sc.damping).reduced(10)
+    changes = {}
+    for predictor in (True, False):
+        peaks = []
+        for dt in (2e-3, 1e-3):
+            system = ExudynSystem(dataclasses.replace(sc, dt=dt), reduced=reduced, reseat_every_node=True)
+            system.loads.dynamics.predictor = predictor
+            peaks.append(np.max(np.abs(system.run().point("joint0"))))
+        changes[predictor] = abs(peaks[0] / peaks[1] - 1.0)
+    assert changes[True] < 1e-3
+    assert changes[True] < changes[False]
+    rigid = dataclasses.replace(sc, longitudinal=TrainInertia(height=1.5), dt=1e-3)
+    beam = rigid.structure.beam_section
+    mass = 2 * sum(b.mass for b in vehicle_by_name("lou2005_coach").layout().bodies)
+    heavy = dataclasses.replace(rigid, structure=dataclasses.replace(rigid.structure, beam_section=dataclasses.replace(
+        beam, mass_per_length=beam.mass_per_length + mass / sum(rigid.structure.bay_lengths))))
+    peaks = [np.max(np.abs(run_reference(s, reduced=structure_model(s.structure, s.damping).reduced(10)).point(
+        "joint0"))) for s in (rigid, heavy)]
+    assert abs(peaks[1] / peaks[0] - 1.0) < 0.03
