@@ -2,7 +2,10 @@
 independent references.
 
 * Force balance: once the start transient has died out, the wheels of a train braking at a constant a
-  push the deck with Σm·|a| of the whole train (bodies, bogies, wheelsets; the layout's masses), to 1e-3.
+  push the deck with Σm·|a| of the whole train (bodies, bogies, wheelsets; the layout's masses), to 1e-3:
+  a coach (bogies on primary links) and two two-axle cars (bodies on primary links, a coupler). The
+  deck does not act back on the links (`exudyn_models.train_longitudinal`), so the thesis viaducts serve
+  as a rigid deck would; the forces are those written to the deck each step.
 * The chain: the car body's and bogies' longitudinal displacements of a coach against the same three
   equations assembled here by hand and integrated by `scipy.integrate.solve_ivp` (DOP853, rtol 1e-10).
   Exudyn's loads are its step values, 0 at t = 0 and −m·a from the first step on: a ramp over the first
@@ -27,6 +30,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from exudyn_models import ExudynSystem
+from exudyn_models.examples.jacobs_pair import jacobs_pair
 from fe_frame import Rayleigh, Scenario, Train, run_reference, structure_by_name, vehicle_by_name
 from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model_cache import structure_model
@@ -180,6 +184,8 @@ def test_bad_input_is_refused() -> None:
     forces = Train.moving_forces([1.5e5] * 4, spacing=8.0)
     with pytest.raises(ValueError, match=r"Scenario.longitudinal = TrainDynamics.*moving force"):
         dataclasses.replace(sc, train=forces)
+    with pytest.raises(UnsupportedScenarioError, match=r"vehicle 1 .*plug-in"):
+        ExudynSystem(dataclasses.replace(sc, train=Train.of(jacobs_pair.vehicle, 1)), n_modes=4)
 
 
 def test_scenario_file_braking_dynamics() -> None:
