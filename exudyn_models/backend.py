@@ -40,7 +40,7 @@ from exudyn_models.one_matrix_train import add_one_matrix_train
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
 from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
-from exudyn_models.train_longitudinal import TrainLongitudinal
+from exudyn_models.train_longitudinal import train_dynamics
 from fe_frame.backend import finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
@@ -51,7 +51,6 @@ from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import TRAIN_MODELS, Scenario, check_element_crossing, check_time_step
 from fe_frame.time_grid import step_count, step_times
-from fe_frame.vehicles.longitudinal import TrainDynamics
 
 
 def _sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int:
@@ -188,10 +187,8 @@ class ExudynSystem:
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows
         self.contact: ContactComponent = component.build(setup, self.train)
-        lf, where = scenario.longitudinal, f"scenario {scenario.name!r}"  # the train's dynamics, or a prescribed force
-        dynamics = TrainLongitudinal(mbs, st, rows, element_body, self.train, scenario.train, lf, where) if isinstance(
-            lf, TrainDynamics) else None
-        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, dynamics is None and lf is not None, dynamics)
+        dynamics = train_dynamics(mbs, st, rows, element_body, self.train, scenario)  # None: prescribed forces or none
+        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, scenario.longitudinal is not None, dynamics)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
         self._q_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]

@@ -41,7 +41,8 @@ class MovingLoads:
     element_body : ndarray of int, shape (n_deck_elements,)
     train : TrainBody
     horizontal : bool
-        Whether runs carry prescribed horizontal deck forces (`configure` gets them).
+        Whether runs carry horizontal deck forces: prescribed ones (`configure` gets them), or with ``dynamics``
+        the train's own.
     dynamics : TrainLongitudinal, optional
         The train's longitudinal dynamics, whose wheel forces load the deck (and whose bodies' loads are set)
         each step.
@@ -54,7 +55,7 @@ class MovingLoads:
         self.axles = np.flatnonzero(~train.contact)
         self.loads = train.static_loads[self.axles]
         self.s = train.wheel_s[self.axles]
-        self.horizontal = bool(horizontal)
+        self.horizontal = bool(horizontal) and dynamics is None  # prescribed horizontal forces
         self.dynamics = dynamics
         self.longitudinal: LongitudinalLoads | None = None
         self.kinematics: WheelKinematics | None = None

@@ -46,11 +46,22 @@ from exudyn_models.modal_body import StructureBodies
 from exudyn_models.train_body import TrainBody
 from exudyn_models.vehicle_items import VehicleBody
 from fe_frame.errors import UnsupportedScenarioError
+from fe_frame.scenario import Scenario
 from fe_frame.vehicles.longitudinal import TrainDynamics
 from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.plugin import PluginVehicle
 from fe_frame.vehicles.train import Train
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
+
+
+def train_dynamics(mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
+                   body: TrainBody, scenario: Scenario) -> TrainLongitudinal | None:
+    """The `TrainLongitudinal` of ``scenario``'s train in ``mbs`` if its ``longitudinal`` is a `TrainDynamics`, else
+    None (a prescribed force history, or none)."""
+    if not isinstance(scenario.longitudinal, TrainDynamics):
+        return None
+    return TrainLongitudinal(mbs, structure, rows, element_body, body, scenario.train, scenario.longitudinal,
+                             f"scenario {scenario.name!r}")
 
 
 def _car_bodies(train: Train, body: TrainBody, where: str) -> list[list[VehicleBody]]:
