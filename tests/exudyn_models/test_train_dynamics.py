@@ -154,19 +154,20 @@ def test_stiff_links_are_the_rigid_train_and_default_links_modulate_it() -> None
     sway0, shear0 = _sway_and_shear(ref)
     sway, shear = _sway_and_shear(default)
     peak0 = np.max(np.abs(sway0))
-    # The links show: the sway history moves by more than the cross-check's tolerance (measured 0.88 % of its peak).
-    assert np.max(np.abs(sway - sway0)) > TOLERANCE * peak0
+    # The links show: the sway history moves by more than the cross-check's tolerance (measured 0.87 % of its peak).
+    sway_change = np.max(np.abs(sway - sway0)) / peak0
+    assert sway_change > TOLERANCE
     # ... but the peak sway little: the car bodies swing at f_b = 2.32 Hz, far above the first sway mode
     # (0.426 Hz), which passes at most f1²/(f_b² − f1²) = 3.5 % of a force at f_b; the swing is at most the
-    # braking force itself (a step response's overshoot). Measured: −0.36 %.
+    # braking force itself (a step response's overshoot). Measured: −0.35 %.
     f1 = float(reduced.omega[0]) / (2 * np.pi)
     M, K, _ = _coach_matrices(vehicle_by_name("lou2005_coach"), TrainDynamics())
     fb = float(np.sqrt(np.min(np.linalg.eigvals(np.linalg.solve(M, K)).real))) / (2 * np.pi)
     assert fb == pytest.approx(2.32, abs=0.01)  # as TrainDynamics states
     assert abs(np.max(np.abs(sway)) / peak0 - 1.0) < f1**2 / (fb**2 - f1**2)
-    # The base shears carry the higher modes too (up to 6.5 Hz here): they follow the swing more
-    # (measured 5.1 % of the peak in the history, +1.3 % on the peak).
-    assert np.max(np.abs(shear - shear0)) > 10 * TOLERANCE * np.max(np.abs(shear0))
+    # The base shears carry the higher modes too (up to 6.5 Hz here), nearer f_b: they follow the swing
+    # more than the sway does (measured 5.1 % of the peak in the history, +1.3 % on the peak).
+    assert np.max(np.abs(shear - shear0)) / np.max(np.abs(shear0)) > 3 * sway_change
 
 
 def test_bad_input_is_refused() -> None:
