@@ -20,7 +20,7 @@ equally between them; each wheelset (no longitudinal coordinate) adds its own �
 forces load the deck at the axles' prescribed positions through the deck's horizontal rows at rail
 level (`exudyn_models.deck_rows.DeckRows.horizontal_values`, as prescribed forces do), written with
 them into the structure bodies' force vectors by `exudyn_models.deck_loads.MovingLoads`. Two
-approximations, both measured in tests/exudyn_models/test_train_dynamics.py:
+approximations, both measured (the slow test of tests/exudyn_models/test_train_dynamics.py):
 
 * the hold's deflection is ξ against the train's frame, not against the rail under the wheels: the
   deck's own horizontal displacement there (the pier-top sway, 15 mm for two coaches braking at 1 m/s²
