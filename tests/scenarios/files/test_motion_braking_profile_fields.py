@@ -68,7 +68,8 @@ def test_braking_tables() -> None:
     assert sc.longitudinal == AxleBraking(0.15, "braking", (0, 1))
     assert scenario(extra='[braking]\ntype = "en1991"\naction = "traction"\n').longitudinal == \
         EN1991Longitudinal("traction")
-    for table, message in [('type = "skid"', "braking.type must be one of 'inertia', 'adhesion', 'en1991', got 'skid'"),
+    for table, message in [('type = "skid"', "braking.type must be one of 'inertia', 'adhesion', 'en1991', 'dynamics', "
+                                             "got 'skid'"),
                            ('type = "adhesion"', "braking.mu is missing"),
                            ('type = "adhesion"\nmu = 2.0', r"braking.mu must lie in \(0, 1\] \[-\], got 2.0"),
                            ('type = "en1991"\naction = "coast"', "braking.action must be 'braking' or 'traction'"),
