@@ -378,7 +378,11 @@ class CoupledSystem:
         at_rest = CoupledSystem(self.s, self.tr, ConstantSpeed(float(self.motion.position(t)), 0.0), self.irr)
         at_rest.set_coefficients(0.0, 1.0, cm=0.0)
         zero = np.zeros(self.n)
-        return at_rest.solve(0.0, at_rest.residual(0.0, zero, zero))
+        rhs = at_rest.residual(0.0, zero, zero)
+        h = self._horizontal(np.array([float(t)]))  # the braking or traction forces on the deck at t belong to it
+        if h is not None and h[0][2].size:
+            rhs[: self.n_s] += transpose_rows(h[0][0], h[0][1], h[0][2], self.n_s)
+        return at_rest.solve(0.0, rhs)
 
     def initial_acceleration(self, t: float, X: np.ndarray, Xd: np.ndarray) -> np.ndarray:
         """Ẍ(t) from M(t) Ẍ = f − C Ẋ − K X, with one factorisation of M(t) (before the loop)."""
