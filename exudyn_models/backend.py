@@ -36,8 +36,9 @@ from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substr
 from exudyn_models.multibody_train import add_multibody_train
 from exudyn_models.one_matrix_train import add_one_matrix_train
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
-from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
+from exudyn_models.settings import SPECTRAL_RADIUS, internal_sensor, simulation_settings
 from exudyn_models.static_start import static_start
+from exudyn_models.train_longitudinal import train_dynamics
 from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
@@ -49,12 +50,6 @@ from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import TRAIN_MODELS, Scenario, check_element_crossing, check_time_step
 from fe_frame.time_grid import step_count, step_times
-
-
-def _sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int:
-    item.storeInternal = True
-    item.writeToFile = False
-    return mbs.AddSensor(item)
 
 
 class ExudynSystem:
@@ -186,14 +181,16 @@ class ExudynSystem:
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows
         self.contact: ContactComponent = component.build(setup, self.train)
-        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, horizontal=scenario.longitudinal is not None)
+        dynamics = train_dynamics(mbs, st, rows, element_body, self.train, scenario)  # None: prescribed forces or none
+        self.loads = MovingLoads(mbs, st, rows, element_body, self.train, scenario.longitudinal is not None, dynamics)
         ovt = exu.OutputVariableType
         quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
-        self._q_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
+        sense = internal_sensor
+        self._q_sensors = [[sense(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
                            for node in st.nodes]
         # The vehicle DOFs: one sensor per node and quantity, the DOFs' coordinates picked from them.
         z_nodes = list(dict.fromkeys(n for n, _ in self.train.z_coordinates))
-        self._z_sensors = [[_sensor(mbs, eii.SensorNode(nodeNumber=n, outputVariableType=v)) for v in quantities]
+        self._z_sensors = [[sense(mbs, eii.SensorNode(nodeNumber=n, outputVariableType=v)) for v in quantities]
                            for n in z_nodes]
         self._z_pick = [(z_nodes.index(n), j) for n, j in self.train.z_coordinates]
         # Only the parts with work per step (a train of cars has no moving forces, a train of forces no contact).
@@ -270,7 +267,8 @@ class ExudynSystem:
         n = step_count(sc.duration(L), sc.dt)
         mbs = self.mbs
         self._dt, self._n, self.error = sc.dt, n, None
-        self.loads.configure(sc.motion, sc.dt, n, sc.longitudinal_loads(self.model.deck))
+        prescribed = sc.longitudinal_loads(self.model.deck) if self.loads.horizontal else None
+        self.loads.configure(sc.motion, sc.dt, n, prescribed)
         self.contact.configure(sc.motion, sc.dt, n)
         if not self._assembled:
             mbs.Assemble()

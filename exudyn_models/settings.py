@@ -9,6 +9,7 @@ off the time grid), ``endTime = n·dt`` exactly, Newton tolerances at Exudyn's d
 from __future__ import annotations
 
 import exudyn as exu
+import exudyn.itemInterface as eii
 
 #: Generalised-α spectral radius at infinite frequency (DESIGN: 1.0 diverged).
 SPECTRAL_RADIUS = 0.9
@@ -78,3 +79,10 @@ def static_settings(n_unknowns: int = 0) -> exu.SimulationSettings:
     s.linearSolver.solverType = linear_solver(n_unknowns)
     s.show.statistics = False
     return s
+
+
+def internal_sensor(mbs: exu.MainSystem, item: eii.SensorNode | eii.SensorObject) -> int:
+    """Add ``item`` as a sensor that keeps its samples in memory (no file: the solution files are off too)."""
+    item.storeInternal = True
+    item.writeToFile = False
+    return mbs.AddSensor(item)

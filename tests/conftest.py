@@ -218,6 +218,7 @@ HEAVY = (
     "tests/scenarios/cli/test_cli_interface.py::test_vsi_sweep_says_which_back_end_it_runs_on",
     "tests/scenarios/cli/test_cli_plot_case.py",
     "tests/scenarios/sweep/test_sweep_post.py::test_the_example_sweep_flags_its_outlier_frequencies",
+    "tests/exudyn_models/test_train_dynamics.py::test_stiff_links_are_the_rigid_train_and_default_links_modulate_it",
 )
 
 

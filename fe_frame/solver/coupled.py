@@ -378,7 +378,7 @@ class CoupledSystem:
         at_rest = CoupledSystem(self.s, self.tr, ConstantSpeed(float(self.motion.position(t)), 0.0), self.irr)
         at_rest.set_coefficients(0.0, 1.0, cm=0.0)
         zero = np.zeros(self.n)
-        return at_rest.solve(0.0, at_rest.residual(0.0, zero, zero))
+        return at_rest.solve(0.0, at_rest.residual(0.0, zero, zero))  # under the weights: braking acts from t = 0
 
     def initial_acceleration(self, t: float, X: np.ndarray, Xd: np.ndarray) -> np.ndarray:
         """Ẍ(t) from M(t) Ẍ = f − C Ẋ − K X, with one factorisation of M(t) (before the loop)."""
