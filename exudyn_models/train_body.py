@@ -7,8 +7,8 @@
   whose M, C, K are the reference back end's stacked matrices
   (`fe_frame.vehicles.train.train_matrices`), in coordinates from static equilibrium without
   gravity, the static wheel loads a constant load on the wheels. Linear built-in vehicles only;
-  it gives the multibody train's results (to < 1e-8 of the peaks, tested) at less cost per
-  step, for long sweeps.
+  it gives the multibody train's results (within 1e-6 of the peaks, tested; measured ≤ 2.4e-7 on the
+  deck and contact channels) at less cost per step, for long sweeps.
 
 Either way the contact components (`exudyn_models.contact_models`) see the same `TrainBody`:
 the contact wheels' nodes and a marker on all their coordinates, their masses, positions and

@@ -55,7 +55,7 @@ def test_an_axis_of_ten_million_values_is_refused_before_it_is_built(monkeypatch
 
 def test_a_case_that_would_not_fit_in_memory_is_refused_before_any_case_runs(tmp_path: Path) -> None:
     # 1999 forces 1 m apart at 6 m/s: 2 km of train over 2e-4 s steps, the position of each force at each of the
-    # 1.7e6 steps: 25 GiB (the issue measured 24.8 GiB allocated before a traceback).
+    # 1.7e6 steps: 25 GiB by the estimate, refused before anything is allocated.
     text = frame_sweep_toml("heavy", "speed = 6.0\ncars = [1, 1999]", forces=2).replace("dt = 5e-4", "dt = 2e-4")
     sweep = parse_sweep(text)
     with pytest.raises(ValueError, match=r"\(cars = 1999\) would hold about 2\d\.\d GiB of memory, more than the 8 GiB "
