@@ -48,7 +48,10 @@ def test_full_maps(tmp_path) -> None:  # noqa: ANN001
     """The full maps of both cases: flags consistent with ΔQ/Q₀, the constraint's ΔQ/Q₀ convex in the amplitude.
 
     The constraint model is linear: Q(t) = Q_deck(t) + a·Q_irr(t), so max_t ΔQ/Q₀ is a maximum of
-    functions affine in a, hence convex in a at every speed (second divided differences ≥ 0).
+    functions affine in a, hence convex in a at every speed (second divided differences ≥ 0). The
+    Exudyn train's rigid bodies pitch with their exact kinematics, so Q is affine in a only to second
+    order in the pitch angles (milliradians): the second differences may fall below 0 by a few parts in
+    a million of the largest slope (measured 3.1e-6 on the HSLM-like train at 50 m/s); 2e-5 allows it.
     """
     results = study.run(tmp_path)
     for case, res in results.items():
@@ -58,6 +61,6 @@ def test_full_maps(tmp_path) -> None:  # noqa: ANN001
         assert np.all(hu[~flies] < 1.0), case
         cu, a = np.array(res["constraint_unloading"]), np.array(res["amplitudes_m"])
         slope = np.diff(cu, axis=1) / np.diff(a)
-        assert np.all(np.diff(slope, axis=1) > -1e-6 * np.max(np.abs(slope))), case
+        assert np.all(np.diff(slope, axis=1) > -2e-5 * np.max(np.abs(slope))), case
         assert np.array_equal(np.array(res["constraint_loses_contact"]), cu > 1.0), case
         assert (tmp_path / f"wheel_unloading_{case}.png").exists()
