@@ -7,7 +7,7 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from conftest import stored_cases
+from conftest import frame_sweep_toml, stored_cases
 
 from scenarios.cli.main import main
 from scenarios.sweep.store import batch_file
@@ -28,24 +28,7 @@ name = "mid"
 deck_x = 12.5
 """
 
-SWEEP = """
-name = "errors"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0]
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.05
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-speed = [40.0, 55.0]
-[sweep.options]
-histories = ["p1.displacement"]
-"""
+SWEEP = frame_sweep_toml("errors", "speed = [40.0, 55.0]", options='histories = ["p1.displacement"]')
 
 
 def _one_error_line(capsys, command: str) -> str:  # noqa: ANN001

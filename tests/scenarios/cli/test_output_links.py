@@ -6,26 +6,12 @@ import os
 from pathlib import Path
 
 import pytest
+from conftest import frame_sweep_toml
 
 from scenarios.cli.main import main
 from scenarios.cli.output import MARKER, default_out
 
-SWEEP = """
-name = "NAME"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0]
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.02
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-speed = [40.0, 50.0]
-"""
+SWEEP = frame_sweep_toml("NAME", "speed = [40.0, 50.0]", free_vibration=0.02)
 
 
 @pytest.fixture()

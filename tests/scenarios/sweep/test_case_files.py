@@ -15,30 +15,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import frame_sweep_toml
 
 from scenarios import parse_sweep, run_sweep
 from scenarios.sweep import record_checks
 from scenarios.sweep.store import DAMAGED, batch_file, read_case, scan
 from scenarios.sweep.table import read_rows, write_table
 
-SWEEP = """
-name = "case_files"
-[structure]
-name = "table_2_1_frame_1_bay"
-[train]
-loads = [50.0]
-[run]
-speed = 10.0
-dt = 5e-4
-free_vibration = 0.05
-[[outputs]]
-name = "p1"
-point = 6
-[sweep]
-speed = [40.0, 55.0, 70.0]
-[sweep.options]
-spectrum_bins = 8
-"""
+SWEEP = frame_sweep_toml("case_files", "speed = [40.0, 55.0, 70.0]", options="spectrum_bins = 8")
 
 
 def _rows(out: Path) -> list[dict[str, str]]:
