@@ -175,8 +175,7 @@ class ExudynSystem:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        every_node = reseat_every_node or scenario.varying_speed  # crossings off the step grid: every node
-        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, every_node)
+        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node)
         add_train = add_multibody_train if train_model == "multibody" else add_one_matrix_train
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows

@@ -115,7 +115,10 @@ class ConstraintContact:
     @classmethod
     def build(cls, setup: ContactSetup, train: TrainBody) -> ConstraintContact:
         """The constraints of ``train``, re-seated where `exudyn_models.reseat.reseat_nodes` says."""
-        reseat_at = reseat_nodes(setup.model.mesh, setup.rows, setup.reduced.K, every_node=setup.reseat_every_node)
+        # A changing speed puts the crossings of nodes off the step grid: a wheel crossing an unselected node
+        # between two steps rings at the Nyquist rate (1.4–1.9 % of the dynamic contact force), so every node.
+        every_node = setup.reseat_every_node or setup.scenario.varying_speed
+        reseat_at = reseat_nodes(setup.model.mesh, setup.rows, setup.reduced.K, every_node=every_node)
         return cls(setup.mbs, setup.structure, setup.rows, setup.element_body, train, setup.scenario.irregularity,
                    reseat_at=reseat_at, constraint=setup.constraint)
 

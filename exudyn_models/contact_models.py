@@ -92,7 +92,8 @@ class ContactSetup:
     constraint : str
         How constraint rows reach Exudyn: "auto", "scaling" or "user-function" (`exudyn_models.contact`).
     reseat_every_node : bool
-        Re-seat held wheels at every deck node, not only where the rail jumps (for checks).
+        Re-seat held wheels at every deck node, not only where the rail jumps (for checks; a changing speed
+        always re-seats at every node, `ConstraintContact.build`).
     """
 
     mbs: exu.MainSystem
