@@ -280,9 +280,12 @@ def run_check(
     modal = (MovingLoadModel(model, model.reduced(basis.n_keep), points, static_correction=settings.static_correction)
              if mf.size else None)
     n_w = min(workers, os.cpu_count() or 1, total)
-    # One pool for the whole check: its workers start once, holding the fast path's model and the passages'.
-    pool = (process_pool(n_w, initializer=_init_check_worker,
-                         initargs=(undamped, basis.n_keep, (z_veh,), points, modal)) if n_w > 1 else None)
+    # One pool for the whole check: its workers start once, holding the fast path's model and the passages';
+    # without one this process holds them, once for the grid and the refinement.
+    held = (undamped, basis.n_keep, (z_veh,), points, modal)
+    pool = process_pool(n_w, initializer=_init_check_worker, initargs=held) if n_w > 1 else None
+    if pool is None:
+        _init_check_worker(*held)
     try:
         if mf.size:
             af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt, x_acc.size,
@@ -295,7 +298,6 @@ def run_check(
             advance(len(outs))
 
         if tasks and pool is None:
-            _init_worker(undamped, basis.n_keep, (z_veh,), points)
             for a in tasks:
                 collect(_run_vehicles(a))
         elif tasks:
@@ -306,8 +308,7 @@ def run_check(
             jobs = [(i, bool(is_mf[i]), names[i], trains[names[i]], dt, z_veh, settings, basis.cutoff_hz,
                      x_acc.size, irregularity) for i in range(len(names))]
             grids = [(speeds, a_f[i], a_raw[i], a_x[i], disp[i], body[i]) for i in range(len(names))]
-            curves = _refined_curves(jobs, grids, settings, x_acc, pool,
-                                     (undamped, basis.n_keep, (z_veh,), points, modal))
+            curves = _refined_curves(jobs, grids, settings, x_acc, pool)
     finally:
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
@@ -343,11 +344,11 @@ def _refine_peaks(job: tuple, v_kmh: np.ndarray) -> tuple[np.ndarray, ...]:
 
 
 def _refined_curves(jobs: list[tuple], grids: list[tuple], settings: CheckSettings, x_acc: np.ndarray,
-                    pool: ProcessPoolExecutor | None, initargs: tuple) -> tuple[TrainCurve, ...]:
+                    pool: ProcessPoolExecutor | None) -> tuple[TrainCurve, ...]:
     """Every train's `TrainCurve`: its grid values (``grids``) and the speeds `refine` adds around its peaks.
 
     The trains are refined side by side (a thread each), their runs shared among the check's ``pool``
-    (None: in this process, set up with ``initargs`` of `_init_check_worker`).
+    (None: in this process, which `_init_check_worker` has set up).
     """
     from concurrent.futures import ThreadPoolExecutor
 
@@ -359,7 +360,6 @@ def _refined_curves(jobs: list[tuple], grids: list[tuple], settings: CheckSettin
         return _train_curve(*grid, settings, peaks_at)
 
     if pool is None:
-        _init_check_worker(*initargs)
         return tuple(curve(j, g, _refine_peaks) for j, g in zip(jobs, grids))
     with ThreadPoolExecutor(len(jobs)) as threads:
         def run(job: tuple, v: np.ndarray) -> tuple[np.ndarray, ...]:
