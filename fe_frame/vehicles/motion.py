@@ -360,17 +360,3 @@ def deck_speeds(motion: TrainMotion, deck_length: float, entry: float,
     t_in = float(motion.travel_time(-entry)) if entry < 0 else 0.0
     t_out = leave_time(motion, deck_length, entry, train_span)
     return float(motion.velocity(t_in)), (float(motion.velocity(t_out)) if math.isfinite(t_out) else None)
-
-
-def constant_speed(motion: TrainMotion, who: str) -> float:
-    """The motion's constant speed [m/s], for ``who`` (a model whose equations hold V fixed).
-
-    Raises
-    ------
-    ValueError
-        If the speed changes along the motion.
-    """
-    v = motion.constant_speed
-    if v is None:
-        raise ValueError(f"{who} needs a train at constant speed, got the motion {motion!r}")
-    return float(v)
