@@ -103,22 +103,7 @@ _EXPORTS: dict[str, str | tuple[str, str]] = {
     "load_train": "fe_frame.vehicles.train_file",
 }
 
-__all__ = [
-    "__version__",
-    "HSLM_A", "STRUCTURE_NAMES", "VEHICLE_NAMES",
-    "AxleBraking", "BogieCoach", "Cantilever", "CheckResult", "CheckSettings", "ConstantAcceleration",
-    "ConstantSpeed", "Crack", "DippedJoint", "EN1991Longitudinal", "MemberForce", "Modal", "ModeSelection", "Modes",
-    "MovingForce", "OutputPoint", "PlaneFrame", "PointsProfile", "Ramp", "Rayleigh", "ReducedModel", "Reduction",
-    "Result", "RunMetadata", "Scenario", "Section", "SimplySupportedBeam", "SimulationError", "Sinusoid",
-    "SpeedProfile", "SprungMass", "Step", "Structure", "StructureModel", "Train", "TrainDynamics", "TrainInertia",
-    "TwoAxleCar", "UnsupportedScenarioError",
-    "acceleration_cutoff_hz", "cancellation_speeds", "comfort_level", "crack_at_point", "craig_bampton",
-    "critical_speeds", "dynamic_magnification_factor", "free_vibration_spectrum", "hslm_trains", "impact_factor",
-    "load_train", "lowpass", "max_static_response", "mesh_structure", "modal_reduction", "participation",
-    "peak_errors", "random_profile", "real_trains", "reduce_structure", "run_check", "run_reference",
-    "select_reduced_model", "solve_modes",
-    "spectrum_by_name", "structure_by_name", "train_by_names", "vehicle_by_name",
-]
+__all__ = ["__version__", *_EXPORTS]  # every name of the table, and the version
 
 
 def __getattr__(name: str) -> Any:
