@@ -89,7 +89,7 @@ class MovingLoads:
 
     @contextmanager
     def vertical_only(self) -> Iterator[None]:
-        """The t = 0 loads without the horizontal forces while the body is in it: the static start is the
+        """Inside the ``with`` block, the t = 0 loads without the horizontal forces: the static start is the
         equilibrium under the weights, as the reference's (a braking or traction force is applied from t = 0
         on, like a step); the full t = 0 loads are written back on leaving."""
         saved = self.longitudinal
