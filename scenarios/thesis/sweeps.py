@@ -19,6 +19,7 @@ import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Literal
 
@@ -97,6 +98,14 @@ class StudySweep:
     n_cases: int
     n_run: int
     wall_time_s: float
+
+    @cached_property
+    def stored(self) -> dict[str, Any]:
+        """Case id → `scenarios.sweep.store.Stored` of every case in the folder, read and checked once
+        (a study reads dozens of cases of one sweep back)."""
+        from scenarios.sweep.store import scan
+
+        return scan(self.path)[0]
 
 
 def toml_text(data: Mapping[str, Any]) -> str:
@@ -203,13 +212,14 @@ def case_record(sweep: StudySweep, **at: float) -> tuple[dict[str, Any], dict[st
     ``row`` holds the case's scalars (`scenarios.sweep.case.case_row`), ``arrays`` its kept
     histories (``t`` and the requested channels) and spectrum.
     """
-    from scenarios.sweep.store import read_case
+    from scenarios.sweep.store import DAMAGED, load_arrays
 
     cid = sweep.table["case_id"].sel(at, method="nearest") if at else sweep.table["case_id"]
-    rec = read_case(sweep.path, str(np.asarray(cid.values).ravel()[0]), arrays=True)
-    if rec is None:
-        raise ValueError(f"sweep {sweep.name}: no stored case at {at}")
-    return dict(rec["row"]), dict(rec["arrays"])
+    entry = sweep.stored.get(str(np.asarray(cid.values).ravel()[0]))
+    if entry is None or entry.status == DAMAGED:
+        why = "" if entry is None else f" ({entry.record['error']})"
+        raise ValueError(f"sweep {sweep.name}: no stored case at {at}{why}")
+    return dict(entry.record["row"]), load_arrays(entry)
 
 
 def _model(structure: Structure) -> StructureModel:
