@@ -7,8 +7,9 @@ serially in this process from an empty folder: the CPU time of `run_sweep` as a 
 (the time spent inside `scenarios.backends.simulate_many`: integration, the `Result`s and their
 plausibility check), of the table rows (`scenarios.sweep.case.case_row`: peaks, DMF, the
 free-vibration spectrum) and of the engine around them per case: the plan (the cases' estimates), the
-cases' scenarios, writing and reading the batch files, the table (CSV, NetCDF; xarray imported before:
-its import, 1–2 s, is once per process, not per sweep).
+cases' scenarios, writing and reading the batch files, the table (CSV, NetCDF; xarray imported and one
+NetCDF file written before: the imports, 2–3 s with the dask modules xarray's writer loads, are once per
+process, not per sweep).
 
 CPU time (`time.process_time`), BLAS on one thread; the load average is printed.
 
@@ -105,7 +106,10 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer speeds")
     args = parser.parse_args()
     threadpool_limits(1)
-    import xarray  # noqa: F401 - once per process (1-2 s), not per sweep: the table's NetCDF writer
+    import xarray  # once per process (1-2 s), not per sweep: the table's NetCDF writer
+
+    # Its first file imports dask and distributed (0.7 s), once per process too.
+    xarray.Dataset({"x": ("i", [0.0])}).to_netcdf(engine="scipy")
     print(f"load average {os.getloadavg()[0]:.2f}")
     data = dict(FORCE_MAP)
     if args.quick:

@@ -193,6 +193,7 @@ def _run_locked(sweep: SweepFile, out: Path, workers: int, scheduler: str | None
     from tqdm import tqdm
 
     from scenarios.sweep.table import write_table
+    from scenarios.sweep.table_columns import TableColumns
 
     t0 = time.perf_counter()
     write_text(out / "sweep.toml", sweep.text)
@@ -225,7 +226,15 @@ def _run_locked(sweep: SweepFile, out: Path, workers: int, scheduler: str | None
     n_total = sweep.n_cases
     bar = tqdm(total=n_total, initial=n_total - work.n_cases, unit="case", desc=sweep.scenario.name,
                disable=not progress, dynamic_ncols=True, smoothing=0.1)
-    run = BatchLoop(sweep, out, executor, f_max, on_record, bar, no_worker_timeout_s, scheduler)
+    # The table's columns are filled as the batches are stored: the table is written without reading them back.
+    columns = TableColumns(sweep)
+
+    def keep(record: dict[str, Any]) -> None:
+        columns.add(record, (record.get("arrays") or {}).get("spectrum"))
+        if on_record is not None:
+            on_record(record)
+
+    run = BatchLoop(sweep, out, executor, f_max, keep, bar, no_worker_timeout_s, scheduler)
     interrupt: BaseException | None = None
     try:
         run.loop(iter(work.tasks))
@@ -241,7 +250,8 @@ def _run_locked(sweep: SweepFile, out: Path, workers: int, scheduler: str | None
     _write_manifest(out, sweep, started, time.perf_counter() - t0, run.n_run, interrupted=interrupt is not None)
     if interrupt is not None:
         raise interrupt
-    table = write_table(sweep, out)
+    columns.add_stored(stored)  # the cases stored before this call and not run again
+    table = write_table(sweep, out, columns)
     return SweepSummary(out, n_total, run.n_run, table["n_ok"], table["n_failed"], time.perf_counter() - t0, table,
                         damaged, work.text())
 

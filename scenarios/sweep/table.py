@@ -49,7 +49,8 @@ from scenarios.sweep.case import spectrum_f_max
 from scenarios.sweep.cf_attrs import cf_attrs
 from scenarios.sweep.mode_tracking import track_modes
 from scenarios.sweep.post import compare_speeds, frequency_outliers
-from scenarios.sweep.store import OK, load_arrays_of, scan, software_version
+from scenarios.sweep.store import OK, scan, software_version
+from scenarios.sweep.table_columns import TableColumns
 
 #: A ``sweep.nc`` larger than this [bytes] is not read: a table of 10⁵ cases × 200 columns is 160 MB.
 MAX_TABLE_BYTES = 2**31
@@ -59,7 +60,7 @@ LEAD = ("case_id", "status")
 
 
 def collect(sweep: SweepFile, out: Path) -> tuple[dict[str, np.ndarray], np.ndarray | None]:
-    """Read every stored case of ``sweep`` into columns (grid order) and the spectra.
+    """Read every stored case of ``sweep`` into columns (grid order) and the spectra (`TableColumns`).
 
     Returns
     -------
@@ -68,58 +69,19 @@ def collect(sweep: SweepFile, out: Path) -> tuple[dict[str, np.ndarray], np.ndar
         Cases not stored have status "missing".
     spectra : ndarray, shape (n_cases, spectrum_bins), or None
     """
-    n = sweep.n_cases
-    cols: dict[str, np.ndarray] = {"case_id": np.full(n, "", dtype=object), "status": np.full(n, "missing",
-                                                                                          dtype=object)}
-    for a in sweep.axes:
-        # Every case has its axis values, so integer axes stay integers (no NaN needed).
-        if any(isinstance(v, str) for v in a.values):
-            cols[a.name] = np.full(n, "", dtype=object)
-        elif all(isinstance(v, int) for v in a.values):
-            cols[a.name] = np.zeros(n, dtype=np.int64)
-        else:
-            cols[a.name] = np.full(n, np.nan)
-    bins = sweep.options.spectrum_bins
-    spectra = None
-    stored, _ = scan(out, {c.case_id: c.params for c in sweep.cases()}, spectrum_bins=bins)
-    kept = load_arrays_of(e for e in stored.values() if e.status == OK) if bins else {}
-    for i, case in enumerate(sweep.cases()):
-        cols["case_id"][i] = case.case_id
-        for k, v in case.params.items():
-            cols[k][i] = v
-        entry = stored.get(case.case_id)
-        if entry is None:
-            continue
-        rec = dict(entry.record)
-        rec["arrays"] = kept.get(case.case_id, {})
-        cols["status"][i] = rec["status"]
-        row = dict(rec.get("row") or {})
-        row["wall_time_s"] = rec.get("wall_time_s", math.nan)
-        if rec.get("error"):
-            row["error"] = rec["error"]
-        for k, v in row.items():
-            if k not in cols:
-                is_str = isinstance(v, str)
-                cols[k] = np.full(n, "" if is_str else np.nan, dtype=object if is_str else float)
-            col = cols[k]
-            if col.dtype == object:
-                col[i] = "" if v is None else str(v)
-            else:
-                col[i] = math.nan if v is None else float(v)
-        spec = (rec.get("arrays") or {}).get("spectrum")
-        if spec is not None:
-            if spectra is None:
-                spectra = np.full((n, bins), np.nan)
-            spectra[i] = spec
-    if "error" in cols:  # error last, for a readable CSV
-        cols["error"] = cols.pop("error")
-    return cols, spectra
+    stored, _ = scan(out, {c.case_id: c.params for c in sweep.cases()}, spectrum_bins=sweep.options.spectrum_bins)
+    table = TableColumns(sweep)
+    table.add_stored(stored)
+    return table.columns()
 
 
-def write_table(sweep: SweepFile, out: str | Path) -> dict[str, Any]:
-    """Write ``sweep.csv``, ``sweep.nc`` and the speed summaries; returns their paths and counts."""
+def write_table(sweep: SweepFile, out: str | Path, columns: TableColumns | None = None) -> dict[str, Any]:
+    """Write ``sweep.csv``, ``sweep.nc`` and the speed summaries; returns their paths and counts.
+
+    ``columns``: the cases' records as the engine stored them (default: read from the store, `collect`).
+    """
     out = Path(out)
-    cols, spectra = collect(sweep, out)
+    cols, spectra = collect(sweep, out) if columns is None else columns.columns()
     cols = track_modes(sweep, cols)  # f<k>_hz: one physical mode along every axis
     status = cols["status"]
     paths: dict[str, Any] = {"n_ok": int(np.sum(status == OK)), "n_failed": int(np.sum(status == "error")),
@@ -142,16 +104,24 @@ def _fmt(v: Any) -> Any:
     return v
 
 
+def _cells(col: np.ndarray) -> list[Any]:
+    """The CSV cells of one column: floats in their shortest round-trip form (`repr`), "" for NaN."""
+    if col.dtype.kind == "f":
+        return [repr(v) if v == v else "" for v in col.tolist()]  # v != v: NaN
+    if col.dtype.kind in "iub":
+        return col.tolist()
+    return [_fmt(v.item() if isinstance(v, np.generic) else v) for v in col.tolist()]
+
+
 def _write_csv(path: Path, cols: dict[str, np.ndarray]) -> Path:
+    """``cols`` as a CSV, headed ``name [unit]``: formatted a column at a time, written in one call."""
     names = list(cols)
+    rows = list(zip(*(_cells(cols[k]) for k in names)))
 
     def write(fh) -> None:  # noqa: ANN001
         w = csv.writer(fh)
         w.writerow([header(k, cf_attrs(k).get("units")) for k in names])
-        n = len(cols["case_id"])
-        for i in range(n):
-            w.writerow([_fmt(cols[k][i].item() if isinstance(cols[k][i], np.generic) else cols[k][i])
-                        for k in names])
+        w.writerows(rows)
 
     return write_file(path, write, text=True)
 
