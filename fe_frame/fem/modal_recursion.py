@@ -21,6 +21,7 @@ axis, vectorised over any leading axes (runs, speeds, trains).
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -133,6 +134,43 @@ class ModalRecursion:
         z_qd = np.stack([g1v, f10 * g1q - f00 * g1v], axis=1)
         return b_q, b_qd, z_q, z_qd, a
 
+    def _modes(self, p: np.ndarray, velocity: bool) -> Iterator[tuple[int, np.ndarray, np.ndarray | None, np.ndarray]]:
+        """Per mode n: (n, q_n, q̇_n or None, q̈_n), each of shape p.shape[:-2] + (n_t,) (`integrate`)."""
+        w = self.omega
+        c = 2.0 * self.zeta * w
+        if p.shape[-1] < 2:
+            for n in range(self.n):
+                zero = np.zeros_like(p[..., n, :])
+                yield n, zero, (zero if velocity else None), p[..., n, :] - c[n] * zero - w[n] ** 2 * zero
+            return
+        b_q, b_qd, z_q, z_qd, a = self.filters()
+        zshape = p.shape[:-2] + (2,)
+
+        def run(b: np.ndarray, z: np.ndarray, pn: np.ndarray, n: int) -> np.ndarray:
+            # The rest state x_0 = 0 whatever p_0: the filter's initial state cancels the
+            # response to p_0·G1 at k = 0 (what the state update never sees).
+            return lfilter(b, a[n], pn, axis=-1, zi=np.broadcast_to(-pn[..., :1] * z, zshape))[0]
+
+        if velocity:
+            for n in range(self.n):
+                pn = p[..., n, :]
+                qn = run(b_q[n], z_q[n], pn, n)
+                qdn = run(b_qd[n], z_qd[n], pn, n)
+                yield n, qn, qdn, pn - c[n] * qdn - w[n] ** 2 * qn
+            return
+        # q̈ = p − 2ζω q̇ − ω² q, p = lfilter(a, a, p): one more filter with these combinations.
+        b_a = a - c[:, None] * b_qd - (w**2)[:, None] * b_q
+        z_a = -c[:, None] * z_qd - (w**2)[:, None] * z_q
+        for n in range(self.n):
+            pn = p[..., n, :]
+            yield n, run(b_q[n], z_q[n], pn, n), None, run(b_a[n], z_a[n], pn, n)
+
+    def _loads(self, p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p, dtype=float)
+        if p.ndim < 2 or p.shape[-2] != self.n:
+            raise ValueError(f"p must have shape (..., {self.n}, n_t), got {p.shape}")
+        return p
+
     def integrate(self, p: np.ndarray, *, velocity: bool = True) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         """(q, q̇, q̈) at the samples from rest at t = 0 under modal loads ``p``.
 
@@ -151,36 +189,43 @@ class ModalRecursion:
             Modal displacement, velocity and acceleration; q̈_k = p_k − 2ζω q̇_k − ω² q_k
             (the equation of motion holds at every sample, to round-off without ``velocity``).
         """
-        p = np.asarray(p, dtype=float)
-        if p.ndim < 2 or p.shape[-2] != self.n:
-            raise ValueError(f"p must have shape (..., {self.n}, n_t), got {p.shape}")
-        q = np.zeros_like(p)
-        qd = np.zeros_like(p) if velocity else None
-        w = self.omega[:, None]
-        c = 2.0 * self.zeta[:, None] * w
-        if p.shape[-1] < 2:
-            return q, qd, p - c * (0.0 if qd is None else qd) - w**2 * q
-        b_q, b_qd, z_q, z_qd, a = self.filters()
-        zshape = p.shape[:-2] + (2,)
-
-        def run(b: np.ndarray, z: np.ndarray, pn: np.ndarray) -> np.ndarray:
-            # The rest state x_0 = 0 whatever p_0: the filter's initial state cancels the
-            # response to p_0·G1 at k = 0 (what the state update never sees).
-            return lfilter(b, a[n], pn, axis=-1, zi=np.broadcast_to(-pn[..., :1] * z, zshape))[0]
-
-        if velocity:
-            for n in range(self.n):
-                q[..., n, :] = run(b_q[n], z_q[n], p[..., n, :])
-                qd[..., n, :] = run(b_qd[n], z_qd[n], p[..., n, :])
-            return q, qd, p - c * qd - w**2 * q
-        # q̈ = p − 2ζω q̇ − ω² q, p = lfilter(a, a, p): one more filter with these combinations.
-        b_a = a - c * b_qd - w**2 * b_q
-        z_a = -c * z_qd - w**2 * z_q
+        p = self._loads(p)
+        q = np.empty_like(p)
+        qd = np.empty_like(p) if velocity else None
         qdd = np.empty_like(p)
-        for n in range(self.n):
-            q[..., n, :] = run(b_q[n], z_q[n], p[..., n, :])
-            qdd[..., n, :] = run(b_a[n], z_a[n], p[..., n, :])
-        return q, None, qdd
+        for n, qn, qdn, qddn in self._modes(p, velocity):
+            q[..., n, :] = qn
+            if qd is not None:
+                qd[..., n, :] = qdn
+            qdd[..., n, :] = qddn
+        return q, qd, qdd
+
+    def project(self, p: np.ndarray, rows_q: np.ndarray, rows_qd: np.ndarray, rows_qdd: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rows_q·q, rows_qd·q̇, rows_qdd·q̈) under modal loads ``p``, without the modal histories.
+
+        `integrate` followed by the products with the rows (output points' mode shapes), summed
+        mode by mode as each mode is integrated: equal to round-off (the order of the sum), and
+        the modal histories of all modes are never held (a few outputs of tens of modes).
+
+        Parameters
+        ----------
+        p : ndarray, shape (..., r, n_t)
+        rows_q, rows_qd, rows_qdd : ndarray, shapes (n_u, r), (n_v, r), (n_a, r)
+            Any of them may have no rows; an empty ``rows_qd`` spares the q̇ histories.
+
+        Returns
+        -------
+        u, v, a : ndarray, shapes (..., n_u, n_t), (..., n_v, n_t), (..., n_a, n_t)
+        """
+        p = self._loads(p)
+        lead, n_t = p.shape[:-2], p.shape[-1]
+        outs = [np.zeros(lead + (rows.shape[0], n_t)) for rows in (rows_q, rows_qd, rows_qdd)]
+        for n, qn, qdn, qddn in self._modes(p, velocity=rows_qd.shape[0] > 0):
+            for out, rows, x in zip(outs, (rows_q, rows_qd, rows_qdd), (qn, qdn, qddn)):
+                for k in range(rows.shape[0]):
+                    out[..., k, :] += rows[k, n] * x
+        return outs[0], outs[1], outs[2]
 
     def integrate_states(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(q, q̇) by the state update itself, a Python loop over steps (slow; for checking `integrate`).

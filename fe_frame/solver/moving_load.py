@@ -232,6 +232,7 @@ class MovingLoadModel:
         T = np.zeros((self.deck.n_free, T_deck.shape[1]))  # zero rows off the deck: loads act on deck DOFs only
         T[self.deck_dofs] = T_deck
         order = np.argsort([run[2] for run in runs], kind="stable")[::-1]
+        modal_filtered = f_cut is not None and rows_f.shape[0] > r
         per_sample = 5 * r + n_u + iu.size + iv.size + ia.size
         i = 0
         while i < order.size:
@@ -247,20 +248,23 @@ class MovingLoadModel:
                 p[b, :, :n_t] = PS[:r]
                 if n_u:
                     corr[b, :, :n_t] = PS[r:]
-            q, qd, qdd = rec.integrate(p, velocity=bool(iv.size))
+            if modal_filtered:  # more filtered points than modes: the modes' accelerations are filtered
+                q, qd, qdd = rec.integrate(p, velocity=bool(iv.size))
+                u, v, a = rows_u @ q, (rows_v @ qd if iv.size else np.zeros((size, 0, n_max))), rows_a @ qdd
+                del q, qd
+            else:  # the points' histories summed mode by mode, the filtered points' accelerations among them
+                u, v, a = rec.project(p, rows_u, rows_v, np.vstack([rows_a, rows_f]) if f_cut is not None else rows_a)
+                a, a_points = a[:, :ia.size], a[:, ia.size:]
             del p
-            u = rows_u @ q  # (n_u, r) @ (size, r, n_max) -> (size, n_u, n_max)
             if n_u:
                 u += corr
-            v = rows_v @ qd if iv.size else np.zeros((size, 0, n_max))
-            a = rows_a @ qdd if ia.size else np.zeros((size, 0, n_max))
             for b, j in enumerate(batch):
                 n_t = int(runs[j][2])
                 a_f = None
                 if f_cut is not None:
-                    if rows_f.shape[0] > r:
+                    if modal_filtered:
                         a_f = rows_f @ lowpass(qdd[b, :, :n_t], dt, f_cut)
                     else:
-                        a_f = lowpass(rows_f @ qdd[b, :, :n_t], dt, f_cut)
+                        a_f = lowpass(a_points[b, :, :n_t], dt, f_cut)
                 yield int(j), u[b, :, :n_t], v[b, :, :n_t], a[b, :, :n_t], a_f
             i += size

@@ -52,6 +52,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+from collections import OrderedDict
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from itertools import product
@@ -172,8 +173,25 @@ class SweepFile:
         return self.backend_of(params)
 
     def case_scenario(self, params: Mapping[str, Any]) -> Scenario:
-        """The scenario of the case with parameters ``params`` (constants applied first)."""
-        return apply_params(self.scenario, {**self.constants, **params})
+        """The scenario of the case with parameters ``params`` (constants applied first).
+
+        Kept per process (`SCENARIO_CACHE_SIZE`): the checks of the sweep, its plan and a serial run
+        ask for every case's scenario in turn.
+        """
+        merged = {**self.constants, **params}
+        try:
+            key = (id(self.scenario), tuple((k, type(v), v) for k, v in merged.items()))  # 1 and 1.0 name apart
+            hit = _SCENARIOS.get(key)
+        except TypeError:  # a value that is not hashable: not kept
+            return apply_params(self.scenario, merged)
+        if hit is not None and hit[0] is self.scenario:
+            _SCENARIOS.move_to_end(key)
+            return hit[1]
+        scenario = apply_params(self.scenario, merged)
+        _SCENARIOS[key] = (self.scenario, scenario)  # the base held: its id stays its own
+        while len(_SCENARIOS) > SCENARIO_CACHE_SIZE:
+            _SCENARIOS.popitem(last=False)
+        return scenario
 
     def with_constant(self, name: str, value: Any) -> SweepFile:
         """A copy with parameter ``name`` held at ``value`` (e.g. the CLI's --backend)."""
@@ -184,6 +202,11 @@ class SweepFile:
         sweep = replace(self, constants=constants, digest=_digest(self.scenario_data, self.options, constants))
         validate_cases(sweep)  # e.g. --backend modal for a train with mass
         return sweep
+
+
+#: Case scenarios kept by `SweepFile.case_scenario` (a few kB each).
+SCENARIO_CACHE_SIZE = 4096
+_SCENARIOS: OrderedDict[tuple, tuple[Scenario, Scenario]] = OrderedDict()
 
 
 def case_id(digest: str, params: Mapping[str, Any]) -> str:

@@ -18,11 +18,13 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import product
 
 from fe_frame.fem.assembly import DofMap
 from fe_frame.fem.model_cache import mesh_of
 from fe_frame.solver.run_estimate import RunEstimate, duration_text, estimate_run, size_text
+from fe_frame.structure.frames import Structure
 from scenarios.files.sweep_file import Case, SweepFile
 from scenarios.files.sweep_params import STRUCTURE_AXES
 
@@ -133,12 +135,17 @@ def case_order(sweep: SweepFile) -> list[tuple[int, ...]]:
     return order
 
 
+@lru_cache(maxsize=64)
+def _free_dofs(structure: Structure) -> int:
+    # One count per structure: every case of a speed sweep shares it.
+    return DofMap.from_mesh(mesh_of(structure)).n_free
+
+
 def estimate_case(sweep: SweepFile, case: Case) -> RunEstimate:
     """The cost of ``case`` on the back end it runs on (`fe_frame.solver.run_estimate.estimate_run`)."""
     scenario = sweep.case_scenario(case.params)
-    mesh = mesh_of(scenario.structure)
     return estimate_run(scenario, sweep.case_backend(scenario, case.params),
-                        n_structure_dofs=DofMap.from_mesh(mesh).n_free)
+                        n_structure_dofs=_free_dofs(scenario.structure))
 
 
 def plan(sweep: SweepFile, pending: Callable[[Case], bool], n_workers: int,
