@@ -1,8 +1,8 @@
 """Compare two output folders of a study or sweep (before / after a change): the largest relative change per column.
 
-Every CSV of the folders (``sweep.csv``, ``speeds.csv``, ``mean_dmf.csv``, ``cases/index.csv``, per sweep)
-every ``sweep.nc`` and every ``result.json`` are matched by their path below the folder; per file and numeric column (JSON:
-per key path) the largest |a − b| / max(|a|, |b|, tiny) is printed, text columns must be equal.
+Every CSV of the folders (``sweep.csv``, ``speeds.csv``, ``mean_dmf.csv``, ``cases/index.csv``, per sweep),
+every ``sweep.nc`` and every ``result.json`` are matched by their path below the folder; per file and numeric
+column (JSON: per key path) the largest |a − b| / max(|a|, |b|, tiny) is printed, text columns must be equal.
 Timing columns (``wall_time_s``) and JSON keys naming a time are skipped.
 
     python benchmarks/compare_study_outputs.py BEFORE_DIR AFTER_DIR [--all]

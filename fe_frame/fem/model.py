@@ -55,6 +55,9 @@ class StructureModel:
     damping: DampingModel
     #: Modes solved beyond ``modes``, by count, shared by every model of the same eigen-solution.
     solved: dict[int, Modes] = field(default_factory=dict, compare=False, repr=False)
+    #: Normal-mode models made by `reduced`, by count, with the modes and damping they were made of.
+    reductions: dict[int, tuple[Modes, DampingModel, ReducedModel]] = field(default_factory=dict, compare=False,
+                                                                            repr=False)
 
     @classmethod
     def solve(cls, structure: Structure, n_modes: int = DEFAULT_MODES, *,
@@ -114,7 +117,14 @@ class StructureModel:
         modes = self.modes
         if n_modes > modes.n_modes:
             modes = self.lowest_modes(n_modes)
-        return modal_reduction(self.system, self.deck, modes, np.arange(n_modes), self.damping)
+        # Kept: a sweep asks for the same modes once per case. Models that differ in damping share the
+        # dict (`with_damping`), so an entry counts only for the modes and damping it was made of.
+        hit = self.reductions.get(n_modes)
+        if hit is not None and hit[0] is modes and hit[1] is self.damping:
+            return hit[2]
+        reduced = modal_reduction(self.system, self.deck, modes, np.arange(n_modes), self.damping)
+        self.reductions[n_modes] = (modes, self.damping, reduced)
+        return reduced
 
     def min_deck_element(self) -> float:
         return float(np.min(np.diff(self.deck.x_start)))

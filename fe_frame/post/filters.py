@@ -15,6 +15,8 @@ impulse response's tail, ~1e-6 of the signal).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.fft as sfft
 
@@ -37,6 +39,14 @@ def filter_gain(f_hz: np.ndarray | float, f_cut: float, *, transition: float = T
     if transition > 0:
         ramp = (f > f_cut) & (f < f_stop)
         gain = np.where(ramp, 0.5 * (1 + np.cos(np.pi * (f - f_cut) / (f_stop - f_cut))), gain)
+    return gain
+
+
+@lru_cache(maxsize=256)
+def _gain(n_fft: int, dt: float, f_cut: float, transition: float) -> np.ndarray:
+    # One per record length, step and cut-off: a sweep filters thousands of records of a few lengths.
+    gain = filter_gain(sfft.rfftfreq(n_fft, dt), f_cut, transition=transition)
+    gain.flags.writeable = False
     return gain
 
 
@@ -79,6 +89,6 @@ def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: 
     first = y[..., :1]
     ext = np.concatenate([2 * first - y[..., m:0:-1], y, np.flip(y[..., n - 1 - m:n - 1], axis=-1)], axis=-1)
     n_fft = sfft.next_fast_len(ext.shape[-1], real=True)
-    gain = filter_gain(sfft.rfftfreq(n_fft, dt), f_cut, transition=transition)
+    gain = _gain(n_fft, float(dt), float(f_cut), float(transition))
     out = sfft.irfft(sfft.rfft(ext, n=n_fft, axis=-1, workers=-1) * gain, n=n_fft, axis=-1, workers=-1)
     return out[..., m:m + n]

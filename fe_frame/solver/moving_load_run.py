@@ -241,10 +241,11 @@ def moving_load_results(
             sc = scenarios[i]
             runs.append((axle_set(tm), sc.motion, step_count(sc.duration(m.deck.length), dt) + 1))
         t_wall = time.perf_counter()
+        steps = max(sum(r[2] for r in runs), 1)
         for k, u, v, a, _ in m.histories(runs, dt):
             i, _, info, tm = members[k]
             # The batch's time is shared out by steps: what the passage's own recursion costs.
-            wall = (time.perf_counter() - t_wall) * runs[k][2] / max(sum(r[2] for r in runs), 1)
+            wall = (time.perf_counter() - t_wall) * runs[k][2] / steps
             try:
                 yield i, _result(scenarios[i], model, m, info, tm, u, v, a, wall)
             except Exception as exc:  # noqa: BLE001 - an implausible result fails its scenario only
