@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import PowerNorm  # noqa: E402
 
 from fe_frame.io_safety import save_figure
+from scenarios.plotting.figure_jobs import drawn
 
 #: Colours of reference lines (resonance, cancellation, thesis values), in order.
 MARK_COLOURS = ("tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink")
@@ -78,6 +79,7 @@ def _draw_marks(ax: plt.Axes, marks: Sequence[Mark]) -> None:
             ax.axhline(m.y, color=colour, ls="--", lw=1.0, label=label)
 
 
+@drawn
 def line_panels(panels: Sequence[Panel], path: str | Path, *, ncols: int = 1, title: str = "",
                 panel_size: tuple[float, float] = (6.0, 3.4)) -> Path:
     """A grid of line plots, one `Panel` each, written to PNG ``path``."""
@@ -113,6 +115,7 @@ def line_panels(panels: Sequence[Panel], path: str | Path, *, ncols: int = 1, ti
     return _finish(fig, path)
 
 
+@drawn
 def surface_contour(x: np.ndarray, y: np.ndarray, z: np.ndarray, path: str | Path, *, xlabel: str, ylabel: str,
                     zlabel: str, title: str, lines: Sequence[Line] = (), marks: Sequence[Mark] = ()) -> Path:
     """A 3-D surface of ``z`` (shape (len(y), len(x))) beside its filled contour map.
@@ -169,6 +172,7 @@ class MapPanel:
     marks: Sequence[Mark] = field(default_factory=tuple)
 
 
+@drawn
 def map_panels(panels: Sequence[MapPanel], path: str | Path, *, ncols: int = 2, title: str = "",
                panel_size: tuple[float, float] = (7.0, 4.6), gamma: float = 1.0) -> Path:
     """Colour maps side by side (e.g. speed × frequency × amplitude), one `MapPanel` each.

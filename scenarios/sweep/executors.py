@@ -175,6 +175,11 @@ def shared_workers(workers: int) -> Iterator[None]:
         pool.close()
 
 
+def shared_pool() -> LocalPool | None:
+    """The pool of `shared_workers` running now (None outside it or with fewer than two workers)."""
+    return _SHARED.get("pool")
+
+
 def make_executor(workers: int, scheduler: str | None) -> tuple[SerialExecutor | LocalPool | DaskExecutor, bool]:
     """(executor, whether the sweep owns it): this process for ``workers`` = 1, the command's pool
     (`shared_workers`) or a `LocalPool` of ``workers`` processes, or the Dask cluster at ``scheduler``."""

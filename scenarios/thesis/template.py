@@ -16,6 +16,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Protocol
 
+from scenarios.plotting.figure_jobs import figures_in_workers
 from scenarios.thesis.compare import ThesisStudyResult
 from scenarios.thesis.sweeps import StudySettings
 
@@ -55,7 +56,8 @@ def study_runner(key: str, title: str, body: StudyBody) -> StudyRun:
         t0 = time.perf_counter()
         settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
         result = ThesisStudyResult(key, title, backend)
-        body(settings, result)
+        with figures_in_workers():  # drawn by the idle workers while the next sweeps are set up
+            body(settings, result)
         return replace(result, wall_time_s=time.perf_counter() - t0)
 
     run.__doc__ = f"""Run study {key} ({title}) into ``out_dir`` and return its numbers beside the thesis's.

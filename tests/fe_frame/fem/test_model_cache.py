@@ -160,3 +160,18 @@ def test_checking_every_sweep_case_meshes_each_distinct_structure_once(count_mes
         "[sweep]\n", "[sweep]\ncrack_point = [2, 4, 6, 8, 10]\ncrack_depth = 0.3\n"))
     assert sweep.n_cases == 30
     assert count_meshes["n"] == 1 + 5  # the intact frame, then one per crack point
+
+
+def test_reduced_models_are_kept_per_count_and_each_damping_gets_its_own() -> None:
+    # A sweep asks for the same normal-mode model once per case: made once per count. Models that differ
+    # only in damping share the cache's dict, yet each gets the reduced damping of its own ζ.
+    light = StructureModel.solve(FRAME, 20).with_damping(Rayleigh(0.01))
+    heavy = light.with_damping(Rayleigh(0.05))
+    r = light.reduced(6)
+    assert light.reduced(6) is r and light.reduced(4) is not r
+    h = heavy.reduced(6)
+    assert h is not r and light.reduced(6) is not h
+    zeta_light = np.diag(light.reduced(6).D) / (2 * light.reduced(6).omega)
+    zeta_heavy = np.diag(h.D) / (2 * h.omega)
+    np.testing.assert_allclose(zeta_light[:2], 0.01, rtol=1e-9)  # ζ at Rayleigh's two modes
+    np.testing.assert_allclose(zeta_heavy[:2], 0.05, rtol=1e-9)

@@ -163,3 +163,22 @@ def test_vehicles_with_mass_and_coupling_damping_are_refused(model: StructureMod
     # Rayleigh damping is diagonal on the modes: accepted.
     ray = StructureModel.build(BEAM, Rayleigh(0.02), n_modes=4)
     MovingLoadModel(ray, ray.reduced(4), MID)
+
+
+def test_projected_outputs_are_the_products_with_the_integrated_modes() -> None:
+    # ModalRecursion.project sums the outputs mode by mode: the products of integrate's modal
+    # histories with the rows, to round-off (the order of the sum), with and without velocities.
+    rng = np.random.default_rng(3)
+    om = 2 * np.pi * np.array([3.0, 11.0, 27.0, 60.0])
+    rec = ModalRecursion.build(om, np.array([0.02, 0.01, 0.05, 0.0]), 1e-3)
+    p = rng.standard_normal((5, 4, 400))  # 5 runs
+    rows_u, rows_v, rows_a = rng.standard_normal((2, 4)), rng.standard_normal((3, 4)), rng.standard_normal((1, 4))
+    q, qd, qdd = rec.integrate(p)
+    u, v, a = rec.project(p, rows_u, rows_v, rows_a)
+    for got, want in ((u, rows_u @ q), (v, rows_v @ qd), (a, rows_a @ qdd)):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * np.abs(want).max())
+    q2, _, qdd2 = rec.integrate(p, velocity=False)
+    u2, v2, a2 = rec.project(p, rows_u, np.zeros((0, 4)), rows_a)
+    assert v2.shape == (5, 0, 400)
+    np.testing.assert_allclose(u2, rows_u @ q2, rtol=0, atol=1e-12 * np.abs(u2).max())
+    np.testing.assert_allclose(a2, rows_a @ qdd2, rtol=0, atol=1e-12 * np.abs(a2).max())
