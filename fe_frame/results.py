@@ -111,15 +111,16 @@ class Result:
         """Max |value| of every recorded channel, keyed "<name>.<quantity>"."""
         out: dict[str, float] = {}
         for q in ("displacement", "velocity", "acceleration"):
-            for name, h in zip(self.point_names, getattr(self, q)):
-                out[f"{name}.{q}"] = float(np.max(np.abs(h))) if h.size else 0.0
-            for name, h in zip(self.vehicle_dof_names, getattr(self, f"vehicle_{q}")):
-                out[f"{name}.{q}"] = float(np.max(np.abs(h))) if h.size else 0.0
-        for name, h in zip(self.wheel_names, self.contact_force):
-            out[f"{name}.contact_force.max"] = float(h.max())
-            out[f"{name}.contact_force.min"] = float(h.min())
-        for name, h in zip(self.force_names, self._forces()):
-            out[f"{name}.force"] = float(np.max(np.abs(h))) if h.size else 0.0
+            out.update(zip((f"{name}.{q}" for name in self.point_names), _abs_peaks(getattr(self, q))))
+            out.update(zip((f"{name}.{q}" for name in self.vehicle_dof_names),
+                           _abs_peaks(getattr(self, f"vehicle_{q}"))))
+        cf = self.contact_force
+        if len(self.wheel_names):
+            # One reduction per quantity over all wheels (a train of tens of wheels: tens of calls saved).
+            for name, hi, lo in zip(self.wheel_names, cf.max(axis=1).tolist(), cf.min(axis=1).tolist()):
+                out[f"{name}.contact_force.max"] = float(hi)
+                out[f"{name}.contact_force.min"] = float(lo)
+        out.update(zip((f"{name}.force" for name in self.force_names), _abs_peaks(self._forces())))
         return out
 
     def _forces(self) -> np.ndarray:
@@ -194,3 +195,13 @@ class Result:
         write_histories(self, d / name, fmt=format, record_every=record_every)
         write_text(d / "summary.json", json.dumps(summary, indent=2))
         return d
+
+
+def _abs_peaks(histories: np.ndarray) -> list[float]:
+    """max |h| of each row of ``histories`` (n, n_t); 0 for rows without samples."""
+    h = np.asarray(histories)
+    if h.shape[0] == 0:
+        return []
+    if h.ndim < 2 or h.shape[-1] == 0:
+        return [0.0] * h.shape[0]
+    return np.max(np.abs(h), axis=1).tolist()
