@@ -54,6 +54,7 @@ class TableColumns:
         self.lead = lead
         self.raw: dict[str, np.ndarray] = {}  # column -> (n,) object: each case's value as stored, or _ABSENT
         self.keys: list[tuple[str, ...] | None] = [None] * n  # each case's row keys in their order
+        self._last: tuple[str, ...] = ()
         self.spectra: np.ndarray | None = None
 
     def __contains__(self, case_id: str) -> bool:
@@ -80,7 +81,8 @@ class TableColumns:
             if col is None:
                 col = self.raw[k] = np.full(self.n, _ABSENT, dtype=object)
             col[i] = v
-        self.keys[i] = tuple(row)
+        keys = tuple(row)
+        self.keys[i] = self._last = self._last if keys == self._last else keys  # one tuple for cases alike
         if spectrum is not None and self.bins:
             if self.spectra is None:
                 self.spectra = np.full((self.n, self.bins), np.nan)
