@@ -9,7 +9,8 @@ into the output folder:
   it stopped; a failing case is stored with status "error" and its message (``retry_failed`` runs
   it again); a damaged file's cases are recomputed and reported.
 * ``sweep.toml`` (the sweep file as given), ``manifest.json`` (software version, git commit,
-  axes, counts, times), and the table (`scenarios.sweep.table`).
+  axes, counts, times), and the table (`scenarios.sweep.table`), filled as each batch is stored
+  (`scenarios.sweep.table_columns`): it is written without reading the batch files back.
 
 Before any case runs, the pending cases are costed and cut into batches (`scenarios.sweep.plan`):
 a sweep beyond its limits (memory per case, disk, CPU hours) is refused with the numbers. A batch
