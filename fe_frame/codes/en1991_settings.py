@@ -70,10 +70,18 @@ class CheckSettings:
     free_vibration : float
         Seconds recorded after the last axle leaves [s].
     steps_per_period : int
-        Time steps per period of the highest mode kept [-]. Newmark's period error
-        (ωΔt)²/12 is 0.2 % there at the default 40; against the closed-form modal solution
-        of a simply supported beam under HSLM-A the peak accelerations then agree within
-        2 % (7 % at 20 steps, where the third mode's phase drifts; tests/fe_frame/codes/test_en1991.py).
+        Time steps per period of the highest mode kept [-] for trains of vehicle models (the
+        reference back end). Newmark's period error (ωΔt)²/12 is 0.2 % there at the default 40;
+        against the closed-form modal solution of a simply supported beam under HSLM-A the peak
+        accelerations then agree within 2 % (7 % at 20 steps, where the third mode's phase drifts).
+    moving_force_steps_per_period : int
+        The same for moving-force trains (the modal fast path). Its recursion has no period
+        error; what is left is the load held linear between samples, second order in Δt (the
+        axles' steps onto a deck end that moves are given their impulse). At the default 20 the
+        peak accelerations of a simply supported beam are within 0.13 % of the closed form
+        (tests/fe_frame/codes/test_en1991.py), those of the built-in 3-bay viaduct under
+        HSLM-A within 0.36 % of a run at 160 steps (0.09 % rms over its 290 runs, 0.07 % on
+        each train's largest; benchmarks/bench_en_check.py).
     points_per_span : int
         Deck points per span where accelerations are recorded (at k/(n+1) of the span).
     static_correction : bool
@@ -96,6 +104,7 @@ class CheckSettings:
     damping_ratio: float | None = None
     free_vibration: float = 0.5
     steps_per_period: int = 40
+    moving_force_steps_per_period: int = 20
     points_per_span: int = 7
     static_correction: bool = True
     refine_tolerance: float | None = 1e-3
@@ -111,9 +120,11 @@ class CheckSettings:
         if self.damping_ratio is not None:
             positive("CheckSettings.damping_ratio", self.damping_ratio)
         non_negative("CheckSettings.free_vibration", self.free_vibration)
-        positive_int("CheckSettings.steps_per_period", self.steps_per_period)
-        if self.steps_per_period < 10:
-            raise ValueError(f"CheckSettings.steps_per_period must be >= 10, got {self.steps_per_period}")
+        for name in ("steps_per_period", "moving_force_steps_per_period"):
+            value = getattr(self, name)
+            positive_int(f"CheckSettings.{name}", value)
+            if value < 10:  # fe_frame.scenario.STEPS_PER_PERIOD: what both back ends resolve at least
+                raise ValueError(f"CheckSettings.{name} must be >= 10, got {value}")
         positive_int("CheckSettings.points_per_span", self.points_per_span)
 
     @property
@@ -169,7 +180,9 @@ class CheckResult:
     damping_moving_forces, damping_vehicles : float
         ζ [-] used for moving-force trains (Table 6.6 + Δζ) and for trains of vehicle models (Table 6.6).
     dt : float
-        Time step [s].
+        Time step of the trains of vehicle models [s] (`CheckSettings.steps_per_period`).
+    dt_moving_forces : float
+        Time step of the moving-force trains [s] (`CheckSettings.moving_force_steps_per_period`).
     speeds_kmh : ndarray, shape (n_v,)
     train_names : tuple of str, length n_tr
     moving_forces : ndarray of bool, shape (n_tr,)
@@ -202,6 +215,7 @@ class CheckResult:
     damping_moving_forces: float
     damping_vehicles: float
     dt: float
+    dt_moving_forces: float
     speeds_kmh: np.ndarray
     train_names: tuple[str, ...]
     moving_forces: np.ndarray
@@ -279,6 +293,7 @@ class CheckResult:
             "damping_moving_forces": self.damping_moving_forces, "damping_vehicles": self.damping_vehicles,
             "f1_hz": self.basis.f1_hz, "f3_hz": self.basis.f3_hz, "cutoff_hz": self.basis.cutoff_hz,
             "n_modes": self.basis.n_keep, "dt_s": self.dt,
+            "dt_moving_forces_s": self.dt_moving_forces,
             "speeds_kmh": self.speeds_kmh.tolist(), "trains": list(self.train_names),
             "peak_acceleration_m_s2": self.peak_acceleration.tolist(),
             "peak_acceleration_unfiltered_m_s2": self.peak_acceleration_unfiltered.tolist(),

@@ -264,11 +264,16 @@ def run_check(
 
     undamped = solved_model(structure, basis.n_keep)
     model = undamped.with_damping(Modal(z_mf, basis.n_keep))
-    dt = 1.0 / (settings.steps_per_period * f_top)
-    # An axle must not cross more than one deck element per step (the reference back end's
-    # deck interpolation, used by vehicle-model trains; the same step for every train keeps
-    # the EN filter and the peaks of all trains comparable).
-    dt = min(dt, max_step_for_elements(speeds.max() / 3.6, model.min_deck_element()))
+
+    def time_step(steps_per_period: int) -> float:
+        # Steps per period of the highest mode kept, and an axle crossing at most one deck element per
+        # step (the deck interpolation of both routes).
+        return min(1.0 / (steps_per_period * f_top), max_step_for_elements(speeds.max() / 3.6,
+                                                                           model.min_deck_element()))
+
+    # Each route its own step, from its own error (CheckSettings): Newmark's period error for vehicle
+    # models, the load held linear between samples for the fast path's exact recursion.
+    dt, dt_mf = time_step(settings.steps_per_period), time_step(settings.moving_force_steps_per_period)
     static = np.array([[static_maximum(model, trains[n], OutputPoint("m", deck_x=float(x))) for x in mids]
                        for n in names])
     shape = (len(names), speeds.size)
@@ -277,8 +282,8 @@ def run_check(
     mf = np.flatnonzero(is_mf)
     tasks = [(i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration, basis.cutoff_hz, x_acc.size,
               irregularity) for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]
-    modal = (MovingLoadModel(model, model.reduced(basis.n_keep), points, static_correction=settings.static_correction)
-             if mf.size else None)
+    modal = (MovingLoadModel(model, model.reduced(basis.n_keep), points, static_correction=settings.static_correction,
+                             match_end_impulses=True) if mf.size else None)
     n_w = min(workers, os.cpu_count() or 1, total)
     # One pool for the whole check: its workers start once, holding the fast path's model and the passages';
     # without one this process holds them, once for the grid and the refinement.
@@ -288,7 +293,7 @@ def run_check(
         _init_check_worker(*held)
     try:
         if mf.size:
-            af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt, x_acc.size,
+            af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt_mf, x_acc.size,
                                                settings, basis.cutoff_hz, pool, advance)
             a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
 
@@ -305,8 +310,8 @@ def run_check(
                 collect(fut.result())
         curves: tuple[TrainCurve, ...] = ()
         if settings.refine_tolerance is not None:
-            jobs = [(i, bool(is_mf[i]), names[i], trains[names[i]], dt, z_veh, settings, basis.cutoff_hz,
-                     x_acc.size, irregularity) for i in range(len(names))]
+            jobs = [(i, bool(is_mf[i]), names[i], trains[names[i]], dt_mf if is_mf[i] else dt, z_veh, settings,
+                     basis.cutoff_hz, x_acc.size, irregularity) for i in range(len(names))]
             grids = [(speeds, a_f[i], a_raw[i], a_x[i], disp[i], body[i]) for i in range(len(names))]
             curves = _refined_curves(jobs, grids, settings, x_acc, pool)
     finally:
@@ -314,13 +319,15 @@ def run_check(
             pool.shutdown(wait=True, cancel_futures=True)
     routes = []
     if mf.size:
-        routes.append(f"moving forces: modal fast path (exact recursion, {basis.n_keep} normal modes"
-                      + (", static correction)" if settings.static_correction else ")"))
+        routes.append(f"moving forces: modal fast path (exact recursion, {basis.n_keep} normal modes, "
+                      f"dt = {dt_mf * 1e3:.3f} ms" + (", static correction)" if settings.static_correction else ")"))
     if tasks:
-        routes.append(f"vehicle models: reference back end (Newmark, {basis.n_keep} normal modes)")
+        routes.append(f"vehicle models: reference back end (Newmark, {basis.n_keep} normal modes, "
+                      f"dt = {dt * 1e3:.3f} ms)")
     return CheckResult(
         settings=settings, basis=basis, span=float(span), damping_moving_forces=float(z_mf),
-        damping_vehicles=float(z_veh), dt=float(dt), speeds_kmh=speeds, train_names=names, moving_forces=is_mf,
+        damping_vehicles=float(z_veh), dt=float(dt), dt_moving_forces=float(dt_mf), speeds_kmh=speeds,
+        train_names=names, moving_forces=is_mf,
         deck_x=x_acc, midspans=mids, peak_acceleration=a_f, peak_acceleration_unfiltered=a_raw,
         peak_acceleration_x=a_x, peak_displacement=disp, static_displacement=static, car_body_acceleration=body,
         metadata={"backend": "; ".join(routes), "workers": int(workers),

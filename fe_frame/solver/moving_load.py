@@ -126,6 +126,10 @@ class MovingLoadModel:
         Points whose histories are computed (any structure point, in its direction).
     static_correction : bool
         Add (K⁻¹ − ΦΩ⁻²Φᵀ)F to the displacements (module notes).
+    match_end_impulses : bool
+        Give the load held linear between samples the impulse of each axle's step on and off a
+        deck end that can move (`fe_frame.vehicles.wheel_kinematics.end_impulse_loads`): the
+        error of such a step falls from first to second order in dt.
 
     Raises
     ------
@@ -134,7 +138,7 @@ class MovingLoadModel:
     """
 
     def __init__(self, model: StructureModel, reduced: ReducedModel, outputs: tuple[OutputPoint, ...], *,
-                 static_correction: bool = True) -> None:
+                 static_correction: bool = True, match_end_impulses: bool = False) -> None:
         if reduced.kind != "modal":
             raise ValueError(f"the moving-load fast path needs a normal-mode model, got reduced.kind = "
                              f"{reduced.kind!r}; use the reference back end")
@@ -153,6 +157,7 @@ class MovingLoadModel:
         self.reduced = reduced
         self.outputs = tuple(outputs)
         self.static_correction = bool(static_correction)
+        self.match_end_impulses = bool(match_end_impulses)
         self.omega = np.asarray(reduced.omega, dtype=float)
         self.zeta = np.diag(D) / (2.0 * self.omega)
         deck = model.deck
@@ -181,9 +186,11 @@ class MovingLoadModel:
 
         `fe_frame.vehicles.wheel_kinematics.axle_loads`: row k holds the 4 shape-function
         weights of every axle on the deck at t_k, so a product with it costs 4 × (axles on the
-        deck) per step, not the deck's DOF count.
+        deck) per step, not the deck's DOF count (with ``match_end_impulses``, a few more at the
+        samples next to the axles' entries and exits).
         """
-        return axle_loads(WheelKinematics(self.deck, motion, axles.s), axles.loads, step_times(n_t - 1, dt))
+        return axle_loads(WheelKinematics(self.deck, motion, axles.s), axles.loads, step_times(n_t - 1, dt),
+                          match_end_impulses=self.match_end_impulses)
 
     # -- runs -------------------------------------------------------------------------------
     def histories(self, runs: Sequence[tuple[AxleSet, TrainMotion, int]], dt: float, *,

@@ -174,13 +174,57 @@ def step_loads(step: np.ndarray, forces: np.ndarray, columns: np.ndarray, values
     return sp.csr_matrix((data, np.asarray(columns).ravel(), indptr), shape=(n_steps, n_columns))
 
 
-def axle_loads(kinematics: WheelKinematics, loads: np.ndarray, t: np.ndarray) -> sp.csr_matrix:
+def axle_loads(kinematics: WheelKinematics, loads: np.ndarray, t: np.ndarray, *,
+               match_end_impulses: bool = False) -> sp.csr_matrix:
     """Consistent nodal loads F(t_k) [N] of downward axle loads at times t (n_t,), shape (n_t, n_free).
 
     Axle a (``loads[a]``, downward, at s_a of ``kinematics``) loads the deck while it is on it,
     upward positive: row k is −Σ_a P_a N(x_a(t_k))ᵀ, with 4 entries per axle on the deck.
+    ``match_end_impulses`` adds `end_impulse_loads` (for a solver that holds the load linear
+    between samples).
     """
     t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
     step, wheel, pts = kinematics.deck_points(t, derivatives=0)
     P = np.asarray(loads, dtype=float).ravel()
-    return step_loads(step, -P[wheel], pts.columns, pts.weights[0], t.size, pts.n_free)
+    F = step_loads(step, -P[wheel], pts.columns, pts.weights[0], t.size, pts.n_free)
+    return F + end_impulse_loads(kinematics, P, t) if match_end_impulses else F
+
+
+def end_impulse_loads(kinematics: WheelKinematics, loads: np.ndarray, t: np.ndarray) -> sp.csr_matrix:
+    """Corrections to `axle_loads` that give a load held linear between the samples t (n_t,) the impulse
+    of the axles' steps on and off the deck, shape (n_t, n_free) [N].
+
+    Where a deck end can move (a frame's deck on a column top) an axle's load there jumps by
+    J = −P·N(x_end)ᵀ as it enters or leaves, between two samples. Held linear between the samples,
+    the jump is smeared over the step that holds it, whatever part of the step the axle spent on
+    the deck: the impulse is off by J·Δt·(share on the deck − ½), a first-order error in Δt
+    (peaks of the 3-bay viaduct moved by up to 1 % between 40 and 160 steps per period of its
+    highest mode). The sample next to the jump on the off-deck side gets J·(share − ½), which
+    restores the impulse and leaves a second-order error in its timing. Zero where the deck end
+    is fixed (a support's weights are zero), and for a jump at or before t[0] (the load is
+    switched on there) or after t[-1].
+    """
+    t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+    deck, n_t = kinematics.deck, t.size
+    P = np.asarray(loads, dtype=float).ravel()
+    ends = deck.points(np.array([0.0, deck.length]), derivatives=0)
+    rows, cols, vals = [], [], []
+    for end, times in enumerate(kinematics.entry_exit_times()):
+        m = np.searchsorted(t, times, side="left")  # first sample at or after the jump
+        ok = np.isfinite(times) & (m >= 1) & (m < n_t)
+        wheels, m = np.flatnonzero(ok), m[ok]
+        # The on-deck test's round-off tolerance may count the sample just before an entry as on,
+        # or the one at an exit: the jump then lies a step earlier, or later.
+        probe = m - 1 if end == 0 else m
+        on = deck.on_deck(kinematics.motion.position(t[probe]) - kinematics.s[wheels])
+        m = np.where(on, m - 1, m) if end == 0 else np.where(on, m + 1, m)
+        keep = (m >= 1) & (m < n_t)
+        wheels, m = wheels[keep], m[keep]
+        after = np.clip((t[m] - times[wheels]) / (t[m] - t[m - 1]), 0.0, 1.0)  # share of the step after the jump
+        share_on = after if end == 0 else 1.0 - after
+        sample = m - 1 if end == 0 else m  # the off-deck sample next to the jump
+        rows.append(np.repeat(sample, 4))
+        cols.append(np.tile(ends.columns[end], sample.size))
+        vals.append((-P[wheels] * (share_on - 0.5))[:, None] * ends.weights[0][end][None, :])
+    data = np.concatenate([v.ravel() for v in vals])
+    return sp.csr_matrix((data, (np.concatenate(rows), np.concatenate(cols))), shape=(n_t, deck.n_free))

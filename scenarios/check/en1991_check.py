@@ -234,8 +234,8 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
         f"(Table 6.6); moving forces ζ + Δζ = {result.damping_moving_forces * 100:.3f} % (eq. 6.13) |",
         f"| modes | f1 = {b.f1_hz:.3f} Hz, f3 = {b.f3_hz:.3f} Hz (deck modes); cut-off max(30, 1.5 f1, f3) = "
         f"{b.cutoff_hz:.2f} Hz; {b.n_keep} modes kept, accelerations low-pass filtered at the cut-off |",
-        f"| solver | reference back end (Newmark), normal modes, Δt = {result.dt * 1e3:.3f} ms, "
-        f"{result.settings.points_per_span} deck points per span, {s.free_vibration:g} s free vibration |",
+        f"| solver | {_solver_text(result)}; {result.settings.points_per_span} deck points per span, "
+        f"{s.free_vibration:g} s free vibration |",
         "",
         f"![peak deck acceleration]({acc_png})",
         "",
@@ -268,6 +268,16 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
         "",
     ]
     return "\n".join(lines)
+
+
+def _solver_text(result: CheckResult) -> str:
+    """The report's words on the route each kind of train took, and its time step."""
+    routes = []
+    if result.moving_forces.any():
+        routes.append(f"moving forces: modal fast path (exact recursion), Δt = {result.dt_moving_forces * 1e3:.3f} ms")
+    if not result.moving_forces.all():
+        routes.append(f"vehicle models: reference back end (Newmark), Δt = {result.dt * 1e3:.3f} ms")
+    return f"normal modes; {'; '.join(routes)}"
 
 
 def _refinement_text(result: CheckResult) -> str:

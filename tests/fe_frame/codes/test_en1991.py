@@ -139,10 +139,11 @@ def _closed_form_peaks(result: CheckResult, name: str, n_modes: int) -> tuple[li
     for v in result.speeds_kmh:
         V = v / 3.6
         t_end = (L_SPAN + s.max()) / V + result.settings.free_vibration
-        t = result.dt * np.arange(int(np.floor(t_end / result.dt + 1e-9)) + 1)
+        dt = result.dt_moving_forces
+        t = dt * np.arange(int(np.floor(t_end / dt + 1e-9)) + 1)
         a = closed_form_acceleration(result.deck_x, t, s, P, V, result.damping_moving_forces, n_modes)
         raw.append(float(np.abs(a).max()))
-        filt.append(float(np.abs(lowpass(a, result.dt, result.basis.cutoff_hz)).max()))
+        filt.append(float(np.abs(lowpass(a, dt, result.basis.cutoff_hz)).max()))
     return raw, filt
 
 
@@ -163,7 +164,8 @@ def test_hslm_peak_acceleration_matches_closed_form_near_resonance() -> None:
     settings = CheckSettings(260.0 / 1.2, "prestressed-concrete", "ballasted", start_kmh=250.0, step_kmh=10.0)
     assert settings.speeds_kmh.tolist() == [250.0, 260.0]
     # Tolerance 0.05 %: the modal recursion's load interpolation between samples (measured
-    # 0.008 % and 0.003 % at 250 and 260 km/h; Newmark, the route before, 0.40 % at 260 km/h).
+    # 0.032 % and 0.018 % at 250 and 260 km/h at the default 20 steps per period, 0.008 % and
+    # 0.003 % at 40; Newmark, the route before, 0.40 % at 260 km/h at 40).
     result = _check_envelope(("HSLM-A1",), settings, rtol=5e-4)
     # Δζ of eq. 6.13 is in the damping of moving-force runs: ζ = 1.0 % + 0.296 %.
     assert result.damping_moving_forces == pytest.approx(0.01 + 0.118 / 0.398 / 100)
@@ -174,18 +176,18 @@ def test_hslm_peak_acceleration_matches_closed_form_near_resonance() -> None:
 def test_peak_acceleration_converges_to_closed_form_at_second_order() -> None:
     # Off resonance (HSLM-A2 at 200 km/h) the third mode shapes the peak. The modal recursion
     # has no period error; what is left is the modal load taken linear between samples, an
-    # O(Δt²) error: halving Δt must cut it by 4 (measured 0.13 %, 0.031 %, 0.0074 % at 20,
+    # O(Δt²) error: halving Δt must cut it by 4 (measured 0.126 %, 0.031 %, 0.0074 % at 20,
     # 40, 80 steps per period; Newmark, the route before, had 1.7 % at 40).
     errors = []
     for steps in (20, 40):
         settings = CheckSettings(200.0 / 1.2, "prestressed-concrete", "ballasted", start_kmh=200.0, step_kmh=10.0,
-                                 steps_per_period=steps)
+                                 moving_force_steps_per_period=steps)
         result = run_check(BEAM, {"HSLM-A2": HSLM_A["HSLM-A2"].train()}, settings)
         raw, _ = _closed_form_peaks(result, "HSLM-A2", n_modes=3)
         errors.append(abs(result.peak_acceleration_unfiltered[0, 0] / raw[0] - 1))
     order = np.log2(errors[0] / errors[1])
     assert 1.7 < order < 2.5, f"observed order {order:.2f} from errors {errors}"
-    assert errors[1] < 1e-3  # the default 40 steps per period
+    assert errors[0] < 2e-3  # the default 20 steps per period
 
 
 def test_check_equals_direct_runs_of_the_train() -> None:
@@ -209,13 +211,13 @@ def test_check_equals_direct_runs_of_the_train() -> None:
     model = StructureModel.build(BEAM, Modal(zeta, 3), n_modes=3)
     points = tuple(OutputPoint(f"a{k}", deck_x=float(x)) for k, x in enumerate(result.deck_x))
     points += tuple(OutputPoint(f"m{k}", deck_x=float(x)) for k, x in enumerate(result.midspans))
-    sc = Scenario(BEAM, train, speed=250.0 / 3.6, dt=result.dt, damping=Modal(zeta, 3), outputs=points,
+    sc = Scenario(BEAM, train, speed=250.0 / 3.6, dt=result.dt_moving_forces, damping=Modal(zeta, 3), outputs=points,
                   free_vibration=settings.free_vibration)
     n = result.deck_x.size
     fast = run_moving_load(sc, model=model, reduced=model.reduced(3), static_correction=False)
     assert result.peak_acceleration_unfiltered[0, 0] == pytest.approx(np.abs(fast.acceleration[:n]).max(), rel=1e-12)
     assert result.peak_displacement[0, 0, 0] == pytest.approx(np.abs(fast.displacement[n:]).max(), rel=1e-12)
-    direct = run_reference(sc, model=model, reduced=model.reduced(3))
+    direct = run_reference(replace(sc, dt=result.dt), model=model, reduced=model.reduced(3))
     assert result.peak_acceleration_unfiltered[0, 0] == pytest.approx(np.abs(direct.acceleration[:n]).max(), rel=4e-3)
     assert result.peak_displacement[0, 0, 0] == pytest.approx(np.abs(direct.displacement[n:]).max(), rel=2e-4)
     # The static correction adds the quasi-static response of the modes above the cut-off:

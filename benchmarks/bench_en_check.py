@@ -1,0 +1,199 @@
+"""Benchmark: where the time of `vsi check --trains hslm` on the built-in default goes, part by part.
+
+The built-in check (the thesis's 3-bay viaduct, 36 modes up to 30 Hz, HSLM-A1…A10 at 29 speeds
+100 … 240 km/h, refined around each train's peaks) runs in this process, once per route:
+
+* ``now``: the check as it runs (`CheckSettings` defaults);
+* ``old``: the fast path as it ran before its own time step, at the vehicle-model step of
+  40 steps per period and without the impulse matching of the axles' steps onto the deck's
+  ends (`fe_frame.vehicles.wheel_kinematics.end_impulse_loads`): the same code otherwise.
+
+Each part's wall time (and CPU time of this process) is printed: modes (`modal_basis`), static
+maxima, the grid (290 passages on the fast path), the refinement, plots and report. The workers'
+CPU is counted once the pool has ended (``workers`` > 1: the grid and the refinement share it).
+Then the command end to end as a user runs it (a subprocess from an empty folder: imports, pool,
+plots included), and the import of the command alone. The load average is printed beside
+every figure; run it on a quiet machine.
+
+    PYTHONPATH=. python benchmarks/bench_en_check.py [--workers 2] [--skip-old] [--repeat 1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+import fe_frame.dynamic_check.en1991_sweep as sweep
+import scenarios.check.en1991_check as check
+from fe_frame.fem import model_cache
+from fe_frame.parallel import limit_blas_threads
+from scenarios.files.scenario_file import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+PARTS = (("modal_basis", "modes"), ("static_maximum", "static maxima"), ("_refined_curves", "refinement"))
+
+
+def load() -> str:
+    return "load {:.2f} {:.2f} {:.2f}".format(*os.getloadavg())
+
+
+def children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+class Timers:
+    """Wall and CPU (this process) per part, by wrapping the module functions that do each part.
+
+    The fast path's calls made inside the refinement count as the refinement's, not the grid's.
+    """
+
+    def __init__(self) -> None:
+        self.wall: dict[str, float] = defaultdict(float)
+        self.cpu: dict[str, float] = defaultdict(float)
+        self.refining = False
+        self._saved: list[tuple[object, str, object]] = []
+
+    def wrap(self, module: object, name: str, label: str, replacement: object = None) -> None:
+        real = getattr(module, name)
+        inner = real if replacement is None else replacement
+
+        def timed(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+            counted = not (label == "grid" and self.refining)
+            self.refining |= label == "refinement"
+            t0, c0 = time.perf_counter(), time.process_time()
+            try:
+                return inner(*args, **kwargs)
+            finally:
+                if label == "refinement":
+                    self.refining = False
+                if counted:
+                    self.wall[label] += time.perf_counter() - t0
+                    self.cpu[label] += time.process_time() - c0
+
+        self._saved.append((module, name, real))
+        setattr(module, name, timed)
+
+    def restore(self) -> None:
+        for module, name, real in reversed(self._saved):
+            setattr(module, name, real)
+        self._saved.clear()
+
+
+def old_model(real):  # noqa: ANN001, ANN201
+    """`MovingLoadModel` as the fast path built it before the impulse matching of the deck's ends."""
+    def model(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        kwargs["match_end_impulses"] = False
+        return real(*args, **kwargs)
+
+    return model
+
+
+def run_parts(route: str, workers: int, out: Path) -> tuple[dict, dict, float, float, object]:
+    """One in-process check: ({part: wall}, {part: CPU}, total wall, total CPU with the workers', result)."""
+    b = check.BUILTIN_CHECKS[check.DEFAULT_CHECK]
+    scenario = load_scenario(b.scenario)
+    settings = b.settings
+    timers = Timers()
+    if route == "old":
+        settings = replace(settings, moving_force_steps_per_period=settings.steps_per_period)
+        timers.wrap(sweep, "MovingLoadModel", "building the fast path", old_model(sweep.MovingLoadModel))
+    model_cache.clear()  # the modes are solved in the part that solves them, not found in the cache
+    for name, label in PARTS:
+        timers.wrap(sweep, name, label)
+    timers.wrap(sweep, "_moving_force_peaks", "grid")
+    timers.wrap(check, "write_report", "plots and report")
+    try:
+        c_child = children_cpu()
+        t0, c0 = time.perf_counter(), time.process_time()
+        result = check.check_scenario(scenario, settings, trains="hslm", workers=workers, progress_bar=False)
+        check.write_report(result, out, title=scenario.name, description="benchmark", structure=scenario.structure)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0 + children_cpu() - c_child
+    finally:
+        timers.restore()
+    return dict(timers.wall), dict(timers.cpu), wall, cpu, result
+
+
+def end_to_end(workers: int) -> tuple[float, float]:
+    """(wall, CPU of the process and its workers) of ``vsi check --trains hslm`` from an empty folder."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    with tempfile.TemporaryDirectory() as d:
+        c0 = children_cpu()
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "scenarios.cli.main", "check", "--trains", "hslm", "--out", "out",
+                        "--no-progress", "--jobs", str(workers)], cwd=d, env=env, check=True, capture_output=True)
+        return time.perf_counter() - t0, children_cpu() - c0
+
+
+def import_time() -> float:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import scenarios.cli.check"], env=env, check=True)
+    return time.perf_counter() - t0
+
+
+def summary(result) -> str:  # noqa: ANN001
+    a, i, v, _ = result.max_acceleration()
+    dyn = max(result.curve_dynamic_factor(k).max() for k in range(len(result.train_names)))
+    return (f"max a = {a:.4f} m/s² ({result.train_names[i]} at {v:g} km/h), max y_dyn/y_stat = {dyn:.4f}, "
+            f"{result.metadata['n_runs']} + {result.metadata['n_refined_runs']} refined passages, "
+            f"dt = {result.dt_moving_forces * 1e3:.3f} ms")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--workers", type=int, default=2, help="worker processes (1: in this process)")
+    ap.add_argument("--skip-old", action="store_true", help="only the check as it runs now")
+    ap.add_argument("--repeat", type=int, default=1, help="runs of each route (the fastest is printed)")
+    a = ap.parse_args()
+    limit_blas_threads(1)  # as `vsi` does (scenarios.cli.main)
+    routes = ("now",) if a.skip_old else ("now", "old")
+    labels = ("modes", "static maxima", "grid", "refinement", "plots and report")
+    best: dict[str, tuple] = {}
+    with tempfile.TemporaryDirectory() as d:
+        for _ in range(a.repeat):
+            for route in routes:  # alternated, so that both see the same load
+                got = run_parts(route, a.workers, Path(d) / route)
+                if route not in best or got[2] < best[route][2]:
+                    best[route] = got
+                print(f"  ran {route}: {got[2]:.2f} s wall ({load()})", flush=True)
+    print(f"\n`vsi check --trains hslm` parts in this process, {a.workers} worker(s) [s]:")
+    print(f"{'part':<18}" + "".join(f"{r + ' wall':>12}{r + ' cpu':>11}" for r in routes)
+          + ("   old/now wall" if len(routes) == 2 else ""))
+    for label in labels:
+        row = f"{label:<18}"
+        for r in routes:
+            row += f"{best[r][0].get(label, 0.0):12.3f}{best[r][1].get(label, 0.0):11.3f}"
+        if len(routes) == 2 and best["now"][0].get(label, 0.0) > 0:
+            row += f"{best['old'][0].get(label, 0.0) / best['now'][0][label]:15.2f}"
+        print(row)
+    row = f"{'total':<18}" + "".join(f"{best[r][2]:12.3f}{best[r][3]:11.3f}" for r in routes)
+    if len(routes) == 2:
+        row += f"{best['old'][2] / best['now'][2]:15.2f}"
+    print(row + "   (cpu: this process and its workers)")
+    for r in routes:
+        print(f"  {r}: {summary(best[r][4])}")
+    if len(routes) == 2:
+        old, now = best["old"][4], best["now"][4]
+        rel = now.peak_acceleration / old.peak_acceleration - 1
+        print(f"  grid peak accelerations now/old - 1: max |.| {np.abs(rel).max():.2%}, "
+              f"rms {np.sqrt(np.mean(rel**2)):.2%}")
+    t_imp = import_time()
+    print(f"\nimport scenarios.cli.check: {t_imp:.2f} s ({load()})")
+    for w in sorted({1, a.workers}):
+        wall, cpu = end_to_end(w)
+        print(f"vsi check --trains hslm --jobs {w}, end to end: {wall:.2f} s wall, {cpu:.2f} s CPU ({load()})")
+
+
+if __name__ == "__main__":
+    main()
