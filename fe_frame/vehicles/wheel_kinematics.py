@@ -9,7 +9,8 @@ coupled system, the moving-load fast path, the Exudyn constraint rows, contact s
 re-seating and deck loads.
 
 Moving axle loads (`axle_loads`, `step_loads`) are the consistent nodal loads of point forces
-at the wheels at every step, one sparse row per step. Work ahead of a solver is done in blocks
+at the wheels at every step, one sparse row per step; `end_impulse_loads` gives a solver that
+holds them linear between samples the impulse of the axles' steps onto and off a deck end. Work ahead of a solver is done in blocks
 of steps of one size rule (`block_length`).
 """
 

@@ -3,7 +3,8 @@
 The kinematics are checked against the motion and the deck operator written out directly
 (x_i = x_lead(t) − s_i, on/off by `DeckPath.on_deck`, rows by `DeckPath.points`), the entry and
 exit steps against the times of uniform motion, the moving axle loads against virtual work
-(F(t)·u = −Σ P_a w(x_a(t)) for every u). Every consumer must produce the same numbers as the
+(F(t)·u = −Σ P_a w(x_a(t)) for every u), their impulse-matched version against the exact impulse
+of a crossing (∫F·u dt = −Σ P_a ∫w dx / V). Every consumer must produce the same numbers as the
 one implementation: the reference's coupled system (full and reduced structure) and the
 moving-load fast path.
 """
@@ -23,7 +24,13 @@ from fe_frame.solver.structure_operator import FullStructure, ReducedStructure
 from fe_frame.time_grid import sample_times, step_times
 from fe_frame.vehicles.motion import ConstantSpeed
 from fe_frame.vehicles.train import train_matrices
-from fe_frame.vehicles.wheel_kinematics import BLOCK_FLOATS, WheelKinematics, axle_loads, block_length
+from fe_frame.vehicles.wheel_kinematics import (
+    BLOCK_FLOATS,
+    WheelKinematics,
+    axle_loads,
+    block_length,
+    end_impulse_loads,
+)
 
 
 @pytest.fixture(scope="module")
@@ -92,6 +99,45 @@ def test_axle_loads_do_the_virtual_work_of_the_axles(frame: StructureModel) -> N
     k = 1200
     on = deck.on_deck(x[k])
     np.testing.assert_allclose(F[k].toarray().ravel(), deck.point_loads(x[k, on], P[on]), rtol=0, atol=1e-9)
+
+
+def _deck_integral(deck, u: np.ndarray) -> float:  # noqa: ANN001
+    """∫ w(x) dx over the deck of the field of DOF values ``u`` (2-point Gauss per element: exact for its cubics)."""
+    xs, le = deck.x_start[:-1], np.diff(deck.x_start)
+    g = 0.5 * (1 + np.array([-1, 1]) / np.sqrt(3))
+    x = (xs[:, None] + le[:, None] * g[None, :]).ravel()
+    return float(np.sum(deck.points(x).evaluate(u).reshape(-1, 2).sum(axis=1) * le / 2))
+
+
+@pytest.mark.parametrize("x0", [0.3, 0.77])
+def test_end_impulse_loads_give_the_load_held_linear_the_impulse_of_the_crossing(frame: StructureModel,
+                                                                                 x0: float) -> None:
+    # Every axle crosses the whole deck within the record: the time integral of F(t)·u is exactly
+    # −Σ P_a ∫ w dx / V for any DOF values u. The frame's deck ends sit on column tops, so an
+    # axle's load there jumps on entry and exit, between samples; held linear between the samples
+    # (trapezoids) the impulse is off by P·w_end·Δt·(share on the deck − ½) per jump, first order.
+    deck = frame.deck
+    s, P = np.array([0.0, 2.5, 17.5, 20.0, 45.0]), np.array([1e5, 1.2e5, 0.9e5, 1e5, 2e5])
+    V = 60.0
+    motion = ConstantSpeed(-x0, V)  # the axles enter at (x0 + s_a)/V, between samples
+    u = np.random.default_rng(3).normal(size=deck.n_free)
+    exact = -P.sum() * _deck_integral(deck, u) / V
+    kin = WheelKinematics(deck, motion, s)
+
+    def error(dt: float, match: bool) -> float:
+        t = step_times(int((deck.length + s.max() + 2.0) / V / dt), dt)
+        f = axle_loads(kin, P, t, match_end_impulses=match) @ u
+        return abs(dt * (f.sum() - 0.5 * (f[0] + f[-1])) / exact - 1)
+
+    # Matched, what is left is the trapezoids' error on the smooth rest, second order: 8 times
+    # smaller steps cut it by 48 and 115 (measured 3.5e-4 → 7.2e-6 and 3.4e-4 → 3.0e-6); plain,
+    # the jumps' first-order share (measured 2.2e-3 and 3.0e-3 at 1 ms).
+    assert error(4e-3, True) / error(5e-4, True) > 20
+    assert error(1e-3, True) < 1e-4 < error(1e-3, False)
+    # On a simply supported beam the deck ends are supports: nothing jumps, nothing is added.
+    beam = StructureModel.build(SimplySupportedBeam(20.0, NEVES_SECTION, element_size=0.5))
+    extra = end_impulse_loads(WheelKinematics(beam.deck, motion, s), P, step_times(1000, 1e-3))
+    assert extra.shape == (1001, beam.deck.n_free) and not np.any(extra.data)
 
 
 def test_block_length_rule() -> None:
