@@ -10,8 +10,8 @@ re-seating and deck loads.
 
 Moving axle loads (`axle_loads`, `step_loads`) are the consistent nodal loads of point forces
 at the wheels at every step, one sparse row per step; `end_impulse_loads` gives a solver that
-holds them linear between samples the impulse of the axles' steps onto and off a deck end. Work ahead of a solver is done in blocks
-of steps of one size rule (`block_length`).
+holds them linear between samples the impulse of the axles' steps onto and off a deck end.
+Work ahead of a solver is done in blocks of steps of one size rule (`block_length`).
 """
 
 from __future__ import annotations
