@@ -80,5 +80,8 @@ def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: 
     ext = np.concatenate([2 * first - y[..., m:0:-1], y, np.flip(y[..., n - 1 - m:n - 1], axis=-1)], axis=-1)
     n_fft = sfft.next_fast_len(ext.shape[-1], real=True)
     gain = filter_gain(sfft.rfftfreq(n_fft, dt), f_cut, transition=transition)
-    out = sfft.irfft(sfft.rfft(ext, n=n_fft, axis=-1, workers=-1) * gain, n=n_fft, axis=-1, workers=-1)
+    # scipy.fft's own number of threads (1 unless `scipy.fft.set_workers` says otherwise), like BLAS in
+    # `fe_frame.parallel`: the processes are the parallelism. A thread per core in each worker made the
+    # filter of a 21-point HSLM passage 2.7 times dearer (9.4 ms against 3.5 ms, 2 cores).
+    out = sfft.irfft(sfft.rfft(ext, n=n_fft, axis=-1) * gain, n=n_fft, axis=-1)
     return out[..., m:m + n]
