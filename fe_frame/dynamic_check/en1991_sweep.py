@@ -171,11 +171,18 @@ def _run_vehicles(args: tuple) -> list[tuple]:
 
 def _init_check_worker(model: StructureModel, n_keep: int, zetas: tuple[float, ...], points: tuple[OutputPoint, ...],
                        modal: MovingLoadModel | None) -> None:
-    """A worker of `run_check`'s one pool: the vehicle-model passages' models and the fast path's `modal`."""
+    """A worker of `run_check`'s one pool: the vehicle-model passages' models, the static maxima's (``model``)
+    and the fast path's `modal`."""
     _init_worker(model, n_keep, zetas, points)
+    _WORKER["static"] = model  # the static maxima (`_static_row`): its stiffness
     _WORKER["modal"] = modal  # the refinement's moving-force runs (`_refine_peaks`)
     if modal is not None:
         hold_in_worker(modal)
+
+
+def _static_row(train: Train, mid_x: tuple[float, ...]) -> list[float]:
+    """`static_maximum` of ``train`` at each midspan x [m], in a process set up by `_init_check_worker`."""
+    return [static_maximum(_WORKER["static"], train, OutputPoint("m", deck_x=x)) for x in mid_x]
 
 
 def _moving_force_peaks(modal: MovingLoadModel, trains: list[Train], speeds_kmh: np.ndarray, dt: float,
@@ -274,8 +281,6 @@ def run_check(
     # Each route its own step, from its own error (CheckSettings): Newmark's period error for vehicle
     # models, the load held linear between samples for the fast path's exact recursion.
     dt, dt_mf = time_step(settings.steps_per_period), time_step(settings.moving_force_steps_per_period)
-    static = np.array([[static_maximum(model, trains[n], OutputPoint("m", deck_x=float(x))) for x in mids]
-                       for n in names])
     shape = (len(names), speeds.size)
     a_f, a_raw, a_x, body = np.zeros(shape), np.zeros(shape), np.zeros(shape), np.full(shape, np.nan)
     disp = np.zeros(shape + (mids.size,))
@@ -291,7 +296,11 @@ def run_check(
     pool = process_pool(n_w, initializer=_init_check_worker, initargs=held) if n_w > 1 else None
     if pool is None:
         _init_check_worker(*held)
+    mid_x = tuple(float(x) for x in mids)
     try:
+        # The static maxima on the workers first (queued ahead of the passages), else here.
+        rows = ([pool.submit(_static_row, trains[n], mid_x) for n in names] if pool is not None else
+                [_static_row(trains[n], mid_x) for n in names])
         if mf.size:
             af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt_mf, x_acc.size,
                                                settings, basis.cutoff_hz, pool, advance)
@@ -308,6 +317,7 @@ def run_check(
         elif tasks:
             for fut in as_completed([pool.submit(_run_vehicles, a) for a in tasks]):
                 collect(fut.result())
+        static = np.array([r.result() if pool is not None else r for r in rows])
         curves: tuple[TrainCurve, ...] = ()
         if settings.refine_tolerance is not None:
             jobs = [(i, bool(is_mf[i]), names[i], trains[names[i]], dt_mf if is_mf[i] else dt, z_veh, settings,
