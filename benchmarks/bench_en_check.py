@@ -36,7 +36,7 @@ import numpy as np
 import fe_frame.dynamic_check.en1991_sweep as sweep
 import scenarios.check.en1991_check as check
 from fe_frame.fem import model_cache
-from fe_frame.parallel import limit_blas_threads
+from fe_frame.parallel import limit_blas_threads, retain_freed_memory
 from scenarios.files.scenario_file import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -157,6 +157,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=1, help="runs of each route (the fastest is printed)")
     a = ap.parse_args()
     limit_blas_threads(1)  # as `vsi` does (scenarios.cli.main)
+    retain_freed_memory()
     routes = ("now",) if a.skip_old else ("now", "old")
     labels = ("modes", "static maxima", "grid", "refinement", "plots and report")
     best: dict[str, tuple] = {}

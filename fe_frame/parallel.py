@@ -11,7 +11,8 @@ caller's initializer runs: it ends with its parent (`die_with_parent`: the kerne
 signal on Linux, and a thread that watches the parent's PID everywhere, so that a ``kill -9`` of
 the parent leaves no worker behind), closes the descriptors registered by `close_in_workers` (a
 sweep folder's lock: a forked worker holding it would lock the folder after its parent is gone),
-and pins BLAS (`limit_blas_threads`). The start method is the caller's choice: "fork" (Linux's
+pins BLAS (`limit_blas_threads`) and keeps the memory it frees for its next arrays
+(`retain_freed_memory`). The start method is the caller's choice: "fork" (Linux's
 default: the workers inherit the parent's modules and caches, and its open files), "spawn" or
 "forkserver" (fresh interpreters that inherit no open file or lock of the parent). `stop_pool`
 ends a pool at once, its running tasks included (an interrupted sweep does not wait for them).
@@ -74,6 +75,34 @@ def _watch_parent(parent: int) -> None:
         time.sleep(PARENT_POLL_S)
         if os.getppid() != parent:
             os._exit(1)  # no cleanup: the parent that would collect the work is gone
+
+
+#: ``mallopt`` parameters of glibc (malloc.h) and the values `retain_freed_memory` sets: blocks up to
+#: 32 MB (glibc's largest mmap threshold) come from the heap, and freed heap memory is kept.
+M_TRIM_THRESHOLD, M_TOP_PAD, M_MMAP_THRESHOLD = -1, -2, -3
+RETAINED_MALLOC = ((M_MMAP_THRESHOLD, 32 << 20), (M_TRIM_THRESHOLD, 1 << 30), (M_TOP_PAD, 64 << 20))
+
+
+def retain_freed_memory() -> bool:
+    """Have this process keep the memory numpy frees for its next arrays (glibc's malloc; elsewhere a no-op).
+
+    By default glibc maps every block above its mmap threshold afresh and returns it on free, so a
+    process that allocates the same few-MB temporaries run after run (a passage's loads, its FFTs)
+    pays a page fault per 4 kB each time: the EN filter of a 21-point HSLM passage took 8.3 ms instead
+    of 3.6 ms. Kept, the heap grows to the largest set of temporaries held at once and stays there.
+
+    Returns
+    -------
+    bool
+        Whether every setting was taken.
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(None)
+        return all(libc.mallopt(option, value) == 1 for option, value in RETAINED_MALLOC)
+    except (OSError, AttributeError):
+        return False  # not glibc
 
 
 def limit_blas_threads(n: int = 1) -> list[str]:
@@ -158,7 +187,7 @@ def stop_pool(pool: ProcessPoolExecutor) -> None:
 
 def _start_worker(parent: int, initializer: Callable[..., Any] | None, initargs: tuple) -> None:
     """What every worker of `process_pool` does first: end with ``parent``, close the descriptors of
-    `close_in_workers`, pin BLAS to one thread, then the caller's initializer."""
+    `close_in_workers`, pin BLAS to one thread, keep freed memory, then the caller's initializer."""
     die_with_parent(parent)
     for fd in tuple(_CLOSE_IN_WORKERS):
         try:
@@ -167,5 +196,6 @@ def _start_worker(parent: int, initializer: Callable[..., Any] | None, initargs:
             pass  # not inherited (spawn) or already closed
     _CLOSE_IN_WORKERS.clear()
     limit_blas_threads(1)
+    retain_freed_memory()
     if initializer is not None:
         initializer(*initargs)

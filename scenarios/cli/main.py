@@ -90,7 +90,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``vsi`` with ``argv`` (default: the process arguments); returns the exit code.
 
-    BLAS runs on one thread in this process and its workers (`fe_frame.parallel.limit_blas_threads`).
+    BLAS runs on one thread in this process and its workers (`fe_frame.parallel.limit_blas_threads`),
+    which keep the memory they free (`fe_frame.parallel.retain_freed_memory`).
     Everything printed shows control characters as escapes (`printable_console`): names from
     user files never reach the terminal as escape sequences. Input errors (ValueError, OSError)
     are reported on stderr as one line ``vsi COMMAND: error: ...`` with exit code 2, failed runs
@@ -102,11 +103,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         command = command_of(argv)
         parser = build_parser(command if command in SUBCOMMANDS else "")
         args = parser.parse_args(argv)
-        from fe_frame.parallel import limit_blas_threads
+        from fe_frame.parallel import limit_blas_threads, retain_freed_memory
 
         # Parallel work runs in processes; within one, multi-threaded BLAS only waits on itself
         # (small dense products and solves were up to 80 times slower on a loaded 2-core machine).
         limit_blas_threads(1)
+        retain_freed_memory()  # runs of the same size reuse their temporaries' pages
         try:
             return int(args._run(args) or 0)
         except (ValueError, OSError) as exc:

@@ -4,12 +4,13 @@ start method, and no other pool in the packages."""
 from __future__ import annotations
 
 import re
+import sys
 
 import numpy as np
 import pytest
 from conftest import REPO
 
-from fe_frame.parallel import process_pool
+from fe_frame.parallel import process_pool, retain_freed_memory
 
 
 def _blas_threads() -> list[int]:
@@ -36,6 +37,30 @@ def test_workers_run_blas_on_one_thread_and_the_callers_initializer(start_method
         threads = [pool.submit(_blas_threads).result() for _ in range(2)]
         assert pool.submit(_held, 2).result() == 42
     assert all(t and set(t) == {1} for t in threads), threads
+
+
+def _page_faults_of_passages() -> int:
+    """Minor page faults of the EN filter on 20 records of 21 points, 6000 … 7900 samples (a speed sweep's)."""
+    import resource
+
+    from fe_frame.post.filters import lowpass
+
+    y = np.random.default_rng(0).standard_normal((21, 8000))
+    lowpass(y, 1.7e-3, 30.0)  # the heap grows to the largest temporaries once
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for n in range(6000, 8000, 100):
+        lowpass(y[:, :n], 1.7e-3, 30.0)
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt")
+def test_workers_keep_the_memory_they_free() -> None:
+    # glibc maps the filter's few-MB temporaries afresh as their sizes change (measured 51641 page
+    # faults over these records in a fresh interpreter); kept on the heap, they reuse its pages
+    # (measured 175).
+    with process_pool(1) as pool:
+        assert pool.submit(_page_faults_of_passages).result() < 2000
+    assert retain_freed_memory()
 
 
 def test_a_bad_worker_count_is_named() -> None:
