@@ -65,14 +65,14 @@ def test_check_refines_around_the_resonance_and_keeps_the_grid() -> None:
     fine = run_check(BEAM, trains, settings)
     # The grid's numbers do not move; the refined speeds come on top.
     np.testing.assert_array_equal(fine.peak_acceleration, coarse.peak_acceleration)
-    assert fine.dt == coarse.dt and not coarse.curves
+    assert fine.dt_moving_forces == coarse.dt_moving_forces and not coarse.curves
     c = fine.curve(0)
     assert np.all(np.diff(c.speeds_kmh) > 0) and c.refined.sum() == fine.metadata["n_refined_runs"] > 0
     # Against a dense grid (0.25 km/h) around the resonance with the same time step: the refined peak is
     # within 0.2 % of the dense grid's, the 10 km/h grid's is not.
     dense_settings = replace(settings, start_kmh=250.0, step_kmh=0.25, refine_tolerance=None)
     dense = run_check(BEAM, trains, replace(dense_settings, line_speed_kmh=270.0 / 1.2))
-    assert dense.dt == pytest.approx(fine.dt, rel=0.0) or dense.dt < fine.dt
+    assert dense.dt_moving_forces <= fine.dt_moving_forces
     a_dense = dense.peak_acceleration.max()
     a_fine, i, v, _ = fine.max_acceleration()
     assert a_fine == pytest.approx(a_dense, rel=2e-3)
