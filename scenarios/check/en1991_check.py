@@ -13,6 +13,7 @@ the thesis's 3-bay viaduct (the structure and coaches of ``vsi run``'s default s
 from __future__ import annotations
 
 import json
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -82,8 +83,14 @@ def check_scenario(
     workers: int = 1,
     progress_bar: bool = True,
     irregularity=None,  # noqa: ANN001 (callable r(x, derivative))
+    preload_plotting: bool = False,
 ) -> CheckResult:
-    """Run the EN 1991-2 sweep on ``scenario``'s structure (its damping and speed are not used)."""
+    """Run the EN 1991-2 sweep on ``scenario``'s structure (its damping and speed are not used).
+
+    ``preload_plotting`` imports the plotting library (`plot_check`'s) in a thread once the first
+    runs have finished, while the rest run: `write_report` then finds it loaded. Not before: the
+    check's worker processes are forked when the runs start, and a fork copies no other thread.
+    """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"check_scenario: scenario must be a fe_frame.Scenario, got {scenario!r}")
     if not isinstance(settings, CheckSettings):
@@ -91,8 +98,12 @@ def check_scenario(
                          f"got {settings!r}")
     chosen = select_trains(scenario, trains, extra)
     bars: list = []
+    preload: list[threading.Thread] = []
 
     def progress(done: int, total: int) -> None:
+        if preload_plotting and done > 0 and not preload:
+            preload.append(threading.Thread(target=_import_plotting, name="import-plotting", daemon=True))
+            preload[0].start()
         if not progress_bar:
             return
         if not bars:
@@ -107,6 +118,18 @@ def check_scenario(
     finally:
         for bar in bars:
             bar.close()
+        for thread in preload:
+            thread.join()
+
+
+def _import_plotting() -> None:
+    """Import what `plot_check` draws with (matplotlib on Agg, the line styles)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
+
+    import scenarios.plotting.styles  # noqa: F401
 
 
 # --- report --------------------------------------------------------------------------------

@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
           f"{settings.bridge_type.value}, {settings.track.value} track (limit {settings.acceleration_limit:g} m/s²)",
           flush=True)  # at once, before the runs: a piped stdout would hold it until they end
     result = check_scenario(scenario, settings, trains=args.trains, extra=extra, workers=args.jobs,
-                            progress_bar=not args.no_progress, irregularity=irregularity)
+                            progress_bar=not args.no_progress, irregularity=irregularity, preload_plotting=True)
     report = write_report(result, out, title=scenario.name, description=description,
                           structure=scenario.structure)
     a_max, env_i, v_max, _ = result.max_acceleration()  # over the grid and the speeds refined around the peaks
