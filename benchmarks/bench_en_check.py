@@ -9,7 +9,8 @@ The built-in check (the thesis's 3-bay viaduct, 36 modes up to 30 Hz, HSLM-A1…
   ends (`fe_frame.vehicles.wheel_kinematics.end_impulse_loads`): the same code otherwise.
 
 Each part's wall time (and CPU time of this process) is printed: modes (`modal_basis`), static
-maxima, the grid (290 passages on the fast path), the refinement, plots and report. The workers'
+maxima, the grid (290 passages on the fast path), the refinement, plots and report (matplotlib
+imported beforehand, as `vsi check` does while the runs go on). The workers'
 CPU is counted once the pool has ended (``workers`` > 1: the grid and the refinement share it).
 Then the command end to end as a user runs it (a subprocess from an empty folder: imports, pool,
 plots included), and the import of the command alone. The load average is printed beside
@@ -40,6 +41,7 @@ from fe_frame.parallel import limit_blas_threads, retain_freed_memory
 from scenarios.files.scenario_file import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
+PLOTTING = "import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot"
 PARTS = (("modal_basis", "modes"), ("static_maximum", "static maxima"), ("_refined_curves", "refinement"))
 
 
@@ -135,10 +137,11 @@ def end_to_end(workers: int) -> tuple[float, float]:
         return time.perf_counter() - t0, children_cpu() - c0
 
 
-def import_time() -> float:
+def import_time(statement: str) -> float:
+    """Wall time [s] of a fresh interpreter running ``statement``."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-c", "import scenarios.cli.check"], env=env, check=True)
+    subprocess.run([sys.executable, "-c", statement], env=env, check=True)
     return time.perf_counter() - t0
 
 
@@ -158,6 +161,7 @@ def main() -> None:
     a = ap.parse_args()
     limit_blas_threads(1)  # as `vsi` does (scenarios.cli.main)
     retain_freed_memory()
+    exec(PLOTTING)  # `vsi check` imports it while the runs go on: the plots' part is the drawing
     routes = ("now",) if a.skip_old else ("now", "old")
     labels = ("modes", "static maxima", "grid", "refinement", "plots and report")
     best: dict[str, tuple] = {}
@@ -189,8 +193,9 @@ def main() -> None:
         rel = now.peak_acceleration / old.peak_acceleration - 1
         print(f"  grid peak accelerations now/old - 1: max |.| {np.abs(rel).max():.2%}, "
               f"rms {np.sqrt(np.mean(rel**2)):.2%}")
-    t_imp = import_time()
-    print(f"\nimport scenarios.cli.check: {t_imp:.2f} s ({load()})")
+    print(f"\nimport scenarios.cli.check: {import_time('import scenarios.cli.check'):.2f} s ({load()})")
+    print(f"import matplotlib.pyplot (Agg): {import_time(PLOTTING):.2f} s, in a thread of `vsi check` while the "
+          f"runs go on ({load()})")
     for w in sorted({1, a.workers}):
         wall, cpu = end_to_end(w)
         print(f"vsi check --trains hslm --jobs {w}, end to end: {wall:.2f} s wall, {cpu:.2f} s CPU ({load()})")
