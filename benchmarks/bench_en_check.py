@@ -8,7 +8,7 @@ The built-in check (the thesis's 3-bay viaduct, 36 modes up to 30 Hz, HSLM-A1…
   40 steps per period and without the impulse matching of the axles' steps onto the deck's
   ends (`fe_frame.vehicles.wheel_kinematics.end_impulse_loads`): the same code otherwise.
 
-Each part's wall time (and CPU time of this process) is printed: modes (`modal_basis`), static
+Each part's wall time (and CPU time of this process) is printed: modes (`solved_basis`), static
 maxima, the grid (290 passages on the fast path), the refinement, plots and report (matplotlib
 imported beforehand, as `vsi check` does while the runs go on). The workers'
 CPU is counted once the pool has ended (``workers`` > 1: the grid and the refinement share it).
@@ -42,7 +42,7 @@ from scenarios.files.scenario_file import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 PLOTTING = "import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot"
-PARTS = (("modal_basis", "modes"), ("static_maximum", "static maxima"), ("_refined_curves", "refinement"))
+PARTS = (("solved_basis", "modes"), ("static_maximum", "static maxima"), ("_refined_curves", "refinement"))
 
 
 def load() -> str:

@@ -31,6 +31,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import replace
 
 import numpy as np
 
@@ -62,6 +63,11 @@ FIRST_MODES = 40
 
 def modal_basis(structure: Structure) -> ModalBasis:
     """Compute enough modes of ``structure`` to reach the EN cut-off and decide which to keep."""
+    return solved_basis(structure)[0]
+
+
+def solved_basis(structure: Structure) -> tuple[ModalBasis, StructureModel]:
+    """`modal_basis`, and the undamped model holding the modes it solved (at least those it keeps)."""
     model = solved_model(structure, FIRST_MODES)
     system = model.system
     n_max = int(system.dofs.n_free - np.count_nonzero(np.asarray(abs(system.M).sum(axis=1)).ravel() == 0))
@@ -80,7 +86,8 @@ def modal_basis(structure: Structure) -> ModalBasis:
                              "an EN 1991-2 check needs at least 3 (refine the mesh)")
         n = min(2 * n, n_max)
     keep = int(np.count_nonzero(f <= f_cut))
-    return ModalBasis(f, share, float(f[deck[0]]), float(f[deck[2]]), float(f_cut), keep)
+    solved = model if modes is model.modes else replace(model, modes=modes)
+    return ModalBasis(f, share, float(f[deck[0]]), float(f[deck[2]]), float(f_cut), keep), solved
 
 
 # --- static reference ---------------------------------------------------------------------
@@ -99,10 +106,6 @@ def deck_points(structure: Structure, per_span: int) -> tuple[np.ndarray, np.nda
     pts = np.concatenate([a + frac * (b - a) for a, b in zip(edges[:-1], edges[1:])])
     mids = 0.5 * (edges[:-1] + edges[1:])
     return np.unique(np.concatenate([pts, mids])), mids
-
-
-def _is_moving_forces(train: Train) -> bool:
-    return is_moving_force_train(train)
 
 
 def _body_points(train: Train) -> list[tuple[str, str | None, float]]:
@@ -254,7 +257,7 @@ def run_check(
             progress(done[0], total)
 
     advance(0)  # the bar counts the runs from the start, before the modes are solved
-    basis = modal_basis(structure)
+    basis, undamped = solved_basis(structure)  # the structure's one eigen-solve
     span = settings.span if settings.span is not None else max(spans(structure))
     if settings.damping_ratio is not None:
         z_mf = z_veh = float(settings.damping_ratio)
@@ -267,9 +270,8 @@ def run_check(
     speeds = settings.speeds_kmh
     f_top = float(basis.frequencies_hz[basis.n_keep - 1])
     names = tuple(trains)
-    is_mf = np.array([_is_moving_forces(trains[n]) for n in names])
+    is_mf = np.array([is_moving_force_train(trains[n]) for n in names])
 
-    undamped = solved_model(structure, basis.n_keep)
     model = undamped.with_damping(Modal(z_mf, basis.n_keep))
 
     def time_step(steps_per_period: int) -> float:

@@ -40,3 +40,10 @@ def test_workers_give_the_numbers_of_one_process(one_process) -> None:  # noqa: 
         np.testing.assert_allclose(a.peak_acceleration, b.peak_acceleration, rtol=1e-12)
         np.testing.assert_allclose(a.peak_displacement, b.peak_displacement, rtol=1e-12)
     assert one_process.metadata["n_refined_runs"] > 0
+
+
+def test_the_structure_is_solved_once(count_eigen_solves) -> None:  # noqa: ANN001
+    # The modes up to the cut-off come from one eigen-solve, shared by the static maxima, the grid, the
+    # refinement and (forked with the model) the workers.
+    run_check(PORTAL, {"HSLM-A1": HSLM_A["HSLM-A1"].train()}, SETTINGS, workers=1)
+    assert count_eigen_solves["n"] == 1
