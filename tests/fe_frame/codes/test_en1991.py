@@ -196,8 +196,8 @@ def test_check_equals_direct_runs_of_the_train() -> None:
     round-off; the reference back end (Newmark) on the same modes agrees within its period
     error (measured 0.17 % on the acceleration, 2e-5 on the displacement at 40 steps per
     period of mode 3)."""
+    from fe_frame.dynamic_check.en1991_sweep import solved_basis
     from fe_frame.fem.damping import Modal
-    from fe_frame.fem.model import StructureModel
     from fe_frame.fem.points import OutputPoint
     from fe_frame.scenario import Scenario
     from fe_frame.solver.moving_load_run import run_moving_load
@@ -208,7 +208,7 @@ def test_check_equals_direct_runs_of_the_train() -> None:
     train = HSLM_A["HSLM-A3"].train()
     result = run_check(BEAM, {"A3": train}, settings)
     zeta = result.damping_moving_forces
-    model = StructureModel.build(BEAM, Modal(zeta, 3), n_modes=3)
+    model = solved_basis(BEAM)[1].with_damping(Modal(zeta, 3))  # the modes the check solved
     points = tuple(OutputPoint(f"a{k}", deck_x=float(x)) for k, x in enumerate(result.deck_x))
     points += tuple(OutputPoint(f"m{k}", deck_x=float(x)) for k, x in enumerate(result.midspans))
     sc = Scenario(BEAM, train, speed=250.0 / 3.6, dt=result.dt_moving_forces, damping=Modal(zeta, 3), outputs=points,
