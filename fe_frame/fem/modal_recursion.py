@@ -163,9 +163,14 @@ class ModalRecursion:
         b_q, b_qd, z_q, z_qd, a = self.filters()
         zshape = p.shape[:-2] + (2,)
 
+        one = int(np.prod(p.shape[:-2])) == 1  # a single run: its modes' rows filtered as 1-D arrays
+
         def run(b: np.ndarray, z: np.ndarray, pn: np.ndarray) -> np.ndarray:
             # The rest state x_0 = 0 whatever p_0: the filter's initial state cancels the
-            # response to p_0·G1 at k = 0 (what the state update never sees).
+            # response to p_0·G1 at k = 0 (what the state update never sees). One run's row goes in
+            # as 1-D, the same numbers for a fifth less time than through the N-D path.
+            if one:
+                return lfilter(b, a[n], pn.reshape(-1), zi=-pn.reshape(-1)[:1] * z)[0].reshape(pn.shape)
             return lfilter(b, a[n], pn, axis=-1, zi=np.broadcast_to(-pn[..., :1] * z, zshape))[0]
 
         if velocity:
