@@ -154,8 +154,24 @@ def plot_check(result: CheckResult, out: Path, structure_label: str) -> tuple[Pa
     Each line passes through the grid's speeds and those refined around the train's peaks
     (`CheckResult.curve`); the HSLM envelope is the upper envelope of the drawn HSLM lines (the
     largest of them at each speed any of them ran at). The legends stand beside the axes, off the
-    data; the titles name the structure and the trains that ran.
+    data; the titles name the structure and the trains that ran. Where processes are forked (they
+    inherit the loaded matplotlib), the second figure is drawn in one while this process draws the first.
     """
+    import multiprocessing
+
+    from fe_frame.parallel import process_pool
+
+    if multiprocessing.get_start_method() != "fork":
+        return _draw_check_figure(result, out, structure_label, "acceleration"), _draw_check_figure(
+            result, out, structure_label, "dynamic_factor")
+    _import_plotting()  # before the fork, so that the process drawing the second figure has it
+    with process_pool(1) as pool:
+        second = pool.submit(_draw_check_figure, result, out, structure_label, "dynamic_factor")
+        return _draw_check_figure(result, out, structure_label, "acceleration"), second.result()
+
+
+def _draw_check_figure(result: CheckResult, out: Path, structure_label: str, kind: str) -> Path:
+    """One figure of `plot_check`: ``kind`` "acceleration" or "dynamic_factor"."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -165,41 +181,39 @@ def plot_check(result: CheckResult, out: Path, structure_label: str) -> tuple[Pa
 
     limit = result.settings.acceleration_limit
     trains = trains_label(result)
-    paths = []
-    for kind in ("acceleration", "dynamic_factor"):
-        fig, ax = plt.subplots(figsize=(10.5, 5), constrained_layout=True)
-        k = 0
-        hslm_curves = []
-        for i, name in enumerate(result.train_names):
-            c = result.curve(i)
-            y = c.peak_acceleration if kind == "acceleration" else result.curve_dynamic_factor(i)
-            if name in HSLM_A:
-                ax.plot(c.speeds_kmh, y, lw=1.1, label=name, **line_style(k))
-                hslm_curves.append((c.speeds_kmh, y))
-                k += 1
-            else:  # other trains in black, long dashes: apart from the ten coloured HSLM lines
-                ax.plot(c.speeds_kmh, y, lw=1.8, color="k", ls=(0, (8, 3)), label=name)
-        if kind == "acceleration" and hslm_curves:
-            v = np.unique(np.concatenate([x for x, _ in hslm_curves]))
-            env = np.max([np.interp(v, x, y) for x, y in hslm_curves], axis=0)
-            # Wide and pale, under the trains' lines, so the train that sets it stays visible.
-            ax.plot(v, env, color="k", lw=5.0, alpha=0.25, zorder=1, label="HSLM-A envelope")
-        if kind == "acceleration":
-            ax.axhline(limit, color="r", lw=1.5, ls=":", label=f"limit {limit:g} m/s² ({result.settings.track.value})")
-            ax.set_ylim(bottom=0.0)
-            ax.set_ylabel(f"peak deck acceleration [m/s²] (filtered ≤ {result.basis.cutoff_hz:.1f} Hz)")
-            ax.set_title(f"{structure_label}: peak deck acceleration, {trains}", fontsize=10)
-        else:
-            ax.set_ylabel("dynamic factor y_dyn / y_stat [-]")
-            ax.set_title(f"{structure_label}: midspan deflection, dynamic over static (max over spans), {trains}",
-                         fontsize=10)
-        ax.axvline(result.settings.line_speed_kmh, color="0.5", lw=0.8, ls="-.", label="line speed")
-        ax.set_xlabel("speed [km/h]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-        paths.append(save_figure(fig, out / f"{kind}.png", dpi=130))
-        plt.close(fig)
-    return paths[0], paths[1]
+    fig, ax = plt.subplots(figsize=(10.5, 5), constrained_layout=True)
+    k = 0
+    hslm_curves = []
+    for i, name in enumerate(result.train_names):
+        c = result.curve(i)
+        y = c.peak_acceleration if kind == "acceleration" else result.curve_dynamic_factor(i)
+        if name in HSLM_A:
+            ax.plot(c.speeds_kmh, y, lw=1.1, label=name, **line_style(k))
+            hslm_curves.append((c.speeds_kmh, y))
+            k += 1
+        else:  # other trains in black, long dashes: apart from the ten coloured HSLM lines
+            ax.plot(c.speeds_kmh, y, lw=1.8, color="k", ls=(0, (8, 3)), label=name)
+    if kind == "acceleration" and hslm_curves:
+        v = np.unique(np.concatenate([x for x, _ in hslm_curves]))
+        env = np.max([np.interp(v, x, y) for x, y in hslm_curves], axis=0)
+        # Wide and pale, under the trains' lines, so the train that sets it stays visible.
+        ax.plot(v, env, color="k", lw=5.0, alpha=0.25, zorder=1, label="HSLM-A envelope")
+    if kind == "acceleration":
+        ax.axhline(limit, color="r", lw=1.5, ls=":", label=f"limit {limit:g} m/s² ({result.settings.track.value})")
+        ax.set_ylim(bottom=0.0)
+        ax.set_ylabel(f"peak deck acceleration [m/s²] (filtered ≤ {result.basis.cutoff_hz:.1f} Hz)")
+        ax.set_title(f"{structure_label}: peak deck acceleration, {trains}", fontsize=10)
+    else:
+        ax.set_ylabel("dynamic factor y_dyn / y_stat [-]")
+        ax.set_title(f"{structure_label}: midspan deflection, dynamic over static (max over spans), {trains}",
+                     fontsize=10)
+    ax.axvline(result.settings.line_speed_kmh, color="0.5", lw=0.8, ls="-.", label="line speed")
+    ax.set_xlabel("speed [km/h]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    path = save_figure(fig, out / f"{kind}.png", dpi=130)
+    plt.close(fig)
+    return path
 
 
 def structure_label(structure) -> str:  # noqa: ANN001 (any Structure)
