@@ -148,20 +148,21 @@ def trains_label(result: CheckResult) -> str:
     return " and ".join([", ".join(parts[:-1]), parts[-1]] if len(parts) > 2 else parts)
 
 
-def plot_check(result: CheckResult, out: Path, structure_label: str) -> tuple[Path, Path]:
+def plot_check(result: CheckResult, out: Path, structure_label: str, *, parallel: bool = True) -> tuple[Path, Path]:
     """acceleration.png and dynamic_factor.png of a check: one line per train over the speeds it ran at.
 
     Each line passes through the grid's speeds and those refined around the train's peaks
     (`CheckResult.curve`); the HSLM envelope is the upper envelope of the drawn HSLM lines (the
     largest of them at each speed any of them ran at). The legends stand beside the axes, off the
-    data; the titles name the structure and the trains that ran. Where processes are forked (they
-    inherit the loaded matplotlib), the second figure is drawn in one while this process draws the first.
+    data; the titles name the structure and the trains that ran. With ``parallel``, where processes
+    are forked (they inherit the loaded matplotlib), the second figure is drawn in one while this
+    process draws the first; without, both are drawn here (their figures can be inspected).
     """
     import multiprocessing
 
     from fe_frame.parallel import process_pool
 
-    if multiprocessing.get_start_method() != "fork":
+    if not parallel or multiprocessing.get_start_method() != "fork":
         return _draw_check_figure(result, out, structure_label, "acceleration"), _draw_check_figure(
             result, out, structure_label, "dynamic_factor")
     _import_plotting()  # before the fork, so that the process drawing the second figure has it

@@ -171,7 +171,7 @@ def test_check_figures_name_the_trains_that_ran_and_draw_the_refined_curves(figu
     trains = {n: HSLM_A[n].train() for n in ("HSLM-A1", "HSLM-A4")}
     settings = CheckSettings(300.0, "prestressed-concrete", "ballasted", start_kmh=200.0, step_kmh=10.0)
     result = run_check(BEAM, trains, settings)
-    plot_check(result, tmp_path, structure_label(BEAM))
+    plot_check(result, tmp_path, structure_label(BEAM), parallel=False)  # both figures drawn here, to be read
     acc, dyn = figures
     for fig in (acc, dyn):
         check_figure(fig)
@@ -181,6 +181,10 @@ def test_check_figures_name_the_trains_that_ran_and_draw_the_refined_curves(figu
     (a1,) = [ln for ln in acc.axes[0].lines if ln.get_label() == "HSLM-A1"]
     np.testing.assert_array_equal(a1.get_xdata(), result.curve(0).speeds_kmh)
     assert a1.get_xdata().size > result.speeds_kmh.size  # the speeds refined around the peaks are drawn
+    # Drawn side by side (the second in a forked process), the files are the same to the byte.
+    for serial, parallel in zip((tmp_path / "acceleration.png", tmp_path / "dynamic_factor.png"),
+                                plot_check(result, tmp_path / "side_by_side", structure_label(BEAM))):
+        assert parallel.read_bytes() == serial.read_bytes()
 
 
 # --- sweep maps ------------------------------------------------------------------------------------
