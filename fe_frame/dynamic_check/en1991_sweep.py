@@ -31,6 +31,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import replace
 
 import numpy as np
 
@@ -62,6 +63,11 @@ FIRST_MODES = 40
 
 def modal_basis(structure: Structure) -> ModalBasis:
     """Compute enough modes of ``structure`` to reach the EN cut-off and decide which to keep."""
+    return solved_basis(structure)[0]
+
+
+def solved_basis(structure: Structure) -> tuple[ModalBasis, StructureModel]:
+    """`modal_basis`, and the undamped model holding the modes it solved (at least those it keeps)."""
     model = solved_model(structure, FIRST_MODES)
     system = model.system
     n_max = int(system.dofs.n_free - np.count_nonzero(np.asarray(abs(system.M).sum(axis=1)).ravel() == 0))
@@ -80,7 +86,8 @@ def modal_basis(structure: Structure) -> ModalBasis:
                              "an EN 1991-2 check needs at least 3 (refine the mesh)")
         n = min(2 * n, n_max)
     keep = int(np.count_nonzero(f <= f_cut))
-    return ModalBasis(f, share, float(f[deck[0]]), float(f[deck[2]]), float(f_cut), keep)
+    solved = model if modes is model.modes else replace(model, modes=modes)
+    return ModalBasis(f, share, float(f[deck[0]]), float(f[deck[2]]), float(f_cut), keep), solved
 
 
 # --- static reference ---------------------------------------------------------------------
@@ -99,10 +106,6 @@ def deck_points(structure: Structure, per_span: int) -> tuple[np.ndarray, np.nda
     pts = np.concatenate([a + frac * (b - a) for a, b in zip(edges[:-1], edges[1:])])
     mids = 0.5 * (edges[:-1] + edges[1:])
     return np.unique(np.concatenate([pts, mids])), mids
-
-
-def _is_moving_forces(train: Train) -> bool:
-    return is_moving_force_train(train)
 
 
 def _body_points(train: Train) -> list[tuple[str, str | None, float]]:
@@ -171,11 +174,18 @@ def _run_vehicles(args: tuple) -> list[tuple]:
 
 def _init_check_worker(model: StructureModel, n_keep: int, zetas: tuple[float, ...], points: tuple[OutputPoint, ...],
                        modal: MovingLoadModel | None) -> None:
-    """A worker of `run_check`'s one pool: the vehicle-model passages' models and the fast path's `modal`."""
+    """A worker of `run_check`'s one pool: the vehicle-model passages' models, the static maxima's (``model``)
+    and the fast path's `modal`."""
     _init_worker(model, n_keep, zetas, points)
+    _WORKER["static"] = model  # the static maxima (`_static_row`): its stiffness
     _WORKER["modal"] = modal  # the refinement's moving-force runs (`_refine_peaks`)
     if modal is not None:
         hold_in_worker(modal)
+
+
+def _static_row(train: Train, mid_x: tuple[float, ...]) -> list[float]:
+    """`static_maximum` of ``train`` at each midspan x [m], in a process set up by `_init_check_worker`."""
+    return [static_maximum(_WORKER["static"], train, OutputPoint("m", deck_x=x)) for x in mid_x]
 
 
 def _moving_force_peaks(modal: MovingLoadModel, trains: list[Train], speeds_kmh: np.ndarray, dt: float,
@@ -247,7 +257,7 @@ def run_check(
             progress(done[0], total)
 
     advance(0)  # the bar counts the runs from the start, before the modes are solved
-    basis = modal_basis(structure)
+    basis, undamped = solved_basis(structure)  # the structure's one eigen-solve
     span = settings.span if settings.span is not None else max(spans(structure))
     if settings.damping_ratio is not None:
         z_mf = z_veh = float(settings.damping_ratio)
@@ -260,25 +270,27 @@ def run_check(
     speeds = settings.speeds_kmh
     f_top = float(basis.frequencies_hz[basis.n_keep - 1])
     names = tuple(trains)
-    is_mf = np.array([_is_moving_forces(trains[n]) for n in names])
+    is_mf = np.array([is_moving_force_train(trains[n]) for n in names])
 
-    undamped = solved_model(structure, basis.n_keep)
     model = undamped.with_damping(Modal(z_mf, basis.n_keep))
-    dt = 1.0 / (settings.steps_per_period * f_top)
-    # An axle must not cross more than one deck element per step (the reference back end's
-    # deck interpolation, used by vehicle-model trains; the same step for every train keeps
-    # the EN filter and the peaks of all trains comparable).
-    dt = min(dt, max_step_for_elements(speeds.max() / 3.6, model.min_deck_element()))
-    static = np.array([[static_maximum(model, trains[n], OutputPoint("m", deck_x=float(x))) for x in mids]
-                       for n in names])
+
+    def time_step(steps_per_period: int) -> float:
+        # Steps per period of the highest mode kept, and an axle crossing at most one deck element per
+        # step (the deck interpolation of both routes).
+        return min(1.0 / (steps_per_period * f_top), max_step_for_elements(speeds.max() / 3.6,
+                                                                           model.min_deck_element()))
+
+    # Each route its own step, from its own error (CheckSettings): Newmark's period error for vehicle
+    # models, the load held linear between samples for the fast path's exact recursion.
+    dt, dt_mf = time_step(settings.steps_per_period), time_step(settings.moving_force_steps_per_period)
     shape = (len(names), speeds.size)
     a_f, a_raw, a_x, body = np.zeros(shape), np.zeros(shape), np.zeros(shape), np.full(shape, np.nan)
     disp = np.zeros(shape + (mids.size,))
     mf = np.flatnonzero(is_mf)
     tasks = [(i, j, n, trains[n], float(v) / 3.6, dt, z_veh, settings.free_vibration, basis.cutoff_hz, x_acc.size,
               irregularity) for i, n in enumerate(names) if not is_mf[i] for j, v in enumerate(speeds)]
-    modal = (MovingLoadModel(model, model.reduced(basis.n_keep), points, static_correction=settings.static_correction)
-             if mf.size else None)
+    modal = (MovingLoadModel(model, model.reduced(basis.n_keep), points, static_correction=settings.static_correction,
+                             match_end_impulses=True) if mf.size else None)
     n_w = min(workers, os.cpu_count() or 1, total)
     # One pool for the whole check: its workers start once, holding the fast path's model and the passages';
     # without one this process holds them, once for the grid and the refinement.
@@ -286,9 +298,13 @@ def run_check(
     pool = process_pool(n_w, initializer=_init_check_worker, initargs=held) if n_w > 1 else None
     if pool is None:
         _init_check_worker(*held)
+    mid_x = tuple(float(x) for x in mids)
     try:
+        # The static maxima on the workers first (queued ahead of the passages), else here.
+        rows = ([pool.submit(_static_row, trains[n], mid_x) for n in names] if pool is not None else
+                [_static_row(trains[n], mid_x) for n in names])
         if mf.size:
-            af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt, x_acc.size,
+            af, ar, k, d = _moving_force_peaks(modal, [trains[names[i]] for i in mf], speeds, dt_mf, x_acc.size,
                                                settings, basis.cutoff_hz, pool, advance)
             a_f[mf], a_raw[mf], a_x[mf], disp[mf] = af, ar, x_acc[k], d
 
@@ -303,10 +319,11 @@ def run_check(
         elif tasks:
             for fut in as_completed([pool.submit(_run_vehicles, a) for a in tasks]):
                 collect(fut.result())
+        static = np.array([r.result() if pool is not None else r for r in rows])
         curves: tuple[TrainCurve, ...] = ()
         if settings.refine_tolerance is not None:
-            jobs = [(i, bool(is_mf[i]), names[i], trains[names[i]], dt, z_veh, settings, basis.cutoff_hz,
-                     x_acc.size, irregularity) for i in range(len(names))]
+            jobs = [(i, bool(is_mf[i]), names[i], trains[names[i]], dt_mf if is_mf[i] else dt, z_veh, settings,
+                     basis.cutoff_hz, x_acc.size, irregularity) for i in range(len(names))]
             grids = [(speeds, a_f[i], a_raw[i], a_x[i], disp[i], body[i]) for i in range(len(names))]
             curves = _refined_curves(jobs, grids, settings, x_acc, pool)
     finally:
@@ -314,13 +331,15 @@ def run_check(
             pool.shutdown(wait=True, cancel_futures=True)
     routes = []
     if mf.size:
-        routes.append(f"moving forces: modal fast path (exact recursion, {basis.n_keep} normal modes"
-                      + (", static correction)" if settings.static_correction else ")"))
+        routes.append(f"moving forces: modal fast path (exact recursion, {basis.n_keep} normal modes, "
+                      f"dt = {dt_mf * 1e3:.3f} ms" + (", static correction)" if settings.static_correction else ")"))
     if tasks:
-        routes.append(f"vehicle models: reference back end (Newmark, {basis.n_keep} normal modes)")
+        routes.append(f"vehicle models: reference back end (Newmark, {basis.n_keep} normal modes, "
+                      f"dt = {dt * 1e3:.3f} ms)")
     return CheckResult(
         settings=settings, basis=basis, span=float(span), damping_moving_forces=float(z_mf),
-        damping_vehicles=float(z_veh), dt=float(dt), speeds_kmh=speeds, train_names=names, moving_forces=is_mf,
+        damping_vehicles=float(z_veh), dt=float(dt), dt_moving_forces=float(dt_mf), speeds_kmh=speeds,
+        train_names=names, moving_forces=is_mf,
         deck_x=x_acc, midspans=mids, peak_acceleration=a_f, peak_acceleration_unfiltered=a_raw,
         peak_acceleration_x=a_x, peak_displacement=disp, static_displacement=static, car_body_acceleration=body,
         metadata={"backend": "; ".join(routes), "workers": int(workers),

@@ -13,6 +13,7 @@ the thesis's 3-bay viaduct (the structure and coaches of ``vsi run``'s default s
 from __future__ import annotations
 
 import json
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -82,8 +83,14 @@ def check_scenario(
     workers: int = 1,
     progress_bar: bool = True,
     irregularity=None,  # noqa: ANN001 (callable r(x, derivative))
+    preload_plotting: bool = False,
 ) -> CheckResult:
-    """Run the EN 1991-2 sweep on ``scenario``'s structure (its damping and speed are not used)."""
+    """Run the EN 1991-2 sweep on ``scenario``'s structure (its damping and speed are not used).
+
+    ``preload_plotting`` imports the plotting library (`plot_check`'s) in a thread once the first
+    runs have finished, while the rest run: `write_report` then finds it loaded. Not before: the
+    check's worker processes are forked when the runs start, and a fork copies no other thread.
+    """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"check_scenario: scenario must be a fe_frame.Scenario, got {scenario!r}")
     if not isinstance(settings, CheckSettings):
@@ -91,8 +98,12 @@ def check_scenario(
                          f"got {settings!r}")
     chosen = select_trains(scenario, trains, extra)
     bars: list = []
+    preload: list[threading.Thread] = []
 
     def progress(done: int, total: int) -> None:
+        if preload_plotting and done > 0 and not preload:
+            preload.append(threading.Thread(target=_import_plotting, name="import-plotting", daemon=True))
+            preload[0].start()
         if not progress_bar:
             return
         if not bars:
@@ -107,6 +118,18 @@ def check_scenario(
     finally:
         for bar in bars:
             bar.close()
+        for thread in preload:
+            thread.join()
+
+
+def _import_plotting() -> None:
+    """Import what `plot_check` draws with (matplotlib on Agg, the line styles)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
+
+    import scenarios.plotting.styles  # noqa: F401
 
 
 # --- report --------------------------------------------------------------------------------
@@ -125,14 +148,31 @@ def trains_label(result: CheckResult) -> str:
     return " and ".join([", ".join(parts[:-1]), parts[-1]] if len(parts) > 2 else parts)
 
 
-def plot_check(result: CheckResult, out: Path, structure_label: str) -> tuple[Path, Path]:
+def plot_check(result: CheckResult, out: Path, structure_label: str, *, parallel: bool = True) -> tuple[Path, Path]:
     """acceleration.png and dynamic_factor.png of a check: one line per train over the speeds it ran at.
 
     Each line passes through the grid's speeds and those refined around the train's peaks
     (`CheckResult.curve`); the HSLM envelope is the upper envelope of the drawn HSLM lines (the
     largest of them at each speed any of them ran at). The legends stand beside the axes, off the
-    data; the titles name the structure and the trains that ran.
+    data; the titles name the structure and the trains that ran. With ``parallel``, where processes
+    are forked (they inherit the loaded matplotlib), the second figure is drawn in one while this
+    process draws the first; without, both are drawn here (their figures can be inspected).
     """
+    import multiprocessing
+
+    from fe_frame.parallel import process_pool
+
+    if not parallel or multiprocessing.get_start_method() != "fork":
+        return _draw_check_figure(result, out, structure_label, "acceleration"), _draw_check_figure(
+            result, out, structure_label, "dynamic_factor")
+    _import_plotting()  # before the fork, so that the process drawing the second figure has it
+    with process_pool(1) as pool:
+        second = pool.submit(_draw_check_figure, result, out, structure_label, "dynamic_factor")
+        return _draw_check_figure(result, out, structure_label, "acceleration"), second.result()
+
+
+def _draw_check_figure(result: CheckResult, out: Path, structure_label: str, kind: str) -> Path:
+    """One figure of `plot_check`: ``kind`` "acceleration" or "dynamic_factor"."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -142,41 +182,39 @@ def plot_check(result: CheckResult, out: Path, structure_label: str) -> tuple[Pa
 
     limit = result.settings.acceleration_limit
     trains = trains_label(result)
-    paths = []
-    for kind in ("acceleration", "dynamic_factor"):
-        fig, ax = plt.subplots(figsize=(10.5, 5), constrained_layout=True)
-        k = 0
-        hslm_curves = []
-        for i, name in enumerate(result.train_names):
-            c = result.curve(i)
-            y = c.peak_acceleration if kind == "acceleration" else result.curve_dynamic_factor(i)
-            if name in HSLM_A:
-                ax.plot(c.speeds_kmh, y, lw=1.1, label=name, **line_style(k))
-                hslm_curves.append((c.speeds_kmh, y))
-                k += 1
-            else:  # other trains in black, long dashes: apart from the ten coloured HSLM lines
-                ax.plot(c.speeds_kmh, y, lw=1.8, color="k", ls=(0, (8, 3)), label=name)
-        if kind == "acceleration" and hslm_curves:
-            v = np.unique(np.concatenate([x for x, _ in hslm_curves]))
-            env = np.max([np.interp(v, x, y) for x, y in hslm_curves], axis=0)
-            # Wide and pale, under the trains' lines, so the train that sets it stays visible.
-            ax.plot(v, env, color="k", lw=5.0, alpha=0.25, zorder=1, label="HSLM-A envelope")
-        if kind == "acceleration":
-            ax.axhline(limit, color="r", lw=1.5, ls=":", label=f"limit {limit:g} m/s² ({result.settings.track.value})")
-            ax.set_ylim(bottom=0.0)
-            ax.set_ylabel(f"peak deck acceleration [m/s²] (filtered ≤ {result.basis.cutoff_hz:.1f} Hz)")
-            ax.set_title(f"{structure_label}: peak deck acceleration, {trains}", fontsize=10)
-        else:
-            ax.set_ylabel("dynamic factor y_dyn / y_stat [-]")
-            ax.set_title(f"{structure_label}: midspan deflection, dynamic over static (max over spans), {trains}",
-                         fontsize=10)
-        ax.axvline(result.settings.line_speed_kmh, color="0.5", lw=0.8, ls="-.", label="line speed")
-        ax.set_xlabel("speed [km/h]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-        paths.append(save_figure(fig, out / f"{kind}.png", dpi=130))
-        plt.close(fig)
-    return paths[0], paths[1]
+    fig, ax = plt.subplots(figsize=(10.5, 5), constrained_layout=True)
+    k = 0
+    hslm_curves = []
+    for i, name in enumerate(result.train_names):
+        c = result.curve(i)
+        y = c.peak_acceleration if kind == "acceleration" else result.curve_dynamic_factor(i)
+        if name in HSLM_A:
+            ax.plot(c.speeds_kmh, y, lw=1.1, label=name, **line_style(k))
+            hslm_curves.append((c.speeds_kmh, y))
+            k += 1
+        else:  # other trains in black, long dashes: apart from the ten coloured HSLM lines
+            ax.plot(c.speeds_kmh, y, lw=1.8, color="k", ls=(0, (8, 3)), label=name)
+    if kind == "acceleration" and hslm_curves:
+        v = np.unique(np.concatenate([x for x, _ in hslm_curves]))
+        env = np.max([np.interp(v, x, y) for x, y in hslm_curves], axis=0)
+        # Wide and pale, under the trains' lines, so the train that sets it stays visible.
+        ax.plot(v, env, color="k", lw=5.0, alpha=0.25, zorder=1, label="HSLM-A envelope")
+    if kind == "acceleration":
+        ax.axhline(limit, color="r", lw=1.5, ls=":", label=f"limit {limit:g} m/s² ({result.settings.track.value})")
+        ax.set_ylim(bottom=0.0)
+        ax.set_ylabel(f"peak deck acceleration [m/s²] (filtered ≤ {result.basis.cutoff_hz:.1f} Hz)")
+        ax.set_title(f"{structure_label}: peak deck acceleration, {trains}", fontsize=10)
+    else:
+        ax.set_ylabel("dynamic factor y_dyn / y_stat [-]")
+        ax.set_title(f"{structure_label}: midspan deflection, dynamic over static (max over spans), {trains}",
+                     fontsize=10)
+    ax.axvline(result.settings.line_speed_kmh, color="0.5", lw=0.8, ls="-.", label="line speed")
+    ax.set_xlabel("speed [km/h]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    path = save_figure(fig, out / f"{kind}.png", dpi=130)
+    plt.close(fig)
+    return path
 
 
 def structure_label(structure) -> str:  # noqa: ANN001 (any Structure)
@@ -234,8 +272,8 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
         f"(Table 6.6); moving forces ζ + Δζ = {result.damping_moving_forces * 100:.3f} % (eq. 6.13) |",
         f"| modes | f1 = {b.f1_hz:.3f} Hz, f3 = {b.f3_hz:.3f} Hz (deck modes); cut-off max(30, 1.5 f1, f3) = "
         f"{b.cutoff_hz:.2f} Hz; {b.n_keep} modes kept, accelerations low-pass filtered at the cut-off |",
-        f"| solver | reference back end (Newmark), normal modes, Δt = {result.dt * 1e3:.3f} ms, "
-        f"{result.settings.points_per_span} deck points per span, {s.free_vibration:g} s free vibration |",
+        f"| solver | {_solver_text(result)}; {result.settings.points_per_span} deck points per span, "
+        f"{s.free_vibration:g} s free vibration |",
         "",
         f"![peak deck acceleration]({acc_png})",
         "",
@@ -268,6 +306,16 @@ def report_markdown(result: CheckResult, *, title: str, description: str, acc_pn
         "",
     ]
     return "\n".join(lines)
+
+
+def _solver_text(result: CheckResult) -> str:
+    """The report's words on the route each kind of train took, and its time step."""
+    routes = []
+    if result.moving_forces.any():
+        routes.append(f"moving forces: modal fast path (exact recursion), Δt = {result.dt_moving_forces * 1e3:.3f} ms")
+    if not result.moving_forces.all():
+        routes.append(f"vehicle models: reference back end (Newmark), Δt = {result.dt * 1e3:.3f} ms")
+    return f"normal modes; {'; '.join(routes)}"
 
 
 def _refinement_text(result: CheckResult) -> str:
