@@ -25,7 +25,6 @@ import dataclasses
 import time
 
 import exudyn as exu
-import exudyn.itemInterface as eii
 import numpy as np
 
 from exudyn_models.contact import ConstraintMode
@@ -36,7 +35,8 @@ from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substr
 from exudyn_models.multibody_train import add_multibody_train
 from exudyn_models.one_matrix_train import add_one_matrix_train
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
-from exudyn_models.settings import SPECTRAL_RADIUS, internal_sensor, simulation_settings
+from exudyn_models.sensor_histories import dof_histories, node_sensors, stored_times, structure_histories
+from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
 from exudyn_models.train_longitudinal import train_dynamics
 from fe_frame.backend import check_run_arguments, finish
@@ -182,15 +182,10 @@ class ExudynSystem:
         self.contact: ContactComponent = component.build(setup, self.train)
         dynamics = train_dynamics(mbs, st, rows, element_body, self.train, scenario)  # None: prescribed forces or none
         self.loads = MovingLoads(mbs, st, rows, element_body, self.train, scenario.longitudinal is not None, dynamics)
-        ovt = exu.OutputVariableType
-        quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
-        sense = internal_sensor
-        self._q_sensors = [[sense(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
-                           for node in st.nodes]
+        self._q_sensors = node_sensors(mbs, st.nodes)
         # The vehicle DOFs: one sensor per node and quantity, the DOFs' coordinates picked from them.
         z_nodes = list(dict.fromkeys(n for n, _ in self.train.z_coordinates))
-        self._z_sensors = [[sense(mbs, eii.SensorNode(nodeNumber=n, outputVariableType=v)) for v in quantities]
-                           for n in z_nodes]
+        self._z_sensors = node_sensors(mbs, z_nodes)
         self._z_pick = [(z_nodes.index(n), j) for n, j in self.train.z_coordinates]
         # Only the parts with work per step (a train of cars has no moving forces, a train of forces no contact).
         self._step_work = [f for f, used in ((self.loads.apply, self.loads.active),
@@ -257,35 +252,50 @@ class ExudynSystem:
         """
         t_wall = time.perf_counter()
         sc = self.scenario(self.template.speed if speed is None else speed, dt)
+        n = self.prepare(sc, record_every)
+        if self.contact.starts_static:  # free wheels (penalty, Hertz) start by their own rule (PenaltyContact)
+            self._static = True
+            try:
+                with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0
+                    static_start(self.mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
+            finally:
+                self._static = False
+        solver = self.solve(sc, self.settings(n, sc.dt, record_every, timers))
+        return finish(self._result(sc, n, record_every, solver, sc.leave_time(self.model.deck.length),
+                                   time.perf_counter() - t_wall), sc, self.model, self.reduced)
+
+    def prepare(self, sc: Scenario, record_every: int = 1) -> int:
+        """Check ``sc`` (this system's template at a speed) and set up its run: loads and contact configured
+        on the run's whole time grid, the system assembled, the nodes at their initial values. Returns the
+        run's number of steps n; `solve` then runs it, or a part of it (`exudyn_models.moving_window`)."""
         if record_every < 1 or int(record_every) != record_every:
             raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
         check_time_step(sc.dt, self.reduced.step_frequency_hz, "the highest mode kept")
         check_element_crossing(sc, self.model.min_deck_element())
-        L = self.model.deck.length
-        t_leave = sc.leave_time(L)
-        n = step_count(sc.duration(L), sc.dt)
-        mbs = self.mbs
+        n = step_count(sc.duration(self.model.deck.length), sc.dt)
         self._dt, self._n, self.error = sc.dt, n, None
         prescribed = sc.longitudinal_loads(self.model.deck) if self.loads.horizontal else None
         self.loads.configure(sc.motion, sc.dt, n, prescribed)
         self.contact.configure(sc.motion, sc.dt, n)
         if not self._assembled:
-            mbs.Assemble()
+            self.mbs.Assemble()
             self.contact.after_assemble()
             self._assembled = True
         else:
-            mbs.AssembleInitializeSystemCoordinates()
-        if self.contact.starts_static:  # free wheels (penalty, Hertz) start by their own rule (PenaltyContact)
-            self._static = True
-            try:
-                with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0
-                    static_start(mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
-            finally:
-                self._static = False
-        settings = self.settings(n, sc.dt, record_every, timers)
+            self.mbs.AssembleInitializeSystemCoordinates()
+        return n
+
+    def solve(self, sc: Scenario, settings: exu.SimulationSettings):  # noqa: ANN201 (Exudyn's dynamic solver)
+        """Exudyn's dynamic solve with ``settings`` (after `prepare`); returns Exudyn's solver object.
+
+        Raises
+        ------
+        SimulationError
+            If it fails (Newton divergence, singular Jacobian, user-function error), naming the scenario.
+        """
         t_solve, cpu_solve = time.perf_counter(), time.process_time()
         try:
-            ok = mbs.SolveDynamic(settings)
+            ok = self.mbs.SolveDynamic(settings)
         except (exu.ExudynError, RuntimeError, ValueError) as exc:
             raise SimulationError(self._failure(sc, exc)) from exc
         if self.error is not None:
@@ -294,9 +304,13 @@ class ExudynSystem:
             raise SimulationError(self._failure(sc, "SolveDynamic returned False"))
         self._solve_wall = time.perf_counter() - t_solve
         self._solve_cpu = time.process_time() - cpu_solve
-        solver = mbs.sys["dynamicSolver"]
-        return finish(self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall), sc, self.model,
-                      self.reduced)
+        return self.mbs.sys["dynamicSolver"]
+
+    def histories(self, keep: slice) -> tuple[np.ndarray, np.ndarray]:
+        """The stored samples ``keep`` of the reduced coordinates, (3, r, n_keep), and of the vehicle DOFs
+        from the nodes' initial values, (3, n_z, n_keep) (`exudyn_models.sensor_histories`)."""
+        return (structure_histories(self.mbs, self.structure, self._q_sensors, keep),
+                dof_histories(self.mbs, self._z_sensors, self._z_pick, keep))
 
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")
@@ -305,29 +319,18 @@ class ExudynSystem:
 
     def _result(self, sc: Scenario, n: int, record_every: int, solver, t_leave: float,  # noqa: ANN001
                 wall: float) -> Result:
-        mbs = self.mbs
         st = self.structure
         expected = n // record_every + 1
         keep = slice(0, expected)  # Exudyn also stores the last step; the reference keeps multiples of record_every
-        stored = [[np.asarray(mbs.GetSensorStoredData(s)) for s in node] for node in self._q_sensors]
-        t = stored[0][0][:, 0]
+        t = stored_times(self.mbs, self._q_sensors[0][0])
         if t.size == expected + 1 and n % record_every:
             t = t[keep]
         if t.size != expected or not np.allclose(t, np.arange(expected) * record_every * sc.dt, rtol=0, atol=1e-9):
             raise SimulationError(f"scenario {sc.name!r}: Exudyn stored {t.size} samples, expected {expected} "
                                   f"at k·{record_every}·{sc.dt} s")
         t = step_times(n, sc.dt, record_every)  # exact grid, as the reference
-        q = np.zeros((3, st.n, t.size))
-        for coords, data in zip(st.node_coords, stored):
-            for j in range(3):
-                q[j, coords] = data[j][keep, 1:].T
-        R = self.output_rows
-        b = self.train
-        z = np.zeros((3, b.n_z, t.size))
-        for j in range(3):
-            data = [np.asarray(mbs.GetSensorStoredData(node[j]))[keep, 1:] for node in self._z_sensors]
-            for i, (node, c) in enumerate(self._z_pick):
-                z[j, i] = data[node][:, c]
+        q, z = self.histories(keep)
+        R, b = self.output_rows, self.train
         z[0] -= b.z_level[:, None]  # from the level-track equilibrium
         cf = self.contact.contact_force(np.arange(expected) * record_every)
         wx = self.contact.wheel_x(t).T
