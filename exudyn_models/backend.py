@@ -197,11 +197,10 @@ class ExudynSystem:
         self._dt, self._n = 1.0, 0
 
     def _pre_step(self, mbs: exu.MainSystem, t: float) -> bool:
-        """Exudyn PreStep user function: ``t`` is the end of the coming step.
+        """Exudyn PreStep user function: ``t`` is the end of the coming step (global step k, whatever the start).
 
-        Returns True (False, or None, would stop the simulation). An exception is kept in
-        ``error`` and stops the run, because Exudyn reports user-function errors only as text.
-        """
+        True continues (False, or None, stops); an exception stops the run, kept in ``error`` (Exudyn reports
+        user-function errors only as text)."""
         if self._static:
             return True
         try:
@@ -253,13 +252,7 @@ class ExudynSystem:
         t_wall = time.perf_counter()
         sc = self.scenario(self.template.speed if speed is None else speed, dt)
         n = self.prepare(sc, record_every)
-        if self.contact.starts_static:  # free wheels (penalty, Hertz) start by their own rule (PenaltyContact)
-            self._static = True
-            try:
-                with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0
-                    static_start(self.mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
-            finally:
-                self._static = False
+        self.start_static(sc)
         solver = self.solve(sc, self.settings(n, sc.dt, record_every, timers))
         return finish(self._result(sc, n, record_every, solver, sc.leave_time(self.model.deck.length),
                                    time.perf_counter() - t_wall), sc, self.model, self.reduced)
@@ -277,22 +270,26 @@ class ExudynSystem:
         prescribed = sc.longitudinal_loads(self.model.deck) if self.loads.horizontal else None
         self.loads.configure(sc.motion, sc.dt, n, prescribed)
         self.contact.configure(sc.motion, sc.dt, n)
-        if not self._assembled:
-            self.mbs.Assemble()
-            self.contact.after_assemble()
-            self._assembled = True
-        else:
+        if self._assembled:
             self.mbs.AssembleInitializeSystemCoordinates()
+        else:
+            self.n_unknowns  # noqa: B018 - its first call assembles the system
         return n
 
-    def solve(self, sc: Scenario, settings: exu.SimulationSettings):  # noqa: ANN201 (Exudyn's dynamic solver)
-        """Exudyn's dynamic solve with ``settings`` (after `prepare`); returns Exudyn's solver object.
+    def start_static(self, sc: Scenario) -> None:
+        """After `prepare`: the run's start in Exudyn's static equilibrium at t = 0 (`exudyn_models.static_start`)."""
+        if not self.contact.starts_static:  # free wheels (penalty, Hertz) start by their own rule (PenaltyContact)
+            return
+        self._static = True
+        try:
+            with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0
+                static_start(self.mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
+        finally:
+            self._static = False
 
-        Raises
-        ------
-        SimulationError
-            If it fails (Newton divergence, singular Jacobian, user-function error), naming the scenario.
-        """
+    def solve(self, sc: Scenario, settings: exu.SimulationSettings):  # noqa: ANN201 (Exudyn's dynamic solver)
+        """Exudyn's dynamic solve with ``settings`` (after `prepare`); returns Exudyn's solver object. Raises
+        `SimulationError` naming the scenario if it fails (Newton divergence, singular Jacobian, user function)."""
         t_solve, cpu_solve = time.perf_counter(), time.process_time()
         try:
             ok = self.mbs.SolveDynamic(settings)

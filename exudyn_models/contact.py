@@ -300,7 +300,10 @@ class ConstraintContact:
         if not self.n_c:
             return
         self._several = self.per_body
-        self._block_size = block_length(self.n_steps + 1, self.n_c * self.rows.n_loc)
+        # One connector on a carrier of all structure coordinates holds each step's rows on all of them.
+        carrier = self.structure.n_bodies > 1 and not self.per_body
+        self._block_size = block_length(self.n_steps + 1, self.n_c * (self.structure.n + 1 if carrier else
+                                                                      self.rows.n_loc))
         self._block = -1
         self._lam: list[np.ndarray] = []
         if self.per_body:
@@ -317,6 +320,11 @@ class ConstraintContact:
         # The structure starts undeformed at rest (q = q̇ = 0): each wheel is at r(x), moving with V·r'(x).
         y0, v0 = self.reseater.rail(x0, 0), float(motion.velocity(0.0)) * self.reseater.rail(x0, 1)
         set_wheel_states(self.mbs, self.train, y0, v0)
+
+    def seek(self, k: int) -> None:
+        """Write step k's rows and offsets into Exudyn (after `configure`): a run continued from t_k."""
+        if self.n_c:
+            self._write(self._step(k))
 
     def after_assemble(self) -> None:
         """Look up the global ODE2 indices of q and of the wheel coordinates (after `Assemble`)."""

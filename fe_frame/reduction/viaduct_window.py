@@ -41,6 +41,8 @@ whole viaduct keeps every bay.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg as sla
 
@@ -49,12 +51,8 @@ from fe_frame.reduction.component_modes import Component, ComponentModes
 from fe_frame.scenario import Scenario
 
 
-def _condense(cms: ComponentModes, members: range, keep: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple]:
-    """Static condensation of the components ``members`` onto their coordinates in ``keep``.
-
-    Returns the stretch's edge coordinates e (indices into q), T_o (n_o, n_e) on its other
-    coordinates o, and its condensed (M, K, D) on e.
-    """
+def stretch_matrices(cms: ComponentModes, members: range) -> tuple[np.ndarray, tuple[np.ndarray, ...]]:
+    """The coordinates (indices into q, ascending) of the components ``members`` and their assembled (M, K, D)."""
     coords = np.unique(np.concatenate([cms.components[s].coords for s in members]))
     pos = {int(c): i for i, c in enumerate(coords)}
     mats = [np.zeros((coords.size, coords.size)) for _ in range(3)]
@@ -63,15 +61,44 @@ def _condense(cms: ComponentModes, members: range, keep: np.ndarray) -> tuple[np
         loc = np.array([pos[int(k)] for k in c.coords])
         for A, B in zip(mats, (c.M, c.K, c.D)):
             A[np.ix_(loc, loc)] += B
+    return coords, (mats[0], mats[1], mats[2])
+
+
+def condense_stretch(cms: ComponentModes, members: range, keep: np.ndarray, modes_hz: float | None = None,
+                     ) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tuple]:
+    """Static condensation of the components ``members`` onto their coordinates in ``keep``, with the stretch's
+    fixed-edge modes up to ``modes_hz`` [Hz] (none if None).
+
+    Returns the stretch's edge coordinates e (indices into q); its other coordinates o, T_o (n_o, n_e), the
+    modes Ψ (n_o, m) (mass-normalised on M_oo) and their frequencies [Hz]; its (M, K, D) on (η, e), the modal
+    coordinates η first: the projection u_o = T_o u_e + Ψ η (module notes).
+    """
+    coords, (M, K, D) = stretch_matrices(cms, members)
     is_edge = np.isin(coords, keep)
     e, o = np.flatnonzero(is_edge), np.flatnonzero(~is_edge)
-    M, K, D = mats
     T_o = -sla.cho_solve(sla.cho_factor(K[np.ix_(o, o)]), K[np.ix_(o, e)])
-    T = np.zeros((coords.size, e.size))
-    T[e] = np.eye(e.size)
-    T[o] = T_o
-    sym = [0.5 * (X + X.T) for X in (T.T @ M @ T, T.T @ K @ T, T.T @ D @ T)]
-    return coords[e], (coords[o], T_o), tuple(sym)
+    if modes_hz is None or o.size == 0:
+        psi, hz = np.zeros((o.size, 0)), np.zeros(0)
+    else:
+        w2, psi = sla.eigh(K[np.ix_(o, o)], M[np.ix_(o, o)], subset_by_value=(-np.inf, (2 * np.pi * modes_hz) ** 2))
+        hz = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
+    m = hz.size
+    T = np.zeros((coords.size, m + e.size))
+    T[e, m:] = np.eye(e.size)
+    T[np.ix_(o, np.arange(m, m + e.size))] = T_o
+    T[o, :m] = psi
+    Mc, Kc, Dc = (0.5 * (X + X.T) for X in (T.T @ M @ T, T.T @ K @ T, T.T @ D @ T))
+    # Exact where exact arithmetic gives it (round-off there would make the modal block dense for the solver):
+    # ΨᵀM_ooΨ = I, ΨᵀK_ooΨ = diag(ω²), and no stiffness coupling of the modes with the edge (K_oo T_o = −K_oe).
+    Mc[:m, :m], Kc[:m, :m] = np.eye(m), np.diag((2 * np.pi * hz) ** 2)
+    Kc[:m, m:] = Kc[m:, :m] = 0.0
+    return coords[e], (coords[o], T_o, psi, hz), (Mc, Kc, Dc)
+
+
+def kept_coordinates(cms: ComponentModes, first: int, last: int) -> np.ndarray:
+    """The coordinates of ``cms`` (indices into q, ascending) the window of components ``first`` … ``last`` keeps:
+    window coordinate j is full coordinate j of the result."""
+    return np.unique(np.concatenate([cms.components[s].coords for s in range(first, last + 1)]))
 
 
 def window_modes(cms: ComponentModes, first: int, last: int) -> ComponentModes:
@@ -86,53 +113,116 @@ def window_modes(cms: ComponentModes, first: int, last: int) -> ComponentModes:
     ValueError
         If ``first`` … ``last`` is not a non-empty range of ``cms``'s components.
     """
+    return window_projection(cms, first, last).window
+
+
+@dataclass(frozen=True)
+class WindowProjection:
+    """A window of a component-mode model and its maps to and from the full model's coordinates.
+
+    Attributes
+    ----------
+    window : ComponentModes
+        The windowed model: the kept coordinates of ``cms`` in their order, then each condensed stretch's
+        modal coordinates (the stretch behind the window first).
+    R : ndarray, shape (r, r_w)
+        q = R q_w: the identity on the kept coordinates, T_o (and Ψ on the modal coordinates) on each stretch's.
+    P : ndarray, shape (r_w, r)
+        q_w = P q for any q in the span of R (P R = I): the kept coordinates, and each stretch's modal ones
+        as the mass projection η = Ψᵀ M_oo (q_o − T_o q_e) of its residual.
+    kept : ndarray of int
+        The kept coordinates (indices into q), ascending.
+    """
+
+    window: ComponentModes
+    R: np.ndarray
+    P: np.ndarray
+    kept: np.ndarray
+
+
+def window_projection(cms: ComponentModes, first: int, last: int, *,
+                      stretch_modes_hz: float | None = None) -> WindowProjection:
+    """`window_modes` and its projection, each stretch outside keeping its fixed-edge modes up to ``stretch_modes_hz``.
+
+    With ``stretch_modes_hz`` None the stretches are static condensations (`window_modes`); with a frequency
+    [Hz] each is a Craig–Bampton superelement on its edge (module notes), its modal coordinates one more node.
+
+    Raises
+    ------
+    ValueError
+        If ``first`` … ``last`` is not a non-empty range of ``cms``'s components.
+    """
     S = len(cms.components)
     if not (0 <= first <= last < S):
         raise ValueError(f"window bays first = {first!r}, last = {last!r} must satisfy 0 <= first <= last < {S}")
-    keep = np.unique(np.concatenate([cms.components[s].coords for s in range(first, last + 1)]))
-    n_full, n_w = cms.reduced.n, keep.size
+    keep = kept_coordinates(cms, first, last)
+    stretches = [range(0, first)] * (first > 0) + [range(last + 1, S)] * (last < S - 1)
+    condensed = [condense_stretch(cms, members, keep, stretch_modes_hz) for members in stretches]
+    n_full, n_k = cms.reduced.n, keep.size
+    n_w = n_k + sum(c[1][3].size for c in condensed)
     new_index = np.full(n_full, -1, dtype=int)
-    new_index[keep] = np.arange(n_w)
-    R = np.zeros((n_full, n_w))
-    R[keep, np.arange(n_w)] = 1.0
+    new_index[keep] = np.arange(n_k)
+    R, P = np.zeros((n_full, n_w)), np.zeros((n_w, n_full))
+    R[keep, np.arange(n_k)] = P[np.arange(n_k), keep] = 1.0
+    by_members = {}
+    modal_groups = []
+    start = n_k
+    for members, (edge, (inner, T_o, psi, hz), mats) in zip(stretches, condensed):
+        eta = np.arange(start, start + hz.size)
+        start += hz.size
+        R[np.ix_(inner, new_index[edge])] = T_o
+        R[np.ix_(inner, eta)] = psi
+        proj = psi.T @ cms.reduced.M[np.ix_(inner, inner)]  # the stretch's M_oo: its own components only
+        P[np.ix_(eta, inner)] = proj
+        P[np.ix_(eta, edge)] = -proj @ T_o
+        groups = ((eta,) if eta.size else ()) + tuple(
+            new_index[g] for g in cms.coordinate_groups if np.isin(g, edge).all())
+        if eta.size:
+            modal_groups.append(eta)
+        lo, hi = members.start + 1, members.stop
+        by_members[members.start] = (Component(f"bays{lo}-{hi} condensed", np.concatenate(
+            [cms.components[s].elements for s in members]), np.concatenate([eta, new_index[edge]]), groups,
+            *mats, hz), members)
     components: list[Component] = []
     component_of = np.empty(S, dtype=int)
 
-    def add_condensed(members: range) -> None:
-        edge, (inner, T_o), (M, K, D) = _condense(cms, members, keep)
-        R[np.ix_(inner, new_index[edge])] = T_o
-        component_of[list(members)] = len(components)
-        lo, hi = members.start + 1, members.stop
-        groups = tuple(new_index[g] for g in cms.coordinate_groups if np.isin(g, edge).all())
-        components.append(Component(f"bays{lo}-{hi} condensed", np.concatenate(
-            [cms.components[s].elements for s in members]), new_index[edge], groups, M, K, D, np.zeros(0)))
+    def add_stretch(at: int) -> None:
+        if at in by_members:
+            component, members = by_members[at]
+            component_of[list(members)] = len(components)
+            components.append(component)
 
-    if first > 0:
-        add_condensed(range(0, first))
+    add_stretch(0)
     for s in range(first, last + 1):
         c = cms.components[s]
         component_of[s] = len(components)
         components.append(Component(c.name, c.elements, new_index[c.coords], tuple(new_index[g] for g in c.groups),
                                     c.M, c.K, c.D, c.fixed_interface_hz))
-    if last < S - 1:
-        add_condensed(range(last + 1, S))
+    add_stretch(last + 1)
     full = cms.reduced
     M, K, D = (0.5 * (X + X.T) for X in (R.T @ full.M @ R, R.T @ full.K @ R, R.T @ full.D @ R))
     omega = np.sqrt(np.maximum(sla.eigh(K, M, eigvals_only=True), 0.0))
     reduced = type(full)(M=M, K=K, D=D, basis=full.basis @ R, dofs=full.dofs, deck=full.deck, kind=full.kind,
                          omega=omega, mode_numbers=full.mode_numbers, dynamic_hz=full.dynamic_hz)
-    groups = tuple(new_index[g] for g in cms.coordinate_groups if np.isin(g, keep).all())
-    interfaces = [n for n, g in zip(cms.interface_nodes, cms.coordinate_groups[-cms.interface_nodes.size:])
-                  if np.isin(g, keep).all()] if cms.interface_nodes.size else []
-    return ComponentModes(reduced, tuple(components), np.asarray(interfaces, dtype=int), groups,
-                          component_of[cms.deck_component])
+    n_if = cms.interface_nodes.size
+    n_modal = len(cms.coordinate_groups) - n_if
+    # Modal groups before the interface groups, as in `ComponentModes.coordinate_groups`.
+    groups = (tuple(new_index[g] for g in cms.coordinate_groups[:n_modal] if np.isin(g, keep).all())
+              + tuple(modal_groups)
+              + tuple(new_index[g] for g in cms.coordinate_groups[n_modal:] if np.isin(g, keep).all()))
+    interfaces = [n for n, g in zip(cms.interface_nodes, cms.coordinate_groups[n_modal:]) if np.isin(g, keep).all()]
+    window = ComponentModes(reduced, tuple(components), np.asarray(interfaces, dtype=int), groups,
+                            component_of[cms.deck_component])
+    return WindowProjection(window, R, P, keep)
 
 
-def reached_components(cms: ComponentModes, scenario: Scenario) -> tuple[int, int]:
-    """The first and last component (0-based) whose deck any wheel of ``scenario`` reaches during its run.
+def reached_components(cms: ComponentModes, scenario: Scenario,
+                       interval: tuple[float, float] | None = None) -> tuple[int, int]:
+    """The first and last component (0-based) whose deck any wheel of ``scenario`` reaches during its run
+    (or during ``interval`` = (t0, t1) [s] of it).
 
-    The train's front never moves back, so the wheels cover [x_lead(0) − s_max, x_lead(T) − s_min]
-    over the run 0 ≤ t ≤ T (`Scenario.duration`), clipped to the deck.
+    The train's front never moves back, so the wheels cover [x_lead(t0) − s_max, x_lead(t1) − s_min]
+    over t0 ≤ t ≤ t1 (the run: 0 ≤ t ≤ `Scenario.duration`), clipped to the deck.
 
     Raises
     ------
@@ -145,10 +235,12 @@ def reached_components(cms: ComponentModes, scenario: Scenario) -> tuple[int, in
         raise ValueError(f"scenario {scenario.name!r}: its deck is {scenario.deck_length():.6g} m long, the "
                          f"component-mode model's {L:.6g} m")
     motion, s = scenario.motion, scenario.wheel_s
-    x_lo = float(motion.position(0.0)) - float(s.max())
-    x_hi = float(motion.position(scenario.duration(L))) - float(s.min())
+    t0, t1 = (0.0, scenario.duration(L)) if interval is None else interval
+    x_lo = float(motion.position(t0)) - float(s.max())
+    x_hi = float(motion.position(t1)) - float(s.min())
     if x_hi < 0.0 or x_lo > L:
-        raise ValueError(f"scenario {scenario.name!r}: no wheel reaches the deck during the run (wheels over "
+        raise ValueError(f"scenario {scenario.name!r}: no wheel reaches the deck in t = {t0:.6g} … {t1:.6g} s "
+                         f"(wheels over "
                          f"[{x_lo:.6g}, {x_hi:.6g}] m, deck [0, {L:.6g}] m); nothing to window")
     x0, x1 = deck.x_start[:-1], deck.x_start[1:]
     touched = np.flatnonzero((x1 >= max(x_lo, 0.0)) & (x0 <= min(x_hi, L)))
@@ -189,8 +281,7 @@ def run_window(model: StructureModel, cms: ComponentModes, scenario: Scenario, *
     if first == 0 and last == len(cms.components) - 1:
         return cms
     window = window_modes(cms, first, last)
-    kept = np.unique(np.concatenate([cms.components[s].coords for s in range(first, last + 1)]))
-    condensed = np.setdiff1d(np.arange(cms.reduced.n), kept)
+    condensed = np.setdiff1d(np.arange(cms.reduced.n), kept_coordinates(cms, first, last))
     for what, items, rows in (("output point", scenario.outputs, model.output_matrix(scenario.outputs)),
                               ("member force", scenario.member_forces, model.force_matrix(scenario.member_forces))):
         rows = np.asarray(rows @ cms.reduced.basis)
