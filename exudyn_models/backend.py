@@ -88,6 +88,8 @@ class ExudynSystem:
     train_model : {"multibody", "one-matrix"}, optional
         How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every vehicle
         in Exudyn items, or linear built-in vehicles as one body of the reference's matrices (cheaper).
+    contact_bodies : tuple of int, optional
+        Several bodies: those whose deck the wheels reach in the runs, the only ones the contact's rows span.
 
     Raises
     ------
@@ -112,6 +114,7 @@ class ExudynSystem:
         constraint: ConstraintMode = "auto",
         reseat_every_node: bool = False,
         train_model: str | None = None,
+        contact_bodies: tuple[int, ...] | None = None,
     ) -> None:
         check_run_arguments(scenario, model)
         train_model = scenario.train_model if train_model is None else train_model
@@ -175,7 +178,8 @@ class ExudynSystem:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node)
+        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node,
+                             contact_bodies)
         add_train = add_multibody_train if train_model == "multibody" else add_one_matrix_train
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows
@@ -237,15 +241,13 @@ class ExudynSystem:
             timers: bool = False) -> Result:
         """Run the template at ``speed`` [m/s] (default: the template's) and return its `Result`.
 
-        ``timers`` switches Exudyn's CPU timers on; their shares [s] go to
-        ``metadata.extras.exudyn_timers_s`` (where the time goes, for the benchmarks).
+        ``timers``: Exudyn's CPU timers on, their shares [s] in ``metadata.extras.exudyn_timers_s`` (benchmarks).
 
         Raises
         ------
         SimulationError
-            If Exudyn's solver fails (Newton divergence, singular Jacobian, user-function error),
-            returns non-finite values or a result no linear model can mean (`fe_frame.backend.finish`);
-            the message names the scenario.
+            If Exudyn's solver fails (`solve`), returns non-finite values or a result no linear model can
+            mean (`fe_frame.backend.finish`); the message names the scenario.
         ValueError
             If dt is too coarse for the highest mode kept or lets an axle skip a deck element.
         """

@@ -62,6 +62,9 @@ from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 #: 36.5 / 49.0; 20 wheels, r = 25: 130 / 109; 20 wheels, r = 40: 186 / 118.
 SCALING_MAX_WORK = 6000
 
+#: Steps whose rows are computed together at most (fewer beyond `fe_frame.vehicles.wheel_kinematics.BLOCK_FLOATS`).
+MAX_BLOCK_STEPS = 512
+
 ConstraintMode = Literal["auto", "scaling", "user-function"]
 CONSTRAINT_MODES: tuple[str, ...] = ("auto", "scaling", "user-function")
 
@@ -102,6 +105,9 @@ class ConstraintContact:
         Interior deck node positions where wheels are re-seated (`exudyn_models.reseat.reseat_nodes`).
     constraint : {"auto", "scaling", "user-function"}
         How the rows reach a single body's connector (see the module notes).
+    carrier_bodies : tuple of int, optional
+        Several bodies, one connector: the bodies whose deck the wheels reach in the run (default all); the
+        connector's rows span only their coordinates, and a wheel reaching another body fails the run.
     """
 
     name = "constraint"
@@ -120,7 +126,7 @@ class ConstraintContact:
         every_node = setup.reseat_every_node or setup.scenario.varying_speed
         reseat_at = reseat_nodes(setup.model.mesh, setup.rows, setup.reduced.K, every_node=every_node)
         return cls(setup.mbs, setup.structure, setup.rows, setup.element_body, train, setup.scenario.irregularity,
-                   reseat_at=reseat_at, constraint=setup.constraint)
+                   reseat_at=reseat_at, constraint=setup.constraint, carrier_bodies=setup.contact_bodies)
 
     def info(self) -> ContactInfo:
         """What the contact model did in the last run, for the run's metadata."""
@@ -128,7 +134,7 @@ class ConstraintContact:
 
     def __init__(self, mbs: exu.MainSystem, structure: StructureBodies, rows: DeckRows, element_body: np.ndarray,
                  train: TrainBody, irregularity: Irregularity | None, *, reseat_at: np.ndarray,
-                 constraint: ConstraintMode = "auto") -> None:
+                 constraint: ConstraintMode = "auto", carrier_bodies: tuple[int, ...] | None = None) -> None:
         constraint = resolve_constraint(structure, constraint, int(np.count_nonzero(train.contact)))
         self.constraint = constraint
         #: One connector per (wheel, body), or one for all wheels.
@@ -138,6 +144,7 @@ class ConstraintContact:
         self.wheels = np.flatnonzero(train.contact)  # indices into the train's wheels
         self.n_c = int(self.wheels.size)
         self.reseat_at = np.asarray(reseat_at, dtype=int)
+        self.carrier_bodies = tuple(range(structure.n_bodies)) if carrier_bodies is None else tuple(carrier_bodies)
         self.reseater = Reseater(rows, irregularity, train.wheel_mass)
         self.irregularity = irregularity
         self.connectors: np.ndarray = np.zeros((self.n_c, 0), dtype=int)  # (n_c, n_bodies), or (1, 1) for one body
@@ -156,13 +163,17 @@ class ConstraintContact:
             marker = st.markers[0]
             self._carrier_order = np.arange(r)
             if st.n_bodies > 1:
-                # A carrier with zero matrices bundles all structure nodes for one marker; its
-                # coordinates are the nodes' in node order.
+                # A carrier with zero matrices bundles the structure nodes of the bodies the wheels reach (all,
+                # or ``carrier_bodies``) for one marker; its coordinates are the nodes' in node order.
+                coords = np.concatenate([st.body_coords[b] for b in self.carrier_bodies])
+                nodes = [i for i, c in enumerate(st.node_coords) if np.isin(c, coords).all()]
+                r = int(sum(st.node_coords[i].size for i in nodes))
                 carrier = mbs.AddObject(eii.ObjectGenericODE2(
-                    nodeNumbers=list(st.nodes), massMatrix=matrix_container(np.zeros((r, r))),
+                    nodeNumbers=[st.nodes[i] for i in nodes], massMatrix=matrix_container(np.zeros((r, r))),
                     jacobianUserFunction=zero_jacobian(r), name="structure-carrier"))
                 marker = int(mbs.AddMarker(eii.MarkerObjectODE2Coordinates(objectNumber=carrier)))
-                self._carrier_order = np.concatenate(st.node_coords)
+                self._carrier_order = np.concatenate([st.node_coords[i] for i in nodes])
+            self._n_rows = r
             if self.constraint == "scaling":
                 item = eii.ObjectConnectorCoordinateVector(
                     markerNumbers=[marker, wheels], scalingMarker0=np.zeros((n_c, r)),
@@ -200,7 +211,7 @@ class ConstraintContact:
         if velocity_level:  # the index-3 generalised-α solver asks for the position level only
             raise RuntimeError("the wheel-rail constraint is position-level only")
         q = np.asarray(q)
-        n = self.structure.n
+        n = self._n_rows
         return q[n:] - self._rows_k @ q[:n] - self._offset_k
 
     def _jacobian_uf(self, mbs, t, item, q, q_t, velocity_level):  # noqa: ANN001, ANN202
@@ -239,13 +250,20 @@ class ConstraintContact:
         self._on_any = np.any(on, axis=1).tolist()
         self._body = self.element_body[np.clip(branch, 0, self.element_body.size - 1)]
         if self.structure.n_bodies > 1 and not self.per_body:
-            # Local rows to the carrier's order (a padding -1 goes to a dropped last column).
-            pos = np.full(self.structure.n + 1, self.structure.n)
-            pos[self._carrier_order] = np.arange(self.structure.n)
-            cols = pos[self.rows.element_coords[np.clip(branch, 0, self.element_body.size - 1)]]
-            full = np.zeros(x.shape + (self.structure.n + 1,))
+            # Local rows to the carrier's order (a padding -1, or a coordinate off the carrier, goes to a dropped
+            # last column).
+            n_rows = self._n_rows
+            pos = np.full(self.structure.n + 1, n_rows)
+            pos[self._carrier_order] = np.arange(n_rows)
+            local = self.rows.element_coords[np.clip(branch, 0, self.element_body.size - 1)]
+            cols = pos[local]
+            # Steps whose rows leave the carrier (a list: one look-up per step in `apply`).
+            self._lost = np.any((cols == n_rows) & (local >= 0) & (rows != 0.0), axis=(1, 2)).tolist()
+            full = np.zeros(x.shape + (n_rows + 1,))
             np.put_along_axis(full, cols, rows, axis=2)
             rows = full[..., :-1]
+        else:
+            self._lost = [False] * x.shape[0]
         self._rows = rows
         self._offset = self.reseater.rail(x, 0)
 
@@ -267,7 +285,7 @@ class ConstraintContact:
                     mbs.SetObjectParameter(self._connector, "offset", self._offset[j])
             else:
                 self._rows_k, self._offset_k = self._rows[j], self._offset[j]
-                self._jac[:, : self.structure.n] = -self._rows_k
+                self._jac[:, : self._n_rows] = -self._rows_k
             self._any_on = on
             return
         body = self._body[j]
@@ -300,10 +318,11 @@ class ConstraintContact:
         if not self.n_c:
             return
         self._several = self.per_body
-        # One connector on a carrier of all structure coordinates holds each step's rows on all of them.
+        # One connector on a carrier of the structure coordinates holds each step's rows on all of them; at most
+        # MAX_BLOCK_STEPS, so that a run continued from a later step (`seek`) fills only what it reaches.
         carrier = self.structure.n_bodies > 1 and not self.per_body
-        self._block_size = block_length(self.n_steps + 1, self.n_c * (self.structure.n + 1 if carrier else
-                                                                      self.rows.n_loc))
+        floats = self.n_c * (self._n_rows + 1 if carrier else self.rows.n_loc)
+        self._block_size = min(MAX_BLOCK_STEPS, block_length(self.n_steps + 1, floats))
         self._block = -1
         self._lam: list[np.ndarray] = []
         if self.per_body:
@@ -347,6 +366,9 @@ class ConstraintContact:
         block, j = divmod(k, self._block_size)
         if block != self._block:
             self._fill(block)
+        if self._lost[j]:
+            raise RuntimeError(f"at t = {k * self.dt:.6g} s a wheel reaches a structure body outside the contact's "
+                               f"bodies {list(self.carrier_bodies)}")
         if self._several:
             self._record_lambda()
         self._write(j)

@@ -94,6 +94,8 @@ class ContactSetup:
     reseat_every_node : bool
         Re-seat held wheels at every deck node, not only where the rail jumps (for checks; a changing speed
         always re-seats at every node, `ConstraintContact.build`).
+    contact_bodies : tuple of int, optional
+        The structure bodies whose deck the wheels reach in the run, if known (default: any).
     """
 
     mbs: exu.MainSystem
@@ -105,6 +107,7 @@ class ContactSetup:
     reduced: ReducedModel
     constraint: str = "auto"
     reseat_every_node: bool = False
+    contact_bodies: tuple[int, ...] | None = None
 
     @property
     def law(self) -> ContactLaw:

@@ -63,12 +63,21 @@ SEGMENT_BAYS = 1
 
 @dataclass(frozen=True)
 class Segment:
-    """Global steps ``start`` … ``stop`` of a passage run on the window of components ``first`` … ``last`` (0-based)."""
+    """Global steps ``start`` … ``stop`` of a passage run on the window of components ``first`` … ``last`` (0-based),
+    the wheels on components ``reached`` (first, last) in it (None: anywhere in the window)."""
 
     start: int
     stop: int
     first: int
     last: int
+    reached: tuple[int, int] | None = None
+
+    def contact_bodies(self) -> tuple[int, ...] | None:
+        """The window's bodies (`window_projection`'s components) the wheels reach: the stretch behind first."""
+        if self.reached is None:
+            return None
+        behind = int(self.first > 0)
+        return tuple(range(self.reached[0] - self.first + behind, self.reached[1] - self.first + behind + 1))
 
 
 def _check_count(name: str, value: object) -> int:
@@ -102,9 +111,10 @@ def plan_segments(cms: ComponentModes, scenario: Scenario, *, lead_bays: int = L
             lo = hi = 0 if x[k0] - float(scenario.wheel_s.max()) <= 0.0 else S - 1
         first, last = max(0, lo - trail_bays), min(S - 1, hi + lead_bays)
         if segments and (segments[-1].first, segments[-1].last) == (first, last):
-            segments[-1] = Segment(segments[-1].start, int(k1), first, last)
+            lo = min(lo, segments[-1].reached[0])
+            segments[-1] = Segment(segments[-1].start, int(k1), first, last, (lo, max(hi, segments[-1].reached[1])))
         else:
-            segments.append(Segment(int(k0), int(k1), first, last))
+            segments.append(Segment(int(k0), int(k1), first, last, (lo, hi)))
     return tuple(segments)
 
 
@@ -234,7 +244,8 @@ class MovingWindow:
         for i, seg in enumerate(self.segments):
             cpu = time.process_time()
             win = window_projection(cms, seg.first, seg.last, stretch_modes_hz=self.stretch_modes_hz)
-            system = ExudynSystem(sc, model=self.model, substructures=win.window, **self.system_options)
+            system = ExudynSystem(sc, model=self.model, substructures=win.window, contact_bodies=seg.contact_bodies(),
+                                  **self.system_options)
             if system.prepare(sc) != n:
                 raise SimulationError(f"scenario {sc.name!r}: a segment's system has another time grid")
             iq = structure_indices(system.mbs, system.structure)
