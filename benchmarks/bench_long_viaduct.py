@@ -17,10 +17,18 @@ side, the rest condensed onto the window's edges) and prints its cost, its 40 / 
 against the full run, each over its quantity's peak: the peak deflection, the deflection and 30 Hz low-passed
 acceleration histories at the points of the bays the wheels reach, the contact forces.
 
+``--moving N`` runs whole passages instead (the train from its entry until its last axle leaves the
+deck), each once on the full model and once on the moving window (`exudyn_models.moving_window`,
+``lead_bays`` = N), and prints the moving window's cost per simulated second (its system builds
+included), where it goes (builds, solves, the rest), its 40 / 10 ratio, and its errors against the
+full run over each quantity's peak: the peak deflection, the deflection and 30 Hz low-passed
+acceleration histories at every bay, the contact forces and the train's DOFs.
+
 CPU time (`time.process_time`), BLAS on one thread, the best of ``--repeat`` runs; the load average
 is printed (the machine is shared).
 
     PYTHONPATH=. python benchmarks/bench_long_viaduct.py [--bays 1,2,5,10,20,40] [--repeat 1] [--window 4]
+    PYTHONPATH=. python benchmarks/bench_long_viaduct.py --moving 4 [--bays 2,5,10,20,40]
 """
 
 from __future__ import annotations
@@ -35,6 +43,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from exudyn_models.backend import ExudynSystem
+from exudyn_models.moving_window import MovingWindow
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
@@ -54,13 +63,30 @@ F_EN_HZ = 30.0
 TIMERS = ("factorization", "totalJacobian", "reactionForces", "AERHS", "ODE2RHS", "python", "writeSolution")
 
 
-def _timed(system: ExudynSystem, repeat: int):  # noqa: ANN202
+def _timed(system: ExudynSystem | MovingWindow, repeat: int):  # noqa: ANN202
     best, res = math.inf, None
     for _ in range(repeat):
         t = time.process_time()
         res = system.run(timers=True)
         best = min(best, time.process_time() - t)
     return best, res
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> float:
+    """max |a − b| over the peak |b| [-]."""
+    return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
+
+
+def _passage_errors(moving, full, dt: float) -> str:  # noqa: ANN001
+    """The moving window's errors against the full run over each quantity's peak, at every bay."""
+    peak = np.abs(full.displacement).max()
+    a_full, a_mov = (lowpass(r.acceleration, dt, F_EN_HZ) for r in (full, moving))
+    dofs = max(_relative(moving.vehicle_displacement[i], full.vehicle_displacement[i])
+               for i in range(full.vehicle_displacement.shape[0]))
+    return (f"peak w {abs(np.abs(moving.displacement).max() - peak) / peak:.1e}, "
+            f"w {_relative(moving.displacement, full.displacement):.1e}, "
+            f"a{F_EN_HZ:g}Hz {_relative(a_mov, a_full):.1e}, "
+            f"contact {_relative(moving.contact_force, full.contact_force):.1e}, train DOFs {dofs:.1e}")
 
 
 def _errors(win, full, reached: np.ndarray, dt: float) -> str:  # noqa: ANN001
@@ -74,7 +100,7 @@ def _errors(win, full, reached: np.ndarray, dt: float) -> str:  # noqa: ANN001
             f"contact {np.abs(win.contact_force - full.contact_force).max() / np.abs(full.contact_force).max():.1e}")
 
 
-def run(bays: int, repeat: int, window: int | None = None) -> tuple[float, dict]:
+def run(bays: int, repeat: int, window: int | None = None, moving: int | None = None) -> tuple[float, dict]:
     structure = PlaneFrame.regular(bays=bays, storeys=1, bay_length=25.0, storey_height=25.0,
                                    section=VIADUCT_SECTION, element_size=1.0)
     model = StructureModel.build(structure, DAMPING, n_modes=2)
@@ -84,12 +110,18 @@ def run(bays: int, repeat: int, window: int | None = None) -> tuple[float, dict]
     L = model.deck.length
     points = tuple(OutputPoint(f"bay{i + 1}", deck_x=(i + 0.5) * L / bays) for i in range(bays))
     sc = Scenario(structure, Train.of(vehicle_by_name("lou2005_coach"), 5), speed=50.0, dt=dt, damping=DAMPING,
-                  outputs=points, t_end=2.0, name=f"{bays} bays")
+                  outputs=points, t_end=None if moving is not None else 2.0, name=f"{bays} bays")
     system = ExudynSystem(sc, model=model, substructures=cms)
     best, res = _timed(system, repeat)
     timers = res.metadata.extras.exudyn_timers_s
     info = {"dofs": model.system.dofs.n_free, "r": cms.reduced.n, "bodies": system.structure.n_bodies, "dt": dt,
-            "steps": res.metadata.n_steps, "timers": timers}
+            "steps": res.metadata.n_steps, "timers": timers, "simulated": float(res.t[-1])}
+    if moving is not None and bays > 1:
+        runner = MovingWindow(sc, cms, model=model, lead_bays=moving)
+        t_m, res_m = _timed(runner, repeat)
+        ex = res_m.metadata.extras
+        info["moving"] = (t_m, len(ex.segments), ex.max_unknowns, ex.build_cpu_s, ex.solve_cpu_s, ex.rest_cpu_s,
+                          _passage_errors(res_m, res, dt))
     if window is not None:
         lo, hi = reached_components(cms, sc)
         reached = np.arange(lo, hi + 1)  # the points of the bays the wheels reach; the others are refused
@@ -105,29 +137,42 @@ def main() -> None:
     ap.add_argument("--bays", default="1,2,5,10,20,40")
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--window", type=int, default=None, help="also run the window of each run, lead_bays = N")
+    ap.add_argument("--moving", type=int, default=None,
+                    help="whole passages, also on the moving window with lead_bays = N")
     args = ap.parse_args()
     threadpool_limits(1)
     print(f"load average {os.getloadavg()[0]:.2f}")
     print(f"{'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'dt':>7} {'s/sim s':>8} {'µs/step':>8}   Exudyn timers "
           f"(share of their total): " + ", ".join(TIMERS))
-    cost, cost_w = {}, {}
+    cost, cost_w, cost_m = {}, {}, {}
     for bays in (int(b) for b in args.bays.split(",")):
-        t, info = run(bays, args.repeat, args.window)
-        cost[bays] = t / 2.0
+        t, info = run(bays, args.repeat, args.window, args.moving)
+        span = info["simulated"]
+        cost[bays] = t / span
         tm = info["timers"]
         total = max(tm.get("total", 0.0), 1e-12)
         shares = " ".join(f"{tm.get(k, 0.0) / total:5.0%}" for k in TIMERS)
-        print(f"{bays:>4} {info['dofs']:>6} {info['r']:>5} {info['bodies']:>6} {info['dt']:7.4f} {t / 2.0:8.3f} "
+        print(f"{bays:>4} {info['dofs']:>6} {info['r']:>5} {info['bodies']:>6} {info['dt']:7.4f} {t / span:8.3f} "
               f"{t / info['steps'] * 1e6:8.0f}   {shares}")
         if "window" in info:
             t_w, r_w, bodies_w, errors = info["window"]
             cost_w[bays] = t_w / 2.0
             print(f"{'':>4} {'window':>6} {r_w:>5} {bodies_w:>6} {'':>7} {t_w / 2.0:8.3f} "
                   f"{t_w / info['steps'] * 1e6:8.0f}   against the full run: {errors}")
+        if "moving" in info:
+            t_m, n_seg, n_unk, build, solve, rest, errors = info["moving"]
+            cost_m[bays] = t_m / span
+            print(f"{'':>4} {'moving':>6} {n_unk:>5} {n_seg:>6} {'':>7} {t_m / span:8.3f} "
+                  f"{t_m / info['steps'] * 1e6:8.0f}"
+                  f"   ({span:.1f} s simulated; max unknowns, segments; CPU: builds {build:.1f} s, solves "
+                  f"{solve:.1f} s, rest {rest:.1f} s)\n{'':>13}against the full run: {errors}")
     if 10 in cost and 40 in cost:
         print(f"cost per simulated second, 40 / 10 bays: {cost[40] / cost[10]:.2f}")
         if cost_w:
             print(f"with the window (lead_bays = {args.window}): {cost_w[40] / cost_w[10]:.2f}")
+        if cost_m:
+            print(f"with the moving window (lead_bays = {args.moving}): {cost_m[40] / cost_m[10]:.2f}")
+    print(f"load average {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

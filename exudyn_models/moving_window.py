@@ -1,34 +1,43 @@
 """A whole passage over a long component-mode viaduct, run in time segments on a window that moves with the train.
 
 A passage keeps every bay of the viaduct busy only for the few seconds the train is over it; the
-rest of the time a bay either waits ahead of the train or rings down behind it. This runner splits
-the passage into segments (`plan_segments`) and runs each as its own Exudyn system
+rest of the time a bay waits ahead of the train or rings down behind it. This runner splits the
+passage into segments (`plan_segments`) and runs each as its own Exudyn system
 (`exudyn_models.backend.ExudynSystem`) of the window of that segment
-(`fe_frame.reduction.viaduct_window.window_projection`: the bays the wheels reach during the segment
-plus ``lead_bays`` each side kept, the stretches outside condensed onto the window's edges). The
-state is handed from segment to segment in the full component-mode coordinates q:
+(`fe_frame.reduction.viaduct_window.window_projection`): the bays the wheels reach during the
+segment plus ``lead_bays`` each side kept with all their coordinates, and each stretch outside a
+Craig–Bampton superelement on its edge interface, its static condensation plus its own fixed-edge
+modes up to ``stretch_modes_hz``. The contact's rows span only the bays the wheels reach
+(``contact_bodies``), so neither the stretches nor the lead bays enter the constraint Jacobian.
 
-* end of segment k: q = R_k q_w, q̇ = R_k q̇_w, q̈ = R_k q̈_w (a stretch ahead of the window follows
-  its edge statically, which is also how it enters the next window);
-* bays the window leaves behind: their residual q_o − T_o q_e at the hand-over is their own
-  vibration, advanced outside the solve by its exact fixed-edge modal recursion
-  (`fe_frame.reduction.stretch_vibration`) and added to their coordinates, so every bay's history is
-  defined over the whole passage; its interface force on the window is neglected;
-* the train: its nodes' coordinates, velocities and accelerations, by Exudyn's own
-  ``SetODE2Coordinates…(configuration=Initial)``.
+The state is handed from segment to segment in the full component-mode coordinates q, the one
+language all windows share: at the end of segment k, q = R_k q_w (and q̇, q̈); the next window's
+coordinates are q_w = P q (`WindowProjection.P`: the kept coordinates themselves, and each
+stretch's modal coordinates as the mass projection of its residual q_o − T_o q_e, exact for any q
+of the last window where the stretches overlap). The train's nodes keep their coordinates,
+velocities and accelerations (Exudyn's ``SetODE2Coordinates…(configuration=Initial)``).
+
+Why superelements and not a free recursion of the bays left behind: a bay the train has left
+rings at ≈10 % of the peak deflection for seconds (ζ = 2 %), in step with its neighbours through
+the deck and the piers. Measured on 12 bays, 2 coaches (`lead_bays` = 4): condensing it statically
+and advancing its residual outside the solve as fixed-edge modes (free, or driven by the edge's
+motion) left 7.5 % of the peak deflection and 21 % of the peak 30 Hz acceleration in the histories,
+because its modes' inertial force on the window's edge, ψᵀ-coupled through M_oe, is not small; the
+superelement keeps that coupling, 0.0002 % and 0.004 % with all modes up to 30 Hz.
 
 The first segment starts as a full run does (Exudyn's static start); a later one starts at
-``startTime`` = t_k from the handed-over state, with the accelerations handed over too and Exudyn's
-computation of initial accelerations off (``computeInitialAccelerations`` solves M q̈ = f with the
-constraint at acceleration level but without its time terms, so the wheels' q̈ lose the rail's
-curvature v²·w''; generalised-α then carries that start error in its filtered accelerations: measured
-in `tests/exudyn_models/test_moving_window.py`). Generalised-α's algorithmic acceleration restarts
-equal to q̈ (Exudyn takes it from the initial accelerations), a perturbation that ρ∞ damps.
+``startTime`` = t_k from the handed-over state. Its accelerations are handed over too, with
+Exudyn's computation of initial accelerations off: that computation (M q̈ = f with the constraint
+at acceleration level but without its time terms) loses the wheels' rail curvature v²·w'' and
+generalised-α carries the error in its filtered accelerations. Measured on one hand-over of a
+full window (4 bays, 1 coach): computed, 1.3 % of the peak raw deck acceleration, 0.04 % of the
+30 Hz low-passed one and 0.44 % of the contact force; handed over, 0.013 %, 0.007 % and
+0.0025 %. What remains is generalised-α's algorithmic acceleration, which Exudyn restarts equal
+to q̈ (it offers no way to set it), a perturbation ρ∞ damps within a few steps.
 
-Segments: the time the train's front takes to advance ``segment_bays`` mean bay lengths; the window
-holds the bays the wheels reach in it (the train's length plus that advance) and ``lead_bays`` each side.
-Each segment costs one system build (its Exudyn items, the window's condensation), so shorter segments
-trade a smaller window for more builds.
+Segments: the time the train's front takes to advance ``segment_bays`` mean bay lengths; each costs
+one system build (the window's condensation and modes, Exudyn's items, the contact rows), so
+shorter segments trade a smaller window for more builds.
 """
 
 from __future__ import annotations
@@ -59,6 +68,10 @@ from fe_frame.time_grid import step_count, step_times
 LEAD_BAYS = 4
 #: Mean bay lengths the train advances per segment.
 SEGMENT_BAYS = 1
+#: The stretches outside a window keep their fixed-edge modes up to this share of the component-mode model's
+#: fixed-interface cut-off. Measured (20 bays, 2 coaches, 8 s, cut-off 30 Hz; errors of the 30 Hz low-passed deck
+#: accelerations over their peak): 1/3: 0.68 %, 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %.
+STRETCH_MODES_SHARE = 0.5
 
 
 @dataclass(frozen=True)
@@ -220,8 +233,10 @@ class MovingWindow:
         self.lead_bays, self.segment_bays = int(lead_bays), int(segment_bays)
         self.hand_over_accelerations = bool(hand_over_accelerations)
         self.system_options = system_options
-        self.stretch_modes_hz = (max(float(np.max(c.fixed_interface_hz, initial=0.0)) for c in cms.components)
-                                 if stretch_modes_hz is None else float(stretch_modes_hz))
+        cut = max(float(np.max(c.fixed_interface_hz, initial=0.0)) for c in cms.components)
+        self.stretch_modes_hz = STRETCH_MODES_SHARE * cut if stretch_modes_hz is None else float(stretch_modes_hz)
+        if not np.isfinite(self.stretch_modes_hz) or self.stretch_modes_hz < 0.0:
+            raise ValueError(f"stretch_modes_hz must be a frequency >= 0 Hz, got {stretch_modes_hz!r}")
         basis = cms.reduced.basis
         self.output_rows = np.asarray(self.model.output_matrix(scenario.outputs) @ basis)  # (p, r)
         self.force_rows = np.asarray(self.model.force_matrix(scenario.member_forces) @ basis)
