@@ -100,7 +100,8 @@ def _errors(win, full, reached: np.ndarray, dt: float) -> str:  # noqa: ANN001
             f"contact {np.abs(win.contact_force - full.contact_force).max() / np.abs(full.contact_force).max():.1e}")
 
 
-def run(bays: int, repeat: int, window: int | None = None, moving: int | None = None) -> tuple[float, dict]:
+def run(bays: int, repeat: int, window: int | None = None, moving: int | None = None,
+        moving_options: dict | None = None) -> tuple[float, dict]:
     structure = PlaneFrame.regular(bays=bays, storeys=1, bay_length=25.0, storey_height=25.0,
                                    section=VIADUCT_SECTION, element_size=1.0)
     model = StructureModel.build(structure, DAMPING, n_modes=2)
@@ -117,7 +118,7 @@ def run(bays: int, repeat: int, window: int | None = None, moving: int | None = 
     info = {"dofs": model.system.dofs.n_free, "r": cms.reduced.n, "bodies": system.structure.n_bodies, "dt": dt,
             "steps": res.metadata.n_steps, "timers": timers, "simulated": float(res.t[-1])}
     if moving is not None and bays > 1:
-        runner = MovingWindow(sc, cms, model=model, lead_bays=moving)
+        runner = MovingWindow(sc, cms, model=model, lead_bays=moving, **(moving_options or {}))
         t_m, res_m = _timed(runner, repeat)
         ex = res_m.metadata.extras
         info["moving"] = (t_m, len(ex.segments), ex.max_unknowns, ex.build_cpu_s, ex.solve_cpu_s, ex.rest_cpu_s,
@@ -139,14 +140,18 @@ def main() -> None:
     ap.add_argument("--window", type=int, default=None, help="also run the window of each run, lead_bays = N")
     ap.add_argument("--moving", type=int, default=None,
                     help="whole passages, also on the moving window with lead_bays = N")
+    ap.add_argument("--segment-bays", type=int, default=None, help="moving window: bays advanced per segment")
+    ap.add_argument("--stretch-hz", type=float, default=None, help="moving window: stretch modes up to [Hz]")
     args = ap.parse_args()
+    moving_options = {k: v for k, v in (("segment_bays", args.segment_bays), ("stretch_modes_hz", args.stretch_hz))
+                      if v is not None}
     threadpool_limits(1)
     print(f"load average {os.getloadavg()[0]:.2f}")
     print(f"{'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'dt':>7} {'s/sim s':>8} {'µs/step':>8}   Exudyn timers "
           f"(share of their total): " + ", ".join(TIMERS))
     cost, cost_w, cost_m = {}, {}, {}
     for bays in (int(b) for b in args.bays.split(",")):
-        t, info = run(bays, args.repeat, args.window, args.moving)
+        t, info = run(bays, args.repeat, args.window, args.moving, moving_options)
         span = info["simulated"]
         cost[bays] = t / span
         tm = info["timers"]

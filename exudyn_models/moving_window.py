@@ -42,6 +42,7 @@ shorter segments trade a smaller window for more builds.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -57,6 +58,7 @@ from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.component_modes import ComponentModes
+from fe_frame.reduction.selection_result import ModeSelection
 from fe_frame.reduction.viaduct_window import reached_components, window_projection
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
@@ -285,11 +287,10 @@ class MovingWindow:
             if q_w.shape[-1] != m:
                 raise SimulationError(f"scenario {sc.name!r}: Exudyn stored {q_w.shape[-1]} samples of the segment "
                                       f"t = {seg.start * dt:.6g} … {seg.stop * dt:.6g} s, expected {m}")
-            q = np.einsum("ij,ajt->ait", win.R, q_w)  # the full model's coordinates
             # A later segment's first sample is the hand-over itself: the previous segment's last.
             ks, keep = slice(seg.start + (i > 0), seg.stop + 1), slice(int(i > 0), None)
-            rec.out[:, :, ks] = np.einsum("pr,art->apt", self.output_rows, q[:, :, keep])
-            rec.forces[:, ks] = self.force_rows @ q[0, :, keep]
+            rec.out[:, :, ks] = np.einsum("pr,art->apt", self.output_rows @ win.R, q_w[:, :, keep])
+            rec.forces[:, ks] = (self.force_rows @ win.R) @ q_w[0, :, keep]
             if i == 0:
                 rec.start_train(system)
             rec.z[:, :, ks] = z[:, :, keep]
@@ -297,7 +298,7 @@ class MovingWindow:
             data = system.mbs.systemData
             X = np.stack([np.asarray(f(configuration=exu.ConfigurationType.Current))
                           for f in (data.GetODE2Coordinates, data.GetODE2Coordinates_t, data.GetODE2Coordinates_tt)])
-            state = (q[:, :, -1], X[:, i_train])
+            state = (q_w[:, :, -1] @ win.R.T, X[:, i_train])  # the full model's coordinates q = R q_w
         rec.rest_cpu = time.process_time() - cpu_start - rec.build_cpu - rec.solve_cpu
         return finish(self._result(rec, time.perf_counter() - t_wall), sc, self.model, cms.reduced)
 
@@ -379,3 +380,41 @@ class _Record:
         self.max_unknowns = max(self.max_unknowns, system.n_unknowns)
         for k, v in exudyn_timers(solver.timer).items():
             self.timers[k] = self.timers.get(k, 0.0) + v
+
+
+def wants_moving_window(scenario: Scenario) -> bool:
+    """Whether ``scenario``'s ``[reduction]`` asks for a moving window (``window = "moving"``)."""
+    return scenario.reduction is not None and scenario.reduction.window == "moving"
+
+
+def run_moving_window(scenario: Scenario, *, model: StructureModel | None = None,
+                      selection: ModeSelection | None = None, **system_options: Any) -> Result:
+    """Run ``scenario`` on the moving window of the component-mode model its ``[reduction]`` asks for.
+
+    ``selection``: that model already chosen (`fe_frame.reduction.choose.reduce_structure`); its rule and
+    estimates are the result's metadata. ``system_options``: `ExudynSystem`'s ``spectral_radius``,
+    ``jacobian_per_step``, ``train_model``.
+
+    Raises
+    ------
+    ValueError
+        If the reduction is not a component-mode model of several bays, or as `MovingWindow`.
+    """
+    check_run_arguments(scenario, model)
+    model = StructureModel.build(scenario.structure, scenario.damping) if model is None else model
+    if selection is None:
+        from fe_frame.reduction.choose import reduce_structure
+
+        selection = reduce_structure(model, scenario)
+    if selection.component_modes is None:
+        raise ValueError(f"scenario {scenario.name!r}: a moving window runs a component-mode model "
+                         f"(reduction.method = 'cms'), not {selection.info().method!r}")
+    unknown = set(system_options) - {"spectral_radius", "jacobian_per_step", "train_model"}
+    if unknown:
+        raise ValueError(f"scenario {scenario.name!r}: a moving window takes no option {sorted(unknown)[0]!r}")
+    lead = scenario.reduction.lead_bays if scenario.reduction is not None and scenario.reduction.lead_bays else None
+    result = MovingWindow(scenario, selection.component_modes, model=model, lead_bays=lead or LEAD_BAYS,
+                          **system_options).run()
+    return dataclasses.replace(result, metadata=dataclasses.replace(result.metadata,
+                                                                    mode_selection=selection.info()))
+

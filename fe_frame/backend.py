@@ -67,6 +67,14 @@ def check_run_arguments(scenario: object, model: object) -> None:
                          f"got {model!r}")
 
 
+def refuse_window(scenario: Scenario, backend: str) -> None:
+    """Refuse a scenario whose ``[reduction]`` asks for a window of bays on a back end that runs every bay."""
+    window = None if scenario.reduction is None else scenario.reduction.window
+    if window is not None:
+        raise ValueError(f"scenario {scenario.name!r}: reduction.window = {window!r} runs on the exudyn back end "
+                         f"only, not on {backend!r}")
+
+
 def check_options(backend: type[Backend], options: Mapping[str, Any]) -> None:
     """Refuse an option ``backend`` does not take, naming the back end, the option and the ones it takes."""
     allowed = backend_options(backend)

@@ -16,6 +16,10 @@ passage and estimates its error per quantity (`fe_frame.reduction.truncation`). 
 A size not given (or ``"auto"``) is chosen by the automatic rule: start from the band the
 passage excites and add modes (vectors, boundary nodes, the cut-off) until every estimated error
 is within ``tolerance`` of its quantity's largest peak.
+
+``window = "moving"`` ("cms" on the Exudyn back end) runs the passage in time segments on the bays
+the train reaches plus ``lead_bays`` each side, the rest of the viaduct in superelements
+(`exudyn_models.moving_window`): a long viaduct at the cost of a short one.
 """
 
 from __future__ import annotations
@@ -31,6 +35,8 @@ METHODS: tuple[str, ...] = ("modes", "static-correction", "craig-bampton", "cms"
 AUTO = "auto"
 #: Default tolerance of every estimated error: 0.5 % of the quantity's largest peak over the output points.
 DEFAULT_TOLERANCE = 0.005
+#: The windows a "cms" reduction may run on (module notes).
+WINDOWS: tuple[str, ...] = ("moving",)
 
 
 def _size(field: str, value: object, kind: str) -> int | float | None:
@@ -63,6 +69,10 @@ class Reduction:
         (one substructure per bay).
     tolerance : float
         Target of every estimated error, relative to its quantity's largest peak [-], in (0, 1).
+    window : {"moving"}, optional
+        Run a "cms" model in time segments on a moving window of bays (module notes); None: every bay.
+    lead_bays : int, optional
+        Bays the moving window keeps beyond those the wheels reach, each side (default 4).
     """
 
     method: Literal["modes", "static-correction", "craig-bampton", "cms"] = "modes"
@@ -72,6 +82,8 @@ class Reduction:
     boundary_nodes: int | Literal["auto"] | None = None
     interfaces: tuple[float, ...] | None = None
     tolerance: float = DEFAULT_TOLERANCE
+    window: Literal["moving"] | None = None
+    lead_bays: int | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.method, str) or self.method not in METHODS:
@@ -99,6 +111,16 @@ class Reduction:
             if not interfaces:
                 raise ValueError("reduction.interfaces = [] names no interface; leave it out for one substructure "
                                  "per bay")
+        if self.window is not None and (not isinstance(self.window, str) or self.window not in WINDOWS):
+            raise ValueError(f"reduction.window must be one of {', '.join(map(repr, WINDOWS))}, got {self.window!r}")
+        if self.window is not None and self.method != "cms":
+            raise ValueError(f"reduction.window = {self.window!r} runs a component-mode model: it needs "
+                             f"reduction.method = 'cms', not {self.method!r}")
+        if self.lead_bays is not None and self.window is None:
+            raise ValueError(f"reduction.lead_bays = {self.lead_bays!r} belongs to a window (reduction.window = "
+                             "'moving')")
+        lead = None if self.lead_bays is None else integer("reduction.lead_bays", self.lead_bays)
+        object.__setattr__(self, "lead_bays", lead)
         tol = number("reduction.tolerance", self.tolerance, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
         for name, value in (("n_modes", n), ("cutoff_hz", f), ("n_static", ns), ("boundary_nodes", nb),
                             ("interfaces", interfaces), ("tolerance", tol)):
@@ -113,4 +135,5 @@ class Reduction:
         """The choice in words, e.g. "cms, fixed-interface modes up to 60 Hz per substructure"."""
         size = ("automatic size" if self.automatic else
                 f"{self.n_modes} modes" if self.n_modes is not None else f"modes up to {self.cutoff_hz:g} Hz")
-        return f"{self.method}, {size}, tolerance {self.tolerance:.3g}"
+        window = "" if self.window is None else f", {self.window} window"
+        return f"{self.method}, {size}, tolerance {self.tolerance:.3g}{window}"

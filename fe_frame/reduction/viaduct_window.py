@@ -45,6 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.component_modes import Component, ComponentModes
@@ -202,7 +203,9 @@ def window_projection(cms: ComponentModes, first: int, last: int, *,
     full = cms.reduced
     M, K, D = (0.5 * (X + X.T) for X in (R.T @ full.M @ R, R.T @ full.K @ R, R.T @ full.D @ R))
     omega = np.sqrt(np.maximum(sla.eigh(K, M, eigvals_only=True), 0.0))
-    reduced = type(full)(M=M, K=K, D=D, basis=full.basis @ R, dofs=full.dofs, deck=full.deck, kind=full.kind,
+    # A component's modes live on its own DOFs: the basis is sparse, and its product with R cheap that way.
+    basis = np.asarray(sp.csr_matrix(full.basis) @ R)
+    reduced = type(full)(M=M, K=K, D=D, basis=basis, dofs=full.dofs, deck=full.deck, kind=full.kind,
                          omega=omega, mode_numbers=full.mode_numbers, dynamic_hz=full.dynamic_hz)
     n_if = cms.interface_nodes.size
     n_modal = len(cms.coordinate_groups) - n_if

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.backend import check_run_arguments, finish
+from fe_frame.backend import check_run_arguments, finish, refuse_window
 from fe_frame.errors import UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
@@ -185,6 +185,7 @@ def run_moving_load(
         If the result is implausible beyond any linear model.
     """
     check_run_arguments(scenario, model)
+    refuse_window(scenario, "modal")
     for _, result in moving_load_results((scenario,), model=model, reduced=reduced,
                                          static_correction=static_correction, modal=modal):
         if isinstance(result, Exception):

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from fe_frame.backend import check_run_arguments, finish
+from fe_frame.backend import check_run_arguments, finish, refuse_window
 from fe_frame.errors import SimulationError, UnsupportedScenarioError
 from fe_frame.fem.model import StructureModel
 from fe_frame.fem.reduced_model import ReducedModel
@@ -88,6 +88,7 @@ def run_reference(
         For a contact law other than the constraint, or a vehicle an Exudyn plug-in builds.
     """
     check_run_arguments(scenario, model)
+    refuse_window(scenario, "reference")
     t_wall = time.perf_counter()
     refuse_plugins(train_matrices(scenario.train), f"Scenario {scenario.name!r}")
     refuse_train_dynamics(scenario.longitudinal, f"Scenario {scenario.name!r}")

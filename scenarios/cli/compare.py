@@ -90,7 +90,8 @@ def with_reduction_options(scenario: Scenario, args: argparse.Namespace) -> Scen
     if "n_modes" in given or "cutoff_hz" in given:
         kw.update(n_modes=None, cutoff_hz=None)
     if given.get("method", base.method) == base.method:
-        kw.update(n_static=base.n_static, boundary_nodes=base.boundary_nodes, interfaces=base.interfaces)
+        kw.update(n_static=base.n_static, boundary_nodes=base.boundary_nodes, interfaces=base.interfaces,
+                  window=base.window, lead_bays=base.lead_bays)
     kw.update(given)
     return dataclasses.replace(scenario, n_modes=None, reduction=Reduction(**kw))
 

@@ -65,6 +65,8 @@
     # interfaces = [30.0, 60.0] # cms: substructure cuts at these deck x [m] (default: one per bay)
     # n_static = 10             # static-correction: static residual vectors
     # boundary_nodes = 5        # craig-bampton: deck nodes of the boundary
+    # window = "moving"         # cms, exudyn back end: the passage in segments on the bays the train reaches
+    # lead_bays = 4             #   plus lead_bays each side, the rest as superelements (long viaducts)
 
     [[outputs]]                 # structure points: point = N (thesis numbering), deck_x = x [m],
     name = "p2"                 # or member = i with xi = fraction; direction "vertical" or "horizontal"
@@ -113,7 +115,8 @@ from scenarios.files.values import (
 
 _TOP = {"name", "description", "structure", "train", "run", "damping", "irregularity", "outputs", "contact",
         "reduction", "braking"}
-_REDUCTION = {"method", "n_modes", "cutoff_hz", "n_static", "boundary_nodes", "interfaces", "tolerance"}
+_REDUCTION = {"method", "n_modes", "cutoff_hz", "n_static", "boundary_nodes", "interfaces", "tolerance", "window",
+              "lead_bays"}
 _RUN = {"speed", "speed_kmh", "dt", "free_vibration", "t_end", "entry", "integrator", "n_modes", "max_frequency_hz",
         "record_every", "train_model", "acceleration", "speed_profile", "speed_profile_kmh"}
 _OUTPUT = {"name", "direction", "point", "member", "xi", "deck_x"}
@@ -273,6 +276,10 @@ def reduction_from_mapping(table: Any) -> Reduction:
                                  for i, x in enumerate(array("reduction.interfaces", table["interfaces"])))
     if "tolerance" in table:
         kw["tolerance"] = real("reduction.tolerance", table["tolerance"], lo=0.0, hi=1.0, lo_open=True, hi_open=True)
+    if "window" in table:
+        kw["window"] = string("reduction.window", table["window"])
+    if "lead_bays" in table:
+        kw["lead_bays"] = integer("reduction.lead_bays", table["lead_bays"])
     return Reduction(**kw)
 
 
