@@ -122,7 +122,7 @@ def run(bays: int, repeat: int, window: int | None = None, moving: int | None = 
         t_m, res_m = _timed(runner, repeat)
         ex = res_m.metadata.extras
         info["moving"] = (t_m, len(ex.segments), ex.max_unknowns, ex.build_cpu_s, ex.solve_cpu_s, ex.rest_cpu_s,
-                          _passage_errors(res_m, res, dt))
+                          _passage_errors(res_m, res, dt), ex.exudyn_timers_s)
     if window is not None:
         lo, hi = reached_components(cms, sc)
         reached = np.arange(lo, hi + 1)  # the points of the bays the wheels reach; the others are refused
@@ -165,12 +165,14 @@ def main() -> None:
             print(f"{'':>4} {'window':>6} {r_w:>5} {bodies_w:>6} {'':>7} {t_w / 2.0:8.3f} "
                   f"{t_w / info['steps'] * 1e6:8.0f}   against the full run: {errors}")
         if "moving" in info:
-            t_m, n_seg, n_unk, build, solve, rest, errors = info["moving"]
+            t_m, n_seg, n_unk, build, solve, rest, errors, tm_m = info["moving"]
             cost_m[bays] = t_m / span
+            total_m = max(tm_m.get("total", 0.0), 1e-12)
+            shares_m = " ".join(f"{tm_m.get(k, 0.0) / total_m:5.0%}" for k in TIMERS)
             print(f"{'':>4} {'moving':>6} {n_unk:>5} {n_seg:>6} {'':>7} {t_m / span:8.3f} "
-                  f"{t_m / info['steps'] * 1e6:8.0f}"
-                  f"   ({span:.1f} s simulated; max unknowns, segments; CPU: builds {build:.1f} s, solves "
-                  f"{solve:.1f} s, rest {rest:.1f} s)\n{'':>13}against the full run: {errors}")
+                  f"{t_m / info['steps'] * 1e6:8.0f}   {shares_m}\n{'':>13}({span:.1f} s simulated; max unknowns, "
+                  f"segments; CPU: builds {build:.1f} s, solves {solve:.1f} s, rest {rest:.1f} s)\n{'':>13}"
+                  f"against the full run: {errors}")
     if 10 in cost and 40 in cost:
         print(f"cost per simulated second, 40 / 10 bays: {cost[40] / cost[10]:.2f}")
         if cost_w:

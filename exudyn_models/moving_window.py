@@ -68,12 +68,15 @@ from fe_frame.time_grid import step_count, step_times
 #: Bays kept beyond those the wheels reach (the run window measured 5.0, 0.96, 0.48 and 0.43 % errors in the
 #: 30 Hz deck accelerations with 1, 2, 3 and 4).
 LEAD_BAYS = 4
-#: Mean bay lengths the train advances per segment.
-SEGMENT_BAYS = 1
+#: Mean bay lengths the train advances per segment. Measured (40 bays, 5 coaches, whole passage, stretch modes up
+#: to 15 Hz): 1 bay: 45 segments, builds 15 s and solves 21 s CPU; 2 bays: 23 segments, 6 s and 19 s.
+SEGMENT_BAYS = 2
 #: The stretches outside a window keep their fixed-edge modes up to this share of the component-mode model's
-#: fixed-interface cut-off. Measured (20 bays, 2 coaches, 8 s, cut-off 30 Hz; errors of the 30 Hz low-passed deck
-#: accelerations over their peak): 1/3: 0.68 %, 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %.
-STRETCH_MODES_SHARE = 0.5
+#: fixed-interface cut-off: the same band as the bays themselves. Measured (errors of the 30 Hz low-passed deck
+#: accelerations over their peak, cut-off 30 Hz): 20 bays, 2 coaches, 8 s, lead_bays = 4: 1/3: 0.68 %,
+#: 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %; 6 bays of 5 m elements, 1 coach, lead_bays = 1: 1/2: 1.9 %, 1: 0.042 %
+#: (modes dropped at a hand-over near the train ring in the window).
+STRETCH_MODES_SHARE = 1.0
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,8 @@ train's DOFs.
 
 Invariants, independent of the window's physics: with ρ∞ = 1 (α_m = α_f: generalised-α's algorithmic
 acceleration is the acceleration itself, so that Exudyn's restart from the handed-over q, q̇, q̈ is
-exact) and windows of every bay, several segments reproduce the one-segment run to round-off; the
-projection and its inverse (P R = I) hand a window's state over unchanged.
+exact) and windows of every bay, several segments reproduce the one-segment run to Exudyn's Newton
+tolerance; the projection and its inverse (P R = I) hand a window's state over unchanged.
 """
 
 from __future__ import annotations
@@ -80,7 +80,7 @@ def _errors(win, full, dt: float) -> dict[str, float]:  # noqa: ANN001
 def _compare(bays: int, element_size: float, coaches: int, lead_bays: int) -> tuple[dict[str, float], object]:
     model, cms, dt = _viaduct(bays, element_size)
     sc = _scenario(model, dt, coaches)
-    runner = MovingWindow(sc, cms, model=model, lead_bays=lead_bays)
+    runner = MovingWindow(sc, cms, model=model, lead_bays=lead_bays, segment_bays=1)
     assert len(runner.segments) >= 4 and any(s.first > 0 for s in runner.segments)  # real hand-overs, bays left
     full = ExudynSystem(sc, model=model, substructures=cms).run()
     win = runner.run()
@@ -89,10 +89,10 @@ def _compare(bays: int, element_size: float, coaches: int, lead_bays: int) -> tu
 
 
 def test_a_whole_passage_on_the_moving_window_matches_the_full_viaduct() -> None:
-    errors, win = _compare(8, 5.0, 1, lead_bays=2)
+    errors, win = _compare(6, 5.0, 1, lead_bays=1)
     assert max(errors.values()) < TOLERANCE, errors
     extras = win.metadata.extras
-    assert extras.lead_bays == 2 and len(extras.segments) >= 4
+    assert extras.lead_bays == 1 and len(extras.segments) >= 4
     assert win.metadata.plausibility is not None  # fe_frame.backend.finish ran on the whole passage
 
 
@@ -109,10 +109,13 @@ def test_windows_of_every_bay_reproduce_the_single_run_to_round_off() -> None:
     # Three hand-overs, one to a window whose rear bay is a superelement of all its modes (exactly the same model).
     cuts = [Segment(0, 300, 0, 3), Segment(300, 700, 0, 3), Segment(700, 1000, 0, 3), Segment(1000, 1200, 1, 3)]
     many = MovingWindow(sc, cms, model=model, spectral_radius=1.0, stretch_modes_hz=1e6, segments=cuts).run()
+    # To Exudyn's Newton tolerance, not to the last bit: a restart starts Newton from λ = 0 (Exudyn's start
+    # value), and ρ∞ = 1 damps nothing (measured: 7e-9 of the peak acceleration, 1e-9 elsewhere; with ρ∞ = 0.9
+    # the restarted algorithmic acceleration leaves 1.3e-4).
     for name in ("displacement", "velocity", "acceleration", "vehicle_displacement", "vehicle_acceleration",
                  "contact_force"):
         a, b = getattr(many, name), getattr(one, name)
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.abs(b).max(), err_msg=name)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-7 * np.abs(b).max(), err_msg=name)
 
 
 def test_the_hand_over_projection_is_exact_on_the_window() -> None:
@@ -158,7 +161,7 @@ def test_refuses_what_it_cannot_run_by_name() -> None:
 
 def test_a_wheel_beyond_the_contact_bodies_fails_the_run_by_name() -> None:
     model, cms, dt = _viaduct(3, 5.0)
-    sc = _scenario(model, dt, 1, t_end=1.0)  # the front reaches bay 3 at 0.5 s
+    sc = _scenario(model, dt, 1, t_end=1.5)  # the front reaches bay 3 at 1 s
     system = ExudynSystem(sc, model=model, substructures=cms, contact_bodies=(0, 1))
     with pytest.raises(SimulationError, match=r"outside the contact's bodies \[0, 1\]"):
         system.run()
