@@ -57,6 +57,7 @@ from exudyn_models.static_start import structure_indices
 from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
+from fe_frame.ranges import integer
 from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.reduction.selection_result import ModeSelection
 from fe_frame.reduction.viaduct_window import reached_components, window_projection
@@ -98,12 +99,6 @@ class Segment:
         return tuple(range(self.reached[0] - self.first + behind, self.reached[1] - self.first + behind + 1))
 
 
-def _check_count(name: str, value: object) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-    return int(value)
-
-
 def plan_segments(cms: ComponentModes, scenario: Scenario, *, lead_bays: int = LEAD_BAYS,
                   segment_bays: int = SEGMENT_BAYS, trail_bays: int | None = None) -> tuple[Segment, ...]:
     """The segments of ``scenario``'s passage on ``cms`` (module notes); consecutive ones with equal windows merged.
@@ -112,8 +107,8 @@ def plan_segments(cms: ComponentModes, scenario: Scenario, *, lead_bays: int = L
     lengths; its window holds the components the wheels reach during it (`reached_components`; the end
     component when none is on the deck) and ``lead_bays`` more each side.
     """
-    lead_bays, segment_bays = _check_count("lead_bays", lead_bays), _check_count("segment_bays", segment_bays)
-    trail_bays = lead_bays if trail_bays is None else _check_count("trail_bays", trail_bays)
+    lead_bays, segment_bays = integer("lead_bays", lead_bays), integer("segment_bays", segment_bays)
+    trail_bays = lead_bays if trail_bays is None else integer("trail_bays", trail_bays)
     S, L = len(cms.components), cms.reduced.deck.length
     n = step_count(scenario.duration(L), scenario.dt)
     x = np.asarray(scenario.motion.position(step_times(n, scenario.dt)), dtype=float)
