@@ -57,78 +57,21 @@ from exudyn_models.static_start import structure_indices
 from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
-from fe_frame.ranges import integer
 from fe_frame.reduction.component_modes import ComponentModes
+from fe_frame.reduction.passage_segments import LEAD_BAYS, SEGMENT_BAYS, Segment, check_segments, plan_segments
 from fe_frame.reduction.selection_result import ModeSelection
-from fe_frame.reduction.viaduct_window import reached_components, window_projection
+from fe_frame.reduction.viaduct_window import window_projection
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario
-from fe_frame.time_grid import step_count, step_times
+from fe_frame.time_grid import step_times
 
-#: Bays kept beyond those the wheels reach (the run window measured 5.0, 0.96, 0.48 and 0.43 % errors in the
-#: 30 Hz deck accelerations with 1, 2, 3 and 4).
-LEAD_BAYS = 4
-#: Mean bay lengths the train advances per segment. Measured (40 bays, 5 coaches, whole passage, stretch modes up
-#: to 15 Hz): 1 bay: 45 segments, builds 15 s and solves 21 s CPU; 2 bays: 23 segments, 6 s and 19 s.
-SEGMENT_BAYS = 2
 #: The stretches outside a window keep their fixed-edge modes up to this share of the component-mode model's
 #: fixed-interface cut-off: the same band as the bays themselves. Measured (errors of the 30 Hz low-passed deck
 #: accelerations over their peak, cut-off 30 Hz): 20 bays, 2 coaches, 8 s, lead_bays = 4: 1/3: 0.68 %,
 #: 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %; 6 bays of 5 m elements, 1 coach, lead_bays = 1: 1/2: 1.9 %, 1: 0.042 %
 #: (modes dropped at a hand-over near the train ring in the window).
 STRETCH_MODES_SHARE = 1.0
-
-
-@dataclass(frozen=True)
-class Segment:
-    """Global steps ``start`` … ``stop`` of a passage run on the window of components ``first`` … ``last`` (0-based),
-    the wheels on components ``reached`` (first, last) in it (None: anywhere in the window)."""
-
-    start: int
-    stop: int
-    first: int
-    last: int
-    reached: tuple[int, int] | None = None
-
-    def contact_bodies(self) -> tuple[int, ...] | None:
-        """The window's bodies (`window_projection`'s components) the wheels reach: the stretch behind first."""
-        if self.reached is None:
-            return None
-        behind = int(self.first > 0)
-        return tuple(range(self.reached[0] - self.first + behind, self.reached[1] - self.first + behind + 1))
-
-
-def plan_segments(cms: ComponentModes, scenario: Scenario, *, lead_bays: int = LEAD_BAYS,
-                  segment_bays: int = SEGMENT_BAYS, trail_bays: int | None = None) -> tuple[Segment, ...]:
-    """The segments of ``scenario``'s passage on ``cms`` (module notes); consecutive ones with equal windows merged.
-
-    A segment ends at the first step at which the train's front has advanced another ``segment_bays`` mean bay
-    lengths; its window holds the components the wheels reach during it (`reached_components`; the end
-    component when none is on the deck) and ``lead_bays`` more each side.
-    """
-    lead_bays, segment_bays = integer("lead_bays", lead_bays), integer("segment_bays", segment_bays)
-    trail_bays = lead_bays if trail_bays is None else integer("trail_bays", trail_bays)
-    S, L = len(cms.components), cms.reduced.deck.length
-    n = step_count(scenario.duration(L), scenario.dt)
-    x = np.asarray(scenario.motion.position(step_times(n, scenario.dt)), dtype=float)
-    part = np.floor((x - x[0]) / (segment_bays * L / S) + 1e-9).astype(int)
-    bounds = np.concatenate([[0], np.flatnonzero(np.diff(part)) + 1, [n]])
-    segments: list[Segment] = []
-    for k0, k1 in zip(bounds[:-1], bounds[1:]):
-        if k1 <= k0:
-            continue
-        try:
-            lo, hi = reached_components(cms, scenario, (k0 * scenario.dt, k1 * scenario.dt))
-        except ValueError:  # no wheel on the deck: before it (the first bay) or after it (the last)
-            lo = hi = 0 if x[k0] - float(scenario.wheel_s.max()) <= 0.0 else S - 1
-        first, last = max(0, lo - trail_bays), min(S - 1, hi + lead_bays)
-        if segments and (segments[-1].first, segments[-1].last) == (first, last):
-            lo = min(lo, segments[-1].reached[0])
-            segments[-1] = Segment(segments[-1].start, int(k1), first, last, (lo, max(hi, segments[-1].reached[1])))
-        else:
-            segments.append(Segment(int(k0), int(k1), first, last, (lo, hi)))
-    return tuple(segments)
 
 
 @dataclass(frozen=True)
@@ -209,6 +152,11 @@ class MovingWindow:
     segments : sequence of Segment, optional
         Segments to run instead of `plan_segments`'s: contiguous from step 0 to the run's last, windows moving
         forward (to check the hand-over, or to study a segment rule).
+    trail_bays : int, optional
+        Bays kept behind those the wheels reach (default ``lead_bays``).
+    stretch_modes_hz : float, optional
+        Fixed-edge modes each stretch outside the window keeps [Hz] (default `STRETCH_MODES_SHARE` of the
+        model's fixed-interface cut-off; 0: static condensations).
     spectral_radius, train_model
         As `ExudynSystem`.
 
@@ -229,7 +177,7 @@ class MovingWindow:
         self.segments = plan_segments(cms, scenario, lead_bays=lead_bays, segment_bays=segment_bays,
                                       trail_bays=trail_bays)
         if segments is not None:
-            self.segments = _check_segments(tuple(segments), self.segments[-1].stop, len(cms.components))
+            self.segments = check_segments(tuple(segments), self.segments[-1].stop, len(cms.components))
         self.lead_bays, self.segment_bays = int(lead_bays), int(segment_bays)
         self.hand_over_accelerations = bool(hand_over_accelerations)
         self.system_options = system_options
@@ -325,19 +273,6 @@ class MovingWindow:
                 n_vehicle_dofs=train.n_z, n_wheels=train.n_w, n_steps=rec.n, wall_time_s=wall,
                 contact_model=sc.contact.model, extras=extras),
         )
-
-
-def _check_segments(segments: tuple[Segment, ...], n: int, n_bays: int) -> tuple[Segment, ...]:
-    """``segments`` if they run from step 0 to ``n`` without gaps, each window in the viaduct and none moving back."""
-    for i, s in enumerate(segments):
-        start = 0 if i == 0 else segments[i - 1].stop
-        back = i > 0 and (s.first < segments[i - 1].first or s.last < segments[i - 1].last)
-        if s.start != start or s.stop <= s.start or not 0 <= s.first <= s.last < n_bays or back:
-            raise ValueError(f"segments[{i}] = {s!r}: segments must run from step 0 to {n} without gaps, "
-                             f"windows within bays 0 … {n_bays - 1} that never move back")
-    if not segments or segments[-1].stop != n:
-        raise ValueError(f"segments must end at the run's last step {n}, got {segments[-1].stop if segments else None}")
-    return segments
 
 
 def _hand_over(system: ExudynSystem, iq: np.ndarray, i_train: np.ndarray, P: np.ndarray, q: np.ndarray,

@@ -93,7 +93,10 @@ def test_constraint_rows_and_deck_loads_are_the_kinematics(beam: StructureModel)
     wheels = WheelKinematics(beam.deck, sc.motion, sw.train.wheel_s[contact.wheels]).block(t)
     expect = np.zeros(wheels.x.shape + (reduced.n,))
     expect[wheels.step, wheels.wheel] = reduced.rows(wheels.points)[0]
-    _close(contact._rows, expect)
+    b = contact._block_size  # the rows are computed in blocks of steps
+    for block in range(n // b + 1):
+        contact._fill(block)
+        _close(contact._rows, expect[block * b:(block + 1) * b])
     np.testing.assert_array_equal(contact.wheel_x(t), sc.motion.position(t)[:, None] - sc.wheel_s[None, :])
     # Moving-force loads: the axle loads on the modal coordinates.
     loads = sw.loads

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from exudyn_models.backend import ExudynSystem
-from exudyn_models.moving_window import MovingWindow, Segment, plan_segments
+from exudyn_models.moving_window import MovingWindow
 from fe_frame.errors import SimulationError
 from fe_frame.fem.damping import Rayleigh
 from fe_frame.fem.model import StructureModel
@@ -30,6 +30,7 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.structure_library import VIADUCT_SECTION
 from fe_frame.post.filters import lowpass
 from fe_frame.reduction.component_modes import component_modes
+from fe_frame.reduction.passage_segments import Segment, plan_segments
 from fe_frame.reduction.viaduct_window import window_projection
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import PlaneFrame
