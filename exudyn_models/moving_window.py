@@ -207,8 +207,8 @@ class MovingWindow:
         for i, seg in enumerate(self.segments):
             cpu = time.process_time()
             win = window_projection(cms, seg.first, seg.last, stretch_modes_hz=self.stretch_modes_hz)
-            system = ExudynSystem(sc, model=self.model, substructures=win.window, contact_bodies=seg.contact_bodies(),
-                                  **self.system_options)
+            system = ExudynSystem(sc, model=self.model, substructures=win.window,
+                                  contact_bodies=_reached_bodies(seg, cms, win.window), **self.system_options)
             if system.prepare(sc) != n:
                 raise SimulationError(f"scenario {sc.name!r}: a segment's system has another time grid")
             iq = structure_indices(system.mbs, system.structure)
@@ -273,6 +273,15 @@ class MovingWindow:
                 n_vehicle_dofs=train.n_z, n_wheels=train.n_w, n_steps=rec.n, wall_time_s=wall,
                 contact_model=sc.contact.model, extras=extras),
         )
+
+
+def _reached_bodies(seg: Segment, cms: ComponentModes, window: ComponentModes) -> tuple[int, ...] | None:
+    """The window's bodies holding the deck of the components the segment's wheels reach (None: unknown)."""
+    if seg.reached is None:
+        return None
+    lo, hi = seg.reached
+    on = (cms.deck_component >= lo) & (cms.deck_component <= hi)
+    return tuple(int(b) for b in np.unique(window.deck_component[on]))
 
 
 def _hand_over(system: ExudynSystem, iq: np.ndarray, i_train: np.ndarray, P: np.ndarray, q: np.ndarray,

@@ -40,14 +40,6 @@ class Segment:
     last: int
     reached: tuple[int, int] | None = None
 
-    def contact_bodies(self) -> tuple[int, ...] | None:
-        """The window's bodies the wheels reach (the components of
-        `fe_frame.reduction.viaduct_window.window_projection`, the stretch behind first)."""
-        if self.reached is None:
-            return None
-        behind = int(self.first > 0)
-        return tuple(range(self.reached[0] - self.first + behind, self.reached[1] - self.first + behind + 1))
-
 
 def plan_segments(cms: ComponentModes, scenario: Scenario, *, lead_bays: int = LEAD_BAYS,
                   segment_bays: int = SEGMENT_BAYS, trail_bays: int | None = None) -> tuple[Segment, ...]:
