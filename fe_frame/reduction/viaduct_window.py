@@ -33,6 +33,12 @@ along the periodic deck, and their own response (≈1 % of the peak deflection, 
 acceleration at 10 bays) is what the condensation leaves out. Output points and member forces
 that read a condensed stretch's own coordinates are therefore refused: put them inside the window.
 
+`window_projection` can also keep each stretch's own dynamics: its fixed-edge modes ψ (K_oo ψ = ω² M_oo ψ)
+up to a frequency, u_o = T_o u_e + Ψ η, a Craig–Bampton superelement on the edge (M_ηη = I, K_ηη = Ω²,
+no stiffness coupling to the edge, the inertia coupling Ψᵀ(M_oo T_o + M_oe)). With every fixed-edge mode it
+is the full model in another basis; `exudyn_models.moving_window` runs whole passages on such windows and
+hands the state from one to the next through the projection P (q_w = P q, P R = I).
+
 Its cost does not grow with the viaduct: the window holds the bays the train reaches in the run
 (its length plus the distance it travels, plus 2·``lead_bays``) and each condensed stretch adds
 one interface node, however many bays it holds. A run long enough for the train to cross the
