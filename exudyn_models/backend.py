@@ -27,7 +27,7 @@ import time
 import exudyn as exu
 import numpy as np
 
-from exudyn_models.contact import ConstraintMode
+from exudyn_models.constraint_route import ConstraintMode
 from exudyn_models.contact_models import ContactComponent, ContactSetup, component_for
 from exudyn_models.deck_loads import MovingLoads
 from exudyn_models.deck_rows import DeckRows

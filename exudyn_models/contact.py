@@ -40,12 +40,13 @@ curvature jumps, its state is re-seated (`exudyn_models.reseat`).
 
 from __future__ import annotations
 
-from typing import Literal
+from collections.abc import Callable
 
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
+from exudyn_models.constraint_route import ConstraintMode, resolve_constraint
 from exudyn_models.contact_models import ContactInfo, ContactSetup
 from exudyn_models.deck_rows import DeckRows
 from exudyn_models.modal_body import StructureBodies, matrix_container, zero_jacobian
@@ -55,35 +56,8 @@ from fe_frame.track.irregularity import Irregularity
 from fe_frame.vehicles.motion import TrainMotion
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics, block_length
 
-#: "auto" picks "scaling" for one body while n_c·r² (wheels × coordinates²) stays below this,
-#: else "user-function". Exudyn's reaction forces of ``scalingMarker0`` cost O(n_c·r²), the user
-#: functions a few Python calls per Newton iteration. Measured (µs per step, scaling / user
-#: function): 4 wheels, r = 5: 11.2 / 23.0; 20 wheels, r = 5: 55.5 / 66.5; 4 wheels, r = 25:
-#: 36.5 / 49.0; 20 wheels, r = 25: 130 / 109; 20 wheels, r = 40: 186 / 118.
-SCALING_MAX_WORK = 6000
-
 #: Steps whose rows are computed together at most (fewer beyond `fe_frame.vehicles.wheel_kinematics.BLOCK_FLOATS`).
 MAX_BLOCK_STEPS = 512
-
-ConstraintMode = Literal["auto", "scaling", "user-function"]
-CONSTRAINT_MODES: tuple[str, ...] = ("auto", "scaling", "user-function")
-
-
-def resolve_constraint(structure: StructureBodies, constraint: ConstraintMode, n_c: int) -> str:
-    """The constraint route for ``structure``: "scaling" or "user-function" ("auto" picks by size).
-
-    Several bodies: "scaling" is one connector per (wheel, body), "user-function" one
-    connector for all wheels on a carrier of all structure coordinates. "auto" takes the
-    user function there: Exudyn's fixed cost per connector (≈0.7 µs per step each, active or
-    not) made n_c × n_bodies connectors the slower choice (measured in benchmarks/bench_exudyn_speed.py).
-    """
-    if constraint not in CONSTRAINT_MODES:
-        raise ValueError(f"constraint must be one of {CONSTRAINT_MODES}, got {constraint!r}")
-    if constraint != "auto":
-        return constraint
-    if structure.n_bodies > 1:
-        return "user-function"
-    return "scaling" if n_c * structure.n**2 <= SCALING_MAX_WORK else "user-function"
 
 
 class ConstraintContact:
@@ -147,6 +121,8 @@ class ConstraintContact:
         self.carrier_bodies = tuple(range(structure.n_bodies)) if carrier_bodies is None else tuple(carrier_bodies)
         self.reseater = Reseater(rows, irregularity, train.wheel_mass)
         self.irregularity = irregularity
+        self._prescribed: tuple[int, np.ndarray] | None = None  # `prescribe_offsets`
+        self._offsets_vary = irregularity is not None
         self.connectors: np.ndarray = np.zeros((self.n_c, 0), dtype=int)  # (n_c, n_bodies), or (1, 1) for one body
         self.kinematics: WheelKinematics | None = None  # of the contact wheels, set by `configure`
         self._all_wheels: WheelKinematics | None = None
@@ -266,6 +242,29 @@ class ConstraintContact:
             self._lost = [False] * x.shape[0]
         self._rows = rows
         self._offset = self.reseater.rail(x, 0)
+        if self._prescribed is not None:
+            start, table = self._prescribed
+            j = k[first:] - start
+            inside = (j >= 0) & (j < table.shape[0])
+            self._offset[inside] += table[j[inside]]
+
+    def prescribe_offsets(self, start: int, table: np.ndarray | None, moving_rail: Callable | None = None) -> None:
+        """Add ``table[j]`` (shape (n_steps, n_c), [m]) to the contact wheels' rail at step ``start + j`` (zero at
+        the other steps), on top of the irregularity: a rail that moves with time, such as the deck's motion carried
+        outside the model (`exudyn_models.moving_window`). None removes it. Call after `configure`.
+
+        ``moving_rail`` (x, branch, t) -> (4, n): that motion's deck part on rail piece ``branch`` at x, t, as
+        `exudyn_models.reseat.Reseater.deck_part`'s, so that re-seats move the wheels by its jumps too (at the deck
+        ends its height and slope jump as the model's own deck does)."""
+        self.reseater.moving_rail = moving_rail
+        if table is not None:
+            table = np.asarray(table, dtype=float)
+            if table.ndim != 2 or table.shape[1] != self.n_c or not np.all(np.isfinite(table)):
+                raise ValueError(f"prescribed rail offsets must be a finite (n_steps, {self.n_c}) table, got shape "
+                                 f"{table.shape}")
+        self._prescribed = None if table is None else (int(start), table)
+        self._offsets_vary = self.irregularity is not None or table is not None
+        self._block = -1  # the rows and offsets are filled again
 
     def _step(self, k: int) -> int:
         block, j = divmod(k, self._block_size)
@@ -281,7 +280,7 @@ class ConstraintContact:
             if self.constraint == "scaling":
                 if on or self._any_on:  # rows off the deck stay zero: no write
                     mbs.SetObjectParameter(self._connector, "scalingMarker0", self._rows[j])
-                if self.irregularity is not None:
+                if self._offsets_vary:
                     mbs.SetObjectParameter(self._connector, "offset", self._offset[j])
             else:
                 self._rows_k, self._offset_k = self._rows[j], self._offset[j]
@@ -296,9 +295,9 @@ class ConstraintContact:
         for i in np.flatnonzero(write):
             c = int(con[i, body[i]])
             mbs.SetObjectParameter(c, "scalingMarker0", self._rows[j, i, None, : self._body_size[body[i]]])
-            if self.irregularity is not None:
+            if self._offsets_vary:
                 mbs.SetObjectParameter(c, "offset", self._offset[j, i : i + 1])
-        if self.irregularity is not None:
+        if self._offsets_vary:
             for i in np.flatnonzero(~write):
                 mbs.SetObjectParameter(int(con[i, body[i]]), "offset", self._offset[j, i : i + 1])
         self._active, self._was_on = body.copy(), self._on[j].copy()
@@ -315,6 +314,8 @@ class ConstraintContact:
         self._all_wheels = WheelKinematics(self.rows.deck, motion, self.train.wheel_s)
         self.dt, self.n_steps = float(dt), int(n_steps)
         self.reseater.reset(motion, self.dt)
+        self._prescribed, self._offsets_vary = None, self.irregularity is not None  # a run starts on the rail alone
+        self.reseater.moving_rail = None
         if not self.n_c:
             return
         self._several = self.per_body

@@ -52,23 +52,25 @@ import exudyn as exu
 import numpy as np
 
 from exudyn_models.backend import ExudynSystem
+from exudyn_models.free_rail import FreeRail
 from exudyn_models.run_info import exudyn_timers
 from exudyn_models.static_start import structure_indices
 from fe_frame.backend import check_run_arguments, finish
 from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.component_modes import ComponentModes
+from fe_frame.reduction.free_vibration import FreeVibration
 from fe_frame.reduction.passage_segments import LEAD_BAYS, SEGMENT_BAYS, Segment, check_segments, plan_segments
 from fe_frame.reduction.selection_result import ModeSelection
-from fe_frame.reduction.viaduct_window import window_projection
+from fe_frame.reduction.viaduct_window import WindowProjection, window_projection
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario
 from fe_frame.time_grid import step_times
 
 #: The stretches outside a window keep their fixed-edge modes up to this share of the component-mode model's
-#: fixed-interface cut-off: the same band as the bays themselves. Measured (errors of the 30 Hz low-passed deck
-#: accelerations over their peak, cut-off 30 Hz): 20 bays, 2 coaches, 8 s, lead_bays = 4: 1/3: 0.68 %,
+#: fixed-interface cut-off by default: the same band as the bays themselves. Measured (errors of the 30 Hz low-passed
+#: deck accelerations over their peak, cut-off 30 Hz): 20 bays, 2 coaches, 8 s, lead_bays = 4: 1/3: 0.68 %,
 #: 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %; 6 bays of 5 m elements, 1 coach, lead_bays = 1: 1/2: 1.9 %, 1: 0.042 %
 #: (modes dropped at a hand-over near the train ring in the window).
 STRETCH_MODES_SHARE = 1.0
@@ -185,9 +187,13 @@ class MovingWindow:
         self.stretch_modes_hz = STRETCH_MODES_SHARE * cut if stretch_modes_hz is None else float(stretch_modes_hz)
         if not np.isfinite(self.stretch_modes_hz) or self.stretch_modes_hz < 0.0:
             raise ValueError(f"stretch_modes_hz must be a frequency >= 0 Hz, got {stretch_modes_hz!r}")
+        self.free = FreeVibration(cms.reduced, scenario.dt)  # raises for damping that couples the modes
         basis = cms.reduced.basis
         self.output_rows = np.asarray(self.model.output_matrix(scenario.outputs) @ basis)  # (p, r)
         self.force_rows = np.asarray(self.model.force_matrix(scenario.member_forces) @ basis)
+        # The free vibration's modes at the outputs, and under the wheels.
+        self.output_modes, self.force_modes = self.output_rows @ self.free.modes, self.force_rows @ self.free.modes
+        self.rail = FreeRail(cms, scenario, self.free)
 
     def run(self, timers: bool = False) -> Result:
         """The passage's `Result`: histories on the global time grid, checked by `fe_frame.backend.finish`.
@@ -203,10 +209,13 @@ class MovingWindow:
         sc, cms, dt = self.scenario, self.cms, self.scenario.dt
         n = self.segments[-1].stop
         rec = _Record(n, self.output_rows.shape[0], self.force_rows.shape[0])
-        state: tuple[np.ndarray, np.ndarray] | None = None  # full q, q̇, q̈ (3, r) and the train's (3, n_train)
+        # The window's q, q̇, q̈ (3, r) in full coordinates, its load f, ḟ (2, r) and the train's state.
+        state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        free = self.free
+        free.eta = np.zeros_like(free.eta)
         for i, seg in enumerate(self.segments):
             cpu = time.process_time()
-            win = window_projection(cms, seg.first, seg.last, stretch_modes_hz=self.stretch_modes_hz)
+            win = window_projection(cms, seg.first, seg.last, stretch_modes_hz=self.stretch_modes_hz or None)
             system = ExudynSystem(sc, model=self.model, substructures=win.window,
                                   contact_bodies=_reached_bodies(seg, cms, win.window), **self.system_options)
             if system.prepare(sc) != n:
@@ -216,8 +225,15 @@ class MovingWindow:
             if state is None:
                 system.start_static(sc)
             else:
-                _hand_over(system, iq, i_train, win.P, *state)
+                _hand_over(system, iq, i_train, self._split(win, state[0], state[1]), state[2])
                 system.loads.apply(system.mbs, seg.start)
+            # The free vibration over the segment, and the rail it moves under the wheels.
+            modal = None if free.at_rest else free.advance(seg.stop - seg.start)  # (3, n_modes, m)
+            if modal is not None:
+                system.contact.prescribe_offsets(seg.start, self.rail.offsets(system.contact.kinematics, seg.start,
+                                                                              modal[0]),
+                                                 self.rail.deck_part(seg.start, modal))
+            if state is not None:
                 system.contact.seek(seg.start)
             settings = system.settings(seg.stop - seg.start, dt, 1, timers)
             ti = settings.timeIntegration
@@ -237,6 +253,9 @@ class MovingWindow:
             ks, keep = slice(seg.start + (i > 0), seg.stop + 1), slice(int(i > 0), None)
             rec.out[:, :, ks] = np.einsum("pr,art->apt", self.output_rows @ win.R, q_w[:, :, keep])
             rec.forces[:, ks] = (self.force_rows @ win.R) @ q_w[0, :, keep]
+            if modal is not None:  # u = u_A + u_B at every point
+                rec.out[:, :, ks] += np.einsum("pn,ant->apt", self.output_modes, modal[:, :, keep])
+                rec.forces[:, ks] += self.force_modes @ modal[0, :, keep]
             if i == 0:
                 rec.start_train(system)
             rec.z[:, :, ks] = z[:, :, keep]
@@ -244,9 +263,33 @@ class MovingWindow:
             data = system.mbs.systemData
             X = np.stack([np.asarray(f(configuration=exu.ConfigurationType.Current))
                           for f in (data.GetODE2Coordinates, data.GetODE2Coordinates_t, data.GetODE2Coordinates_tt)])
-            state = (q_w[:, :, -1] @ win.R.T, X[:, i_train])  # the full model's coordinates q = R q_w
+            # The window's part in full coordinates q = R q_w, and its load f (zero outside the kept coordinates).
+            red = win.window.reduced
+            loads = (red.M @ q_w[2, :, -3:] + red.D @ q_w[1, :, -3:] + red.K @ q_w[0, :, -3:])[: win.kept.size]
+            f = np.zeros((2, cms.reduced.n))
+            f[0, win.kept] = loads[:, -1]
+            f[1, win.kept] = (3 * loads[:, -1] - 4 * loads[:, -2] + loads[:, -3]) / (2 * dt)
+            state = (q_w[:, :, -1] @ win.R.T, f, X[:, i_train])
         rec.rest_cpu = time.process_time() - cpu_start - rec.build_cpu - rec.solve_cpu
         return finish(self._result(rec, time.perf_counter() - t_wall), sc, self.model, cms.reduced)
+
+    def _split(self, win: WindowProjection, q: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """The next window's state q_w (3, r_w) from the last window's q (3, r) and its load f, ḟ (2, r); what the
+        window does not take starts as free vibration (module notes: the split at a hand-over)."""
+        red = win.window.reduced
+        if self.stretch_modes_hz == 0.0:  # quasi-static: q_w = K_w⁻¹ Rᵀ f, q̇_w = K_w⁻¹ Rᵀ ḟ, q̈_w consistent
+            q_w = np.zeros((3, win.R.shape[1]))
+            q_w[:2] = np.linalg.solve(red.K, win.R.T @ f.T).T
+            q_w[2] = -np.linalg.solve(red.M, red.D @ q_w[1])
+            self.free.add(q[0] - win.R @ q_w[0], q[1] - win.R @ q_w[1])
+            return q_w
+        # Projection: q_w = P q, q̇_w = P q̇; q̈_w the mass projection of q̈ less the residual's own acceleration.
+        q_w = win.P @ q[:2].T  # (r_w, 2)
+        residual = q[:2] - (win.R @ q_w).T
+        eta = self.free.add(residual[0], residual[1])
+        qdd = q[2] - self.free.modes @ self.free.acceleration(eta)
+        qdd_w = np.linalg.solve(red.M, win.R.T @ (self.cms.reduced.M @ qdd))
+        return np.vstack([q_w.T, qdd_w])
 
     def _result(self, rec: _Record, wall: float) -> Result:
         sc, train = self.scenario, rec.train
@@ -284,11 +327,10 @@ def _reached_bodies(seg: Segment, cms: ComponentModes, window: ComponentModes) -
     return tuple(int(b) for b in np.unique(window.deck_component[on]))
 
 
-def _hand_over(system: ExudynSystem, iq: np.ndarray, i_train: np.ndarray, P: np.ndarray, q: np.ndarray,
-               x_train: np.ndarray) -> None:
-    """Make the full model's state q (3, r), projected on the window's coordinates by P (r_w, r), and the train's
-    ODE2 state ``x_train`` (3, n_train) the initial state of ``system`` (global ODE2 indices ``iq`` of its q_w,
-    ``i_train`` of the train's coordinates)."""
+def _hand_over(system: ExudynSystem, iq: np.ndarray, i_train: np.ndarray, q_w: np.ndarray, x_train: np.ndarray,
+               ) -> None:
+    """Make the window's state q_w (3, r_w) and the train's ODE2 state ``x_train`` (3, n_train) the initial state of
+    ``system`` (global ODE2 indices ``iq`` of its q_w, ``i_train`` of the train's coordinates)."""
     if i_train.size != x_train.shape[1]:
         raise SimulationError(f"the train has {i_train.size} coordinates in this segment's system, "
                               f"{x_train.shape[1]} in the last")
@@ -296,7 +338,7 @@ def _hand_over(system: ExudynSystem, iq: np.ndarray, i_train: np.ndarray, P: np.
     initial = exu.ConfigurationType.Initial
     for j, set_values in enumerate((data.SetODE2Coordinates, data.SetODE2Coordinates_t, data.SetODE2Coordinates_tt)):
         X = np.zeros(iq.size + i_train.size)
-        X[iq], X[i_train] = P @ q[j], x_train[j]
+        X[iq], X[i_train] = q_w[j], x_train[j]
         set_values(X.tolist(), configuration=initial)
 
 

@@ -21,6 +21,7 @@ ODE2 state.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import exudyn as exu
 import numpy as np
@@ -108,6 +109,9 @@ class Reseater:
         self.wheel_mass = np.asarray(wheel_mass, dtype=float)
         self.q_index = np.zeros(0, dtype=int)
         self.wheel_index = np.zeros(0, dtype=int)
+        #: A rail moved by a motion outside the model, (x, branch, t) -> its deck part (4, n) as `deck_part`'s:
+        #: re-seats move the wheels by its jumps too (`exudyn_models.contact.ConstraintContact.prescribe_offsets`).
+        self.moving_rail: Callable[[np.ndarray, np.ndarray, float], np.ndarray] | None = None
         self.reset(ConstantSpeed(0.0, 0.0), 1.0)
 
     def reset(self, motion: TrainMotion, dt: float) -> None:
@@ -238,6 +242,8 @@ class Reseater:
         else:
             both_w = None if weights is None else np.concatenate([w_new, w_old], axis=1)
             both = self.deck_part(np.concatenate([x, x]), np.concatenate([new, old]), state, both_w, t)
+            if self.moving_rail is not None:
+                both = both + self.moving_rail(np.concatenate([x, x]), np.concatenate([new, old]), t)
             jump = both[:, : x.size] - both[:, x.size :]
             y_t, v_t = X[idx] + jump[0], Xd[idx] + jump[1] + C * h**2 * jump[3]
             ydd_t, a_t = Xdd[idx] + jump[2], a_alg[idx] + jump[2] + D * h * jump[3]

@@ -221,6 +221,7 @@ HEAVY = (
     "tests/exudyn_models/test_train_dynamics.py::test_stiff_links_are_the_rigid_train_and_default_links_modulate_it",
     "tests/scenarios/files/test_moving_window_option.py::test_the_window_runs_on_the_exudyn_back_end_and_is_refused",
     "tests/exudyn_models/test_moving_window.py::test_a_whole_passage_on_the_moving_window_matches_the_full_viaduct",
+    "tests/exudyn_models/test_moving_window.py::test_the_superposition_is_as_accurate_as_the_single_run",
 )
 
 

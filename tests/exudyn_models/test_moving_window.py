@@ -16,6 +16,7 @@ tolerance; the projection and its inverse (P R = I) hand a window's state over u
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -117,6 +118,29 @@ def test_windows_of_every_bay_reproduce_the_single_run_to_round_off() -> None:
                  "contact_force"):
         a, b = getattr(many, name), getattr(one, name)
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-7 * np.abs(b).max(), err_msg=name)
+
+
+def test_the_superposition_is_as_accurate_as_the_single_run() -> None:
+    """Windows of every bay, static condensation (no stretch modes): at each hand-over the window restarts from its
+    quasi-static state and the full model's free vibration takes the rest, exactly. Superposition on a linear
+    structure: the passage is the single run's, up to time-step error (the free vibration is advanced exactly, the
+    single run by generalised-α), so against a run at dt/4 it must be as accurate as the single run."""
+    model, cms, dt = _viaduct(6, 5.0)
+    sc = _scenario(model, dt, 1)
+    one = ExudynSystem(sc, model=model, substructures=cms).run()
+    fine = ExudynSystem(dataclasses.replace(sc, dt=dt / 4), model=model, substructures=cms).run()
+    n = one.t.size - 1
+    cuts = [*range(0, n, 500), n]
+    split = MovingWindow(sc, cms, model=model, stretch_modes_hz=0.0,
+                         segments=[Segment(a, b, 0, 5) for a, b in zip(cuts[:-1], cuts[1:])]).run()
+    a_fine = lowpass(fine.acceleration, dt / 4, F_EN_HZ)[:, ::4]
+    for name, ref in (("displacement", fine.displacement[:, ::4]), ("acceleration", a_fine),
+                      ("contact_force", fine.contact_force[:, ::4])):
+        err = {}
+        for label, r in (("single", one), ("split", split)):
+            x = lowpass(r.acceleration, dt, F_EN_HZ) if name == "acceleration" else getattr(r, name)
+            err[label] = np.abs(x - ref).max() / np.abs(ref).max()
+        assert err["split"] < 1.25 * err["single"], (name, err)
 
 
 def test_the_hand_over_projection_is_exact_on_the_window() -> None:
