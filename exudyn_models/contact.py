@@ -254,8 +254,7 @@ class ConstraintContact:
         outside the model (`exudyn_models.moving_window`). None removes it. Call after `configure`.
 
         ``moving_rail`` (x, branch, t) -> (4, n): that motion's deck part on rail piece ``branch`` at x, t, as
-        `exudyn_models.reseat.Reseater.deck_part`'s, so that re-seats move the wheels by its jumps too (at the deck
-        ends its height and slope jump as the model's own deck does)."""
+        `exudyn_models.reseat.Reseater.deck_part`'s, so that re-seats move the wheels by its jumps too."""
         self.reseater.moving_rail = moving_rail
         if table is not None:
             table = np.asarray(table, dtype=float)

@@ -5,25 +5,44 @@ rest of the time a bay waits ahead of the train or rings down behind it. This ru
 passage into segments (`plan_segments`) and runs each as its own Exudyn system
 (`exudyn_models.backend.ExudynSystem`) of the window of that segment
 (`fe_frame.reduction.viaduct_window.window_projection`): the bays the wheels reach during the
-segment plus ``lead_bays`` each side kept with all their coordinates, and each stretch outside a
-Craig–Bampton superelement on its edge interface, its static condensation plus its own fixed-edge
-modes up to ``stretch_modes_hz``. The contact's rows span only the bays the wheels reach
-(``contact_bodies``), so neither the stretches nor the lead bays enter the constraint Jacobian.
+segment plus ``lead_bays`` each side kept with all their coordinates, each stretch outside
+condensed onto its edge interface, statically, plus its own fixed-edge modes up to
+``stretch_modes_hz`` (a Craig–Bampton superelement). The contact's rows span only the bays the
+wheels reach (``contact_bodies``), so neither the stretches nor the lead bays enter the constraint
+Jacobian.
 
-The state is handed from segment to segment in the full component-mode coordinates q, the one
-language all windows share: at the end of segment k, q = R_k q_w (and q̇, q̈); the next window's
-coordinates are q_w = P q (`WindowProjection.P`: the kept coordinates themselves, and each
-stretch's modal coordinates as the mass projection of its residual q_o − T_o q_e, exact for any q
-of the last window where the stretches overlap). The train's nodes keep their coordinates,
-velocities and accelerations (Exudyn's ``SetODE2Coordinates…(configuration=Initial)``).
+The structure is linear, so its motion is split, u = u_A + u_B: u_A the window's, u_B the free
+vibration of the whole component-mode model (`fe_frame.reduction.free_vibration`: its modes,
+advanced exactly, no solve). At the end of segment k the window's state in full coordinates is
+q = R_k q_w (and q̇, q̈); the next window takes what it can, the rest starts as free vibration on
+top of u_B:
 
-Why superelements and not a free recursion of the bays left behind: a bay the train has left
-rings at ≈10 % of the peak deflection for seconds (ζ = 2 %), in step with its neighbours through
-the deck and the piers. Measured on 12 bays, 2 coaches (`lead_bays` = 4): condensing it statically
-and advancing its residual outside the solve as fixed-edge modes (free, or driven by the edge's
-motion) left 7.5 % of the peak deflection and 21 % of the peak 30 Hz acceleration in the histories,
-because its modes' inertial force on the window's edge, ψᵀ-coupled through M_oe, is not small; the
-superelement keeps that coupling, 0.0002 % and 0.004 % with all modes up to 30 Hz.
+* superelement stretches (``stretch_modes_hz`` > 0, the default: every fixed-edge mode up to the
+  model's cut-off): q_w = P q, q̇_w = P q̇ (`WindowProjection.P`, P R = I, exact for any q of the
+  last window where the stretches overlap), u_B takes the residual q − R P q, q̇ − R P q̇ (the modes
+  above ``stretch_modes_hz``), and q̈_w is the mass projection (RᵀMR)⁻¹RᵀM of q̈ less the residual's
+  own acceleration: the one that satisfies the new window's equations of motion;
+* static stretches (``stretch_modes_hz`` = 0): the window restarts quasi-statically,
+  q_w = K_w⁻¹ Rᵀ f and q̇_w = K_w⁻¹ Rᵀ ḟ under the load f the last window carried (its equations of
+  motion at the last three samples) and q̈_w consistent with them; u_B takes all the dynamics,
+  q − R q_w and q̇ − R q̇_w. A projection split there leaves the bays the train has left to the
+  window's static follow of their edge and their ringing (≈10 % of the peak deflection at ζ = 2 %)
+  is lost (measured 5 % of the peak deflection, 17 % of the peak 30 Hz acceleration, 10 bays).
+
+The train feels u_B as a rail that moves (`exudyn_models.free_rail`: its deflection under each
+wheel at each step in the contact's offsets, its jumps at the deck ends in the re-seats). Outputs
+and member forces are the window's (R_k q_w through the basis) plus u_B's (its modes at the
+points); contact forces and train DOFs are the window run's. The train's nodes keep their
+coordinates, velocities and accelerations (Exudyn's ``SetODE2Coordinates…(configuration=Initial)``).
+
+Measured against the full component-mode run (`benchmarks/bench_long_viaduct.py --moving 4`:
+5 coaches, 25 m bays, 1 m elements, whole passages, errors at every bay over each quantity's peak):
+superelements, 10–40 bays, within 1e-4 everywhere, but the window keeps every stretch mode and
+grows with the viaduct; static stretches, the window no longer grows (264 unknowns at 20 and 40
+bays) but the condensation reflects the waves the train sends along the deck at the window's
+edges: 0.5–0.9 % of the peak deflection, 2.6–4.3 % of the peak 30 Hz acceleration, 0.1–0.4 % of the
+contact force, 1 % of the train's DOFs (largest at the bays just outside the window). With windows
+of every bay the split is exact superposition: within the single run's own time-step error.
 
 The first segment starts as a full run does (Exudyn's static start); a later one starts at
 ``startTime`` = t_k from the handed-over state. Its accelerations are handed over too, with
@@ -44,8 +63,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
 from typing import Any
 
 import exudyn as exu
@@ -53,6 +71,7 @@ import numpy as np
 
 from exudyn_models.backend import ExudynSystem
 from exudyn_models.free_rail import FreeRail
+from exudyn_models.moving_window_extras import MovingWindowExtras
 from exudyn_models.run_info import exudyn_timers
 from exudyn_models.static_start import structure_indices
 from fe_frame.backend import check_run_arguments, finish
@@ -74,53 +93,6 @@ from fe_frame.time_grid import step_times
 #: 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %; 6 bays of 5 m elements, 1 coach, lead_bays = 1: 1/2: 1.9 %, 1: 0.042 %
 #: (modes dropped at a hand-over near the train ring in the window).
 STRETCH_MODES_SHARE = 1.0
-
-
-@dataclass(frozen=True)
-class MovingWindowExtras:
-    """The moving-window runner's metadata.
-
-    Attributes
-    ----------
-    lead_bays, segment_bays : int
-        Bays kept each side of those reached; bays advanced per segment.
-    segments : list of (float, float, int, int)
-        Each segment's start and end time [s] and its window's first and last bay (1-based).
-    build_cpu_s, solve_cpu_s, rest_cpu_s : float
-        CPU time [s] building the segments' systems (condensation, Exudyn items, start states), in Exudyn's
-        solves, and in the hand-overs, the bays left behind and the histories.
-    newton_iterations : int
-        Newton iterations over all segments.
-    max_unknowns : int
-        Unknowns of the largest segment's Newton system.
-    exudyn_timers_s : dict of str -> float
-        Exudyn's CPU-timer shares [s] summed over the segments (empty unless timers were on).
-    """
-
-    lead_bays: int
-    segment_bays: int
-    segments: list[tuple[float, float, int, int]]
-    build_cpu_s: float
-    solve_cpu_s: float
-    rest_cpu_s: float
-    newton_iterations: int
-    max_unknowns: int
-    exudyn_timers_s: dict[str, float] = field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"window": "moving", "lead_bays": self.lead_bays, "segment_bays": self.segment_bays,
-                "segments": [list(s) for s in self.segments], "build_cpu_s": self.build_cpu_s,
-                "solve_cpu_s": self.solve_cpu_s, "rest_cpu_s": self.rest_cpu_s,
-                "newton_iterations": self.newton_iterations, "max_unknowns": self.max_unknowns,
-                "exudyn_timers_s": dict(self.exudyn_timers_s)}
-
-    @classmethod
-    def from_dict(cls, values: Mapping[str, Any]) -> MovingWindowExtras:
-        return cls(int(values["lead_bays"]), int(values["segment_bays"]),
-                   [(float(a), float(b), int(c), int(d)) for a, b, c, d in values["segments"]],
-                   float(values["build_cpu_s"]), float(values["solve_cpu_s"]), float(values["rest_cpu_s"]),
-                   int(values["newton_iterations"]), int(values["max_unknowns"]),
-                   {k: float(v) for k, v in values["exudyn_timers_s"].items()})
 
 
 def check_moving_window(scenario: Scenario, cms: ComponentModes) -> None:
@@ -158,14 +130,16 @@ class MovingWindow:
         Bays kept behind those the wheels reach (default ``lead_bays``).
     stretch_modes_hz : float, optional
         Fixed-edge modes each stretch outside the window keeps [Hz] (default `STRETCH_MODES_SHARE` of the
-        model's fixed-interface cut-off; 0: static condensations).
+        model's fixed-interface cut-off); 0: static condensations, the window restarted quasi-statically at each
+        hand-over (module notes).
     spectral_radius, train_model
         As `ExudynSystem`.
 
     Raises
     ------
     ValueError
-        As `check_moving_window`, or for ``lead_bays`` / ``segment_bays`` not integers >= 1.
+        As `check_moving_window`, for ``lead_bays`` / ``segment_bays`` not integers >= 1, or as
+        `fe_frame.reduction.free_vibration.FreeVibration` (damping the modes do not decouple).
     """
 
     def __init__(self, scenario: Scenario, cms: ComponentModes, *, model: StructureModel | None = None,

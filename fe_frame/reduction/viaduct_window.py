@@ -36,8 +36,9 @@ that read a condensed stretch's own coordinates are therefore refused: put them 
 `window_projection` can also keep each stretch's own dynamics: its fixed-edge modes ψ (K_oo ψ = ω² M_oo ψ)
 up to a frequency, u_o = T_o u_e + Ψ η, a Craig–Bampton superelement on the edge (M_ηη = I, K_ηη = Ω²,
 no stiffness coupling to the edge, the inertia coupling Ψᵀ(M_oo T_o + M_oe)). With every fixed-edge mode it
-is the full model in another basis; `exudyn_models.moving_window` runs whole passages on such windows and
-hands the state from one to the next through the projection P (q_w = P q, P R = I).
+is the full model in another basis; `exudyn_models.moving_window` runs whole passages on such windows (or on
+static ones), the state handed from one to the next through the projection P (q_w = P q, P R = I) or a
+quasi-static restart, what a window cannot take carried by the whole model's free vibration.
 
 Its cost does not grow with the viaduct: the window holds the bays the train reaches in the run
 (its length plus the distance it travels, plus 2·``lead_bays``) and each condensed stretch adds

@@ -2,16 +2,19 @@
 
 The same scenario on the Exudyn back end, once with every bay as its own Craig–Bampton body for
 the whole passage, once in segments on windows of the bays the wheels reach plus ``lead_bays`` each
-side, the stretches outside as superelements on their edges, the state handed over in between.
-What the moving window must keep, within 0.5 % of each quantity's peak (the accuracy asked of a
-reduction in this project): the peak deck deflection, the deflection and the EN 1990 low-passed
-acceleration histories at every bay over the whole passage, every wheel's contact force and the
-train's DOFs.
+side, the stretches outside as superelements on their edges, the state handed over in between and
+what a window cannot take carried by the whole model's free vibration. What the moving window must
+keep, within 0.5 % of each quantity's peak (the accuracy asked of a reduction in this project): the
+peak deck deflection, the deflection and the EN 1990 low-passed acceleration histories at every bay
+over the whole passage, every wheel's contact force and the train's DOFs.
 
 Invariants, independent of the window's physics: with ρ∞ = 1 (α_m = α_f: generalised-α's algorithmic
 acceleration is the acceleration itself, so that Exudyn's restart from the handed-over q, q̇, q̈ is
 exact) and windows of every bay, several segments reproduce the one-segment run to Exudyn's Newton
-tolerance; the projection and its inverse (P R = I) hand a window's state over unchanged.
+tolerance; with static stretches and windows of every bay the quasi-static restarts plus the free
+vibration are exact superposition, as accurate as the single run against a run at a quarter of its
+step; the projection and its inverse (P R = I) hand a window's state over unchanged. The free
+vibration itself is checked against the matrix exponential in tests/fe_frame/reduction/test_free_vibration.py.
 """
 
 from __future__ import annotations
@@ -179,6 +182,10 @@ def test_refuses_what_it_cannot_run_by_name() -> None:
     one_bay, one_cms, one_dt = _viaduct(1, 5.0)
     with pytest.raises(ValueError, match="several bays, this one has 1"):
         MovingWindow(_scenario(one_bay, one_dt, 1), one_cms, model=one_bay)
+    system = ExudynSystem(sc, model=model, substructures=cms)
+    system.prepare(sc)
+    with pytest.raises(ValueError, match="prescribed rail offsets"):
+        system.contact.prescribe_offsets(0, np.zeros((10, system.contact.n_c + 1)))
     penalty = _scenario(model, dt, 1, contact=LinearPenalty(stiffness=1e10))
     with pytest.raises(ValueError, match="contact law 'constraint', not 'linear'"):
         MovingWindow(penalty, cms, model=model)
