@@ -158,7 +158,10 @@ class MovingWindow:
         self.hand_over_accelerations = bool(hand_over_accelerations)
         self.system_options = system_options
         cut = max(float(np.max(c.fixed_interface_hz, initial=0.0)) for c in cms.components)
-        self.stretch_modes_hz = STRETCH_MODES_SHARE * cut if stretch_modes_hz is None else float(stretch_modes_hz)
+        # A hair above the cut-off: a stretch of identical bays has fixed-edge modes at the bays' own top frequency,
+        # exactly at the cut-off, that round-off would otherwise keep or drop (measured, 10 bays: 0.01 % or 0.06 %).
+        top = STRETCH_MODES_SHARE * cut * (1.0 + 1e-6)
+        self.stretch_modes_hz = top if stretch_modes_hz is None else float(stretch_modes_hz)
         if not np.isfinite(self.stretch_modes_hz) or self.stretch_modes_hz < 0.0:
             raise ValueError(f"stretch_modes_hz must be a frequency >= 0 Hz, got {stretch_modes_hz!r}")
         self.free = FreeVibration(cms.reduced, scenario.dt)  # raises for damping that couples the modes
