@@ -25,10 +25,9 @@ import dataclasses
 import time
 
 import exudyn as exu
-import exudyn.itemInterface as eii
 import numpy as np
 
-from exudyn_models.contact import ConstraintMode
+from exudyn_models.constraint_route import ConstraintMode
 from exudyn_models.contact_models import ContactComponent, ContactSetup, component_for
 from exudyn_models.deck_loads import MovingLoads
 from exudyn_models.deck_rows import DeckRows
@@ -36,7 +35,8 @@ from exudyn_models.modal_body import StructureBodies, add_modal_body, add_substr
 from exudyn_models.multibody_train import add_multibody_train
 from exudyn_models.one_matrix_train import add_one_matrix_train
 from exudyn_models.run_info import ExudynExtras, exudyn_timers
-from exudyn_models.settings import SPECTRAL_RADIUS, internal_sensor, simulation_settings
+from exudyn_models.sensor_histories import dof_histories, node_sensors, stored_times, structure_histories
+from exudyn_models.settings import SPECTRAL_RADIUS, simulation_settings
 from exudyn_models.static_start import static_start
 from exudyn_models.train_longitudinal import train_dynamics
 from fe_frame.backend import check_run_arguments, finish
@@ -88,6 +88,8 @@ class ExudynSystem:
     train_model : {"multibody", "one-matrix"}, optional
         How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every vehicle
         in Exudyn items, or linear built-in vehicles as one body of the reference's matrices (cheaper).
+    contact_bodies : tuple of int, optional
+        Several bodies: those whose deck the wheels reach in the runs, the only ones the contact's rows span.
 
     Raises
     ------
@@ -112,6 +114,7 @@ class ExudynSystem:
         constraint: ConstraintMode = "auto",
         reseat_every_node: bool = False,
         train_model: str | None = None,
+        contact_bodies: tuple[int, ...] | None = None,
     ) -> None:
         check_run_arguments(scenario, model)
         train_model = scenario.train_model if train_model is None else train_model
@@ -175,22 +178,18 @@ class ExudynSystem:
         for e, b in enumerate(element_body):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
-        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node)
+        setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node,
+                             contact_bodies)
         add_train = add_multibody_train if train_model == "multibody" else add_one_matrix_train
         self.train = add_train(mbs, scenario.train, separate_wheels=component.separate_wheels(setup))
         self.rows = rows
         self.contact: ContactComponent = component.build(setup, self.train)
         dynamics = train_dynamics(mbs, st, rows, element_body, self.train, scenario)  # None: prescribed forces or none
         self.loads = MovingLoads(mbs, st, rows, element_body, self.train, scenario.longitudinal is not None, dynamics)
-        ovt = exu.OutputVariableType
-        quantities = (ovt.Coordinates, ovt.Coordinates_t, ovt.Coordinates_tt)
-        sense = internal_sensor
-        self._q_sensors = [[sense(mbs, eii.SensorNode(nodeNumber=node, outputVariableType=v)) for v in quantities]
-                           for node in st.nodes]
+        self._q_sensors = node_sensors(mbs, st.nodes)
         # The vehicle DOFs: one sensor per node and quantity, the DOFs' coordinates picked from them.
         z_nodes = list(dict.fromkeys(n for n, _ in self.train.z_coordinates))
-        self._z_sensors = [[sense(mbs, eii.SensorNode(nodeNumber=n, outputVariableType=v)) for v in quantities]
-                           for n in z_nodes]
+        self._z_sensors = node_sensors(mbs, z_nodes)
         self._z_pick = [(z_nodes.index(n), j) for n, j in self.train.z_coordinates]
         # Only the parts with work per step (a train of cars has no moving forces, a train of forces no contact).
         self._step_work = [f for f, used in ((self.loads.apply, self.loads.active),
@@ -202,11 +201,10 @@ class ExudynSystem:
         self._dt, self._n = 1.0, 0
 
     def _pre_step(self, mbs: exu.MainSystem, t: float) -> bool:
-        """Exudyn PreStep user function: ``t`` is the end of the coming step.
+        """Exudyn PreStep user function: ``t`` is the end of the coming step (global step k, whatever the start).
 
-        Returns True (False, or None, would stop the simulation). An exception is kept in
-        ``error`` and stops the run, because Exudyn reports user-function errors only as text.
-        """
+        True continues (False, or None, stops); an exception stops the run, kept in ``error`` (Exudyn reports
+        user-function errors only as text)."""
         if self._static:
             return True
         try:
@@ -243,49 +241,60 @@ class ExudynSystem:
             timers: bool = False) -> Result:
         """Run the template at ``speed`` [m/s] (default: the template's) and return its `Result`.
 
-        ``timers`` switches Exudyn's CPU timers on; their shares [s] go to
-        ``metadata.extras.exudyn_timers_s`` (where the time goes, for the benchmarks).
+        ``timers``: Exudyn's CPU timers on, their shares [s] in ``metadata.extras.exudyn_timers_s`` (benchmarks).
 
         Raises
         ------
         SimulationError
-            If Exudyn's solver fails (Newton divergence, singular Jacobian, user-function error),
-            returns non-finite values or a result no linear model can mean (`fe_frame.backend.finish`);
-            the message names the scenario.
+            If Exudyn's solver fails (`solve`), returns non-finite values or a result no linear model can
+            mean (`fe_frame.backend.finish`); the message names the scenario.
         ValueError
             If dt is too coarse for the highest mode kept or lets an axle skip a deck element.
         """
         t_wall = time.perf_counter()
         sc = self.scenario(self.template.speed if speed is None else speed, dt)
+        n = self.prepare(sc, record_every)
+        self.start_static(sc)
+        solver = self.solve(sc, self.settings(n, sc.dt, record_every, timers))
+        return finish(self._result(sc, n, record_every, solver, sc.leave_time(self.model.deck.length),
+                                   time.perf_counter() - t_wall), sc, self.model, self.reduced)
+
+    def prepare(self, sc: Scenario, record_every: int = 1) -> int:
+        """Check ``sc`` (this system's template at a speed) and set up its run: loads and contact configured
+        on the run's whole time grid, the system assembled, the nodes at their initial values. Returns the
+        run's number of steps n; `solve` then runs it, or a part of it (`exudyn_models.moving_window`)."""
         if record_every < 1 or int(record_every) != record_every:
             raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
         check_time_step(sc.dt, self.reduced.step_frequency_hz, "the highest mode kept")
         check_element_crossing(sc, self.model.min_deck_element())
-        L = self.model.deck.length
-        t_leave = sc.leave_time(L)
-        n = step_count(sc.duration(L), sc.dt)
-        mbs = self.mbs
+        n = step_count(sc.duration(self.model.deck.length), sc.dt)
         self._dt, self._n, self.error = sc.dt, n, None
         prescribed = sc.longitudinal_loads(self.model.deck) if self.loads.horizontal else None
         self.loads.configure(sc.motion, sc.dt, n, prescribed)
         self.contact.configure(sc.motion, sc.dt, n)
-        if not self._assembled:
-            mbs.Assemble()
-            self.contact.after_assemble()
-            self._assembled = True
+        if self._assembled:
+            self.mbs.AssembleInitializeSystemCoordinates()
         else:
-            mbs.AssembleInitializeSystemCoordinates()
-        if self.contact.starts_static:  # free wheels (penalty, Hertz) start by their own rule (PenaltyContact)
-            self._static = True
-            try:
-                with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0
-                    static_start(mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
-            finally:
-                self._static = False
-        settings = self.settings(n, sc.dt, record_every, timers)
+            self.n_unknowns  # noqa: B018 - its first call assembles the system
+        return n
+
+    def start_static(self, sc: Scenario) -> None:
+        """After `prepare`: the run's start in Exudyn's static equilibrium at t = 0 (`exudyn_models.static_start`)."""
+        if not self.contact.starts_static:  # free wheels (penalty, Hertz) start by their own rule (PenaltyContact)
+            return
+        self._static = True
+        try:
+            with self.loads.vertical_only():  # the start under the weights; braking acts from t = 0
+                static_start(self.mbs, self.structure, self.train, self.rows, sc, self.n_unknowns)
+        finally:
+            self._static = False
+
+    def solve(self, sc: Scenario, settings: exu.SimulationSettings):  # noqa: ANN201 (Exudyn's dynamic solver)
+        """Exudyn's dynamic solve with ``settings`` (after `prepare`); returns Exudyn's solver object. Raises
+        `SimulationError` naming the scenario if it fails (Newton divergence, singular Jacobian, user function)."""
         t_solve, cpu_solve = time.perf_counter(), time.process_time()
         try:
-            ok = mbs.SolveDynamic(settings)
+            ok = self.mbs.SolveDynamic(settings)
         except (exu.ExudynError, RuntimeError, ValueError) as exc:
             raise SimulationError(self._failure(sc, exc)) from exc
         if self.error is not None:
@@ -294,9 +303,13 @@ class ExudynSystem:
             raise SimulationError(self._failure(sc, "SolveDynamic returned False"))
         self._solve_wall = time.perf_counter() - t_solve
         self._solve_cpu = time.process_time() - cpu_solve
-        solver = mbs.sys["dynamicSolver"]
-        return finish(self._result(sc, n, record_every, solver, t_leave, time.perf_counter() - t_wall), sc, self.model,
-                      self.reduced)
+        return self.mbs.sys["dynamicSolver"]
+
+    def histories(self, keep: slice) -> tuple[np.ndarray, np.ndarray]:
+        """The stored samples ``keep`` of the reduced coordinates, (3, r, n_keep), and of the vehicle DOFs
+        from the nodes' initial values, (3, n_z, n_keep) (`exudyn_models.sensor_histories`)."""
+        return (structure_histories(self.mbs, self.structure, self._q_sensors, keep),
+                dof_histories(self.mbs, self._z_sensors, self._z_pick, keep))
 
     def _failure(self, sc: Scenario, cause: object) -> str:
         solver = self.mbs.sys.get("dynamicSolver")
@@ -305,29 +318,18 @@ class ExudynSystem:
 
     def _result(self, sc: Scenario, n: int, record_every: int, solver, t_leave: float,  # noqa: ANN001
                 wall: float) -> Result:
-        mbs = self.mbs
         st = self.structure
         expected = n // record_every + 1
         keep = slice(0, expected)  # Exudyn also stores the last step; the reference keeps multiples of record_every
-        stored = [[np.asarray(mbs.GetSensorStoredData(s)) for s in node] for node in self._q_sensors]
-        t = stored[0][0][:, 0]
+        t = stored_times(self.mbs, self._q_sensors[0][0])
         if t.size == expected + 1 and n % record_every:
             t = t[keep]
         if t.size != expected or not np.allclose(t, np.arange(expected) * record_every * sc.dt, rtol=0, atol=1e-9):
             raise SimulationError(f"scenario {sc.name!r}: Exudyn stored {t.size} samples, expected {expected} "
                                   f"at k·{record_every}·{sc.dt} s")
         t = step_times(n, sc.dt, record_every)  # exact grid, as the reference
-        q = np.zeros((3, st.n, t.size))
-        for coords, data in zip(st.node_coords, stored):
-            for j in range(3):
-                q[j, coords] = data[j][keep, 1:].T
-        R = self.output_rows
-        b = self.train
-        z = np.zeros((3, b.n_z, t.size))
-        for j in range(3):
-            data = [np.asarray(mbs.GetSensorStoredData(node[j]))[keep, 1:] for node in self._z_sensors]
-            for i, (node, c) in enumerate(self._z_pick):
-                z[j, i] = data[node][:, c]
+        q, z = self.histories(keep)
+        R, b = self.output_rows, self.train
         z[0] -= b.z_level[:, None]  # from the level-track equilibrium
         cf = self.contact.contact_force(np.arange(expected) * record_every)
         wx = self.contact.wheel_x(t).T
