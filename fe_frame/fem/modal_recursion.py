@@ -227,8 +227,8 @@ class ModalRecursion:
         outs = [np.zeros(lead + (rows.shape[0], n_t)) for rows in (rows_q, rows_qd, rows_qdd)]
         for n, qn, qdn, qddn in self._modes(p, velocity=rows_qd.shape[0] > 0):
             for out, rows, x in zip(outs, (rows_q, rows_qd, rows_qdd), (qn, qdn, qddn)):
-                for k in range(rows.shape[0]):
-                    out[..., k, :] += rows[k, n] * x
+                if rows.shape[0]:  # one broadcast product per mode: a loop over points costs a call each
+                    out += rows[:, n, None] * x[..., None, :]
         return outs[0], outs[1], outs[2]
 
     def integrate_states(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
