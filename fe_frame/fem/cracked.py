@@ -21,7 +21,6 @@ from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
-from scipy.integrate import quad
 
 from fe_frame._checks import in_range, positive
 
@@ -58,6 +57,8 @@ def crack_flexibility(
         raise ValueError(f"plane must be 'strain' or 'stress', got {plane!r}")
     if depth_ratio == 0.0:
         return np.zeros((2, 2))
+    from scipy.integrate import quad  # here, not at import: scipy.integrate costs ~0.2 s, and only cracks need it
+
     # ∫0^a π a F(a/h)² da = π h² ∫0^s σ F(σ)² dσ
     i1 = np.pi * h**2 * quad(lambda t: t * F1(t) ** 2, 0.0, depth_ratio)[0]
     i2 = np.pi * h**2 * quad(lambda t: t * F2(t) ** 2, 0.0, depth_ratio)[0]

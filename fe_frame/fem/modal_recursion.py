@@ -13,25 +13,27 @@ case split. There is no stability limit and no period error: for a load that is 
 between samples (a ramp, a triangle) the recursion is exact to round-off at any h, and
 for a smooth load its only error is the linear interpolation of p between samples.
 
-Eliminating the state gives a second-order IIR filter per mode with denominator
-1 − tr(Φ) z⁻¹ + det(Φ) z⁻², run by `scipy.signal.lfilter` in compiled code along the time
-axis, vectorised over any leading axes (runs, speeds, trains).
+The update is evaluated a block of steps at a time by matrix products
+(`fe_frame.fem.modal_blocks`), in compiled code along the time axis, for any leading axes
+(runs, speeds, trains).
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
-from collections.abc import Iterator
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.signal import lfilter
 
 from fe_frame._checks import positive
+from fe_frame.fem.modal_blocks import BlockWeights
 
 #: Recursions kept by `ModalRecursion.cached` (one per set of modes, damping and step in use).
 CACHE_SIZE = 64
+#: Modes integrated together by `ModalRecursion.project` (their histories held, then summed into the outputs).
+PROJECTED_MODES = 8
 _CACHE: OrderedDict[tuple[bytes, bytes, float], ModalRecursion] = OrderedDict()
 
 
@@ -110,64 +112,10 @@ class ModalRecursion:
     def n(self) -> int:
         return int(self.omega.size)
 
-    def filters(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The recursion as two 2nd-order IIR filters per mode, p → q and p → q̇ (module notes).
-
-        Returns
-        -------
-        b_q, b_qd : ndarray, shape (r, 3)
-            Numerators adj(I − Φz⁻¹)(G1 + G0 z⁻¹), first and second row.
-        z_q, z_qd : ndarray, shape (r, 2)
-            Initial filter states (transposed direct form of `scipy.signal.lfilter`) per unit
-            p_0 that give the response to G1 p_0 alone at k = 0; minus p_0 times them keeps x_0 = 0.
-        a : ndarray, shape (r, 3)
-            Denominators 1 − tr(Φ) z⁻¹ + det(Φ) z⁻².
-        """
-        f00, f01, f10, f11 = (self.phi[:, i, j] for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
-        g0q, g0v, g1q, g1v = self.g0[:, 0], self.g0[:, 1], self.g1[:, 0], self.g1[:, 1]
-        a = np.stack([np.ones_like(f00), -(f00 + f11), f00 * f11 - f01 * f10], axis=1)
-        b_q = np.stack([g1q, g0q - f11 * g1q + f01 * g1v, -f11 * g0q + f01 * g0v], axis=1)
-        b_qd = np.stack([g1v, g0v + f10 * g1q - f00 * g1v, f10 * g0q - f00 * g0v], axis=1)
-        # A delta of weight p_0 through the numerator adj(I − Φz⁻¹)G1 equals the initial
-        # state (its two coefficients) of the transposed direct form.
-        z_q = np.stack([g1q, -f11 * g1q + f01 * g1v], axis=1)
-        z_qd = np.stack([g1v, f10 * g1q - f00 * g1v], axis=1)
-        return b_q, b_qd, z_q, z_qd, a
-
-    def _modes(self, p: np.ndarray, velocity: bool) -> Iterator[tuple[int, np.ndarray, np.ndarray | None, np.ndarray]]:
-        """Per mode n: (n, q_n, q̇_n or None, q̈_n), each of shape p.shape[:-2] + (n_t,) (`integrate`)."""
-        w = self.omega
-        c = 2.0 * self.zeta * w
-        if p.shape[-1] < 2:
-            for n in range(self.n):
-                zero = np.zeros_like(p[..., n, :])
-                yield n, zero, (zero if velocity else None), p[..., n, :] - c[n] * zero - w[n] ** 2 * zero
-            return
-        b_q, b_qd, z_q, z_qd, a = self.filters()
-        zshape = p.shape[:-2] + (2,)
-        one = int(np.prod(p.shape[:-2])) == 1  # a single run: its modes' rows filtered as 1-D arrays
-
-        def run(b: np.ndarray, z: np.ndarray, pn: np.ndarray, n: int) -> np.ndarray:
-            # The rest state x_0 = 0 whatever p_0: the filter's initial state cancels the
-            # response to p_0·G1 at k = 0 (what the state update never sees). One run's row goes in
-            # as 1-D, the same numbers for a fifth less time than through the N-D path.
-            if one:
-                return lfilter(b, a[n], pn.reshape(-1), zi=-pn.reshape(-1)[:1] * z)[0].reshape(pn.shape)
-            return lfilter(b, a[n], pn, axis=-1, zi=np.broadcast_to(-pn[..., :1] * z, zshape))[0]
-
-        if velocity:
-            for n in range(self.n):
-                pn = p[..., n, :]
-                qn = run(b_q[n], z_q[n], pn, n)
-                qdn = run(b_qd[n], z_qd[n], pn, n)
-                yield n, qn, qdn, pn - c[n] * qdn - w[n] ** 2 * qn
-            return
-        # q̈ = p − 2ζω q̇ − ω² q, p = lfilter(a, a, p): one more filter with these combinations.
-        b_a = a - c[:, None] * b_qd - (w**2)[:, None] * b_q
-        z_a = -c[:, None] * z_qd - (w**2)[:, None] * z_q
-        for n in range(self.n):
-            pn = p[..., n, :]
-            yield n, run(b_q[n], z_q[n], pn, n), None, run(b_a[n], z_a[n], pn, n)
+    @cached_property
+    def blocks(self) -> BlockWeights:
+        """The recursion in blocks of steps (`fe_frame.fem.modal_blocks`), built on first use."""
+        return BlockWeights.build(self.phi, self.g0, self.g1, self.omega, self.zeta)
 
     def _loads(self, p: np.ndarray) -> np.ndarray:
         p = np.asarray(p, dtype=float)
@@ -184,8 +132,8 @@ class ModalRecursion:
             Modal loads at t_k = k·dt [N/kg for mass-normalised modes]; p[..., 0] acts from
             t = 0 on (the state at t = 0 is zero whatever p_0: a load that is switched on).
         velocity : bool
-            Return q̇; without it q̇ is None and q̈ comes from its own filter (the equation of
-            motion applied to the filters' coefficients), which saves the q̇ histories.
+            Return q̇; without it q̇ is None and q̈ comes from its own weights (the equation of
+            motion applied to the weights of q and q̇), which saves the q̇ histories.
 
         Returns
         -------
@@ -193,24 +141,15 @@ class ModalRecursion:
             Modal displacement, velocity and acceleration; q̈_k = p_k − 2ζω q̇_k − ω² q_k
             (the equation of motion holds at every sample, to round-off without ``velocity``).
         """
-        p = self._loads(p)
-        q = np.empty_like(p)
-        qd = np.empty_like(p) if velocity else None
-        qdd = np.empty_like(p)
-        for n, qn, qdn, qddn in self._modes(p, velocity):
-            q[..., n, :] = qn
-            if qd is not None:
-                qd[..., n, :] = qdn
-            qdd[..., n, :] = qddn
-        return q, qd, qdd
+        return self.blocks.integrate(self._loads(p), velocity=velocity)
 
     def project(self, p: np.ndarray, rows_q: np.ndarray, rows_qd: np.ndarray, rows_qdd: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(rows_q·q, rows_qd·q̇, rows_qdd·q̈) under modal loads ``p``, without the modal histories.
 
         `integrate` followed by the products with the rows (output points' mode shapes), summed
-        mode by mode as each mode is integrated: equal to round-off (the order of the sum), and
-        the modal histories of all modes are never held (a few outputs of tens of modes).
+        over groups of `PROJECTED_MODES` modes as they are integrated: equal to round-off (the order
+        of the sum), and the modal histories of all modes are never held (a few outputs of tens of modes).
 
         Parameters
         ----------
@@ -225,10 +164,13 @@ class ModalRecursion:
         p = self._loads(p)
         lead, n_t = p.shape[:-2], p.shape[-1]
         outs = [np.zeros(lead + (rows.shape[0], n_t)) for rows in (rows_q, rows_qd, rows_qdd)]
-        for n, qn, qdn, qddn in self._modes(p, velocity=rows_qd.shape[0] > 0):
-            for out, rows, x in zip(outs, (rows_q, rows_qd, rows_qdd), (qn, qdn, qddn)):
-                if rows.shape[0]:  # one broadcast product per mode: a loop over points costs a call each
-                    out += rows[:, n, None] * x[..., None, :]
+        velocity = rows_qd.shape[0] > 0
+        for n0 in range(0, self.n, PROJECTED_MODES):
+            modes = slice(n0, min(n0 + PROJECTED_MODES, self.n))
+            hists = self.blocks.subset(modes).integrate(p[..., modes, :], velocity=velocity)
+            for out, rows, x in zip(outs, (rows_q, rows_qd, rows_qdd), hists):
+                if rows.shape[0]:
+                    out += np.matmul(rows[:, modes], x)
         return outs[0], outs[1], outs[2]
 
     def integrate_states(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

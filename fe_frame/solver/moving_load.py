@@ -18,8 +18,8 @@ couples them (a non-proportional one, or a Craig–Bampton model) is refused by 
 
 Histories are computed in batches of runs (any trains × any speeds): per run, the loads of
 all axles at all steps as one sparse (steps × deck DOFs) matrix and one product of it with
-the deck rows of the modes and of the static correction; per batch, one IIR filter call
-per mode.
+the deck rows of the modes and of the static correction; per batch, the recursion of all
+modes in blocks of steps (`fe_frame.fem.modal_blocks`).
 """
 
 from __future__ import annotations

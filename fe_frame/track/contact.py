@@ -37,7 +37,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 from fe_frame._checks import in_range
@@ -278,6 +277,8 @@ def hertz_coefficient(*, wheel_radius: float, rail_profile_radius: float, young_
         return (Ee / (1.0 - m) - K) / (K - Ee) - ratio
 
     # The ratio grows monotonically from 1 (m → 0) to ∞ (m → 1); bracket away from both ends.
+    from scipy.optimize import brentq  # here, not at import: scipy.optimize costs ~0.1 s
+
     m = brentq(curvature_ratio, 1e-12, 1.0 - 1e-15, xtol=1e-15, rtol=1e-14)
     K, Ee = ellipk(m), ellipe(m)
     return float(2.0 / 3.0 * math.pi * e_star * K**-1.5 * math.sqrt((K - Ee) / (A * m)))

@@ -7,11 +7,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from fe_frame.ranges import number, physical
+
+if TYPE_CHECKING:
+    from scipy.interpolate import CubicSpline
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,8 @@ class SampledProfile:
             raise ValueError("SampledProfile.x must be strictly increasing")
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "r", r)
+        from scipy.interpolate import CubicSpline  # here, not at import: only sampled profiles need it
+
         object.__setattr__(self, "_spline", CubicSpline(x, r, bc_type="natural"))
 
     def __call__(self, x: np.ndarray, derivative: int = 0) -> np.ndarray:

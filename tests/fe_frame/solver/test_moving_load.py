@@ -46,15 +46,15 @@ def test_recursion_is_exact_for_a_load_linear_over_each_step(dt: float) -> None:
     np.testing.assert_allclose(qdd, 1.0 - 2 * z * w * qd - w**2 * q, rtol=0, atol=1e-12)
 
 
-def test_iir_filter_equals_the_state_update() -> None:
+def test_recursion_equals_the_state_update() -> None:
     rec = ModalRecursion.build(np.array([11.1, 120.0]), np.array([0.015, 0.015]), 8.4e-4)
     p = np.cumsum(np.random.default_rng(1).standard_normal((2, 5000)), axis=1)
     q, qd, _ = rec.integrate(p)
     q2, qd2 = rec.integrate_states(p)
-    # Poles within ζωΔt ≈ 1e-4 of the unit circle: the direct-form filter keeps ~1e-11.
+    # Poles within ζωΔt ≈ 1e-4 of the unit circle: the blocks' sums keep ~1e-13 (1e-9: the bound an IIR filter met).
     assert np.abs(q - q2).max() < 1e-9 * np.abs(q2).max()
     assert np.abs(qd - qd2).max() < 1e-9 * np.abs(qd2).max()
-    # Without velocities, q̈ comes from its own filter: the equation of motion to round-off.
+    # Without velocities, q̈ comes from its own weights: the equation of motion to round-off.
     q3, qd3, qdd3 = rec.integrate(p, velocity=False)
     assert qd3 is None and np.array_equal(q3, q)
     qdd = rec.integrate(p)[2]
