@@ -51,9 +51,9 @@ def test_recursion_equals_the_state_update() -> None:
     p = np.cumsum(np.random.default_rng(1).standard_normal((2, 5000)), axis=1)
     q, qd, _ = rec.integrate(p)
     q2, qd2 = rec.integrate_states(p)
-    # Poles within ζωΔt ≈ 1e-4 of the unit circle: the blocks' sums keep ~1e-13 (1e-9: the bound an IIR filter met).
-    assert np.abs(q - q2).max() < 1e-9 * np.abs(q2).max()
-    assert np.abs(qd - qd2).max() < 1e-9 * np.abs(qd2).max()
+    # Poles within ζωΔt ≈ 1e-4 of the unit circle: the blocks keep the state update to round-off.
+    assert np.abs(q - q2).max() < 1e-12 * np.abs(q2).max()
+    assert np.abs(qd - qd2).max() < 1e-12 * np.abs(qd2).max()
     # Without velocities, q̈ comes from its own weights: the equation of motion to round-off.
     q3, qd3, qdd3 = rec.integrate(p, velocity=False)
     assert qd3 is None and np.array_equal(q3, q)
