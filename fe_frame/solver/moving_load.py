@@ -40,7 +40,7 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.post.filters import lowpass
 from fe_frame.time_grid import step_times
 from fe_frame.vehicles.motion import TrainMotion
-from fe_frame.vehicles.wheel_kinematics import WheelKinematics, axle_loads
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics, axle_loads, end_impulse_loads
 
 #: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the
 #: damping counts as coupling the modes (Rayleigh and modal damping leave ~1e-14 round-off).
@@ -192,6 +192,15 @@ class MovingLoadModel:
         return axle_loads(WheelKinematics(self.deck, motion, axles.s), axles.loads, step_times(n_t - 1, dt),
                           match_end_impulses=self.match_end_impulses)
 
+    def modal_loads(self, axles: AxleSet, motion: TrainMotion, n_t: int, dt: float, T: np.ndarray) -> np.ndarray:
+        """`deck_loads` times ``T`` (n_free, k), shape (n_t, k): the end impulses' few rows multiplied apart,
+        not added into the loads' sparse matrix first (equal to round-off, and a sparse sum less per run)."""
+        kinematics, t = WheelKinematics(self.deck, motion, axles.s), step_times(n_t - 1, dt)
+        out = axle_loads(kinematics, axles.loads, t) @ T
+        if self.match_end_impulses:
+            out += end_impulse_loads(kinematics, axles.loads, t) @ T
+        return out
+
     # -- runs -------------------------------------------------------------------------------
     def histories(self, runs: Sequence[tuple[AxleSet, TrainMotion, int]], dt: float, *,
                   f_cut: float | None = None, filtered: np.ndarray | None = None,
@@ -257,7 +266,7 @@ class MovingLoadModel:
             for b, j in enumerate(batch):
                 axles, motion, n_t = runs[j]
                 n_t = int(n_t)
-                PS = (self.deck_loads(axles, motion, n_t, dt) @ T).T  # (r + n_u, n_t)
+                PS = self.modal_loads(axles, motion, n_t, dt, T).T  # (r + n_u, n_t)
                 p[b, :, :n_t] = PS[:r]
                 if n_u:
                     corr[b, :, :n_t] = PS[r:]
