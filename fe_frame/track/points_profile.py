@@ -25,14 +25,16 @@ import csv
 import io
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from fe_frame.input_files import read_text
 from fe_frame.ranges import RANGES, number
 from fe_frame.track.profiles import smoothstep, smoothstep_integral
+
+if TYPE_CHECKING:
+    from scipy.interpolate import CubicSpline
 
 INTERPOLATIONS = ("linear", "cubic")
 
@@ -127,6 +129,8 @@ class PointsProfile:
             if self.smoothing is not None:
                 raise ValueError(f"PointsProfile.smoothing = {self.smoothing!r} m is for interpolation = 'linear' "
                                  "(a cubic spline has no corners)")
+            from scipy.interpolate import CubicSpline  # here, not at import: scipy.interpolate costs ~0.2 s
+
             object.__setattr__(self, "_spline", CubicSpline(x, r, bc_type="clamped"))
             return
         if self.smoothing is None:
