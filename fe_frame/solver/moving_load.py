@@ -253,6 +253,7 @@ class MovingLoadModel:
         # histories held); as many points as modes or more: the modes integrated, then one matrix product
         # (`vsi check`, 63 rows of 36 modes, CPU: 15.7 s summed point by point, 13.7-14.2 s mode by mode, 13-14 s
         # integrated: the choice matters little there and saves the modal histories where points are few).
+        same_rows = np.array_equal(filt, ia)  # the filtered points are the acceleration points: one product serves
         n_rows = iu.size + iv.size + ia.size + (rows_f.shape[0] if f_cut is not None else 0)
         by_mode = not modal_filtered and n_rows < r
         per_sample = 5 * r + n_u + iu.size + iv.size + ia.size
@@ -271,13 +272,14 @@ class MovingLoadModel:
                 if n_u:
                     corr[b, :, :n_t] = PS[r:]
             if by_mode:  # the points' histories summed mode by mode, the filtered points' accelerations among them
-                u, v, a = rec.project(p, rows_u, rows_v, np.vstack([rows_a, rows_f]) if f_cut is not None else rows_a)
-                a, a_points = a[:, :ia.size], a[:, ia.size:]
+                extra = f_cut is not None and not same_rows
+                u, v, a = rec.project(p, rows_u, rows_v, np.vstack([rows_a, rows_f]) if extra else rows_a)
+                a, a_points = (a[:, :ia.size], a[:, ia.size:]) if extra else (a, a)
             else:
                 q, qd, qdd = rec.integrate(p, velocity=bool(iv.size))
                 u, v, a = rows_u @ q, (rows_v @ qd if iv.size else np.zeros((size, 0, n_max))), rows_a @ qdd
                 if f_cut is not None and not modal_filtered:  # fewer filtered points than modes: theirs are filtered
-                    a_points = rows_f @ qdd
+                    a_points = a if same_rows else rows_f @ qdd
                 del q, qd
             del p
             if n_u:
