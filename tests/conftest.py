@@ -203,6 +203,7 @@ HEAVY = (
     "tests/scenarios/validation/test_validation_scripts.py",
     "tests/scenarios/cli/test_cli_modes.py::test_frequency_tables_command_line_with_plots",
     "tests/scenarios/cli/test_cli_check.py",
+    "tests/scenarios/plotting/test_plotting_process.py::test_vsi_check_draws_its_figures_in_the_plotting_process",
     "tests/scenarios/cli/test_cli_sweep.py::test_vsi_plot_draws_the_maps_and_one_case",
     "tests/scenarios/sweep/test_sweep_post.py::test_a_speed_sweep_finds_resonance",
     "tests/scenarios/sweep/test_sweep_dask.py",

@@ -132,10 +132,14 @@ def run(args: argparse.Namespace) -> int:
     print(f"vsi check {scenario.name}: speeds {settings.speeds_kmh[0]:g} … {settings.speeds_kmh[-1]:g} km/h, "
           f"{settings.bridge_type.value}, {settings.track.value} track (limit {settings.acceleration_limit:g} m/s²)",
           flush=True)  # at once, before the runs: a piped stdout would hold it until they end
+    # The figures are drawn by the plotting process `vsi` started first (it has matplotlib by now), else
+    # matplotlib is imported in a thread here while the runs go on.
+    plotting = getattr(args, "plotting", None)
     result = check_scenario(scenario, settings, trains=args.trains, extra=extra, workers=args.jobs,
-                            progress_bar=not args.no_progress, irregularity=irregularity, preload_plotting=True)
+                            progress_bar=not args.no_progress, irregularity=irregularity,
+                            preload_plotting=plotting is None)
     report = write_report(result, out, title=scenario.name, description=description,
-                          structure=scenario.structure)
+                          structure=scenario.structure, plotting=plotting)
     a_max, env_i, v_max, _ = result.max_acceleration()  # over the grid and the speeds refined around the peaks
     print(f"  f1 = {result.basis.f1_hz:.3f} Hz, cut-off {result.basis.cutoff_hz:.2f} Hz, {result.basis.n_keep} modes, "
           f"ζ = {result.damping_moving_forces * 100:.3f} % (moving forces), {result.damping_vehicles * 100:.3f} %")

@@ -33,6 +33,11 @@ SUBCOMMANDS: dict[str, str] = {
     "study": "scenarios.cli.study",
     "report": "scenarios.cli.report",
 }
+#: Subcommands whose figures come from a `scenarios.plotting.plotting_process.PlottingProcess` started
+#: before their imports -> the modules it holds; the command finds it as ``args.plotting``.
+PLOTTING_PROCESS: dict[str, tuple[str, ...]] = {"check": ("scenarios.check.check_figures",)}
+#: Options after which a command draws nothing (help, listings).
+_NO_FIGURES = {"-h", "--help", "--list", "--version"}
 
 
 def help_line(module_path: str) -> str:
@@ -101,22 +106,37 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     with printable_console():
         command = command_of(argv)
-        parser = build_parser(command if command in SUBCOMMANDS else "")
-        args = parser.parse_args(argv)
-        from fe_frame.parallel import limit_blas_threads, retain_freed_memory
+        plotting = None
+        if command in PLOTTING_PROCESS and not _NO_FIGURES.intersection(argv):
+            from scenarios.plotting.plotting_process import PlottingProcess
 
-        # Parallel work runs in processes; within one, multi-threaded BLAS only waits on itself
-        # (small dense products and solves were up to 80 times slower on a loaded 2-core machine).
-        limit_blas_threads(1)
-        retain_freed_memory()  # runs of the same size reuse their temporaries' pages
+            plotting = PlottingProcess.start(PLOTTING_PROCESS[command])  # on a core the imports leave idle
         try:
-            return int(args._run(args) or 0)
-        except (ValueError, OSError) as exc:
-            print(f"vsi {args.command}: error: {_one_line(exc)}", file=sys.stderr)
-            return 2
-        except SimulationError as exc:  # a run that failed (diverged, non-finite): its message names the scenario
-            print(f"vsi {args.command}: simulation failed: {_one_line(exc)}", file=sys.stderr)
-            return 3
+            return _main(argv, command, plotting)
+        finally:
+            if plotting is not None:
+                plotting.close()
+
+
+def _main(argv: list[str], command: str | None, plotting: Any) -> int:
+    """`main` once its plotting process (or None) has started."""
+    parser = build_parser(command if command in SUBCOMMANDS else "")
+    args = parser.parse_args(argv)
+    args.plotting = plotting
+    from fe_frame.parallel import limit_blas_threads, retain_freed_memory
+
+    # Parallel work runs in processes; within one, multi-threaded BLAS only waits on itself
+    # (small dense products and solves were up to 80 times slower on a loaded 2-core machine).
+    limit_blas_threads(1)
+    retain_freed_memory()  # runs of the same size reuse their temporaries' pages
+    try:
+        return int(args._run(args) or 0)
+    except (ValueError, OSError) as exc:
+        print(f"vsi {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except SimulationError as exc:  # a run that failed (diverged, non-finite): its message names the scenario
+        print(f"vsi {args.command}: simulation failed: {_one_line(exc)}", file=sys.stderr)
+        return 3
 
 
 def _escapes(keep: str) -> dict[int, str]:

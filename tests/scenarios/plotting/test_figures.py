@@ -47,7 +47,7 @@ def figures_saver(caught: list):  # noqa: ANN201
 @pytest.fixture()
 def figures(monkeypatch: pytest.MonkeyPatch) -> list:
     """Every figure saved while the test runs (drawn, not closed), with warnings turned into errors."""
-    import scenarios.check.en1991_check as check
+    import scenarios.check.check_figures as check
     import scenarios.plotting.comparison as comparison
     import scenarios.plotting.histories as histories
     import scenarios.plotting.mode_shapes as mode_shapes
