@@ -10,13 +10,21 @@ The built-in check (the thesis's 3-bay viaduct, 36 modes up to 30 Hz, HSLM-A1…
 
 Each part's wall time (and CPU time of this process) is printed: modes (`solved_basis`), static
 maxima, the grid (290 passages on the fast path), the refinement, plots and report (matplotlib
-imported beforehand, as `vsi check` does while the runs go on). The workers'
+imported beforehand: `vsi check` has it by then, its plotting process
+`scenarios.plotting.plotting_process` imports it while the command starts). The workers'
 CPU is counted once the pool has ended (``workers`` > 1: the grid and the refinement share it).
 Then the command end to end as a user runs it (a subprocess from an empty folder: imports, pool,
-plots included), and the import of the command alone. The load average is printed beside
-every figure; run it on a quiet machine.
+plots included), the import of the command alone and ``vsi --help``. ``--compare DIR`` runs the
+command end to end alternately from this tree and from DIR (another tree of the project, e.g.
+``git -C /work/main archive <commit> | tar -x -C DIR``), ``--repeat`` times each, and prints the
+ratios of wall and CPU time: other work on the machine then loads both sides alike. The load
+average is printed beside every figure; run it on a quiet machine.
 
-    PYTHONPATH=. python benchmarks/bench_en_check.py [--workers 2] [--skip-old] [--repeat 1]
+Measured (2 cores, other work running, load average 3.3-3.9, three alternated pairs): CPU of the
+command 8.7-10.7 s against 10.8-13.4 s before the block recursion, lazy imports and plotting
+process (ratio ~0.8); import of the command 0.9-1.1 s against 1.8-2.4 s.
+
+    PYTHONPATH=. python benchmarks/bench_en_check.py [--workers 2] [--skip-old] [--repeat 1] [--compare DIR]
 """
 
 from __future__ import annotations
@@ -42,6 +50,7 @@ from scenarios.files.scenario_file import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 PLOTTING = "import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot"
+HELP = "import sys, runpy; sys.argv = ['vsi', '--help']; runpy.run_module('scenarios.cli.main', run_name='__main__')"
 PARTS = (("solved_basis", "modes"), ("static_maximum", "static maxima"), ("_refined_curves", "refinement"))
 
 
@@ -126,9 +135,10 @@ def run_parts(route: str, workers: int, out: Path) -> tuple[dict, dict, float, f
     return dict(timers.wall), dict(timers.cpu), wall, cpu, result
 
 
-def end_to_end(workers: int) -> tuple[float, float]:
-    """(wall, CPU of the process and its workers) of ``vsi check --trains hslm`` from an empty folder."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+def end_to_end(workers: int, root: Path = ROOT) -> tuple[float, float]:
+    """(wall, CPU of the process and its workers) of ``vsi check --trains hslm`` from an empty folder,
+    the project's code taken from ``root``."""
+    env = dict(os.environ, PYTHONPATH=str(root))
     with tempfile.TemporaryDirectory() as d:
         c0 = children_cpu()
         t0 = time.perf_counter()
@@ -141,7 +151,7 @@ def import_time(statement: str) -> float:
     """Wall time [s] of a fresh interpreter running ``statement``."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-c", statement], env=env, check=True)
+    subprocess.run([sys.executable, "-c", statement], env=env, check=True, capture_output=True)
     return time.perf_counter() - t0
 
 
@@ -158,7 +168,11 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2, help="worker processes (1: in this process)")
     ap.add_argument("--skip-old", action="store_true", help="only the check as it runs now")
     ap.add_argument("--repeat", type=int, default=1, help="runs of each route (the fastest is printed)")
+    ap.add_argument("--compare", metavar="DIR", help="another tree of the project: end-to-end runs alternated with it")
     a = ap.parse_args()
+    if a.compare:
+        compare(Path(a.compare).resolve(), a.workers, a.repeat)
+        return
     limit_blas_threads(1)  # as `vsi` does (scenarios.cli.main)
     retain_freed_memory()
     exec(PLOTTING)  # `vsi check` imports it while the runs go on: the plots' part is the drawing
@@ -199,6 +213,23 @@ def main() -> None:
     for w in sorted({1, a.workers}):
         wall, cpu = end_to_end(w)
         print(f"vsi check --trains hslm --jobs {w}, end to end: {wall:.2f} s wall, {cpu:.2f} s CPU ({load()})")
+    print(f"vsi --help: {import_time(HELP):.2f} s ({load()})")
+
+
+def compare(other: Path, workers: int, repeat: int) -> None:
+    """End-to-end runs alternated between this tree and ``other``; their wall and CPU ratios."""
+    rows = []
+    for _ in range(repeat):
+        for root in (ROOT, other):
+            wall, cpu = end_to_end(workers, root)
+            rows.append((root, wall, cpu))
+            print(f"  {root}: {wall:.2f} s wall, {cpu:.2f} s CPU ({load()})", flush=True)
+    this = [(w, c) for r, w, c in rows if r == ROOT]
+    that = [(w, c) for r, w, c in rows if r == other]
+    for label, k in (("wall", 0), ("CPU", 1)):
+        ratios = [x[k] / y[k] for x, y in zip(this, that)]
+        print(f"{label} this/other: " + ", ".join(f"{q:.2f}" for q in ratios)
+              + f" (best {min(x[k] for x in this):.2f} s against {min(y[k] for y in that):.2f} s)")
 
 
 if __name__ == "__main__":
