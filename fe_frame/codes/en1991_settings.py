@@ -77,11 +77,12 @@ class CheckSettings:
     moving_force_steps_per_period : int
         The same for moving-force trains (the modal fast path). Its recursion has no period
         error; what is left is the load held linear between samples, second order in Δt (the
-        axles' steps onto a deck end that moves are given their impulse). At the default 20 the
-        peak accelerations of a simply supported beam are within 0.13 % of the closed form
-        (tests/fe_frame/codes/test_en1991.py), those of the built-in 3-bay viaduct under
-        HSLM-A within 0.36 % of a run at 160 steps (0.09 % rms over its 290 runs, 0.07 % on
-        each train's largest; benchmarks/bench_en_check.py).
+        axles' steps onto a deck end that moves are given their impulse), and the filtered peak
+        is taken between the samples (`fe_frame.solver.moving_load_peaks.interpolated_peaks`).
+        At the default 18 the peak accelerations of a simply supported beam are within 0.17 % of
+        the closed form (tests/fe_frame/codes/test_en1991.py), those of the built-in 3-bay viaduct
+        under HSLM-A within 0.32 % of a run at 160 steps (0.085 % rms over its 290 runs, 0.05 % on
+        each train's largest; at 20 steps and the largest sample: 0.37 %, 0.09 %, 0.07 %).
     points_per_span : int
         Deck points per span where accelerations are recorded (at k/(n+1) of the span).
     static_correction : bool
@@ -104,7 +105,7 @@ class CheckSettings:
     damping_ratio: float | None = None
     free_vibration: float = 0.5
     steps_per_period: int = 40
-    moving_force_steps_per_period: int = 20
+    moving_force_steps_per_period: int = 18
     points_per_span: int = 7
     static_correction: bool = True
     refine_tolerance: float | None = 1e-3

@@ -198,7 +198,7 @@ def _moving_force_peaks(modal: MovingLoadModel, trains: list[Train], speeds_kmh:
     pk = sweep_peaks(modal, [axle_set(t) for t in trains], speeds_kmh / 3.6, dt,
                      free_vibration=settings.free_vibration, f_cut=f_cut, filtered_points=np.arange(n_acc),
                      displacement_points=np.arange(n_acc, n_p), velocity_points=np.arange(0),
-                     acceleration_points=np.arange(n_acc), pool=pool, progress=progress)
+                     acceleration_points=np.arange(n_acc), peak_interpolation=True, pool=pool, progress=progress)
     filt = pk.acceleration_filtered[:, :, :n_acc]
     return (filt.max(axis=2), pk.acceleration[:, :, :n_acc].max(axis=2), filt.argmax(axis=2),
             pk.displacement[:, :, n_acc:])

@@ -30,7 +30,8 @@ class SweepPeaks:
     displacement, velocity, acceleration : ndarray, shape (n_tr, n_v, n_p)
         max |·| over each run at each output point [m, m/s, m/s²].
     acceleration_filtered : ndarray, shape (n_tr, n_v, n_p)
-        max |lowpass(a)| (`fe_frame.post.filters.lowpass` at ``f_cut``; = acceleration when None).
+        max |lowpass(a)| (`fe_frame.post.filters.lowpass` at ``f_cut``; = acceleration when None), at the
+        samples or between them (`interpolated_peaks`, ``peak_interpolation``).
     n_steps : ndarray of int, shape (n_tr, n_v)
         Steps of each run.
     """
@@ -55,6 +56,7 @@ def sweep_peaks(
     displacement_points: np.ndarray | None = None,
     velocity_points: np.ndarray | None = None,
     acceleration_points: np.ndarray | None = None,
+    peak_interpolation: bool = False,
     workers: int = 1,
     pool: ProcessPoolExecutor | None = None,
     progress: Callable[[int], None] | None = None,
@@ -67,9 +69,11 @@ def sweep_peaks(
     all) are the points whose accelerations are low-pass filtered (elsewhere NaN);
     ``displacement_points``, ``velocity_points`` and ``acceleration_points`` (default all)
     those whose peaks of that quantity are computed (elsewhere NaN): only what a caller reads
-    is computed. ``workers`` > 1 shares the runs among that many processes (each run's
-    peaks are the same whichever process computes them); ``pool`` is a `process_pool` of the
-    caller's whose workers hold ``modal`` already (`hold_in_worker`), used instead of a new one.
+    is computed. ``peak_interpolation`` takes the filtered peaks between the samples
+    (`interpolated_peaks`; the filtered record is band-limited to 1.1 ``f_cut``). ``workers`` > 1
+    shares the runs among that many processes (each run's peaks are the same whichever process
+    computes them); ``pool`` is a `process_pool` of the caller's whose workers hold ``modal``
+    already (`hold_in_worker`), used instead of a new one.
     ``progress`` is called with the number of runs finished each time some finish.
     """
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
@@ -92,7 +96,7 @@ def sweep_peaks(
             where.append((i, j))
     n_w = min(int(workers), os.cpu_count() or 1, len(runs))
     if n_w <= 1 and pool is None:
-        peaks = _run_peaks(modal, runs, dt, f_cut, pts, progress)
+        peaks = _run_peaks(modal, runs, dt, f_cut, pts, peak_interpolation, progress)
     else:
         # Interleaved by length, so every share holds as many long runs as short ones; a few shares per
         # process, so that progress is reported along the way.
@@ -103,7 +107,8 @@ def sweep_peaks(
         own = pool is None
         executor = process_pool(n_w, initializer=hold_in_worker, initargs=(modal,)) if own else pool
         try:
-            futures = {executor.submit(_worker_peaks, [runs[k] for k in share], dt, f_cut, pts): share
+            futures = {executor.submit(_worker_peaks, [runs[k] for k in share], dt, f_cut, pts, peak_interpolation):
+                       share
                        for share in shares}
             for fut in as_completed(futures):
                 peaks[:, futures[fut]] = fut.result()
@@ -133,12 +138,36 @@ def hold_in_worker(modal: MovingLoadModel) -> None:
     _WORKER["modal"] = modal
 
 
-def _worker_peaks(runs: list, dt: float, f_cut: float | None, pts: tuple[np.ndarray, ...]) -> np.ndarray:
-    return _run_peaks(_WORKER["modal"], runs, dt, f_cut, pts)
+def _worker_peaks(runs: list, dt: float, f_cut: float | None, pts: tuple[np.ndarray, ...],
+                  interpolate: bool) -> np.ndarray:
+    return _run_peaks(_WORKER["modal"], runs, dt, f_cut, pts, interpolate)
+
+
+def interpolated_peaks(records: np.ndarray) -> np.ndarray:
+    """max |x| of each record (n, n_t) taken at the vertex of the parabola through its largest sample and
+    the two beside it (at a record's first or last sample: that sample), shape (n,).
+
+    For a band-limited record the sample maximum misses the peak between samples by up to
+    1 − cos(πfΔt) of it at frequency f, the vertex by O((fΔt)⁴) (a sinusoid at 20 samples per
+    period: 1.2 % and 2.3e-4; `tests/fe_frame/solver/test_interpolated_peaks.py`).
+    """
+    x = np.asarray(records, dtype=float)
+    rows = np.arange(x.shape[0])
+    k = np.argmax(np.abs(x), axis=1)
+    top = x[rows, k]
+    inner = (k > 0) & (k < x.shape[1] - 1)
+    kk = np.clip(k, 1, max(x.shape[1] - 2, 1))
+    sign = np.where(top < 0, -1.0, 1.0)
+    z0, z1, z2 = (sign * x[rows, np.clip(kk + d, 0, x.shape[1] - 1)] for d in (-1, 0, 1))
+    curvature = z0 - 2.0 * z1 + z2  # ≤ 0 about the largest |x|
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vertex = np.where(curvature < 0, z1 - (z0 - z2) ** 2 / (8.0 * curvature), z1)
+    return np.where(inner, vertex, np.abs(top))
 
 
 def _run_peaks(modal: MovingLoadModel, runs: list, dt: float, f_cut: float | None,
-               pts: tuple[np.ndarray, ...], progress: Callable[[int], None] | None = None) -> np.ndarray:
+               pts: tuple[np.ndarray, ...], interpolate: bool = False,
+               progress: Callable[[int], None] | None = None) -> np.ndarray:
     """Peaks (u, v, a, filtered a) of ``runs``, shape (4, n_runs, n_p), NaN where not asked (`sweep_peaks`)."""
     filt, iu, iv, ia = pts
     out = np.full((4, len(runs), len(modal.outputs)), np.nan)
@@ -150,7 +179,8 @@ def _run_peaks(modal: MovingLoadModel, runs: list, dt: float, f_cut: float | Non
         for m, idx, h in ((0, iu, u), (1, iv, v), (2, ia_all, a)):
             if idx.size:
                 out[m, k, idx] = np.max(np.abs(h), axis=1)
-        out[3, k, filt] = np.max(np.abs(a[at_filt] if af is None else af), axis=1)
+        filtered = a[at_filt] if af is None else af
+        out[3, k, filt] = interpolated_peaks(filtered) if interpolate else np.max(np.abs(filtered), axis=1)
         if progress is not None:
             progress(1)
     if f_cut is None:

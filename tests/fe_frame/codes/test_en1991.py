@@ -163,9 +163,10 @@ def test_hslm_peak_acceleration_matches_closed_form_near_resonance() -> None:
     # HSLM-A1 (D = 18 m) resonates with f1 = 4 Hz at V = f1·D = 72 m/s = 259 km/h.
     settings = CheckSettings(260.0 / 1.2, "prestressed-concrete", "ballasted", start_kmh=250.0, step_kmh=10.0)
     assert settings.speeds_kmh.tolist() == [250.0, 260.0]
-    # Tolerance 0.05 %: the modal recursion's load interpolation between samples (measured
-    # 0.032 % and 0.018 % at 250 and 260 km/h at the default 20 steps per period, 0.008 % and
-    # 0.003 % at 40; Newmark, the route before, 0.40 % at 260 km/h at 40).
+    # Tolerance 0.05 %: the modal recursion's load interpolation between samples (measured on the
+    # unfiltered peaks 0.033 % and 0.022 % at 250 and 260 km/h at the default 18 steps per period,
+    # 0.032 % and 0.018 % at 20, 0.008 % and 0.003 % at 40; Newmark, the route before, 0.40 % at
+    # 260 km/h at 40).
     result = _check_envelope(("HSLM-A1",), settings, rtol=5e-4)
     # Δζ of eq. 6.13 is in the damping of moving-force runs: ζ = 1.0 % + 0.296 %.
     assert result.damping_moving_forces == pytest.approx(0.01 + 0.118 / 0.398 / 100)
@@ -187,7 +188,7 @@ def test_peak_acceleration_converges_to_closed_form_at_second_order() -> None:
         errors.append(abs(result.peak_acceleration_unfiltered[0, 0] / raw[0] - 1))
     order = np.log2(errors[0] / errors[1])
     assert 1.7 < order < 2.5, f"observed order {order:.2f} from errors {errors}"
-    assert errors[0] < 2e-3  # the default 20 steps per period
+    assert errors[0] < 2e-3  # 20 steps per period (0.17 % at the default 18)
 
 
 def test_check_equals_direct_runs_of_the_train() -> None:

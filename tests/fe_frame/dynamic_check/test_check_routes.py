@@ -25,7 +25,7 @@ def one_process():  # noqa: ANN201
 def test_moving_forces_take_their_own_step(one_process) -> None:  # noqa: ANN001
     r = one_process
     f_top = r.basis.frequencies_hz[r.basis.n_keep - 1]
-    # 20 steps per period of the highest mode kept for the fast path, 40 for vehicle models (Newmark):
+    # 18 steps per period of the highest mode kept for the fast path, 40 for vehicle models (Newmark):
     # an axle crosses a 1 m element in 14 ms at 250 km/h, more than either step.
     assert r.dt_moving_forces == pytest.approx(1 / (SETTINGS.moving_force_steps_per_period * f_top), rel=1e-12)
     assert r.dt == pytest.approx(1 / (SETTINGS.steps_per_period * f_top), rel=1e-12)
