@@ -208,8 +208,8 @@ def main() -> None:
         print(f"  grid peak accelerations now/old - 1: max |.| {np.abs(rel).max():.2%}, "
               f"rms {np.sqrt(np.mean(rel**2)):.2%}")
     print(f"\nimport scenarios.cli.check: {import_time('import scenarios.cli.check'):.2f} s ({load()})")
-    print(f"import matplotlib.pyplot (Agg): {import_time(PLOTTING):.2f} s, in a thread of `vsi check` while the "
-          f"runs go on ({load()})")
+    print(f"import matplotlib.pyplot (Agg): {import_time(PLOTTING):.2f} s, in `vsi check`'s plotting process while "
+          f"the command starts ({load()})")
     for w in sorted({1, a.workers}):
         wall, cpu = end_to_end(w)
         print(f"vsi check --trains hslm --jobs {w}, end to end: {wall:.2f} s wall, {cpu:.2f} s CPU ({load()})")
