@@ -8,10 +8,10 @@ linear in the block's B + 1 loads and its first state:
     C_{j,i} = [i < j] Φ^{j−i−1} G0 + [i ≥ 1] Φ^{j−i} G1
 
 (the G1 term of p_s belongs to the step that ends the block before), and q̈ = p − 2ζω q̇ − ω² q
-at every sample. So the blocks of all runs of all modes take one batched matrix product with the
-zero-state weights C (lower triangular, B + 1 loads to B samples per output) and one with the free
-response Φ^j of their first states; only the first states, one 2-vector per block and mode, are
-carried from block to block, in a loop of n_t / B steps. The same numbers as the step-by-step
+at every sample. So all blocks of a run, for all modes, take one batched matrix product per output
+with the zero-state weights C (lower triangular, B + 1 loads to B samples) and the free response
+Φ^j of their first states side by side; only the first states, one 2-vector per block and mode,
+are carried from block to block, themselves G blocks at a time (a loop of n_t / (B·G) steps). The same numbers as the step-by-step
 update (to round-off), in compiled matrix products throughout and without an IIR filter routine.
 """
 
