@@ -11,8 +11,9 @@ linear in the block's B + 1 loads and its first state:
 at every sample. So all blocks of a run, for all modes, take one batched matrix product per output
 with the zero-state weights C (lower triangular, B + 1 loads to B samples) and the free response
 Φ^j of their first states side by side; only the first states, one 2-vector per block and mode,
-are carried from block to block, themselves G blocks at a time (a loop of n_t / (B·G) steps). The same numbers as the step-by-step
-update (to round-off), in compiled matrix products throughout and without an IIR filter routine.
+are carried from block to block, themselves G blocks at a time (a loop of n_t / (B·G) steps).
+The same numbers as the step-by-step update (to round-off), in compiled matrix products
+throughout and without an IIR filter routine.
 """
 
 from __future__ import annotations
