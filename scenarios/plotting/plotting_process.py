@@ -64,6 +64,13 @@ class PlottingProcess:
 
 def _serve(conn: Any, parent_end: Any, preload: tuple[str, ...]) -> None:
     """The plotting process: import, then answer (func, args) with (True, result) or (False, exception)."""
+    try:
+        _answer(conn, parent_end, preload)
+    except KeyboardInterrupt:  # Ctrl-C reaches the whole process group: the command reports it, not this
+        return
+
+
+def _answer(conn: Any, parent_end: Any, preload: tuple[str, ...]) -> None:
     parent_end.close()
     import matplotlib
 
