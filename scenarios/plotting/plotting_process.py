@@ -3,8 +3,9 @@
 A command whose work is numeric until its figures (`vsi check`: imports, modes, then passages on
 one worker process per core) would import matplotlib (~0.8 s of CPU) in a thread while its
 workers run, taking that time from them. Forked first, before the command's own imports, a
-`PlottingProcess` imports it on the core those imports leave idle, then carries out calls
-(`PlottingProcess.call`: a function and picklable arguments, its result sent back) until closed.
+`PlottingProcess` (one worker of `fe_frame.parallel.process_pool`) imports it on the core those
+imports leave idle, then carries out calls (`PlottingProcess.call`: a function and picklable
+arguments, its result sent back) until closed.
 """
 
 from __future__ import annotations
@@ -12,7 +13,10 @@ from __future__ import annotations
 import importlib
 import multiprocessing
 from collections.abc import Callable, Sequence
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
+
+from fe_frame.parallel import process_pool
 
 
 class PlottingProcess:
@@ -24,16 +28,12 @@ class PlottingProcess:
         Modules imported after matplotlib (those the calls' functions live in).
 
     Where processes are not forked (`start` returns None there) there is nothing to gain. `close`
-    it when done (the process also ends when this one does: its pipe closes).
+    it when done.
     """
 
     def __init__(self, preload: Sequence[str] = ()) -> None:
-        context = multiprocessing.get_context("fork")
-        self._conn, child = context.Pipe()
-        # Not a daemon: a call may fork processes of its own (`scenarios.check.check_figures.plot_check`).
-        self._process = context.Process(target=_serve, args=(child, self._conn, tuple(preload)), name="plotting")
-        self._process.start()
-        child.close()
+        self._pool = process_pool(1, initializer=_preload, initargs=(tuple(preload),), start_method="fork")
+        self._pool.submit(int)  # the worker starts (and imports) now, not at the first call
 
     @classmethod
     def start(cls, preload: Sequence[str] = ()) -> PlottingProcess | None:
@@ -45,33 +45,21 @@ class PlottingProcess:
     def call(self, func: Callable[..., Any], *args: Any) -> Any:
         """``func(*args)`` in the plotting process (its exception raised here); here if that process has gone."""
         try:
-            self._conn.send((func, args))
-            ok, value = self._conn.recv()
-        except (EOFError, OSError):
-            self.close()
+            future = self._pool.submit(func, *args)
+        except (BrokenProcessPool, RuntimeError):  # gone, or closed
             return func(*args)
-        if not ok:
-            raise value
-        return value
+        try:
+            return future.result()
+        except BrokenProcessPool:
+            return func(*args)
 
     def close(self) -> None:
-        """End the process (it exits once its end of the pipe closes)."""
-        self._conn.close()
-        self._process.join(timeout=5.0)
-        if self._process.is_alive():
-            self._process.terminate()
+        """End the process."""
+        self._pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _serve(conn: Any, parent_end: Any, preload: tuple[str, ...]) -> None:
-    """The plotting process: import, then answer (func, args) with (True, result) or (False, exception)."""
-    try:
-        _answer(conn, parent_end, preload)
-    except KeyboardInterrupt:  # Ctrl-C reaches the whole process group: the command reports it, not this
-        return
-
-
-def _answer(conn: Any, parent_end: Any, preload: tuple[str, ...]) -> None:
-    parent_end.close()
+def _preload(preload: tuple[str, ...]) -> None:
+    """The plotting process's initializer: matplotlib on Agg and pyplot, then ``preload``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -79,13 +67,3 @@ def _answer(conn: Any, parent_end: Any, preload: tuple[str, ...]) -> None:
 
     for name in preload:
         importlib.import_module(name)
-    while True:
-        try:
-            func, args = conn.recv()
-        except (EOFError, OSError):
-            return
-        try:
-            reply = (True, func(*args))
-        except Exception as exc:  # noqa: BLE001 (sent back and raised in the caller)
-            reply = (False, exc)
-        conn.send(reply)

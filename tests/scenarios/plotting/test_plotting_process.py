@@ -31,7 +31,6 @@ def test_calls_run_in_a_process_holding_matplotlib_and_the_preloaded_modules() -
         assert plotting.call(_pid_and_modules, ())[0] == pid
     finally:
         plotting.close()
-    assert not plotting._process.is_alive()
     assert plotting.call(_pid_and_modules, ())[0] == os.getpid()  # closed: the call runs here
 
 
