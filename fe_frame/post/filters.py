@@ -86,12 +86,19 @@ def lowpass(history: np.ndarray, dt: float, f_cut: float | None, *, transition: 
     m = n - 1
     if transition > 0:
         m = min(m, int(np.ceil(EXTENSION_DECAYS / (transition * f_cut * dt))))
-    first = y[..., :1]
-    ext = np.concatenate([2 * first - y[..., m:0:-1], y, np.flip(y[..., n - 1 - m:n - 1], axis=-1)], axis=-1)
-    n_fft = sfft.next_fast_len(ext.shape[-1], real=True)
-    gain = _gain(n_fft, float(dt), float(f_cut), float(transition))
+    # The extended record is written straight into the FFT's buffer (zeros past the mirror): an rfft
+    # asked to pad copies its input once more (a 21-point HSLM passage: 1.1 ms for the transform, 2.8 ms
+    # padded), and the gain is applied in place.
+    n_ext = n + 2 * m
+    n_fft = sfft.next_fast_len(n_ext, real=True)
+    ext = np.empty(y.shape[:-1] + (n_fft,))
+    np.subtract(2 * y[..., :1], y[..., m:0:-1], out=ext[..., :m])
+    ext[..., m:m + n] = y
+    ext[..., m + n:n_ext] = np.flip(y[..., n - 1 - m:n - 1], axis=-1)
+    ext[..., n_ext:] = 0.0
+    spectrum = sfft.rfft(ext, axis=-1)
+    spectrum *= _gain(n_fft, float(dt), float(f_cut), float(transition))
     # scipy.fft's own number of threads (1 unless `scipy.fft.set_workers` says otherwise), like BLAS in
     # `fe_frame.parallel`: the processes are the parallelism. A thread per core in each worker made the
     # filter of a 21-point HSLM passage 2.7 times dearer (9.4 ms against 3.5 ms, 2 cores).
-    out = sfft.irfft(sfft.rfft(ext, n=n_fft, axis=-1) * gain, n=n_fft, axis=-1)
-    return out[..., m:m + n]
+    return sfft.irfft(spectrum, n=n_fft, axis=-1)[..., m:m + n]
