@@ -17,7 +17,7 @@ Damping must be diagonal on the kept modes (Rayleigh, or modal damping): a dampi
 couples them (a non-proportional one, or a Craig–Bampton model) is refused by name.
 
 Histories are computed in batches of runs (any trains × any speeds): per run, the loads of
-all axles at all steps as one sparse (steps × deck DOFs) matrix and one product of it with
+all axles at all steps summed on the deck's DOFs (steps × deck DOFs) and one product of them with
 the deck rows of the modes and of the static correction; per batch, the recursion of all
 modes in blocks of steps (`fe_frame.fem.modal_blocks`).
 """
@@ -40,7 +40,7 @@ from fe_frame.fem.reduced_model import ReducedModel
 from fe_frame.post.filters import lowpass
 from fe_frame.time_grid import step_times
 from fe_frame.vehicles.motion import TrainMotion
-from fe_frame.vehicles.wheel_kinematics import WheelKinematics, axle_loads, end_impulse_loads
+from fe_frame.vehicles.wheel_kinematics import WheelKinematics, axle_loads, axle_loads_at, end_impulse_loads
 
 #: Largest off-diagonal term of ΦᵀCΦ, as a share of its largest diagonal term, before the
 #: damping counts as coupling the modes (Rayleigh and modal damping leave ~1e-14 round-off).
@@ -193,10 +193,11 @@ class MovingLoadModel:
                           match_end_impulses=self.match_end_impulses)
 
     def modal_loads(self, axles: AxleSet, motion: TrainMotion, n_t: int, dt: float, T: np.ndarray) -> np.ndarray:
-        """`deck_loads` times ``T`` (n_free, k), shape (n_t, k): the end impulses' few rows multiplied apart,
-        not added into the loads' sparse matrix first (equal to round-off, and a sparse sum less per run)."""
+        """`deck_loads` times ``T`` (n_free, k), shape (n_t, k), equal to round-off: the loads on the deck's
+        DOFs summed per step (`fe_frame.vehicles.wheel_kinematics.axle_loads_at`) times T's deck rows, one
+        dense product; the end impulses' few rows multiplied apart (a sparse sum less per run)."""
         kinematics, t = WheelKinematics(self.deck, motion, axles.s), step_times(n_t - 1, dt)
-        out = axle_loads(kinematics, axles.loads, t) @ T
+        out = axle_loads_at(kinematics, axles.loads, t, self.deck_dofs) @ T[self.deck_dofs]
         if self.match_end_impulses:
             out += end_impulse_loads(kinematics, axles.loads, t) @ T
         return out

@@ -9,8 +9,9 @@ coupled system, the moving-load fast path, the Exudyn constraint rows, contact s
 re-seating and deck loads.
 
 Moving axle loads (`axle_loads`, `step_loads`) are the consistent nodal loads of point forces
-at the wheels at every step, one sparse row per step; `end_impulse_loads` gives a solver that
-holds them linear between samples the impulse of the axles' steps onto and off a deck end.
+at the wheels at every step, one sparse row per step (`axle_loads_at`: dense on the deck's DOFs);
+`end_impulse_loads` gives a solver that holds them linear between samples the impulse of the axles'
+steps onto and off a deck end.
 Work ahead of a solver is done in blocks of steps of one size rule (`block_length`).
 """
 
@@ -189,6 +190,29 @@ def axle_loads(kinematics: WheelKinematics, loads: np.ndarray, t: np.ndarray, *,
     P = np.asarray(loads, dtype=float).ravel()
     F = step_loads(step, -P[wheel], pts.columns, pts.weights[0], t.size, pts.n_free)
     return F + end_impulse_loads(kinematics, P, t) if match_end_impulses else F
+
+
+def axle_loads_at(kinematics: WheelKinematics, loads: np.ndarray, t: np.ndarray, dofs: np.ndarray) -> np.ndarray:
+    """`axle_loads` at the free DOFs ``dofs`` (n_d,) only, dense, shape (n_t, n_d) [N].
+
+    ``dofs`` must hold every free DOF of the deck (`fe_frame.fem.deck.DeckPath.dofs`). Each row sums
+    the axles loading the same DOF first, so a product with it costs the deck's DOFs per step, not
+    4 × (axles on the deck): for a long train on a short deck the dense product with the summed rows
+    is the cheaper one (HSLM on the 3-bay viaduct: ~35 axles over 38 deck DOFs).
+    """
+    deck = kinematics.deck
+    dofs = np.asarray(dofs, dtype=int).ravel()
+    if not np.isin(deck.dofs[deck.dofs >= 0], dofs).all():
+        raise ValueError("axle_loads_at needs every free DOF of the deck among dofs")
+    t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+    step, wheel, pts = kinematics.deck_points(t, derivatives=0)
+    local = np.zeros(deck.n_free, dtype=np.intp)  # a fixed DOF's column (0, zero weight) may go anywhere
+    local[dofs] = np.arange(dofs.size)
+    P = np.asarray(loads, dtype=float).ravel()
+    index = step[:, None] * dofs.size + np.take(local, pts.columns)
+    rows = np.bincount(index.ravel(), weights=(-P[wheel][:, None] * pts.weights[0]).ravel(),
+                       minlength=t.size * dofs.size)
+    return rows.reshape(t.size, dofs.size)
 
 
 def end_impulse_loads(kinematics: WheelKinematics, loads: np.ndarray, t: np.ndarray) -> sp.csr_matrix:

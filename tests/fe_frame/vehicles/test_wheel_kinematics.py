@@ -28,6 +28,7 @@ from fe_frame.vehicles.wheel_kinematics import (
     BLOCK_FLOATS,
     WheelKinematics,
     axle_loads,
+    axle_loads_at,
     block_length,
     end_impulse_loads,
 )
@@ -99,6 +100,25 @@ def test_axle_loads_do_the_virtual_work_of_the_axles(frame: StructureModel) -> N
     k = 1200
     on = deck.on_deck(x[k])
     np.testing.assert_allclose(F[k].toarray().ravel(), deck.point_loads(x[k, on], P[on]), rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("s", [np.arange(40) * 2.5, np.array([9.0, 0.0, 3.0, 3.0, 30.0, 12.0])],
+                         ids=["long-train", "unsorted-coincident"])
+def test_loads_on_the_deck_dofs_are_the_sparse_loads_summed(frame: StructureModel, s: np.ndarray) -> None:
+    # The dense rows sum the axles per DOF before any product; the sparse ones keep an entry per axle:
+    # the same loads to round-off (1e-12 of the largest load; measured ~1e-16), nothing off the deck DOFs.
+    deck = frame.deck
+    P = 1e5 * (1.0 + 0.1 * np.arange(s.size))
+    kin = WheelKinematics(deck, ConstantSpeed(-1.0, 55.0), s)
+    t = step_times(3000, 1e-3)
+    dofs = np.unique(deck.dofs[deck.dofs >= 0])
+    F = axle_loads(kin, P, t).toarray()
+    D = axle_loads_at(kin, P, t, dofs)
+    assert D.shape == (t.size, dofs.size)
+    np.testing.assert_allclose(D, F[:, dofs], rtol=0, atol=1e-12 * np.abs(F).max())
+    assert np.all(np.delete(F, dofs, axis=1) == 0.0)
+    with pytest.raises(ValueError, match="every free DOF of the deck"):
+        axle_loads_at(kin, P, t, dofs[1:])
 
 
 def _deck_integral(deck, u: np.ndarray) -> float:  # noqa: ANN001
@@ -182,6 +202,11 @@ def test_fast_path_uses_the_motion_and_the_axle_loads() -> None:
     F = modal.deck_loads(axles, sc.motion, res.t.size, sc.dt)
     ref = axle_loads(WheelKinematics(model.deck, sc.motion, axles.s), axles.loads, res.t)
     assert (F != ref).nnz == 0
+    # The modal loads from the loads summed on the deck's DOFs: the sparse loads' product to round-off.
+    T = np.random.default_rng(3).normal(size=(model.deck.n_free, 5))
+    expect = ref @ T
+    np.testing.assert_allclose(modal.modal_loads(axles, sc.motion, res.t.size, sc.dt, T), expect, rtol=0,
+                               atol=1e-12 * np.abs(expect).max())
     assert F.shape == (res.t.size, model.deck.n_free)
     # A lone force keeps its resultant on the free vertical DOFs while it is off the end elements
     # (whose support DOF is fixed), and loads nothing once it has left.
