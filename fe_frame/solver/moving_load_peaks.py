@@ -72,7 +72,8 @@ def sweep_peaks(
     is computed. ``peak_interpolation`` takes the filtered peaks between the samples
     (`interpolated_peaks`; the filtered record is band-limited to 1.1 ``f_cut``). ``workers`` > 1
     shares the runs among that many processes (each run's peaks are the same whichever process
-    computes them); ``pool`` is a `process_pool` of the caller's whose workers hold ``modal``
+    computes them at the same number of BLAS threads: `process_pool` pins its workers to one, as `vsi`
+    pins itself); ``pool`` is a `process_pool` of the caller's whose workers hold ``modal``
     already (`hold_in_worker`), used instead of a new one.
     ``progress`` is called with the number of runs finished each time some finish.
     """

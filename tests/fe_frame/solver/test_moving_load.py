@@ -13,6 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from threadpoolctl import threadpool_limits
 
 from fe_frame import Modal, OutputPoint, Scenario, SimplySupportedBeam, StructureModel, Train, run_reference
 from fe_frame.fem.damping import Rayleigh
@@ -107,11 +108,15 @@ def test_all_speeds_and_trains_at_once_equal_single_runs(model: StructureModel) 
     np.testing.assert_allclose(few.acceleration_filtered[..., 1], pk.acceleration_filtered[..., 1], rtol=1e-10)
     assert np.all(np.isnan(few.velocity)) and np.all(np.isnan(few.displacement[..., 1]))
     assert np.all(np.isnan(few.acceleration[..., 0])) and np.all(np.isnan(few.acceleration_filtered[..., 0]))
-    # Runs shared among two processes: the same peaks.
+    # Runs shared among two processes: the same peaks, bit for bit, as in this process at the workers' one
+    # BLAS thread (`process_pool` pins them, `vsi` itself): a product split among threads may round apart.
     two = sweep_peaks(modal, [AxleSet(*_axles(t)) for t in trains], speeds, dt, free_vibration=0.2, f_cut=30.0,
                       workers=2)
+    with threadpool_limits(limits=1, user_api="blas"):
+        one = sweep_peaks(modal, [AxleSet(*_axles(t)) for t in trains], speeds, dt, free_vibration=0.2, f_cut=30.0)
     for name in ("displacement", "velocity", "acceleration", "acceleration_filtered", "n_steps"):
-        np.testing.assert_array_equal(getattr(two, name), getattr(pk, name))
+        np.testing.assert_array_equal(getattr(two, name), getattr(one, name))
+        np.testing.assert_allclose(getattr(two, name), getattr(pk, name), rtol=1e-13)
 
 
 def _axles(train: Train) -> tuple[np.ndarray, np.ndarray]:
