@@ -23,6 +23,11 @@ average is printed beside every figure; run it on a quiet machine.
 Measured (2 cores, other work running, load average 3.3-3.9, three alternated pairs): CPU of the
 command 8.7-10.7 s against 10.8-13.4 s before the block recursion, lazy imports and plotting
 process (ratio ~0.8); import of the command 0.9-1.1 s against 1.8-2.4 s.
+With the modal loads summed on the deck's DOFs (`fe_frame.vehicles.wheel_kinematics.axle_loads_at`)
+and the filter writing into the FFT's buffer: the grid's 290 passages in one process 15.2-16.6 ms
+each against 17.5-18.8 ms (CPU, three alternated pairs, load 2.5-2.8: ratio 0.87-0.89); end to end
+the command's CPU ratio was 0.85-1.00 against that tree and 0.66-0.92 against the one before the
+block recursion (load 2.9-4.2: the command's own share of the gain, ~8 %, is within that noise).
 
     PYTHONPATH=. python benchmarks/bench_en_check.py [--workers 2] [--skip-old] [--repeat 1] [--compare DIR]
 """
