@@ -196,9 +196,10 @@ def axle_loads_at(kinematics: WheelKinematics, loads: np.ndarray, t: np.ndarray,
     """`axle_loads` at the free DOFs ``dofs`` (n_d,) only, dense, shape (n_t, n_d) [N].
 
     ``dofs`` must hold every free DOF of the deck (`fe_frame.fem.deck.DeckPath.dofs`). Each row sums
-    the axles loading the same DOF first, so a product with it costs the deck's DOFs per step, not
-    4 × (axles on the deck): for a long train on a short deck the dense product with the summed rows
-    is the cheaper one (HSLM on the 3-bay viaduct: ~35 axles over 38 deck DOFs).
+    the axles loading the same DOF, so a product with it is one dense (BLAS) product over the deck's
+    DOFs per step where the sparse rows hold 4 × (axles on the deck) entries for scipy's loop: as many
+    numbers or fewer once a few axles are on a short deck (HSLM on the 3-bay viaduct: ~35 entries per
+    step against its 38 deck DOFs), multiplied ~2.5 times faster.
     """
     deck = kinematics.deck
     dofs = np.asarray(dofs, dtype=int).ravel()
