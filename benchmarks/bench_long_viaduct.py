@@ -79,6 +79,13 @@ def _relative(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
 
 
+def _worst(a: np.ndarray, b: np.ndarray, dt: float) -> str:
+    """max |a − b| over the peak |b| of histories (n_points, n_t), with the bay and the time where it is largest."""
+    d = np.abs(a - b)
+    bay, k = np.unravel_index(int(np.argmax(d)), d.shape)
+    return f"{d.max() / max(np.abs(b).max(), 1e-300):.1e} (bay {bay + 1}, t {k * dt:.2f} s)"
+
+
 def _passage_errors(moving, full, dt: float) -> str:  # noqa: ANN001
     """The moving window's errors against the full run over each quantity's peak, at every bay."""
     peak = np.abs(full.displacement).max()
@@ -86,8 +93,8 @@ def _passage_errors(moving, full, dt: float) -> str:  # noqa: ANN001
     dofs = max(_relative(moving.vehicle_displacement[i], full.vehicle_displacement[i])
                for i in range(full.vehicle_displacement.shape[0]))
     return (f"peak w {abs(np.abs(moving.displacement).max() - peak) / peak:.1e}, "
-            f"w {_relative(moving.displacement, full.displacement):.1e}, "
-            f"a{F_EN_HZ:g}Hz {_relative(a_mov, a_full):.1e}, "
+            f"w {_worst(moving.displacement, full.displacement, dt)}, "
+            f"a{F_EN_HZ:g}Hz {_worst(a_mov, a_full, dt)}, "
             f"contact {_relative(moving.contact_force, full.contact_force):.1e}, train DOFs {dofs:.1e}")
 
 
@@ -143,10 +150,11 @@ def main() -> None:
     ap.add_argument("--moving", type=int, default=None,
                     help="whole passages, also on the moving window with lead_bays = N")
     ap.add_argument("--segment-bays", type=int, default=None, help="moving window: bays advanced per segment")
+    ap.add_argument("--trail-bays", type=int, default=None, help="moving window: bays kept behind those reached")
     ap.add_argument("--stretch-hz", type=float, default=None, help="moving window: stretch modes up to [Hz]")
     args = ap.parse_args()
-    moving_options = {k: v for k, v in (("segment_bays", args.segment_bays), ("stretch_modes_hz", args.stretch_hz))
-                      if v is not None}
+    moving_options = {k: v for k, v in (("segment_bays", args.segment_bays), ("stretch_modes_hz", args.stretch_hz),
+                                        ("trail_bays", args.trail_bays)) if v is not None}
     threadpool_limits(1)
     print(f"load average {os.getloadavg()[0]:.2f}")
     print(f"{'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'dt':>7} {'s/sim s':>8} {'µs/step':>8}   Exudyn timers "

@@ -30,7 +30,8 @@ class DeckRows:
     reduced : ReducedModel
     element_coords : ndarray of int, shape (n_e, n_loc), optional
         The coordinates of q each deck element's rows act on, padded with -1 (no coordinate,
-        a zero row entry) where an element's body has fewer; default all of q.
+        a zero row entry) where an element's body has fewer; default all of q. An element of
+        -1 only has zero rows (a deck no wheel reaches).
 
     Raises
     ------
@@ -45,13 +46,17 @@ class DeckRows:
         if element_coords is None:
             element_coords = np.broadcast_to(np.arange(reduced.n), (n_e, reduced.n))
         self.element_coords = np.asarray(element_coords, dtype=int)
-        dofs = deck.dofs if deck.axial_dofs is None else np.hstack([deck.axial_dofs, deck.dofs])
-        basis = np.where((dofs >= 0)[..., None], reduced.basis[np.where(dofs >= 0, dofs, 0)], 0.0)  # (n_e, 6, r)
-        pad = self.element_coords < 0
-        local = np.take_along_axis(basis, np.where(pad, 0, self.element_coords)[:, None, :], axis=2)
-        local[np.broadcast_to(pad[:, None, :], local.shape)] = 0.0  # (n_e, 4, n_loc)
-        outside = np.sum(np.abs(basis), axis=2) - np.sum(np.abs(local), axis=2)
-        if np.any(outside > 1e-12 * max(float(np.max(np.abs(basis))), 1e-300)):
+        dofs = deck.dofs if deck.axial_dofs is None else np.hstack([deck.axial_dofs, deck.dofs])  # (n_e, 6)
+        # Gathered straight onto each element's coordinates: no (n_e, 6, r) temporary (a long viaduct's window
+        # has r of several hundred and a thousand deck elements).
+        free, pad = dofs >= 0, self.element_coords < 0
+        rows = np.where(free, dofs, 0)
+        local = reduced.basis[rows[:, :, None], np.where(pad, 0, self.element_coords)[:, None, :]]  # (n_e, 6, n_loc)
+        local[~free[:, :, None] | pad[:, None, :]] = 0.0
+        magnitude = np.abs(reduced.basis)
+        has_rows = np.any(~pad, axis=1)[:, None]
+        outside = np.where(free & has_rows, magnitude.sum(axis=1)[rows], 0.0) - np.sum(np.abs(local), axis=2)
+        if np.any(outside > 1e-12 * max(float(magnitude.max(initial=0.0)), 1e-300)):
             e = int(np.argmax(np.max(outside, axis=1)))
             raise ValueError(f"deck element {e}: the basis is non-zero outside the coordinates its body holds")
         self.length = np.diff(deck.x_start)  # (n_e,)

@@ -68,6 +68,7 @@ from typing import Any
 
 import exudyn as exu
 import numpy as np
+import scipy.sparse as sp
 
 from exudyn_models.backend import ExudynSystem
 from exudyn_models.free_rail import FreeRail
@@ -88,11 +89,27 @@ from fe_frame.scenario import Scenario
 from fe_frame.time_grid import step_times
 
 #: The stretches outside a window keep their fixed-edge modes up to this share of the component-mode model's
-#: fixed-interface cut-off by default: the same band as the bays themselves. Measured (errors of the 30 Hz low-passed
-#: deck accelerations over their peak, cut-off 30 Hz): 20 bays, 2 coaches, 8 s, lead_bays = 4: 1/3: 0.68 %,
-#: 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %; 6 bays of 5 m elements, 1 coach, lead_bays = 1: 1/2: 1.9 %, 1: 0.042 %
-#: (modes dropped at a hand-over near the train ring in the window).
-STRETCH_MODES_SHARE = 1.0
+#: fixed-interface cut-off by default when the window's edges lie `LEAD_BAYS` or more bays from the wheels
+#: (`default_stretch_modes_hz`). What a stretch's dropped modes would do is answer its edge's motion; that motion
+#: decays with the edge's distance from the wheels, and the modes' cost grows with the stretch (a whole viaduct's
+#: worth of modes at the start and the end of a long passage). Measured (errors of the 30 Hz low-passed deck
+#: accelerations over their peak, cut-off 30 Hz, `benchmarks/bench_long_viaduct.py --moving 4`, 5 coaches, whole
+#: passages, trail_bays 6): 1/2: 10 / 20 / 40 bays 0.29 / 0.19 / 0.14 %, 2/5: 0.44 / 0.23 / 0.14 %; 20 bays,
+#: 2 coaches, 8 s, lead_bays = trail_bays = 4: 1/3: 0.68 %, 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %.
+STRETCH_MODES_SHARE = 0.5
+#: The share with edges nearer the wheels: 6 bays of 5 m elements, 1 coach, lead_bays = 1, trail_bays = 3: 1/2:
+#: 1.7 %, 1: 0.02 % (the stretch ahead's modes up to the cut-off answer an edge a bay from the wheels).
+NEAR_STRETCH_MODES_SHARE = 1.0
+
+
+def default_stretch_modes_hz(cut_hz: float, lead_bays: int) -> float:
+    """The stretches' default mode cut-off [Hz] for a component-mode model of fixed-interface cut-off ``cut_hz``
+    [Hz] and windows ``lead_bays`` beyond the wheels: `STRETCH_MODES_SHARE` of it from `LEAD_BAYS` lead bays on,
+    `NEAR_STRETCH_MODES_SHARE` below."""
+    share = STRETCH_MODES_SHARE if lead_bays >= LEAD_BAYS else NEAR_STRETCH_MODES_SHARE
+    # A hair above: a stretch of identical bays has fixed-edge modes at the bays' own top frequency, exactly at
+    # the cut-off, that round-off would otherwise keep or drop (measured, 10 bays: 0.01 % or 0.06 %).
+    return share * cut_hz * (1.0 + 1e-6)
 
 
 def check_moving_window(scenario: Scenario, cms: ComponentModes) -> None:
@@ -127,11 +144,12 @@ class MovingWindow:
         Segments to run instead of `plan_segments`'s: contiguous from step 0 to the run's last, windows moving
         forward (to check the hand-over, or to study a segment rule).
     trail_bays : int, optional
-        Bays kept behind those the wheels reach (default ``lead_bays``).
+        Bays kept behind those the wheels reach (default ``lead_bays`` +
+        `fe_frame.reduction.passage_segments.TRAIL_EXTRA_BAYS`).
     stretch_modes_hz : float, optional
-        Fixed-edge modes each stretch outside the window keeps [Hz] (default `STRETCH_MODES_SHARE` of the
-        model's fixed-interface cut-off); 0: static condensations, the window restarted quasi-statically at each
-        hand-over (module notes).
+        Fixed-edge modes each stretch outside the window keeps [Hz] (default `default_stretch_modes_hz`: half
+        the model's fixed-interface cut-off with `LEAD_BAYS` lead bays or more, all of it below); 0: static
+        condensations, the window restarted quasi-statically at each hand-over (module notes).
     spectral_radius, train_model
         As `ExudynSystem`.
 
@@ -158,14 +176,16 @@ class MovingWindow:
         self.hand_over_accelerations = bool(hand_over_accelerations)
         self.system_options = system_options
         cut = max(float(np.max(c.fixed_interface_hz, initial=0.0)) for c in cms.components)
-        # A hair above the cut-off: a stretch of identical bays has fixed-edge modes at the bays' own top frequency,
-        # exactly at the cut-off, that round-off would otherwise keep or drop (measured, 10 bays: 0.01 % or 0.06 %).
-        top = STRETCH_MODES_SHARE * cut * (1.0 + 1e-6)
-        self.stretch_modes_hz = top if stretch_modes_hz is None else float(stretch_modes_hz)
+        self.stretch_modes_hz = (default_stretch_modes_hz(cut, self.lead_bays) if stretch_modes_hz is None
+                                 else float(stretch_modes_hz))
         if not np.isfinite(self.stretch_modes_hz) or self.stretch_modes_hz < 0.0:
             raise ValueError(f"stretch_modes_hz must be a frequency >= 0 Hz, got {stretch_modes_hz!r}")
         self.free = FreeVibration(cms.reduced, scenario.dt)  # raises for damping that couples the modes
         basis = cms.reduced.basis
+        self._sparse_basis = sp.csr_matrix(basis)  # each segment's window basis is this times its R
+        # The segments' systems record no outputs of their own (the passage's are the window's plus the free
+        # vibration's, below): their scenario without output points and member forces.
+        self._segment_scenario = dataclasses.replace(scenario, outputs=(), member_forces=())
         self.output_rows = np.asarray(self.model.output_matrix(scenario.outputs) @ basis)  # (p, r)
         self.force_rows = np.asarray(self.model.force_matrix(scenario.member_forces) @ basis)
         # The free vibration's modes at the outputs, and under the wheels.
@@ -192,8 +212,9 @@ class MovingWindow:
         free.eta = np.zeros_like(free.eta)
         for i, seg in enumerate(self.segments):
             cpu = time.process_time()
-            win = window_projection(cms, seg.first, seg.last, stretch_modes_hz=self.stretch_modes_hz or None)
-            system = ExudynSystem(sc, model=self.model, substructures=win.window,
+            win = window_projection(cms, seg.first, seg.last, stretch_modes_hz=self.stretch_modes_hz or None,
+                                    sparse_basis=self._sparse_basis)
+            system = ExudynSystem(self._segment_scenario, model=self.model, substructures=win.window,
                                   contact_bodies=_reached_bodies(seg, cms, win.window), **self.system_options)
             if system.prepare(sc) != n:
                 raise SimulationError(f"scenario {sc.name!r}: a segment's system has another time grid")

@@ -4,8 +4,9 @@ A passage over a long viaduct runs in segments, each on the window of the bays t
 during it plus a lead each side (`exudyn_models.moving_window`). The rule (`plan_segments`): a
 segment is the time the train's front takes to advance ``segment_bays`` mean bay lengths; its
 window is the components the wheels reach then (`fe_frame.reduction.viaduct_window.reached_components`),
-``lead_bays`` more ahead and ``trail_bays`` behind. Windows never move back (the train's front never
-does), so the stretch ahead only shrinks and the one behind only grows.
+``lead_bays`` more ahead and ``trail_bays`` behind (default ``lead_bays`` + `TRAIL_EXTRA_BAYS`). Windows
+never move back (the train's front never does), so the stretch ahead only shrinks and the one behind only
+grows.
 """
 
 from __future__ import annotations
@@ -27,6 +28,14 @@ LEAD_BAYS = 4
 #: `benchmarks/bench_long_viaduct.py --moving 4`): 1 bay: 45 segments, CPU of the builds 15.8 s, of the solves
 #: 22.2 s; 2 bays: 23 segments, 9.0 s and 25.2 s (load 4-5).
 SEGMENT_BAYS = 2
+#: Bays kept behind the wheels beyond ``lead_bays``. A bay the window leaves behind becomes part of a superelement
+#: that keeps only its stretch's modes up to a cut-off; at that hand-over its modes above the cut-off, which were
+#: following the window's edge through their inertia coupling, are handed to the free vibration and ring at their
+#: own frequency, in proportion to the edge's acceleration then: the further behind the wheels, the less.
+#: Measured (the largest error, of the 30 Hz low-passed acceleration at the bay just left behind, right after the
+#: hand-over; 10 bays, 5 coaches, lead_bays = 4, stretch modes to 15 Hz, `benchmarks/bench_long_viaduct.py`):
+#: trail_bays 4: 0.60 %, 5: 0.43 %, 6: 0.29 % of the peak.
+TRAIL_EXTRA_BAYS = 2
 
 
 @dataclass(frozen=True)
@@ -47,11 +56,11 @@ def plan_segments(cms: ComponentModes, scenario: Scenario, *, lead_bays: int = L
 
     A segment ends at the first step at which the train's front has advanced another ``segment_bays`` mean bay
     lengths; its window holds the components the wheels reach during it (`reached_components`; the end
-    component when none is on the deck), ``lead_bays`` more ahead and ``trail_bays`` (default ``lead_bays``)
-    behind.
+    component when none is on the deck), ``lead_bays`` more ahead and ``trail_bays`` (default ``lead_bays`` +
+    `TRAIL_EXTRA_BAYS`) behind.
     """
     lead_bays, segment_bays = integer("lead_bays", lead_bays), integer("segment_bays", segment_bays)
-    trail_bays = lead_bays if trail_bays is None else integer("trail_bays", trail_bays)
+    trail_bays = lead_bays + TRAIL_EXTRA_BAYS if trail_bays is None else integer("trail_bays", trail_bays)
     S, L = len(cms.components), cms.reduced.deck.length
     n = step_count(scenario.duration(L), scenario.dt)
     x = np.asarray(scenario.motion.position(step_times(n, scenario.dt)), dtype=float)

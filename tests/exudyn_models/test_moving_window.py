@@ -34,7 +34,7 @@ from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.structure_library import VIADUCT_SECTION
 from fe_frame.post.filters import lowpass
 from fe_frame.reduction.component_modes import component_modes
-from fe_frame.reduction.passage_segments import Segment, plan_segments
+from fe_frame.reduction.passage_segments import TRAIL_EXTRA_BAYS, Segment, plan_segments
 from fe_frame.reduction.viaduct_window import window_projection
 from fe_frame.scenario import Scenario
 from fe_frame.structure.frames import PlaneFrame
@@ -165,9 +165,9 @@ def test_segments_follow_the_train_and_never_move_back() -> None:
     assert segs[0].start == 0 and all(a.stop == b.start for a, b in zip(segs, segs[1:]))
     assert all(a.first <= b.first and a.last <= b.last for a, b in zip(segs, segs[1:]))
     assert (segs[0].first, segs[-1].last) == (0, 7)
-    for s in segs:  # the bays the wheels reach lie lead_bays inside the window (or at the viaduct's ends)
-        lo, hi = s.reached
-        assert s.first == max(0, lo - 2) and s.last == min(7, hi + 2)
+    for s in segs:  # the bays the wheels reach lie lead_bays ahead and trail_bays behind inside the window
+        lo, hi = s.reached  # (or at the viaduct's ends)
+        assert s.first == max(0, lo - 2 - TRAIL_EXTRA_BAYS) and s.last == min(7, hi + 2)
 
 
 def test_refuses_what_it_cannot_run_by_name() -> None:
