@@ -5,8 +5,8 @@ rest of the time a bay waits ahead of the train or rings down behind it. This ru
 passage into segments (`plan_segments`) and runs each as its own Exudyn system
 (`exudyn_models.backend.ExudynSystem`) of the window of that segment
 (`fe_frame.reduction.viaduct_window.window_projection`): the bays the wheels reach during the
-segment plus ``lead_bays`` each side kept with all their coordinates, each stretch outside
-condensed onto its edge interface, statically, plus its own fixed-edge modes up to
+segment plus ``lead_bays`` ahead and ``trail_bays`` behind kept with all their coordinates, each
+stretch outside condensed onto its edge interface, statically, plus its own fixed-edge modes up to
 ``stretch_modes_hz`` (a Craig–Bampton superelement). The contact's rows span only the bays the
 wheels reach (``contact_bodies``), so neither the stretches nor the lead bays enter the constraint
 Jacobian.
@@ -17,9 +17,10 @@ advanced exactly, no solve). At the end of segment k the window's state in full 
 q = R_k q_w (and q̇, q̈); the next window takes what it can, the rest starts as free vibration on
 top of u_B:
 
-* superelement stretches (``stretch_modes_hz`` > 0, the default: every fixed-edge mode up to the
-  model's cut-off): q_w = P q, q̇_w = P q̇ (`WindowProjection.P`, P R = I, exact for any q of the
-  last window where the stretches overlap), u_B takes the residual q − R P q, q̇ − R P q̇ (the modes
+* superelement stretches (``stretch_modes_hz`` > 0, the default:
+  `fe_frame.reduction.passage_segments.default_stretch_modes_hz`, the fixed-edge modes up to half the
+  model's cut-off): q_w = P q, q̇_w = P q̇ (`WindowProjection.P`, P R = I, exact for any q of the last
+  window where the stretches overlap), u_B takes the residual q − R P q, q̇ − R P q̇ (the modes
   above ``stretch_modes_hz``), and q̈_w is the mass projection (RᵀMR)⁻¹RᵀM of q̈ less the residual's
   own acceleration: the one that satisfies the new window's equations of motion;
 * static stretches (``stretch_modes_hz`` = 0): the window restarts quasi-statically,
@@ -35,10 +36,19 @@ and member forces are the window's (R_k q_w through the basis) plus u_B's (its m
 points); contact forces and train DOFs are the window run's. The train's nodes keep their
 coordinates, velocities and accelerations (Exudyn's ``SetODE2Coordinates…(configuration=Initial)``).
 
+The stretches' modes above their cut-off answer the window's edge and are dropped; where that edge is
+near the wheels they matter. The largest error a cut-off leaves is at the bay the window has just left
+behind, right after that hand-over: its modes above the cut-off, which were following the edge through
+their inertia coupling, go to the free vibration and ring at their own frequencies, in proportion to the
+edge's acceleration at the hand-over. Hence the defaults: ``trail_bays`` = ``lead_bays`` + 2 (the bay
+leaves the window further behind the wheels) and the stretches' modes to half the cut-off.
+
 Measured against the full component-mode run (`benchmarks/bench_long_viaduct.py --moving 4`:
 5 coaches, 25 m bays, 1 m elements, whole passages, errors at every bay over each quantity's peak):
-superelements, 10–40 bays, within 1e-4 everywhere, but the window keeps every stretch mode and
-grows with the viaduct; static stretches, the window no longer grows (264 unknowns at 20 and 40
+superelements, 10–40 bays, with the defaults (modes to 15 Hz, ``trail_bays`` 6) within 0.3 % of the
+peak 30 Hz acceleration and 1e-4 of every other peak; with every mode to the cut-off within 1e-4
+everywhere, but the window then keeps a whole viaduct's worth of stretch modes at the start and the end
+of the passage and grows with the viaduct; static stretches, the window no longer grows (264 unknowns at 20 and 40
 bays) but the condensation reflects the waves the train sends along the deck at the window's
 edges: 0.5–0.9 % of the peak deflection, 2.6–4.3 % of the peak 30 Hz acceleration, 0.1–0.4 % of the
 contact force, 1 % of the train's DOFs (largest at the bays just outside the window). With windows
@@ -80,36 +90,20 @@ from fe_frame.errors import SimulationError
 from fe_frame.fem.model import StructureModel
 from fe_frame.reduction.component_modes import ComponentModes
 from fe_frame.reduction.free_vibration import FreeVibration
-from fe_frame.reduction.passage_segments import LEAD_BAYS, SEGMENT_BAYS, Segment, check_segments, plan_segments
+from fe_frame.reduction.passage_segments import (
+    LEAD_BAYS,
+    SEGMENT_BAYS,
+    Segment,
+    check_segments,
+    default_stretch_modes_hz,
+    plan_segments,
+)
 from fe_frame.reduction.selection_result import ModeSelection
 from fe_frame.reduction.viaduct_window import WindowProjection, window_projection
 from fe_frame.results import Result
 from fe_frame.run_metadata import RunMetadata
 from fe_frame.scenario import Scenario
 from fe_frame.time_grid import step_times
-
-#: The stretches outside a window keep their fixed-edge modes up to this share of the component-mode model's
-#: fixed-interface cut-off by default when the window's edges lie `LEAD_BAYS` or more bays from the wheels
-#: (`default_stretch_modes_hz`). What a stretch's dropped modes would do is answer its edge's motion; that motion
-#: decays with the edge's distance from the wheels, and the modes' cost grows with the stretch (a whole viaduct's
-#: worth of modes at the start and the end of a long passage). Measured (errors of the 30 Hz low-passed deck
-#: accelerations over their peak, cut-off 30 Hz, `benchmarks/bench_long_viaduct.py --moving 4`, 5 coaches, whole
-#: passages, trail_bays 6): 1/2: 10 / 20 / 40 bays 0.29 / 0.19 / 0.14 %, 2/5: 0.44 / 0.23 / 0.14 %; 20 bays,
-#: 2 coaches, 8 s, lead_bays = trail_bays = 4: 1/3: 0.68 %, 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %.
-STRETCH_MODES_SHARE = 0.5
-#: The share with edges nearer the wheels: 6 bays of 5 m elements, 1 coach, lead_bays = 1, trail_bays = 3: 1/2:
-#: 1.7 %, 1: 0.02 % (the stretch ahead's modes up to the cut-off answer an edge a bay from the wheels).
-NEAR_STRETCH_MODES_SHARE = 1.0
-
-
-def default_stretch_modes_hz(cut_hz: float, lead_bays: int) -> float:
-    """The stretches' default mode cut-off [Hz] for a component-mode model of fixed-interface cut-off ``cut_hz``
-    [Hz] and windows ``lead_bays`` beyond the wheels: `STRETCH_MODES_SHARE` of it from `LEAD_BAYS` lead bays on,
-    `NEAR_STRETCH_MODES_SHARE` below."""
-    share = STRETCH_MODES_SHARE if lead_bays >= LEAD_BAYS else NEAR_STRETCH_MODES_SHARE
-    # A hair above: a stretch of identical bays has fixed-edge modes at the bays' own top frequency, exactly at
-    # the cut-off, that round-off would otherwise keep or drop (measured, 10 bays: 0.01 % or 0.06 %).
-    return share * cut_hz * (1.0 + 1e-6)
 
 
 def check_moving_window(scenario: Scenario, cms: ComponentModes) -> None:
@@ -147,9 +141,10 @@ class MovingWindow:
         Bays kept behind those the wheels reach (default ``lead_bays`` +
         `fe_frame.reduction.passage_segments.TRAIL_EXTRA_BAYS`).
     stretch_modes_hz : float, optional
-        Fixed-edge modes each stretch outside the window keeps [Hz] (default `default_stretch_modes_hz`: half
-        the model's fixed-interface cut-off with `LEAD_BAYS` lead bays or more, all of it below); 0: static
-        condensations, the window restarted quasi-statically at each hand-over (module notes).
+        Fixed-edge modes each stretch outside the window keeps [Hz] (default
+        `fe_frame.reduction.passage_segments.default_stretch_modes_hz`: half the model's fixed-interface
+        cut-off with `LEAD_BAYS` lead bays or more, all of it below); 0: static condensations, the window
+        restarted quasi-statically at each hand-over (module notes).
     spectral_radius, train_model
         As `ExudynSystem`.
 

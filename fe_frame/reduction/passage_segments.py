@@ -6,7 +6,7 @@ segment is the time the train's front takes to advance ``segment_bays`` mean bay
 window is the components the wheels reach then (`fe_frame.reduction.viaduct_window.reached_components`),
 ``lead_bays`` more ahead and ``trail_bays`` behind (default ``lead_bays`` + `TRAIL_EXTRA_BAYS`). Windows
 never move back (the train's front never does), so the stretch ahead only shrinks and the one behind only
-grows.
+grows. Each stretch keeps its fixed-edge modes up to `default_stretch_modes_hz` by default.
 """
 
 from __future__ import annotations
@@ -36,6 +36,30 @@ SEGMENT_BAYS = 2
 #: hand-over; 10 bays, 5 coaches, lead_bays = 4, stretch modes to 15 Hz, `benchmarks/bench_long_viaduct.py`):
 #: trail_bays 4: 0.60 %, 5: 0.43 %, 6: 0.29 % of the peak.
 TRAIL_EXTRA_BAYS = 2
+
+
+#: The stretches outside a window keep their fixed-edge modes up to this share of the component-mode model's
+#: fixed-interface cut-off by default when the window's edges lie `LEAD_BAYS` or more bays from the wheels
+#: (`default_stretch_modes_hz`). What a stretch's dropped modes would do is answer its edge's motion; that motion
+#: decays with the edge's distance from the wheels, and the modes' cost grows with the stretch (a whole viaduct's
+#: worth of modes at the start and the end of a long passage). Measured (errors of the 30 Hz low-passed deck
+#: accelerations over their peak, cut-off 30 Hz, `benchmarks/bench_long_viaduct.py --moving 4`, 5 coaches, whole
+#: passages, trail_bays 6): 1/2: 10 / 20 / 40 bays 0.29 / 0.19 / 0.14 %, 2/5: 0.44 / 0.23 / 0.14 %; 20 bays,
+#: 2 coaches, 8 s, lead_bays = trail_bays = 4: 1/3: 0.68 %, 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %.
+STRETCH_MODES_SHARE = 0.5
+#: The share with edges nearer the wheels: 6 bays of 5 m elements, 1 coach, lead_bays = 1, trail_bays = 3: 1/2:
+#: 1.7 %, 1: 0.02 % (the stretch ahead's modes up to the cut-off answer an edge a bay from the wheels).
+NEAR_STRETCH_MODES_SHARE = 1.0
+
+
+def default_stretch_modes_hz(cut_hz: float, lead_bays: int) -> float:
+    """The stretches' default mode cut-off [Hz] for a component-mode model of fixed-interface cut-off ``cut_hz``
+    [Hz] and windows ``lead_bays`` beyond the wheels: `STRETCH_MODES_SHARE` of it from `LEAD_BAYS` lead bays on,
+    `NEAR_STRETCH_MODES_SHARE` below."""
+    share = STRETCH_MODES_SHARE if lead_bays >= LEAD_BAYS else NEAR_STRETCH_MODES_SHARE
+    # A hair above: a stretch of identical bays has fixed-edge modes at the bays' own top frequency, exactly at
+    # the cut-off, that round-off would otherwise keep or drop (measured, 10 bays: 0.01 % or 0.06 %).
+    return share * cut_hz * (1.0 + 1e-6)
 
 
 @dataclass(frozen=True)
