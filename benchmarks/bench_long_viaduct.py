@@ -22,15 +22,19 @@ deck), each once on the full model and once on the moving window (`exudyn_models
 ``lead_bays`` = N), and prints the moving window's cost per simulated second (its system builds
 included), where it goes (builds, solves, the rest), its 40 / 10 ratio, and its errors against the
 full run over each quantity's peak: the peak deflection, the deflection and 30 Hz low-passed
-acceleration histories at every bay, the contact forces and the train's DOFs. ``--stretch-hz F`` keeps the
-stretches' fixed-edge modes up to F Hz (default: up to the substructures' cut-off); ``--stretch-hz 0`` runs static
-stretches, whose window does not grow with the viaduct, the rest carried by the whole model's free vibration.
+acceleration histories at every bay (with the bay and the time of the largest), the contact forces and the
+train's DOFs. ``--stretch-hz F`` keeps the stretches' fixed-edge modes up to F Hz (default
+`fe_frame.reduction.passage_segments.default_stretch_modes_hz`: half the substructures' cut-off with 4 or more
+lead bays); ``--stretch-hz 0`` runs static stretches, whose window does not grow with the viaduct, the rest
+carried by the whole model's free vibration. ``--trail-bays N`` keeps N bays behind the wheels (default
+``lead_bays`` + 2).
 
 CPU time (`time.process_time`), BLAS on one thread, the best of ``--repeat`` runs; the load average
 is printed (the machine is shared).
 
     PYTHONPATH=. python benchmarks/bench_long_viaduct.py [--bays 1,2,5,10,20,40] [--repeat 1] [--window 4]
     PYTHONPATH=. python benchmarks/bench_long_viaduct.py --moving 4 [--bays 2,5,10,20,40] [--stretch-hz 0]
+        [--trail-bays 6] [--segment-bays 2]
 """
 
 from __future__ import annotations

@@ -210,7 +210,14 @@ def window_projection(cms: ComponentModes, first: int, last: int, *, stretch_mod
                                     c.M, c.K, c.D, c.fixed_interface_hz))
     add_stretch(last + 1)
     full = cms.reduced
-    M, K, D = (0.5 * (X + X.T) for X in (R.T @ full.M @ R, R.T @ full.K @ R, R.T @ full.D @ R))
+    # RᵀMR, RᵀKR, RᵀDR assembled from the window's components (the kept ones and the superelements): the same to
+    # round-off, without three products of the full model's size.
+    M, K, D = (np.zeros((n_w, n_w)) for _ in range(3))
+    for c in components:
+        at = np.ix_(c.coords, c.coords)
+        for A, B in zip((M, K, D), (c.M, c.K, c.D)):
+            A[at] += B
+    M, K, D = (0.5 * (X + X.T) for X in (M, K, D))
     omega = np.sqrt(np.maximum(sla.eigh(K, M, eigvals_only=True), 0.0))
     # A component's modes live on its own DOFs: the basis is sparse, and its product with R cheap that way.
     basis = np.asarray((sp.csr_matrix(full.basis) if sparse_basis is None else sparse_basis) @ R)
