@@ -89,8 +89,7 @@ class ExudynSystem:
         How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every vehicle
         in Exudyn items, or linear built-in vehicles as one body of the reference's matrices (cheaper).
     contact_bodies : tuple of int, optional
-        Several bodies: those whose deck the wheels reach in the runs, the only ones the contact's rows span and
-        the only ones with deck rows (`DeckRows`: zero elsewhere; a wheel beyond them fails the run).
+        Several bodies: those whose deck the wheels reach in the runs, the only ones with contact and deck rows.
 
     Raises
     ------
@@ -174,14 +173,11 @@ class ExudynSystem:
             self.structure = add_substructures(mbs, substructures)
             element_body = np.asarray(substructures.deck_component, dtype=int)
         st = self.structure
-        # The deck's rows on its elements' body coordinates; with ``contact_bodies`` only on theirs (the rows of the
-        # other bodies, the superelements of a moving window, would widen every wheel's rows to theirs).
+        # Deck rows only on ``contact_bodies`` (a moving window's superelements would widen every wheel's rows).
         with_rows = range(st.n_bodies) if contact_bodies is None else contact_bodies
-        n_loc = max(st.body_coords[b].size for b in with_rows)
-        element_coords = np.full((n_e, n_loc), -1, dtype=int)
-        for e, b in enumerate(element_body):
-            if b in with_rows:
-                element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
+        element_coords = np.full((n_e, max(st.body_coords[b].size for b in with_rows)), -1, dtype=int)
+        for e, b in ((e, b) for e, b in enumerate(element_body) if b in with_rows):
+            element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
         setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node,
                              contact_bodies)

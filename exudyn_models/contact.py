@@ -225,8 +225,8 @@ class ConstraintContact:
         # Python lists: the per-step tests in `apply` are then list look-ups, not numpy calls.
         self._on_any = np.any(on, axis=1).tolist()
         self._body = self.element_body[np.clip(branch, 0, self.element_body.size - 1)]
-        # Steps with a wheel on a body the contact does not span (whose deck rows are zero, `ExudynSystem`).
-        off = np.any(on & ~np.isin(self._body, self.carrier_bodies), axis=1)
+        off = np.any(on & ~np.isin(self._body, self.carrier_bodies), axis=1)  # a wheel on a body without rows
+        self._lost = off.tolist()
         if self.structure.n_bodies > 1 and not self.per_body:
             # Local rows to the carrier's order (a padding -1, or a coordinate off the carrier, goes to a dropped
             # last column).
@@ -235,13 +235,11 @@ class ConstraintContact:
             pos[self._carrier_order] = np.arange(n_rows)
             local = self.rows.element_coords[np.clip(branch, 0, self.element_body.size - 1)]
             cols = pos[local]
-            # Steps whose rows leave the carrier (a list: one look-up per step in `apply`).
+            # Steps whose rows leave the carrier, or off its bodies (a list: one look-up per step in `apply`).
             self._lost = (np.any((cols == n_rows) & (local >= 0) & (rows != 0.0), axis=(1, 2)) | off).tolist()
             full = np.zeros(x.shape + (n_rows + 1,))
             np.put_along_axis(full, cols, rows, axis=2)
             rows = full[..., :-1]
-        else:
-            self._lost = off.tolist()
         self._rows = rows
         self._offset = self.reseater.rail(x, 0)
         if self._prescribed is not None:

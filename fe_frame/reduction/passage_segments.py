@@ -44,7 +44,7 @@ TRAIL_EXTRA_BAYS = 2
 #: decays with the edge's distance from the wheels, and the modes' cost grows with the stretch (a whole viaduct's
 #: worth of modes at the start and the end of a long passage). Measured (errors of the 30 Hz low-passed deck
 #: accelerations over their peak, cut-off 30 Hz, `benchmarks/bench_long_viaduct.py --moving 4`, 5 coaches, whole
-#: passages, trail_bays 6): 1/2: 10 / 20 / 40 bays 0.29 / 0.19 / 0.14 %, 2/5: 0.44 / 0.23 / 0.14 %; 20 bays,
+#: passages, trail_bays 6): 1/2: 10 / 20 / 40 bays 0.30 / 0.17 / 0.12 %, 2/5: 0.44 / 0.23 / 0.14 %; 20 bays,
 #: 2 coaches, 8 s, lead_bays = trail_bays = 4: 1/3: 0.68 %, 1/2: 0.084 %, 2/3: 0.046 %, 1: 0.0013 %.
 STRETCH_MODES_SHARE = 0.5
 #: The share with edges nearer the wheels: 6 bays of 5 m elements, 1 coach, lead_bays = 1, trail_bays = 3: 1/2:
