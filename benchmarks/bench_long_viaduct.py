@@ -22,15 +22,19 @@ deck), each once on the full model and once on the moving window (`exudyn_models
 ``lead_bays`` = N), and prints the moving window's cost per simulated second (its system builds
 included), where it goes (builds, solves, the rest), its 40 / 10 ratio, and its errors against the
 full run over each quantity's peak: the peak deflection, the deflection and 30 Hz low-passed
-acceleration histories at every bay, the contact forces and the train's DOFs. ``--stretch-hz F`` keeps the
-stretches' fixed-edge modes up to F Hz (default: up to the substructures' cut-off); ``--stretch-hz 0`` runs static
-stretches, whose window does not grow with the viaduct, the rest carried by the whole model's free vibration.
+acceleration histories at every bay (with the bay and the time of the largest), the contact forces and the
+train's DOFs. ``--stretch-hz F`` keeps the stretches' fixed-edge modes up to F Hz (default
+`fe_frame.reduction.passage_segments.default_stretch_modes_hz`: half the substructures' cut-off with 4 or more
+lead bays); ``--stretch-hz 0`` runs static stretches, whose window does not grow with the viaduct, the rest
+carried by the whole model's free vibration. ``--trail-bays N`` keeps N bays behind the wheels (default
+``lead_bays`` + 2).
 
 CPU time (`time.process_time`), BLAS on one thread, the best of ``--repeat`` runs; the load average
 is printed (the machine is shared).
 
     PYTHONPATH=. python benchmarks/bench_long_viaduct.py [--bays 1,2,5,10,20,40] [--repeat 1] [--window 4]
     PYTHONPATH=. python benchmarks/bench_long_viaduct.py --moving 4 [--bays 2,5,10,20,40] [--stretch-hz 0]
+        [--trail-bays 6] [--segment-bays 2]
 """
 
 from __future__ import annotations
@@ -79,6 +83,13 @@ def _relative(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
 
 
+def _worst(a: np.ndarray, b: np.ndarray, dt: float) -> str:
+    """max |a − b| over the peak |b| of histories (n_points, n_t), with the bay and the time where it is largest."""
+    d = np.abs(a - b)
+    bay, k = np.unravel_index(int(np.argmax(d)), d.shape)
+    return f"{d.max() / max(np.abs(b).max(), 1e-300):.1e} (bay {bay + 1}, t {k * dt:.2f} s)"
+
+
 def _passage_errors(moving, full, dt: float) -> str:  # noqa: ANN001
     """The moving window's errors against the full run over each quantity's peak, at every bay."""
     peak = np.abs(full.displacement).max()
@@ -86,8 +97,8 @@ def _passage_errors(moving, full, dt: float) -> str:  # noqa: ANN001
     dofs = max(_relative(moving.vehicle_displacement[i], full.vehicle_displacement[i])
                for i in range(full.vehicle_displacement.shape[0]))
     return (f"peak w {abs(np.abs(moving.displacement).max() - peak) / peak:.1e}, "
-            f"w {_relative(moving.displacement, full.displacement):.1e}, "
-            f"a{F_EN_HZ:g}Hz {_relative(a_mov, a_full):.1e}, "
+            f"w {_worst(moving.displacement, full.displacement, dt)}, "
+            f"a{F_EN_HZ:g}Hz {_worst(a_mov, a_full, dt)}, "
             f"contact {_relative(moving.contact_force, full.contact_force):.1e}, train DOFs {dofs:.1e}")
 
 
@@ -143,10 +154,11 @@ def main() -> None:
     ap.add_argument("--moving", type=int, default=None,
                     help="whole passages, also on the moving window with lead_bays = N")
     ap.add_argument("--segment-bays", type=int, default=None, help="moving window: bays advanced per segment")
+    ap.add_argument("--trail-bays", type=int, default=None, help="moving window: bays kept behind those reached")
     ap.add_argument("--stretch-hz", type=float, default=None, help="moving window: stretch modes up to [Hz]")
     args = ap.parse_args()
-    moving_options = {k: v for k, v in (("segment_bays", args.segment_bays), ("stretch_modes_hz", args.stretch_hz))
-                      if v is not None}
+    moving_options = {k: v for k, v in (("segment_bays", args.segment_bays), ("stretch_modes_hz", args.stretch_hz),
+                                        ("trail_bays", args.trail_bays)) if v is not None}
     threadpool_limits(1)
     print(f"load average {os.getloadavg()[0]:.2f}")
     print(f"{'bays':>4} {'DOFs':>6} {'r':>5} {'bodies':>6} {'dt':>7} {'s/sim s':>8} {'µs/step':>8}   Exudyn timers "

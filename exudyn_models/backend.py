@@ -89,7 +89,7 @@ class ExudynSystem:
         How the train is built (`fe_frame.scenario.TRAIN_MODELS`; default the scenario's): every vehicle
         in Exudyn items, or linear built-in vehicles as one body of the reference's matrices (cheaper).
     contact_bodies : tuple of int, optional
-        Several bodies: those whose deck the wheels reach in the runs, the only ones the contact's rows span.
+        Several bodies: those whose deck the wheels reach in the runs, the only ones with contact and deck rows.
 
     Raises
     ------
@@ -173,9 +173,10 @@ class ExudynSystem:
             self.structure = add_substructures(mbs, substructures)
             element_body = np.asarray(substructures.deck_component, dtype=int)
         st = self.structure
-        n_loc = max(c.size for c in st.body_coords)
-        element_coords = np.full((n_e, n_loc), -1, dtype=int)
-        for e, b in enumerate(element_body):
+        # Deck rows only on ``contact_bodies`` (a moving window's superelements would widen every wheel's rows).
+        with_rows = range(st.n_bodies) if contact_bodies is None else contact_bodies
+        element_coords = np.full((n_e, max(st.body_coords[b].size for b in with_rows)), -1, dtype=int)
+        for e, b in ((e, b) for e, b in enumerate(element_body) if b in with_rows):
             element_coords[e, : st.body_coords[b].size] = st.body_coords[b]
         rows = DeckRows(reduced, element_coords)
         setup = ContactSetup(mbs, st, rows, element_body, scenario, model, reduced, constraint, reseat_every_node,
