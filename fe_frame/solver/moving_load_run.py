@@ -24,6 +24,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -37,7 +38,7 @@ from fe_frame.run_metadata import ModeSelectionInfo, RunMetadata
 from fe_frame.scenario import Scenario
 from fe_frame.solver.moving_load import AxleSet, MovingLoadModel
 from fe_frame.time_grid import sample_times, step_count
-from fe_frame.vehicles.train import Train, TrainMatrices, static_axle_loads, train_matrices
+from fe_frame.vehicles.train import TRAIN_CACHE_SIZE, Train, TrainMatrices, static_axle_loads, train_matrices
 from fe_frame.vehicles.wheel_kinematics import WheelKinematics
 
 #: The name of this back end in metadata and on the command line.
@@ -72,7 +73,20 @@ class ModalExtras:
 
 def is_moving_force_train(train: Train | TrainMatrices) -> bool:
     """True when no wheel of ``train`` has mass, spring or damper, no car has a body DOF and none is a plug-in's."""
-    tm = train if isinstance(train, TrainMatrices) else train_matrices(train)
+    if isinstance(train, TrainMatrices):
+        return _forces_only(train)
+    try:  # asked several times per case by a sweep's checks, its back-end choice and its row
+        return _is_moving_force_train(train)
+    except TypeError:  # a vehicle with an unhashable field
+        return _forces_only(train_matrices(train))
+
+
+@lru_cache(maxsize=TRAIN_CACHE_SIZE)
+def _is_moving_force_train(train: Train) -> bool:
+    return _forces_only(train_matrices(train))
+
+
+def _forces_only(tm: TrainMatrices) -> bool:
     return tm.n_z == 0 and not (np.any(tm.m_w) or np.any(tm.c_w) or np.any(tm.k_w) or tm.plugins)
 
 

@@ -173,11 +173,8 @@ class SweepFile:
         return self.backend_of(params)
 
     def case_scenario(self, params: Mapping[str, Any]) -> Scenario:
-        """The scenario of the case with parameters ``params`` (constants applied first).
-
-        Kept per process (`SCENARIO_CACHE_SIZE`): the checks of the sweep, its plan and a serial run
-        ask for every case's scenario in turn.
-        """
+        """The scenario of the case with parameters ``params`` (constants applied first), kept per process
+        (`SCENARIO_CACHE_SIZE`): the checks of the sweep, its plan and a serial run ask for every case's in turn."""
         merged = {**self.constants, **params}
         try:
             key = (id(self.scenario), tuple((k, type(v), v) for k, v in merged.items()))  # 1 and 1.0 name apart
@@ -195,10 +192,7 @@ class SweepFile:
 
     def with_constant(self, name: str, value: Any) -> SweepFile:
         """A copy with parameter ``name`` held at ``value`` (e.g. the CLI's --backend)."""
-        if name in self.axis_names:
-            raise ValueError(f"{name} is an axis of this sweep ({', '.join(self.axis_names)}); "
-                             f"it cannot also be fixed to {value!r}")
-        constants = {**self.constants, name: _check_value(name, value, f"sweep.{name}")}
+        constants = _held(self.constants, self.axis_names, {name: value})
         sweep = replace(self, constants=constants, digest=_digest(self.scenario_data, self.options, constants))
         validate_cases(sweep)  # e.g. --backend modal for a train with mass
         return sweep
@@ -222,18 +216,20 @@ def load_sweep(path: str | Path, *, max_cases: int = MAX_CASES) -> SweepFile:
 
 
 def parse_sweep(text: str, *, source: str = "<string>", default_name: str = "sweep",
-                max_cases: int = MAX_CASES) -> SweepFile:
-    """Parse sweep TOML ``text``; errors are prefixed by ``source`` and name the field and value."""
+                max_cases: int = MAX_CASES, held: Mapping[str, Any] | None = None) -> SweepFile:
+    """Parse sweep TOML ``text``; errors are prefixed by ``source`` and name the field and value. ``held``: parameters
+    fixed besides the file's constants (as `SweepFile.with_constant` fixes one; the cases are checked once)."""
     data = parse_toml(text, source)
     try:
         return sweep_from_mapping(data, text=text, default_name=default_name, base_dir=source_dir(source),
-                                  max_cases=max_cases)
+                                  max_cases=max_cases, held=held)
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{source}: {exc}") from None
 
 
 def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name: str = "sweep",
-                       base_dir: Path | None = None, max_cases: int = MAX_CASES) -> SweepFile:
+                       base_dir: Path | None = None, max_cases: int = MAX_CASES,
+                       held: Mapping[str, Any] | None = None) -> SweepFile:
     """Build a `SweepFile` from a parsed description (``base_dir``: where files it names are read).
 
     A sweep of more than ``max_cases`` cases (``vsi sweep --max-cases``) is refused before any axis
@@ -267,10 +263,21 @@ def sweep_from_mapping(data: Mapping[str, Any], *, text: str = "", default_name:
             axes.append(Axis(key, values))
         else:
             constants[key] = _check_value(key, spec, f"sweep.{key}")
+    constants = _held(constants, tuple(a.name for a in axes), held or {})
     sweep = SweepFile(base, tuple(axes), constants, options, text,
                       _digest(scenario_data, options, constants), scenario_data)
     _validate(sweep)
     return sweep
+
+
+def _held(constants: Mapping[str, Any], axis_names: tuple[str, ...], held: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(constants)  # the constants with the parameters held fixed (none of them an axis)
+    for name, value in held.items():
+        if name in axis_names:
+            raise ValueError(f"{name} is an axis of this sweep ({', '.join(axis_names)}); "
+                             f"it cannot also be fixed to {value!r}")
+        out[name] = _check_value(name, value, f"sweep.{name}")
+    return out
 
 
 def _digest(scenario_data: Mapping[str, Any], options: SweepOptions, constants: Mapping[str, Any]) -> str:

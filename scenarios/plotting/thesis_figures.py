@@ -59,8 +59,20 @@ class Panel:
     xlim: tuple[float, float] | None = None
 
 
+#: Resolution of the PNGs [dots per inch].
+DPI = 110
+
+
 def _finish(fig: plt.Figure, path: Path) -> Path:
-    save_figure(fig, path, dpi=110)
+    # The constrained layout is computed once at the PNG's resolution, then the figure is drawn once: savefig
+    # with a layout engine would first draw the whole figure without output only to lay it out (a third of
+    # the figure's time), then draw it again with the engine switched off, which is what happens here.
+    fig.set_dpi(DPI)
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)
+        fig.set_layout_engine("none")
+    save_figure(fig, path, dpi=DPI)
     plt.close(fig)
     return path
 

@@ -107,6 +107,30 @@ class StudySweep:
 
         return scan(self.path)[0]
 
+    def arrays(self, case_id: str) -> dict[str, np.ndarray]:
+        """The kept arrays of stored case ``case_id`` (`stored`), its batch archive read whole at the first ask.
+
+        A study reads the cases of a sweep back one by one, mostly batch after batch: opening the
+        archive for each case parsed its index of hundreds of members every time. The arrays of the
+        last batch read are kept (one batch, not the sweep), read-only.
+        """
+        from scenarios.sweep.store import DAMAGED, load_arrays_of
+
+        entry = self.stored[case_id]
+        held = self._last_batch
+        if held.get("batch") != entry.batch or "arrays" not in held:
+            group = [e for e in self.stored.values() if e.batch == entry.batch and e.status != DAMAGED]
+            kept = load_arrays_of(group)
+            for arrays in kept.values():
+                for a in arrays.values():
+                    a.flags.writeable = False  # shared by every read of the case
+            held.update(batch=entry.batch, arrays=kept)
+        return dict(held["arrays"].get(case_id, {}))
+
+    @cached_property
+    def _last_batch(self) -> dict[str, Any]:
+        return {}
+
 
 def toml_text(data: Mapping[str, Any]) -> str:
     """``data`` as TOML: scalars, lists of scalars, tables and arrays of tables.
@@ -190,8 +214,7 @@ def run_study_sweep(name: str, data: Mapping[str, Any], settings: StudySettings)
     from scenarios.sweep.table import collect, read_table
 
     text = toml_text({"name": name, **{k: v for k, v in data.items() if k != "name"}})
-    sweep = parse_sweep(text, source=f"sweep {name}", default_name=name)
-    sweep = sweep.with_constant("backend", settings.backend)
+    sweep = parse_sweep(text, source=f"sweep {name}", default_name=name, held={"backend": settings.backend})
     out = settings.out_dir / "sweeps" / name
     t0 = time.perf_counter()
     summary = run_sweep(sweep, out, workers=min(settings.workers, sweep.n_cases), progress=settings.progress)
@@ -212,14 +235,14 @@ def case_record(sweep: StudySweep, **at: float) -> tuple[dict[str, Any], dict[st
     ``row`` holds the case's scalars (`scenarios.sweep.case.case_row`), ``arrays`` its kept
     histories (``t`` and the requested channels) and spectrum.
     """
-    from scenarios.sweep.store import DAMAGED, load_arrays
+    from scenarios.sweep.store import DAMAGED
 
     cid = sweep.table["case_id"].sel(at, method="nearest") if at else sweep.table["case_id"]
     entry = sweep.stored.get(str(np.asarray(cid.values).ravel()[0]))
     if entry is None or entry.status == DAMAGED:
         why = "" if entry is None else f" ({entry.record['error']})"
         raise ValueError(f"sweep {sweep.name}: no stored case at {at}{why}")
-    return dict(entry.record["row"]), load_arrays(entry)
+    return dict(entry.record["row"]), sweep.arrays(entry.record["case_id"])
 
 
 def _model(structure: Structure) -> StructureModel:
