@@ -13,6 +13,10 @@ Besides the results, the inputs: a step that does not resolve the deck modes up 
 vehicles' modes or a wheel on its Hertz spring (`fe_frame.track.contact_step`), a reduced basis
 without a deck mode, vehicles heavier than the deck (`fe_frame.post.input_plausibility`).
 
+Inside `without_filtered_peaks` the filtered accelerations are left out (``filtered_peaks`` empty,
+the cut-off and every warning still given): a sweep's worker reduces each run to a table row that
+never carries them, and their low-pass cost it a tenth of its time.
+
 The filtered peak may exceed the raw one: the EN low-pass is not a peak-reducing operation.
 Where the modes above f_EN pull against the lower ones at the raw peak's instant, removing them
 raises the peak, and the steep roll-off of the filter (`fe_frame.post.filters`) rings by a few
@@ -20,6 +24,10 @@ per cent (Gibbs). The check then adds a note (``notes``) saying so, with both nu
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 
 import numpy as np
 
@@ -52,6 +60,20 @@ CONTACT_FACTOR = 5.0
 ELEMENTS_PER_WAVELENGTH = 2
 #: Steps over which a rail profile's shortest feature (a rounded corner) must be passed [-].
 FEATURE_STEPS = 4
+
+
+#: False inside `without_filtered_peaks`.
+_FILTERED_PEAKS: ContextVar[bool] = ContextVar("filtered_peaks", default=True)
+
+
+@contextmanager
+def without_filtered_peaks() -> Iterator[None]:
+    """Within the block (this thread), `assess` gives no filtered deck accelerations (module docstring)."""
+    token = _FILTERED_PEAKS.set(False)
+    try:
+        yield
+    finally:
+        _FILTERED_PEAKS.reset(token)
 
 
 def longest_span(scenario: Scenario) -> float:
@@ -142,7 +164,7 @@ def assess(result: Result, scenario: Scenario, model: StructureModel, reduced: R
         warnings.append(f"no filtered deck accelerations: {exc}")
     warnings += unresolved_deck_modes(freqs, part.deck_vertical, f_en, scenario.dt)
     filtered: dict[str, float] = {}
-    if f_en is not None and result.t.size > 2:
+    if f_en is not None and result.t.size > 2 and _FILTERED_PEAKS.get():
         dt = float(result.t[1] - result.t[0])
         a = lowpass(result.acceleration, dt, f_en)
         filtered = {f"{n}.acceleration": float(np.max(np.abs(h))) for n, h in zip(result.point_names, a)}

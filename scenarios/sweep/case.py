@@ -36,6 +36,7 @@ from fe_frame.post.passage_measures import (
     max_static_response,
     speed_parameter,
 )
+from fe_frame.post.plausibility import without_filtered_peaks
 from fe_frame.post.wheel_unloading import unloading_ratio
 from fe_frame.results import Result
 from fe_frame.scenario import Scenario
@@ -217,11 +218,13 @@ def run_task(sweep: SweepFile, cases: tuple[Case, ...], spectrum_f_max: float | 
                 records[case.case_id] = _record(case, "error", error=_error_text(exc), wall=time.perf_counter() - t0)
                 continue
             groups.setdefault(key, []).append((case, scenario))
-        for (backend, structure, damping), members in groups.items():
-            model = structure_model(structure, damping)
-            for i, result in simulate_batch([sc for _, sc in members], backend, model):
-                case, scenario = members[i]
-                records[case.case_id] = _case_record(sweep, case, scenario, result, spectrum_f_max)
+        # A row holds no filtered accelerations (`case_row`): the plausibility check is spared their low-pass.
+        with without_filtered_peaks():
+            for (backend, structure, damping), members in groups.items():
+                model = structure_model(structure, damping)
+                for i, result in simulate_batch([sc for _, sc in members], backend, model):
+                    case, scenario = members[i]
+                    records[case.case_id] = _case_record(sweep, case, scenario, result, spectrum_f_max)
     except (KeyboardInterrupt, SystemExit):
         raise BatchInterrupted([records[c.case_id] for c in cases if c.case_id in records]) from None
     return [records[c.case_id] for c in cases]

@@ -14,7 +14,7 @@ from fe_frame.fem.model import StructureModel
 from fe_frame.fem.points import OutputPoint
 from fe_frame.fem.structure_library import structure_by_name
 from fe_frame.post.filters import lowpass
-from fe_frame.post.plausibility import CONTACT_FACTOR, assess
+from fe_frame.post.plausibility import CONTACT_FACTOR, assess, without_filtered_peaks
 from fe_frame.scenario import Scenario
 from fe_frame.track.irregularity import Sinusoid
 from fe_frame.vehicles.library import vehicle_by_name
@@ -149,3 +149,17 @@ def test_a_filtered_peak_above_the_raw_one_gets_a_note(tmp_path: Path, capsys) -
                     encoding="utf-8")
     assert main(["run", str(toml), "--backend", "modal", "--no-plots", "--out", str(tmp_path / "o")]) == 0
     assert "note: point 'mid': the acceleration filtered at f_EN" in capsys.readouterr().out
+
+
+def test_without_filtered_peaks_leaves_out_only_the_filtered_accelerations() -> None:
+    """Inside the block: no filtered peaks (and no note about them), the same cut-off, warnings and fatal list;
+    outside it and after it, the filtered peaks as before."""
+    sc = _scenario(Train.of(vehicle_by_name("lou2005_coach"), 1), dt=0.02)  # a coarse step: a warning to keep
+    r = simulate(sc)
+    model = StructureModel.build(sc.structure)
+    full = assess(r, sc, model)
+    with without_filtered_peaks():
+        bare = assess(r, sc, model)
+    assert full.filtered_peaks and bare.filtered_peaks == {} and bare.notes == []
+    assert full.warnings and (bare.cutoff_hz, bare.warnings, bare.fatal) == (full.cutoff_hz, full.warnings, full.fatal)
+    assert assess(r, sc, model) == full

@@ -116,3 +116,29 @@ def test_coupled_cases_of_one_speed_series_rerun_one_exudyn_system(tmp_path: Pat
     fresh = simulate(sweep.case_scenario(case.params), "exudyn").peaks()
     row = stored[case.case_id].record["row"]
     assert np.isclose(row["p1.displacement"], fresh["p1.displacement"], rtol=1e-12, atol=0)
+
+
+def test_rows_are_those_of_fully_checked_results_without_their_low_pass(tmp_path: Path, monkeypatch) -> None:  # noqa: ANN001
+    """A sweep's worker leaves the filtered accelerations out of the plausibility check (no row carries them):
+    no low-pass runs, and every row equals the one of the same passage checked in full."""
+    from fe_frame.post import plausibility
+    from scenarios.backends import simulate
+    from scenarios.sweep.case import case_row
+
+    filtered: list[int] = []
+    real = plausibility.lowpass
+    monkeypatch.setattr(plausibility, "lowpass", lambda *a, **k: filtered.append(1) or real(*a, **k))
+    sweep = parse_sweep(SWEEP)
+    out = tmp_path / "s"
+    run_sweep(sweep, out, workers=1, progress=False)
+    assert filtered == []
+    stored, _ = scan(out)
+    for case in sweep.cases():
+        scenario = sweep.case_scenario(case.params)
+        result = simulate(scenario, "modal")
+        assert result.metadata.plausibility.filtered_peaks  # outside a sweep's worker: checked in full
+        row, _ = case_row(scenario, result, sweep.options, spectrum_f_max=None, spacing=case.params["spacing"])
+        got = stored[case.case_id].record["row"]
+        assert got.keys() == row.keys()
+        assert all(got[k] == v or (v != v and got[k] != got[k]) for k, v in row.items()), case.params  # NaN = NaN
+    assert len(filtered) == sweep.n_cases
