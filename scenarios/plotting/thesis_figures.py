@@ -71,7 +71,7 @@ def _finish(fig: plt.Figure, path: Path) -> Path:
     engine = fig.get_layout_engine()
     if engine is not None:
         engine.execute(fig)
-        fig.set_layout_engine("none")
+        fig.set_layout_engine(None)  # no engine (not "none", a placeholder that savefig would lay out for)
     save_figure(fig, path, dpi=DPI)
     plt.close(fig)
     return path
