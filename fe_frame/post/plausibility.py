@@ -92,8 +92,9 @@ def _contact_forces(result: Result, static_loads: np.ndarray) -> list[str]:
     """One warning naming the wheel of the largest |contact force| / static load beyond `CONTACT_FACTOR`,
     and how many wheels exceed it."""
     ratios = []
-    for name, w, p in zip(result.wheel_names, static_loads, result.contact_force):
-        peak = float(np.max(np.abs(p))) if p.size else 0.0
+    cf = result.contact_force
+    peaks = np.max(np.abs(cf), axis=1).tolist() if cf.size else [0.0] * len(result.wheel_names)  # one call, all wheels
+    for name, w, peak in zip(result.wheel_names, static_loads, peaks):
         if w > 0 and peak > CONTACT_FACTOR * w:
             ratios.append((peak / w, name, peak, float(w)))
     if not ratios:
