@@ -67,6 +67,26 @@ def test_the_modal_back_end_with_a_sprung_mass_train_is_refused_before_any_case(
     assert "moving forces only" in err and not (tmp_path / "o" / "cases").exists()
 
 
+def test_parameters_held_at_parsing_are_those_of_with_constant_and_checked_once(monkeypatch) -> None:  # noqa: ANN001
+    """``parse_sweep(held=...)`` gives the sweep ``with_constant`` gives (constants, digest, case ids), its
+    cases checked with the held back end, once; a held axis and a back end a case cannot take are refused."""
+    from scenarios.files import sweep_checks, sweep_file
+
+    text = _text("speed = [10.0, 20.0]")
+    later = parse_sweep(text, source="s.toml").with_constant("backend", "modal")
+    checks: list[int] = []
+    real = sweep_checks.validate_cases
+    monkeypatch.setattr(sweep_file, "validate_cases", lambda sw: checks.append(1) or real(sw))
+    held = parse_sweep(text, source="s.toml", held={"backend": "modal"})
+    assert checks == [1]
+    assert (held.constants, held.digest, held.text) == (later.constants, later.digest, later.text)
+    assert [c.case_id for c in held.cases()] == [c.case_id for c in later.cases()]
+    with pytest.raises(ValueError, match="s.toml: speed is an axis of this sweep"):
+        parse_sweep(text, source="s.toml", held={"speed": 5.0})
+    with pytest.raises(ValueError, match=r"the modal fast path needs a train of moving forces only"):
+        parse_sweep(_text("speed = [10.0, 20.0]", train=OSCILLATOR), source="s.toml", held={"backend": "modal"})
+
+
 def test_history_channels_are_those_of_the_results() -> None:
     """The channel names the check expects are the names a run writes (reference back end; moving
     forces and a sprung mass)."""
