@@ -14,7 +14,7 @@ memory and the modal recursion summed the outputs mode by mode).
 
 Against the code before a sweep's workers left the filtered accelerations out of the plausibility
 check (and before the other changes listed in the changelog beside it), alternating on a shared machine
-at load averages 2.4–4.8 on 2 cores, 2 workers: CPU 0.76–1.01 × for §2.3 and 0.75–0.97 × for §2.4 (5
+at load averages 2.4–4.8 on 2 cores, 2 workers: CPU 0.76–1.01 × for §2.3 and 0.75–0.97 × for §2.4 (4
 pairs each, with 1 worker 0.85 × and 0.99 ×), the outputs identical (`compare_study_outputs.py`: largest
 relative change 0, every PNG the same bytes). Wall times at that load are not a measure.
 
