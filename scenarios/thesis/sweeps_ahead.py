@@ -2,8 +2,8 @@
 
 Run one after another, each sweep of a study ends with its workers idle while the main process
 writes its table, reads it back and sets up the next sweep (parses its file, scans its folder,
-plans its batches): with ≈30 short sweeps per study that is a quarter of the wall time. Inside
-`sweeps_ahead`, `start_study_sweep` hands a sweep to one of `SWEEPS_AHEAD` threads of this process
+plans its batches): with ≈30 short sweeps per study, a fifth to a quarter of the workers' time. Inside
+`sweeps_ahead`, `start_study_sweep` hands a sweep to one of the `SWEEPS_AHEAD` threads of this process
 and returns a future of its `scenarios.thesis.sweeps.StudySweep`: a study starts the sweeps it knows
 before it reads the first, and their batches reach the command's pool
 (`scenarios.sweep.executors.shared_workers`) while the main process still works on the previous
@@ -31,8 +31,9 @@ from scenarios.sweep.engine import interrupt_on_signals
 from scenarios.sweep.executors import shared_pool
 from scenarios.thesis.sweeps import StudySettings, StudySweep, run_study_sweep
 
-#: Sweeps running at once: one in its batches, the next being set up (more only queue more batches).
-SWEEPS_AHEAD = 2
+#: Sweeps running at once: two may be in their serial ends (table written, read back) at the same time,
+#: a third keeps the workers busy meanwhile (more only queue more batches).
+SWEEPS_AHEAD = 3
 #: How long [s] the sweeps running at a Ctrl-C may take to store what their batches finished.
 STOP_WAIT_S = 2.0
 #: The threads of the block running now and the sweeps handed to them.
@@ -48,6 +49,10 @@ def sweeps_ahead() -> Iterator[None]:
     pool = shared_pool()
     if pool is not None:
         pool.start()  # forked now, before the threads: a worker forked later could copy a lock a thread holds
+    # What every sweep imports, imported once here: threads importing one module wait on each other.
+    import xarray  # noqa: F401
+
+    import scenarios.sweep.table  # noqa: F401
     threads = _ACTIVE["threads"] = cf.ThreadPoolExecutor(SWEEPS_AHEAD, thread_name_prefix="study-sweep")
     running: list[cf.Future] = []
     _ACTIVE["running"] = running
