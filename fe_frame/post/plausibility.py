@@ -13,6 +13,10 @@ Besides the results, the inputs: a step that does not resolve the deck modes up 
 vehicles' modes or a wheel on its Hertz spring (`fe_frame.track.contact_step`), a reduced basis
 without a deck mode, vehicles heavier than the deck (`fe_frame.post.input_plausibility`).
 
+Inside `without_filtered_peaks` the filtered accelerations are left out (``filtered_peaks`` empty,
+the cut-off and every warning still given): a sweep's worker reduces each run to a table row that
+never carries them, and their low-pass cost it a tenth of its time.
+
 The filtered peak may exceed the raw one: the EN low-pass is not a peak-reducing operation.
 Where the modes above f_EN pull against the lower ones at the raw peak's instant, removing them
 raises the peak, and the steep roll-off of the filter (`fe_frame.post.filters`) rings by a few
@@ -20,6 +24,10 @@ per cent (Gibbs). The check then adds a note (``notes``) saying so, with both nu
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 
 import numpy as np
 
@@ -54,6 +62,20 @@ ELEMENTS_PER_WAVELENGTH = 2
 FEATURE_STEPS = 4
 
 
+#: False inside `without_filtered_peaks`.
+_FILTERED_PEAKS: ContextVar[bool] = ContextVar("filtered_peaks", default=True)
+
+
+@contextmanager
+def without_filtered_peaks() -> Iterator[None]:
+    """Within the block (this thread), `assess` gives no filtered deck accelerations (module docstring)."""
+    token = _FILTERED_PEAKS.set(False)
+    try:
+        yield
+    finally:
+        _FILTERED_PEAKS.reset(token)
+
+
 def longest_span(scenario: Scenario) -> float:
     s = scenario.structure
     return float(max(s.bay_lengths)) if hasattr(s, "bay_lengths") else float(s.length)
@@ -70,8 +92,9 @@ def _contact_forces(result: Result, static_loads: np.ndarray) -> list[str]:
     """One warning naming the wheel of the largest |contact force| / static load beyond `CONTACT_FACTOR`,
     and how many wheels exceed it."""
     ratios = []
-    for name, w, p in zip(result.wheel_names, static_loads, result.contact_force):
-        peak = float(np.max(np.abs(p))) if p.size else 0.0
+    cf = result.contact_force
+    peaks = np.max(np.abs(cf), axis=1).tolist() if cf.size else [0.0] * len(result.wheel_names)  # one call, all wheels
+    for name, w, peak in zip(result.wheel_names, static_loads, peaks):
         if w > 0 and peak > CONTACT_FACTOR * w:
             ratios.append((peak / w, name, peak, float(w)))
     if not ratios:
@@ -142,7 +165,7 @@ def assess(result: Result, scenario: Scenario, model: StructureModel, reduced: R
         warnings.append(f"no filtered deck accelerations: {exc}")
     warnings += unresolved_deck_modes(freqs, part.deck_vertical, f_en, scenario.dt)
     filtered: dict[str, float] = {}
-    if f_en is not None and result.t.size > 2:
+    if f_en is not None and result.t.size > 2 and _FILTERED_PEAKS.get():
         dt = float(result.t[1] - result.t[0])
         a = lowpass(result.acceleration, dt, f_en)
         filtered = {f"{n}.acceleration": float(np.max(np.abs(h))) for n, h in zip(result.point_names, a)}
