@@ -18,14 +18,6 @@ at load averages 2.4–4.8 on 2 cores, 2 workers: CPU 0.76–1.01 × for §2.3 a
 pairs each, with 1 worker 0.85 × and 0.99 ×), the outputs identical (`compare_study_outputs.py`: largest
 relative change 0, every PNG the same bytes). Wall times at that load are not a measure.
 
-With the sweeps a study knows run ahead (`scenarios.thesis.sweeps_ahead`), against the code before the
-changes of that changelog entry, at load averages 1.5–4.2: wall 0.71, 0.67, 0.99, 0.94 × for §2.3 and
-1.01, 0.98, 0.55 × for §2.4 (pairs), outputs identical. Timed inside the study (worker spans against the
-wall, the code just before, alternating): the worker-seconds left idle fell from 22 % to 11 % of 2 × wall
-in §2.4, but not in §2.3 (25 % → 26 %; the main process's own CPU up from 10.8 to 14.7 s with its sweeps
-on threads, two sweeps often in their serial ends at once). With three threads (`SWEEPS_AHEAD`), one §2.3
-run at load 3.7–4.5: 15 % idle.
-
     PYTHONPATH=. python benchmarks/bench_thesis_studies.py [--studies 2.3 2.4] [--workers 2]
         [--baseline DIR] [--repeat 1] [--keep DIR]
 """

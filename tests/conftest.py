@@ -200,7 +200,6 @@ point = 6
 HEAVY = (
     "tests/scenarios/reduction_study/test_reduction_study.py",
     "tests/scenarios/thesis/test_thesis_studies.py",
-    "tests/scenarios/thesis/test_sweeps_ahead.py",
     "tests/scenarios/validation/test_validation_scripts.py",
     "tests/scenarios/cli/test_cli_modes.py::test_frequency_tables_command_line_with_plots",
     "tests/scenarios/cli/test_cli_check.py",

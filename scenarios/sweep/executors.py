@@ -18,7 +18,6 @@ from __future__ import annotations
 import concurrent.futures as cf
 import os
 import queue
-import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -77,27 +76,19 @@ class LocalPool:
         self._running: dict[int, tuple[int, float]] = {}
         self._seq = 0
         self.keys: dict[cf.Future, int] = {}
-        # Several sweeps of a study may share the pool from threads (`scenarios.thesis.sweeps_ahead`).
-        self._lock = threading.Lock()
 
     def submit(self, fn: Callable, *args: Any) -> cf.Future:
-        with self._lock:
-            self._seq += 1
-            fut = self._pool.submit(reported, self._seq, fn, *args)
-            self.keys[fut] = self._seq
+        self._seq += 1
+        fut = self._pool.submit(reported, self._seq, fn, *args)
+        self.keys[fut] = self._seq
         return fut
-
-    def start(self) -> None:
-        """Start the worker processes now: before a command starts threads, whose locks a fork would copy held."""
-        self._pool.submit(os.getpid).result()
 
     def started(self) -> dict[int, tuple[int, float]]:
         """Batch key → (worker PID, start time [s since the epoch]) of every batch started so far."""
-        with self._lock:
-            while not self._starts.empty():
-                key, pid, t0 = self._starts.get()
-                self._running[key] = (pid, t0)
-            return dict(self._running)
+        while not self._starts.empty():
+            key, pid, t0 = self._starts.get()
+            self._running[key] = (pid, t0)
+        return self._running
 
     def kill(self, pid: int) -> None:
         """Kill worker ``pid`` (a frozen one); the pool breaks and must be `restart`-ed."""
@@ -110,11 +101,10 @@ class LocalPool:
 
     def restart(self) -> None:
         """A fresh pool in place of a broken one (its futures have all failed)."""
-        with self._lock:
-            stop_pool(self._pool)
-            self._pool = process_pool(self.n_workers, initializer=_init_worker, initargs=(self._starts,))
-            self._running.clear()
-            self.keys.clear()
+        stop_pool(self._pool)
+        self._pool = process_pool(self.n_workers, initializer=_init_worker, initargs=(self._starts,))
+        self._running.clear()
+        self.keys.clear()
 
     def close(self, *, now: bool = False) -> None:
         """Shut the pool down (``now``: kill the workers, running batches and all)."""

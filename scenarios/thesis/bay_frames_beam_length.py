@@ -4,7 +4,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from pathlib import Path
 
 from fe_frame.fem.structure_library import SMALL_FRAME_COLUMN, small_frame
@@ -15,14 +14,14 @@ from scenarios.thesis.sweeps import (
     StudySweep,
     case_record,
     modes_for_time_step,
+    run_study_sweep,
 )
-from scenarios.thesis.sweeps_ahead import start_study_sweep
 
 
-def start_length_sweeps(grid: Grid, settings: StudySettings) -> Callable[[], tuple[dict, list[StudySweep]]]:
-    """Start the Fig. 2.9 runs (`scenarios.thesis.sweeps_ahead`); call the result for
-    ({(bays, L1): (t, {point: u}, deck length)}, the sweeps)."""
-    pending = {}
+def length_sweeps(grid: Grid, settings: StudySettings) -> tuple[dict, list[StudySweep]]:
+    """Fig. 2.9 runs: {(bays, L1): (t, {point: u}, deck length)}."""
+    out: dict = {}
+    sweeps = []
     for n, L1 in grid.length_frames:
         structure = small_frame(n, top_beam_length=L1, element_size=FINE_ELEMENT)
         dt = DT  # V·dt = 1.5 mm ≪ the 0.125 m elements
@@ -37,19 +36,11 @@ def start_length_sweeps(grid: Grid, settings: StudySettings) -> Callable[[], tup
                       "options": {"static": "lumped", "spectrum_bins": HISTORY_SWEEP_BINS,
                                   "histories": [f"p{j}.displacement" for j in range(1, n + 1)]}},
         }
-        pending[(n, L1)] = start_study_sweep(f"2_3_beam_length_{n}bay_L1_{L1}", data, settings)
-
-    def finish() -> tuple[dict, list[StudySweep]]:
-        out: dict = {}
-        sweeps = []
-        for (n, L1), fut in pending.items():
-            sw = fut.result()
-            _, arrays = case_record(sw, speed=10.0)
-            out[(n, L1)] = (arrays["t"], {f"p{j}": arrays[f"p{j}.displacement"] for j in range(1, n + 1)}, n * L1)
-            sweeps.append(sw)
-        return out, sweeps
-
-    return finish
+        sw = run_study_sweep(f"2_3_beam_length_{n}bay_L1_{L1}", data, settings)
+        _, arrays = case_record(sw, speed=10.0)
+        out[(n, L1)] = (arrays["t"], {f"p{j}": arrays[f"p{j}.displacement"] for j in range(1, n + 1)}, n * L1)
+        sweeps.append(sw)
+    return out, sweeps
 
 
 def length_figure(runs: dict, path: Path) -> Path:

@@ -8,7 +8,6 @@ The cancellation speed of an n-bay frame is Sv = n/(n + 2m) (`chain_cancellation
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,8 +39,8 @@ from scenarios.thesis.sweeps import (
     StudySweep,
     mode_frequencies_hz,
     modes_for_time_step,
+    run_study_sweep,
 )
-from scenarios.thesis.sweeps_ahead import start_study_sweep
 
 
 def chain_cancellation_sv(bays: int, m: int = 1) -> float:
@@ -114,53 +113,46 @@ def _dmf_grid(sw: StudySweep, points: list[str], speeds: np.ndarray) -> dict[str
     return {p: np.asarray(ds[f"{p}.dmf"].transpose("speed", "spacing").values, dtype=float) for p in points}
 
 
-def start_series_sweep(bays: int, grid: Grid, settings: StudySettings
-                       ) -> Callable[[], tuple[SeriesResult, list[StudySweep]]]:
-    """Start two sweeps (`scenarios.thesis.sweeps_ahead`): the rows read at 1 m/s (Lf = 0 and the thesis's
-    resonance spacings) and the map rows; call the result for the series and the sweeps."""
+def series_sweep(bays: int, grid: Grid, settings: StudySettings) -> tuple[SeriesResult, list[StudySweep]]:
+    """Two sweeps: the rows read at 1 m/s (Lf = 0 and the thesis's resonance spacings) and the map rows."""
     f = mode_frequencies_hz(small_frame(bays))
     thesis_lf = THESIS_RESONANCE_LF[bays] if not settings.quick else (1.0,)
     read_lf = sorted({0.0} | set(thesis_lf))
     map_lf = sorted(set(grid.spacings) - set(read_lf))
     points = [f"p{j}" for j in range(1, bays + 1)]
     read = f"p{READ_POINT[bays]}"
-    pending_read = start_study_sweep(f"2_3_series_{bays}bay_read",
-                                     _series_data(bays, list(grid.speeds), read_lf, spectra=True), settings)
-    pending_map = start_study_sweep(f"2_3_series_{bays}bay_map",
-                                    _series_data(bays, list(grid.map_speeds), map_lf, spectra=False), settings)
-
-    def finish() -> tuple[SeriesResult, list[StudySweep]]:
-        sw_read, sw_map = pending_read.result(), pending_map.result()
-        ds = sw_read.table
-        speeds = np.asarray(ds["speed"].values, dtype=float)
-        lf_read = np.asarray(ds["spacing"].values, dtype=float)
-        dmf_read = _dmf_grid(sw_read, points, speeds)
-        # The maps and the mean DMF on the map speeds, the read rows merged in at those speeds.
-        map_speeds = np.asarray(grid.map_speeds, dtype=float)
-        lf = np.asarray(sorted(set(lf_read) | set(sw_map.table["spacing"].values.tolist())), dtype=float)
-        a, b = _dmf_grid(sw_read, points, map_speeds), _dmf_grid(sw_map, points, map_speeds)
-        cols_b = list(np.asarray(sw_map.table["spacing"].values, dtype=float))
-        cols_a = list(lf_read)
-        dmf = {p: np.column_stack([a[p][:, cols_a.index(L)] if L in cols_a else b[p][:, cols_b.index(L)] for L in lf])
-               for p in points}
-        mean = {p: np.asarray(mean_dmf(dmf[p], axis=0)) for p in points}
-        # How much the mean over the map speeds moves from the mean over every speed (rows read at 1 m/s).
-        sampling = max(float(np.max(np.abs(mean_dmf(a[p], axis=0) / mean_dmf(dmf_read[p], axis=0) - 1.0)))
-                       for p in points) if map_speeds.size != speeds.size else 0.0
-        freq = np.asarray(ds["frequency"].values, dtype=float)
-        spec0 = np.asarray(ds["spectrum"].sel(spacing=0.0).transpose("speed", "frequency").values)
-        amp2 = np.array([np.interp(f[1], freq, sp) for sp in spec0])
-        resonance = []
-        for L in thesis_lf:
-            col = cols_a.index(L)
-            v = windowed_extremum(speeds, dmf_read[read][:, col], f[1] * L, RESONANCE_WINDOW, kind="max")
-            resonance.append((float(L), v))
-        v_canc = windowed_extremum(speeds, amp2, 2.0 * f[1] * 1.0 * chain_cancellation_sv(bays), CANCELLATION_WINDOW,
-                                   kind="min")
-        return SeriesResult(bays, f, map_speeds, lf, dmf, mean, speeds, amp2, resonance, v_canc, sampling), \
-            [sw_read, sw_map]
-
-    return finish
+    sw_read = run_study_sweep(f"2_3_series_{bays}bay_read",
+                              _series_data(bays, list(grid.speeds), read_lf, spectra=True), settings)
+    sw_map = run_study_sweep(f"2_3_series_{bays}bay_map",
+                             _series_data(bays, list(grid.map_speeds), map_lf, spectra=False), settings)
+    ds = sw_read.table
+    speeds = np.asarray(ds["speed"].values, dtype=float)
+    lf_read = np.asarray(ds["spacing"].values, dtype=float)
+    dmf_read = _dmf_grid(sw_read, points, speeds)
+    # The maps and the mean DMF on the map speeds, the read rows merged in at those speeds.
+    map_speeds = np.asarray(grid.map_speeds, dtype=float)
+    lf = np.asarray(sorted(set(lf_read) | set(sw_map.table["spacing"].values.tolist())), dtype=float)
+    a, b = _dmf_grid(sw_read, points, map_speeds), _dmf_grid(sw_map, points, map_speeds)
+    cols_b = list(np.asarray(sw_map.table["spacing"].values, dtype=float))
+    cols_a = list(lf_read)
+    dmf = {p: np.column_stack([a[p][:, cols_a.index(L)] if L in cols_a else b[p][:, cols_b.index(L)] for L in lf])
+           for p in points}
+    mean = {p: np.asarray(mean_dmf(dmf[p], axis=0)) for p in points}
+    # How much the mean over the map speeds moves from the mean over every speed (rows read at 1 m/s).
+    sampling = max(float(np.max(np.abs(mean_dmf(a[p], axis=0) / mean_dmf(dmf_read[p], axis=0) - 1.0)))
+                   for p in points) if map_speeds.size != speeds.size else 0.0
+    freq = np.asarray(ds["frequency"].values, dtype=float)
+    spec0 = np.asarray(ds["spectrum"].sel(spacing=0.0).transpose("speed", "frequency").values)
+    amp2 = np.array([np.interp(f[1], freq, sp) for sp in spec0])
+    resonance = []
+    for L in thesis_lf:
+        col = cols_a.index(L)
+        v = windowed_extremum(speeds, dmf_read[read][:, col], f[1] * L, RESONANCE_WINDOW, kind="max")
+        resonance.append((float(L), v))
+    v_canc = windowed_extremum(speeds, amp2, 2.0 * f[1] * 1.0 * chain_cancellation_sv(bays), CANCELLATION_WINDOW,
+                               kind="min")
+    return SeriesResult(bays, f, map_speeds, lf, dmf, mean, speeds, amp2, resonance, v_canc, sampling), \
+        [sw_read, sw_map]
 
 
 def series_comparisons(res: dict[int, SeriesResult]) -> tuple[list[Comparison], dict, list[str]]:

@@ -5,7 +5,6 @@ the resonance and cancellation speeds the force series found.
 from __future__ import annotations
 
 import math
-from concurrent.futures import Future
 from pathlib import Path
 
 from fe_frame.fem.structure_library import small_frame
@@ -30,12 +29,11 @@ from scenarios.thesis.sweeps import (
     StudySweep,
     case_record,
     modes_for_time_step,
+    run_study_sweep,
 )
-from scenarios.thesis.sweeps_ahead import start_study_sweep
 
 
-def start_history_sweep(r: SeriesResult, settings: StudySettings) -> Future[StudySweep]:
-    """Start the sweep of the histories at ``r``'s resonances and cancellation (`scenarios.thesis.sweeps_ahead`)."""
+def history_sweep(r: SeriesResult, settings: StudySettings) -> tuple[StudySweep, list[float], list[float]]:
     n = r.bays
     structure = small_frame(n)
     speeds = sorted({float(v) for _, v in r.resonance if math.isfinite(v)}
@@ -53,7 +51,7 @@ def start_history_sweep(r: SeriesResult, settings: StudySettings) -> Future[Stud
                   "options": {"static": "lumped", "fft_point": read, "spectrum_bins": HISTORY_SWEEP_BINS,
                               "histories": [f"{read}.displacement"]}},
     }
-    return start_study_sweep(f"2_3_histories_{n}bay", data, settings)
+    return run_study_sweep(f"2_3_histories_{n}bay", data, settings), speeds, spacings
 
 
 def history_figures(r: SeriesResult, sw: StudySweep, fig_dir: Path) -> tuple[list[Figure], list[str]]:

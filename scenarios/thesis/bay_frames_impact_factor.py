@@ -5,7 +5,6 @@ frames, with Rd read while the force is on the point's beam, on the frame, and o
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,8 +30,8 @@ from scenarios.thesis.sweeps import (
     case_record,
     mode_frequencies_hz,
     modes_for_time_step,
+    run_study_sweep,
 )
-from scenarios.thesis.sweeps_ahead import start_study_sweep
 
 
 def small_effect_limit(sv: np.ndarray, impact: np.ndarray, threshold: float = SMALL_EFFECT) -> float:
@@ -70,9 +69,7 @@ class ImpactCurves:
     whole: np.ndarray
 
 
-def start_impact_sweep(bays: int, L1: float, grid: Grid, settings: StudySettings
-                       ) -> Callable[[], tuple[ImpactCurves, StudySweep]]:
-    """Start the Fig. 2.8 sweep of one frame (`scenarios.thesis.sweeps_ahead`); call the result for its curves."""
+def impact_sweep(bays: int, L1: float, grid: Grid, settings: StudySettings) -> tuple[ImpactCurves, StudySweep]:
     structure = small_frame(bays, top_beam_length=L1)
     f2 = float(mode_frequencies_hz(structure)[1])
     speeds = [float(np.round(2.0 * sv * f2 * L1, 6)) for sv in grid.sv]  # V = Sv·ω₂·L1/π
@@ -88,23 +85,18 @@ def start_impact_sweep(bays: int, L1: float, grid: Grid, settings: StudySettings
                   "options": {"static": "lumped", "histories": [f"{p}.displacement" for p in points],
                               "spectrum_bins": HISTORY_SWEEP_BINS}},
     }
-    pending = start_study_sweep(f"2_3_impact_{bays}bay_L1_{L1}", data, settings)
-
-    def finish() -> tuple[ImpactCurves, StudySweep]:
-        sw = pending.result()
-        on_beam, on_frame, whole = (np.full((bays, len(speeds)), np.nan) for _ in range(3))
-        for i, v in enumerate(speeds):
-            row, arrays = case_record(sw, speed=v)
-            t = arrays["t"]
-            for j, p in enumerate(points):
-                rs = abs(row[f"{p}.static_m"])
-                u = arrays[f"{p}.displacement"]
-                on_beam[j, i] = window_peak(t, u, j * L1 / v, (j + 1) * L1 / v) / rs - 1.0
-                on_frame[j, i] = window_peak(t, u, 0.0, row["t_leave_s"]) / rs - 1.0
-                whole[j, i] = row[f"{p}.impact_factor"]
-        return ImpactCurves(bays, L1, f2, np.asarray(grid.sv), np.asarray(speeds), on_beam, on_frame, whole), sw
-
-    return finish
+    sw = run_study_sweep(f"2_3_impact_{bays}bay_L1_{L1}", data, settings)
+    on_beam, on_frame, whole = (np.full((bays, len(speeds)), np.nan) for _ in range(3))
+    for i, v in enumerate(speeds):
+        row, arrays = case_record(sw, speed=v)
+        t = arrays["t"]
+        for j, p in enumerate(points):
+            rs = abs(row[f"{p}.static_m"])
+            u = arrays[f"{p}.displacement"]
+            on_beam[j, i] = window_peak(t, u, j * L1 / v, (j + 1) * L1 / v) / rs - 1.0
+            on_frame[j, i] = window_peak(t, u, 0.0, row["t_leave_s"]) / rs - 1.0
+            whole[j, i] = row[f"{p}.impact_factor"]
+    return ImpactCurves(bays, L1, f2, np.asarray(grid.sv), np.asarray(speeds), on_beam, on_frame, whole), sw
 
 
 def impact_comparisons(curves: dict[tuple[int, float], ImpactCurves]) -> tuple[list[Comparison], dict]:

@@ -35,20 +35,10 @@ and their time and frequency responses `~scenarios.thesis.bay_frames_histories`.
 
 from __future__ import annotations
 
-from scenarios.thesis.bay_frames_beam_length import length_figure, start_length_sweeps
-from scenarios.thesis.bay_frames_force_series import (
-    SeriesResult,
-    series_comparisons,
-    series_figures,
-    start_series_sweep,
-)
-from scenarios.thesis.bay_frames_histories import history_figures, start_history_sweep
-from scenarios.thesis.bay_frames_impact_factor import (
-    impact_comparisons,
-    impact_figure,
-    impact_finding,
-    start_impact_sweep,
-)
+from scenarios.thesis.bay_frames_beam_length import length_figure, length_sweeps
+from scenarios.thesis.bay_frames_force_series import SeriesResult, series_comparisons, series_figures, series_sweep
+from scenarios.thesis.bay_frames_histories import history_figures, history_sweep
+from scenarios.thesis.bay_frames_impact_factor import impact_comparisons, impact_figure, impact_finding, impact_sweep
 from scenarios.thesis.bay_frames_parameters import DT, FULL, QUICK, SMALL_EFFECT, STEPS_PER_PERIOD, Grid
 from scenarios.thesis.compare import Figure, SweepTiming, ThesisStudyResult
 from scenarios.thesis.sweeps import StudySettings, StudySweep
@@ -67,14 +57,10 @@ def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     fig_dir = settings.figures
     sweeps: list[StudySweep] = []
 
-    # Every sweep that does not read another's results is started first (`scenarios.thesis.sweeps_ahead`).
-    impacts = {(n, L1): start_impact_sweep(n, L1, grid, settings) for n, L1 in grid.if_frames}
-    lengths = start_length_sweeps(grid, settings)
-    series_runs = {n: start_series_sweep(n, grid, settings) for n in grid.series_bays}
     curves = {}
-    for key, finish in impacts.items():
-        c, sw = finish()
-        curves[key] = c
+    for n, L1 in grid.if_frames:
+        c, sw = impact_sweep(n, L1, grid, settings)
+        curves[(n, L1)] = c
         sweeps.append(sw)
     comps, nums = impact_comparisons(curves)
     result.comparisons.extend(comps)
@@ -82,14 +68,14 @@ def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     result.figures.append(Figure(impact_figure(curves, fig_dir / "2_3_impact_factor.png"),
                                  "Impact factor over Sv, 1–3 bays, L1 = 1, 1.5, 2 m (thesis Fig. 2.8)"))
 
-    runs, sws = lengths()
+    runs, sws = length_sweeps(grid, settings)
     sweeps += sws
     result.figures.append(Figure(length_figure(runs, fig_dir / "2_3_beam_length.png"),
                                  "Centre deflection of the last top beam, L1 = 1, 1.5, 2 m (thesis Fig. 2.9)"))
 
     series: dict[int, SeriesResult] = {}
-    for n, finish in series_runs.items():
-        r, sws = finish()
+    for n in grid.series_bays:
+        r, sws = series_sweep(n, grid, settings)
         series[n] = r
         sweeps += sws
     comps, nums, finds = series_comparisons(series)
@@ -97,9 +83,8 @@ def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     result.numbers["series"] = nums
     result.findings.extend(finds)
     result.figures.extend(series_figures(series, fig_dir))
-    histories = [(r, start_history_sweep(r, settings)) for _, r in sorted(series.items())]
-    for r, pending in histories:
-        sw = pending.result()
+    for _, r in sorted(series.items()):
+        sw, _, _ = history_sweep(r, settings)
         sweeps.append(sw)
         figs, finds = history_figures(r, sw, fig_dir)
         result.figures.extend(figs)

@@ -19,8 +19,6 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from concurrent.futures import Future
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -37,9 +35,9 @@ from scenarios.thesis.sweeps import (
     case_record,
     mode_frequencies_hz,
     modes_for_time_step,
+    run_study_sweep,
     static_truncation,
 )
-from scenarios.thesis.sweeps_ahead import start_study_sweep
 from scenarios.thesis.template import study_command, study_runner
 
 KEY = "2.4"
@@ -141,8 +139,8 @@ def peak_band(speeds: np.ndarray, y: np.ndarray, v: float, share: float = 0.02) 
     return float(speeds[lo]), float(speeds[hi])
 
 
-def _start_frame_sweep(storeys: int, speeds: list[float], ratios: list[float], settings: StudySettings, *,
-                       forces: int = N_FORCES) -> Future[StudySweep]:
+def _frame_sweep(storeys: int, speeds: list[float], ratios: list[float], settings: StudySettings, *,
+                 forces: int = N_FORCES) -> StudySweep:
     structure = storey_frame(storeys)
     data = {
         "structure": {"name": f"table_2_3_storey_frame_{storeys}"},
@@ -155,7 +153,7 @@ def _start_frame_sweep(storeys: int, speeds: list[float], ratios: list[float], s
                               "spectrum_f_max": SPECTRUM_F_MAX, "n_frequencies": 8}},
     }
     tag = "" if forces == N_FORCES else f"_{forces}forces"
-    return start_study_sweep(f"2_4_dmf_{storeys}storey{tag}", data, settings)
+    return run_study_sweep(f"2_4_dmf_{storeys}storey{tag}", data, settings)
 
 
 def peak_points(sw: StudySweep, storeys: int, f_hz: np.ndarray) -> list[PeakPoint]:
@@ -222,7 +220,7 @@ def _comparisons(points: dict[int, list[PeakPoint]], alt: dict[int, list[PeakPoi
     return out
 
 
-def _start_validation(settings: StudySettings) -> Callable[[], tuple[StudySweep, Figure]]:
+def _validation(settings: StudySettings) -> tuple[StudySweep, Figure]:
     structure = storey_frame(2)
     data = {
         "structure": {"name": "table_2_3_storey_frame_2"},
@@ -235,19 +233,14 @@ def _start_validation(settings: StudySettings) -> Callable[[], tuple[StudySweep,
                   "options": {"static": "crossing", "spectrum_bins": SPECTRUM_BINS,
                               "histories": ["point1.displacement", "point2.displacement"]}},
     }
-    pending = start_study_sweep("2_4_validation_2storey", data, settings)
-
-    def finish() -> tuple[StudySweep, Figure]:
-        sw = pending.result()
-        _, arr = case_record(sw, speed=VALIDATION_SPEED)
-        lines = [Line(arr["t"], arr[f"point{j}.displacement"] * 1e3, f"point {j} (beam centre, storey {j})")
-                 for j in (1, 2)]
-        path = line_panels([Panel("2-storey frame: four 60822 N forces, Lf = 30 m, V = 2 m/s", "time t [s]",
-                                  "vertical deflection [mm]", lines)], settings.figures / "2_4_validation.png",
-                           panel_size=(10.0, 3.8), title="Four peaks Lf/V = 15 s apart (thesis Fig. 2.26)")
-        return sw, Figure(path, "Deflection of the beam centres of the 2-storey frame, V = 2 m/s (thesis Fig. 2.26)")
-
-    return finish
+    sw = run_study_sweep("2_4_validation_2storey", data, settings)
+    _, arr = case_record(sw, speed=VALIDATION_SPEED)
+    lines = [Line(arr["t"], arr[f"point{j}.displacement"] * 1e3, f"point {j} (beam centre, storey {j})")
+             for j in (1, 2)]
+    path = line_panels([Panel("2-storey frame: four 60822 N forces, Lf = 30 m, V = 2 m/s", "time t [s]",
+                              "vertical deflection [mm]", lines)], settings.figures / "2_4_validation.png",
+                       panel_size=(10.0, 3.8), title="Four peaks Lf/V = 15 s apart (thesis Fig. 2.26)")
+    return sw, Figure(path, "Deflection of the beam centres of the 2-storey frame, V = 2 m/s (thesis Fig. 2.26)")
 
 
 def _surface(sw: StudySweep, n: int, pts: list[PeakPoint], f_hz: np.ndarray, fig_dir: Path) -> Figure:
@@ -276,7 +269,6 @@ def _point_histories(points: dict[int, list[PeakPoint]], f_hz: dict[int, np.ndar
                      settings: StudySettings) -> tuple[list[StudySweep], list[Figure], list[str]]:
     sweeps, figs, findings = [], [], []
     runs: dict[tuple[int, str], tuple] = {}
-    pending = {}
     for n, pts in sorted(points.items()):
         ok = [p for p in pts if math.isfinite(p.v)]
         if not ok:
@@ -292,9 +284,7 @@ def _point_histories(points: dict[int, list[PeakPoint]], f_hz: dict[int, np.ndar
                       "options": {"static": "crossing", "fft_point": "top", "spectrum_bins": SPECTRUM_BINS,
                                   "spectrum_f_max": SPECTRUM_F_MAX, "histories": ["top.displacement"]}},
         }
-        pending[n] = (ok, start_study_sweep(f"2_4_points_{n}storey", data, settings))
-    for n, (ok, fut) in pending.items():
-        sw = fut.result()
+        sw = run_study_sweep(f"2_4_points_{n}storey", data, settings)
         sweeps.append(sw)
         for p in ok:
             row, arr = case_record(sw, speed=p.v, spacing=p.lf)
@@ -335,18 +325,8 @@ def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     """
     grid = QUICK if settings.quick else FULL
     sweeps: list[StudySweep] = []
-    # Every sweep that does not read another's results is started first (`scenarios.thesis.sweeps_ahead`).
-    validation = None if settings.quick else _start_validation(settings)
-    frames = {}
-    for n in grid.storeys:
-        frames[n] = _start_frame_sweep(n, list(grid.speeds), list(grid.ratios), settings)
-        if not settings.quick:
-            rows = sorted({r for _, r in THESIS_RESPONSES["section_2_4_storey_frames_peak_points_V_Lratio"]
-                           [f"{n}_storey"]})
-            rows = [float(min(grid.ratios, key=lambda g, r=r: abs(g - r))) for r in rows]
-            frames[(n, N_FORCES_ALT)] = _start_frame_sweep(n, list(grid.speeds), rows, settings, forces=N_FORCES_ALT)
-    if validation is not None:
-        sw, fig = validation()
+    if not settings.quick:
+        sw, fig = _validation(settings)
         sweeps.append(sw)
         result.figures.append(fig)
     points: dict[int, list[PeakPoint]] = {}
@@ -354,12 +334,15 @@ def _study(settings: StudySettings, result: ThesisStudyResult) -> None:
     alt: dict[int, list[PeakPoint]] = {}
     for n in grid.storeys:
         f_hz[n] = mode_frequencies_hz(storey_frame(n))
-        sw = frames[n].result()
+        sw = _frame_sweep(n, list(grid.speeds), list(grid.ratios), settings)
         sweeps.append(sw)
         points[n] = peak_points(sw, n, f_hz[n])
         result.figures.append(_surface(sw, n, points[n], f_hz[n], settings.figures))
         if not settings.quick:
-            sw4 = frames[(n, N_FORCES_ALT)].result()
+            rows = sorted({r for _, r in THESIS_RESPONSES["section_2_4_storey_frames_peak_points_V_Lratio"]
+                           [f"{n}_storey"]})
+            rows = [float(min(grid.ratios, key=lambda g, r=r: abs(g - r))) for r in rows]
+            sw4 = _frame_sweep(n, list(grid.speeds), rows, settings, forces=N_FORCES_ALT)
             sweeps.append(sw4)
             alt[n] = peak_points(sw4, n, f_hz[n])
     result.comparisons.extend(_comparisons(points, alt))

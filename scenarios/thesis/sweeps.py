@@ -211,16 +211,13 @@ def run_study_sweep(name: str, data: Mapping[str, Any], settings: StudySettings)
     """
     from scenarios.files.sweep_file import parse_sweep
     from scenarios.sweep.engine import run_sweep
-    from scenarios.sweep.executors import shared_pool
     from scenarios.sweep.table import collect, read_table
 
     text = toml_text({"name": name, **{k: v for k, v in data.items() if k != "name"}})
     sweep = parse_sweep(text, source=f"sweep {name}", default_name=name, held={"backend": settings.backend})
     out = settings.out_dir / "sweeps" / name
     t0 = time.perf_counter()
-    # A command's pool runs even a one-case sweep: this process stays free (and its BLAS threads untouched).
-    workers = settings.workers if shared_pool() is not None else min(settings.workers, sweep.n_cases)
-    summary = run_sweep(sweep, out, workers=workers, progress=settings.progress)
+    summary = run_sweep(sweep, out, workers=min(settings.workers, sweep.n_cases), progress=settings.progress)
     wall = time.perf_counter() - t0
     if summary.n_failed:
         cols, _ = collect(sweep, out)

@@ -19,7 +19,6 @@ from typing import Protocol
 from scenarios.plotting.figure_jobs import figures_in_workers
 from scenarios.thesis.compare import ThesisStudyResult
 from scenarios.thesis.sweeps import StudySettings
-from scenarios.thesis.sweeps_ahead import sweeps_ahead
 
 #: A study's science: runs with ``settings`` and fills the ``result`` it is given.
 StudyBody = Callable[[StudySettings, ThesisStudyResult], None]
@@ -57,8 +56,7 @@ def study_runner(key: str, title: str, body: StudyBody) -> StudyRun:
         t0 = time.perf_counter()
         settings = StudySettings(Path(out_dir), backend, quick, workers, progress)
         result = ThesisStudyResult(key, title, backend)
-        # Figures drawn by the workers, the next sweeps run while the main process reads back the last one.
-        with figures_in_workers(), sweeps_ahead():
+        with figures_in_workers():  # drawn by the idle workers while the next sweeps are set up
             body(settings, result)
         return replace(result, wall_time_s=time.perf_counter() - t0)
 
