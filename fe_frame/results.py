@@ -111,16 +111,16 @@ class Result:
         """Max |value| of every recorded channel, keyed "<name>.<quantity>"."""
         out: dict[str, float] = {}
         for q in ("displacement", "velocity", "acceleration"):
-            out.update(zip((f"{name}.{q}" for name in self.point_names), _abs_peaks(getattr(self, q))))
+            out.update(zip((f"{name}.{q}" for name in self.point_names), abs_peaks(getattr(self, q))))
             out.update(zip((f"{name}.{q}" for name in self.vehicle_dof_names),
-                           _abs_peaks(getattr(self, f"vehicle_{q}"))))
+                           abs_peaks(getattr(self, f"vehicle_{q}"))))
         cf = self.contact_force
         if len(self.wheel_names):
             # One reduction per quantity over all wheels (a train of tens of wheels: tens of calls saved).
             for name, hi, lo in zip(self.wheel_names, cf.max(axis=1).tolist(), cf.min(axis=1).tolist()):
                 out[f"{name}.contact_force.max"] = float(hi)
                 out[f"{name}.contact_force.min"] = float(lo)
-        out.update(zip((f"{name}.force" for name in self.force_names), _abs_peaks(self._forces())))
+        out.update(zip((f"{name}.force" for name in self.force_names), abs_peaks(self._forces())))
         return out
 
     def _forces(self) -> np.ndarray:
@@ -197,7 +197,7 @@ class Result:
         return d
 
 
-def _abs_peaks(histories: np.ndarray) -> list[float]:
+def abs_peaks(histories: np.ndarray) -> list[float]:
     """max |h| of each row of ``histories`` (n, n_t); 0 for rows without samples."""
     h = np.asarray(histories)
     if h.shape[0] == 0:

@@ -42,7 +42,7 @@ from fe_frame.post.input_plausibility import (
     unresolved_vehicle_modes,
     vehicles_heavier_than_deck,
 )
-from fe_frame.results import Result
+from fe_frame.results import Result, abs_peaks
 from fe_frame.run_metadata import Plausibility
 from fe_frame.scenario import STEPS_PER_PERIOD, Scenario
 from fe_frame.track.contact_step import contact_step_warnings
@@ -92,9 +92,7 @@ def _contact_forces(result: Result, static_loads: np.ndarray) -> list[str]:
     """One warning naming the wheel of the largest |contact force| / static load beyond `CONTACT_FACTOR`,
     and how many wheels exceed it."""
     ratios = []
-    cf = result.contact_force
-    peaks = np.max(np.abs(cf), axis=1).tolist() if cf.size else [0.0] * len(result.wheel_names)  # one call, all wheels
-    for name, w, peak in zip(result.wheel_names, static_loads, peaks):
+    for name, w, peak in zip(result.wheel_names, static_loads, abs_peaks(result.contact_force)):
         if w > 0 and peak > CONTACT_FACTOR * w:
             ratios.append((peak / w, name, peak, float(w)))
     if not ratios:
@@ -168,7 +166,7 @@ def assess(result: Result, scenario: Scenario, model: StructureModel, reduced: R
     if f_en is not None and result.t.size > 2 and _FILTERED_PEAKS.get():
         dt = float(result.t[1] - result.t[0])
         a = lowpass(result.acceleration, dt, f_en)
-        filtered = {f"{n}.acceleration": float(np.max(np.abs(h))) for n, h in zip(result.point_names, a)}
+        filtered = dict(zip((f"{n}.acceleration" for n in result.point_names), abs_peaks(a)))
         notes += _filtered_above_raw(result, filtered, f_en)
     return Plausibility(f_en, filtered, warnings, fatal, notes)
 
